@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(wmr_hil VERSION 0.1.0 DESCRIPTION "Software- and hardware-in-the-loop runs of a welding mobile robot over DDS"
+        LANGUAGES C CXX)
+
+option(WMR_WERROR "Treat warnings as errors" OFF)
+option(WMR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WMR_BUILD_DDS "Build the DDS processes (needs Fast DDS, Fast-CDR, fastddsgen)" ON)
+option(WMR_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(CTest)
+include(cmake/BuildOptions.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(WMR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# The tree is the dependency graph: services (model, config, metrics) <- plant_server, controller
+# <- sim; idl <- services/dds <- the DDS processes.
+set(WMR_COMPONENTS "services;plant_server;controller;sim;idl;serial_bridge;recorder;tests"
+    CACHE STRING "Top-level components to build (a subset builds faster while working on one)")
+foreach(component IN LISTS WMR_COMPONENTS)
+  add_subdirectory(${component})
+endforeach()
+if(WMR_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

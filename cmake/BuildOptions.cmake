@@ -1,0 +1,27 @@
+# Project-wide compile options travel through one interface target, never through global flags.
+# Every wmr-hil target links wmr::build_options PRIVATE.
+add_library(wmr_build_options INTERFACE)
+add_library(wmr::build_options ALIAS wmr_build_options)
+target_compile_features(wmr_build_options INTERFACE cxx_std_20)
+target_compile_options(wmr_build_options INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX,C>:-Wall -Wextra -Wpedantic>
+  $<$<BOOL:${WMR_WERROR}>:-Werror>)
+
+if(WMR_SANITIZE)
+  target_compile_options(wmr_build_options INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(wmr_build_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Register a GoogleTest executable with CTest. LABEL is unit (pure libraries, run under the
+# sanitizers too) or integration (starts processes, loopback DDS).
+function(wmr_add_gtest name)
+  cmake_parse_arguments(arg "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT arg_LABEL)
+    set(arg_LABEL unit)
+  endif()
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main
+                                        wmr::build_options)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${arg_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian bookworm packages wmr-hil needs to build, test and run.
+# Idempotent: apt-get skips what is already installed. Must run as root.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config clang-format git
+  # functional core
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # DDS (Fast DDS 2.9, Fast-CDR, IDL compiler with its Java runtime)
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # serial link, recorder compression
+  libboost-dev libboost-system-dev libzstd-dev liblz4-dev
+  # figures
+  gnuplot-nox
+  # process tools used by the integration tests
+  procps iproute2 python3
+)
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps.sh: must run as root (it calls apt-get)" >&2
+  exit 1
+fi
+
+export DEBIAN_FRONTEND=noninteractive
+apt-get update
+apt-get install -y --no-install-recommends "${packages[@]}"
