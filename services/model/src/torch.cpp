@@ -1,0 +1,25 @@
+#include "wmr/model/torch.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "wmr/model/validate.hpp"
+
+namespace wmr::model {
+
+void Validate(const TorchParams& p) {
+  RequireNonNegative("torch.l_min_m", p.l_min_m);
+  RequirePositive("torch.l_max_m", p.l_max_m);
+  RequirePositive("torch.max_rate_m_s", p.max_rate_m_s);
+  if (!(p.l_min_m < p.l_max_m)) {
+    throw std::invalid_argument("torch.l_min_m must be < torch.l_max_m");
+  }
+}
+
+double TorchRate(double l, double rate, const TorchParams& p) {
+  const double r = std::clamp(rate, -p.max_rate_m_s, p.max_rate_m_s);
+  if ((l >= p.l_max_m && r > 0.0) || (l <= p.l_min_m && r < 0.0)) return 0.0;
+  return r;
+}
+
+}  // namespace wmr::model
