@@ -1,1 +1,2 @@
-# Filled in by the functional core.
+# The controllers: a pure core library, and (issue 3) the wmr-controller process around it.
+add_subdirectory(core)

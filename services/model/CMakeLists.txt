@@ -1,5 +1,6 @@
 # The robot model: pure math on Eigen, no I/O.
 add_library(wmr_model
+  src/command.cpp
   src/disturbance.cpp
   src/geometry.cpp
   src/path.cpp

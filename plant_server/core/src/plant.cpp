@@ -21,18 +21,6 @@ PlantState Unpack(const State8& v) { return {v(0), v(1), v(2), v(3), v(4), v(5),
 
 }  // namespace
 
-PlantCommand SafeCommand() {
-  PlantCommand c;
-  c.mode = CommandMode::kWheelSpeed;
-  return c;
-}
-
-bool IsFinite(const PlantCommand& c) {
-  const bool wheels =
-      c.mode == CommandMode::kTorque ? c.tau_nm.allFinite() : c.wheel_speed_sp_rad_s.allFinite();
-  return wheels && std::isfinite(c.torch_rate_m_s);
-}
-
 PlantModel::PlantModel(const PlantParams& params) : params_(params), robot_(params.robot) {
   model::Validate(params_.torch);
   model::RequirePositive("servo.bandwidth_rad_s", params_.servo.bandwidth_rad_s);

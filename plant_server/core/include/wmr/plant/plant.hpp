@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "wmr/model/command.hpp"
 #include "wmr/model/robot.hpp"
 #include "wmr/model/torch.hpp"
 
@@ -25,24 +26,10 @@ struct PlantState {
   double theta_lw_rad{0.0};
 };
 
-enum class CommandMode : std::uint8_t {
-  kTorque,      ///< wheel torques τ drive the dynamics directly
-  kWheelSpeed,  ///< wheel-speed set-points for the servo boards (see SpeedServoParams)
-};
-
-/// What a controller sends to the plant, held over one control period.
-struct PlantCommand {
-  CommandMode mode{CommandMode::kTorque};
-  Vec2 tau_nm{Vec2::Zero()};                ///< [τ_rw, τ_lw], kTorque
-  Vec2 wheel_speed_sp_rad_s{Vec2::Zero()};  ///< [ω_rw, ω_lw] set-points, kWheelSpeed
-  double torch_rate_m_s{0.0};               ///< commanded l̇; limited by TorchParams
-};
-
-/// The safe state's command: wheels stopped by their speed servos, torch held.
-PlantCommand SafeCommand();
-
-/// True if every field the mode uses is finite.
-bool IsFinite(const PlantCommand& command);
+using model::CommandMode;
+using PlantCommand = model::Command;
+using model::IsFinite;
+using model::SafeCommand;
 
 /// The wheel servo boards as speed servos: τ = M̄ K (z_sp − z) + V̄ z, i.e. a first-order
 /// response of bandwidth K [rad/s], saturated at ±max_torque per wheel.
