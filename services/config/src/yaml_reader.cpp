@@ -1,0 +1,231 @@
+#include "wmr/config/yaml_reader.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace wmr::config {
+namespace {
+
+std::string Show(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return "(nothing)";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+}  // namespace
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  try {
+    YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsMap()) throw ConfigError(path + ": the top level must be a map of keys");
+    return root;
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot open the file");
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path + ": not valid YAML: " + e.what());
+  }
+}
+
+void ApplyOverride(YAML::Node& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("override '" + assignment + "': expected key.path=value");
+  }
+  const std::string path = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError("override '" + assignment + "': value is not valid YAML: " + e.what());
+  }
+  std::vector<std::string> keys;
+  std::stringstream ss(path);
+  for (std::string k; std::getline(ss, k, '.');) {
+    if (k.empty()) throw ConfigError("override '" + assignment + "': empty key in the path");
+    keys.push_back(k);
+  }
+  // yaml-cpp nodes are handles: walk with reset() so that assignment does not overwrite parents.
+  YAML::Node cur = root;
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    if (cur[keys[i]] && !cur[keys[i]].IsMap()) {
+      throw ConfigError("override '" + assignment + "': " + keys[i] + " is not a map");
+    }
+    if (!cur[keys[i]]) cur[keys[i]] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node next = cur[keys[i]];
+    cur.reset(next);
+  }
+  cur[keys.back()] = value;
+}
+
+MapReader::MapReader(YAML::Node node, std::string file, std::string prefix)
+    : node_(std::move(node)),
+      file_(std::move(file)),
+      prefix_(std::move(prefix)),
+      used_(std::make_shared<std::set<std::string>>()) {
+  if (!node_.IsMap()) {
+    throw ConfigError(file_ + ": " + (prefix_.empty() ? "top level" : prefix_) +
+                      " must be a map, got " + Show(node_));
+  }
+}
+
+std::string MapReader::Where(const std::string& key) const { return file_ + ": " + prefix_ + key; }
+
+void MapReader::Fail(const std::string& key, const std::string& what) const {
+  throw ConfigError(Where(key) + ": " + what);
+}
+
+bool MapReader::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+bool MapReader::HasMap(const std::string& key) const { return Has(key) && node_[key].IsMap(); }
+
+YAML::Node MapReader::Get(const std::string& key) {
+  used_->insert(key);
+  YAML::Node n = node_[key];
+  if (!n) Fail(key, "missing (required)");
+  return n;
+}
+
+double MapReader::Number(const std::string& key) {
+  const YAML::Node n = Get(key);
+  double v = 0.0;
+  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) {
+    Fail(key, "= " + Show(n) + ": not a number");
+  }
+  if (!std::isfinite(v)) Fail(key, "= " + Show(n) + ": must be a finite number");
+  return v;
+}
+
+double MapReader::Number(const std::string& key, double fallback) {
+  if (!Has(key)) {
+    used_->insert(key);
+    return fallback;
+  }
+  return Number(key);
+}
+
+double MapReader::Positive(const std::string& key) {
+  const double v = Number(key);
+  if (!(v > 0.0)) Fail(key, "= " + Show(node_[key]) + ": must be > 0");
+  return v;
+}
+
+double MapReader::Positive(const std::string& key, double fallback) {
+  if (!Has(key)) {
+    used_->insert(key);
+    return fallback;
+  }
+  return Positive(key);
+}
+
+double MapReader::NonNegative(const std::string& key) {
+  const double v = Number(key);
+  if (v < 0.0) Fail(key, "= " + Show(node_[key]) + ": must be >= 0");
+  return v;
+}
+
+double MapReader::NonNegative(const std::string& key, double fallback) {
+  if (!Has(key)) {
+    used_->insert(key);
+    return fallback;
+  }
+  return NonNegative(key);
+}
+
+std::uint64_t MapReader::Unsigned(const std::string& key, std::uint64_t fallback) {
+  if (!Has(key)) {
+    used_->insert(key);
+    return fallback;
+  }
+  const YAML::Node n = Get(key);
+  std::uint64_t v = 0;
+  const std::string text = n.IsScalar() ? n.Scalar() : "";
+  if (text.empty() || text[0] == '-' || !YAML::convert<std::uint64_t>::decode(n, v)) {
+    Fail(key, "= " + Show(n) + ": must be a whole number >= 0");
+  }
+  return v;
+}
+
+bool MapReader::Bool(const std::string& key, bool fallback) {
+  if (!Has(key)) {
+    used_->insert(key);
+    return fallback;
+  }
+  const YAML::Node n = Get(key);
+  bool v = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+    Fail(key, "= " + Show(n) + ": must be true or false");
+  }
+  return v;
+}
+
+std::string MapReader::String(const std::string& key) {
+  const YAML::Node n = Get(key);
+  if (!n.IsScalar()) Fail(key, "= " + Show(n) + ": must be a string");
+  return n.Scalar();
+}
+
+std::string MapReader::String(const std::string& key, const std::string& fallback) {
+  if (!Has(key)) {
+    used_->insert(key);
+    return fallback;
+  }
+  return String(key);
+}
+
+std::string MapReader::Choice(const std::string& key, const std::vector<std::string>& choices,
+                              const std::string& fallback) {
+  const std::string v = String(key, fallback);
+  for (const auto& c : choices) {
+    if (v == c) return v;
+  }
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  Fail(key, "= '" + v + "': must be one of " + list);
+}
+
+std::vector<double> MapReader::Numbers(const std::string& key, std::size_t n) {
+  const YAML::Node node = Get(key);
+  if (!node.IsSequence() || node.size() != n) {
+    Fail(key, "= " + Show(node) + ": must be a list of " + std::to_string(n) + " numbers");
+  }
+  std::vector<double> out;
+  for (const auto& item : node) {
+    double v = 0.0;
+    if (!item.IsScalar() || !YAML::convert<double>::decode(item, v) || !std::isfinite(v)) {
+      Fail(key, "= " + Show(node) + ": must be a list of " + std::to_string(n) + " finite numbers");
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+MapReader MapReader::Map(const std::string& key) {
+  const YAML::Node n = Get(key);
+  if (!n.IsMap()) Fail(key, "= " + Show(n) + ": must be a map of keys");
+  return MapReader(n, file_, prefix_ + key + ".");
+}
+
+std::vector<MapReader> MapReader::MapList(const std::string& key) {
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) Fail(key, "= " + Show(n) + ": must be a list");
+  std::vector<MapReader> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string name = key + "[" + std::to_string(i) + "]";
+    if (!n[i].IsMap()) Fail(name, "= " + Show(n[i]) + ": must be a map of keys");
+    out.emplace_back(n[i], file_, prefix_ + name + ".");
+  }
+  return out;
+}
+
+void MapReader::Finish() const {
+  std::string unknown;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.as<std::string>();
+    if (!used_->count(k)) unknown += (unknown.empty() ? "" : ", ") + prefix_ + k;
+  }
+  if (!unknown.empty()) throw ConfigError(file_ + ": unknown key(s): " + unknown);
+}
+
+}  // namespace wmr::config
