@@ -1,0 +1,23 @@
+# wmr::mcap: the MCAP container format (https://mcap.dev/spec), writer and reader over bytes.
+# The core depends on zstd and lz4 only; file I/O is confined to file_io.cc.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(WMR_ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(WMR_LZ4 REQUIRED IMPORTED_TARGET liblz4)
+
+add_library(wmr_mcap
+  src/compression.cc
+  src/crc32.cc
+  src/serialization.cc
+  src/file_io.cc
+  src/memory_sink.cc
+  src/reader.cc
+  src/writer.cc)
+add_library(wmr::mcap ALIAS wmr_mcap)
+target_include_directories(wmr_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(wmr_mcap PUBLIC cxx_std_20)
+target_link_libraries(wmr_mcap PRIVATE PkgConfig::WMR_ZSTD PkgConfig::WMR_LZ4 wmr::build_options)
+
+if(BUILD_TESTING)
+  add_subdirectory(test)
+endif()
