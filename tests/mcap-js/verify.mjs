@@ -1,0 +1,151 @@
+#!/usr/bin/env node
+// node verify.mjs FILE.mcap
+//
+// Reads an MCAP file with the official TypeScript implementation (@mcap/core), as a check of
+// recorder/mcap that shares no code with it, and prints one JSON object on stdout:
+//   {complete, schemas, channels, messages, messages_per_topic, first_log_time, last_log_time,
+//    metadata_names}
+// Times are uint64 nanoseconds as decimal strings (they do not fit a JSON double); "0" when there
+// are no messages. A complete file (closing magic present) is read with McapIndexedReader, and its
+// data-section and summary CRCs are recomputed here; any other file with McapStreamReader, which
+// stops at the first incomplete record. Chunk CRCs are validated in both. Exit status 1 with a
+// message on stderr for any error.
+
+import { readFile } from "node:fs/promises";
+
+import { crc32 } from "@foxglove/crc";
+import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { loadDecompressHandlers } from "@mcap/support";
+
+const MAGIC = Uint8Array.from([0x89, 0x4d, 0x43, 0x41, 0x50, 0x30, 0x0d, 0x0a]);
+const FOOTER_BYTES = 1 + 8 + 8 + 8 + 4;
+
+function endsWithMagic(bytes) {
+  if (bytes.length < 2 * MAGIC.length + FOOTER_BYTES) return false;
+  const tail = bytes.subarray(bytes.length - MAGIC.length);
+  return MAGIC.every((b, i) => tail[i] === b);
+}
+
+function hex(n) {
+  return "0x" + (n >>> 0).toString(16).padStart(8, "0");
+}
+
+class Tally {
+  constructor() {
+    this.messages = 0;
+    this.perTopic = new Map();
+    this.first = undefined;
+    this.last = undefined;
+    this.metadataNames = [];
+  }
+  message(topic, logTime) {
+    this.messages += 1;
+    this.perTopic.set(topic, (this.perTopic.get(topic) ?? 0) + 1);
+    if (this.first === undefined || logTime < this.first) this.first = logTime;
+    if (this.last === undefined || logTime > this.last) this.last = logTime;
+  }
+  toJson(complete, schemas, channels) {
+    const perTopic = {};
+    for (const topic of [...this.perTopic.keys()].sort()) perTopic[topic] = this.perTopic.get(topic);
+    return {
+      complete,
+      schemas,
+      channels,
+      messages: this.messages,
+      messages_per_topic: perTopic,
+      first_log_time: String(this.first ?? 0n),
+      last_log_time: String(this.last ?? 0n),
+      metadata_names: this.metadataNames,
+    };
+  }
+}
+
+async function readIndexed(bytes, decompressHandlers) {
+  const readable = {
+    size: async () => BigInt(bytes.length),
+    read: async (offset, length) => bytes.subarray(Number(offset), Number(offset + length)),
+  };
+  const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
+
+  // The indexed reader trusts the summary; check the two whole-file CRCs ourselves.
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const dataEnd = Number(reader.dataEndOffset);
+  if (reader.dataSectionCrc !== undefined && reader.dataSectionCrc !== 0) {
+    const computed = crc32(bytes.subarray(0, dataEnd));
+    if (computed !== reader.dataSectionCrc) {
+      throw new Error(`data section CRC ${hex(computed)} != stored ${hex(reader.dataSectionCrc)}`);
+    }
+  }
+  const footerStart = bytes.length - MAGIC.length - FOOTER_BYTES;
+  const summaryStart = Number(reader.footer.summaryStart);
+  if (reader.footer.summaryCrc !== 0 && summaryStart !== 0) {
+    const computed = crc32(bytes.subarray(summaryStart, footerStart + 1 + 8 + 8 + 8));
+    if (computed !== reader.footer.summaryCrc) {
+      throw new Error(`summary CRC ${hex(computed)} != stored ${hex(reader.footer.summaryCrc)}`);
+    }
+  }
+  if (view.getUint8(footerStart) !== 0x02) throw new Error("no Footer record before the magic");
+
+  const tally = new Tally();
+  for await (const message of reader.readMessages({ validateCrcs: true })) {
+    const channel = reader.channelsById.get(message.channelId);
+    if (channel === undefined) throw new Error(`message on unknown channel ${message.channelId}`);
+    tally.message(channel.topic, message.logTime);
+  }
+  for await (const metadata of reader.readMetadata()) tally.metadataNames.push(metadata.name);
+  if (reader.statistics !== undefined && Number(reader.statistics.messageCount) !== tally.messages) {
+    throw new Error(
+      `Statistics count ${reader.statistics.messageCount} messages, indexes give ${tally.messages}`,
+    );
+  }
+  return tally.toJson(true, reader.schemasById.size, reader.channelsById.size);
+}
+
+function readStream(bytes, decompressHandlers) {
+  const reader = new McapStreamReader({ decompressHandlers, validateCrcs: true });
+  reader.append(bytes);
+  const schemas = new Set();
+  const channels = new Map();
+  const tally = new Tally();
+  for (let record; (record = reader.nextRecord()); ) {
+    switch (record.type) {
+      case "Schema":
+        schemas.add(record.id);
+        break;
+      case "Channel":
+        channels.set(record.id, record);
+        break;
+      case "Message": {
+        const channel = channels.get(record.channelId);
+        if (channel === undefined) throw new Error(`message on unknown channel ${record.channelId}`);
+        tally.message(channel.topic, record.logTime);
+        break;
+      }
+      case "Metadata":
+        tally.metadataNames.push(record.name);
+        break;
+      default:
+        break;
+    }
+  }
+  return tally.toJson(reader.done(), schemas.size, channels.size);
+}
+
+async function main() {
+  const [file] = process.argv.slice(2);
+  if (file === undefined) {
+    process.stderr.write("usage: node verify.mjs FILE.mcap\n");
+    process.exit(2);
+  }
+  const bytes = new Uint8Array(await readFile(file));
+  const decompressHandlers = await loadDecompressHandlers();
+  const result = endsWithMagic(bytes)
+    ? await readIndexed(bytes, decompressHandlers)
+    : readStream(bytes, decompressHandlers);
+  process.stdout.write(JSON.stringify(result) + "\n");
+}
+
+main().catch((error) => {
+  process.stderr.write(`verify.mjs: ${error?.stack ?? error}\n`);
+  process.exit(1);
+});
