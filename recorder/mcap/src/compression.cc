@@ -30,6 +30,20 @@ namespace {
   throw McapError("chunk at byte " + std::to_string(chunk_offset) + ": " + problem);
 }
 
+struct ZstdDecompressionContextDeleter {
+  void operator()(ZSTD_DCtx* ctx) const noexcept { ZSTD_freeDCtx(ctx); }
+};
+
+// One decompression context per thread, reused: creating one per chunk costs more than
+// decompressing a small chunk.
+ZSTD_DCtx* ThreadZstdContext() {
+  thread_local std::unique_ptr<ZSTD_DCtx, ZstdDecompressionContextDeleter> ctx(ZSTD_createDCtx());
+  if (!ctx) {
+    throw std::bad_alloc();
+  }
+  return ctx.get();
+}
+
 struct Lz4DecompressionContextDeleter {
   void operator()(LZ4F_dctx* ctx) const noexcept { LZ4F_freeDecompressionContext(ctx); }
 };
@@ -92,7 +106,8 @@ void Decompress(std::string_view compression, std::span<const std::byte> in,
                                    std::to_string(uncompressed_size));
     }
     out.resize(uncompressed_size);
-    const std::size_t n = ZSTD_decompress(out.data(), out.size(), in.data(), in.size());
+    const std::size_t n =
+        ZSTD_decompressDCtx(ThreadZstdContext(), out.data(), out.size(), in.data(), in.size());
     if (ZSTD_isError(n)) {
       ChunkError(chunk_offset, std::string("zstd: ") + ZSTD_getErrorName(n));
     }

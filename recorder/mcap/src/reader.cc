@@ -484,18 +484,33 @@ Recording McapReader::ReadAll(std::span<const std::byte> file) const {
   return recording;
 }
 
+namespace {
+
+// Sets the error text without letting an allocation failure escape a noexcept function: the
+// fallback fits the small-string buffer, so it does not allocate.
+void SetError(ReadResult& result, const char* prefix, const char* text) noexcept {
+  try {
+    result.error = std::string(prefix) + text;
+  } catch (...) {
+    result.error.clear();
+    result.error.append("out of memory");
+  }
+}
+
+}  // namespace
+
 ReadResult McapReader::TryReadAll(std::span<const std::byte> file) const noexcept {
   ReadResult result;
   try {
     result.recording = ReadAll(file);
   } catch (const McapError& e) {
-    result.error = e.what();
+    SetError(result, "", e.what());
   } catch (const std::bad_alloc&) {
-    result.error = "out of memory while reading the MCAP file";
+    SetError(result, "", "out of memory while reading the MCAP file");
   } catch (const std::exception& e) {
-    result.error = std::string("unexpected error reading the MCAP file: ") + e.what();
+    SetError(result, "unexpected error reading the MCAP file: ", e.what());
   } catch (...) {
-    result.error = "unexpected error reading the MCAP file";
+    SetError(result, "", "unexpected error reading the MCAP file");
   }
   if (!result.error.empty()) {
     result.recording.reset();

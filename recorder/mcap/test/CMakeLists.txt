@@ -1,5 +1,6 @@
 wmr_add_gtest(wmr_mcap_test LABEL unit
   SOURCES crc32_test.cc
+          file_io_test.cc
           round_trip_test.cc
           robustness_test.cc
           sample_recording.cc

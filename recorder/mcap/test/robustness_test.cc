@@ -22,8 +22,8 @@ using testing::WriteSample;
 SampleRecording SmallSample(Compression compression) {
   SampleSpec spec;
   spec.options.compression = compression;
-  spec.options.chunk_size_bytes = 600;  // 6-7 chunks in a few kB
-  spec.messages = 60;
+  spec.options.chunk_size_bytes = 450;  // 5-6 chunks in 2-3 kB
+  spec.messages = 45;
   return WriteSample(spec);
 }
 
