@@ -1,2 +1,3 @@
-# The plant: a pure core library, and (issue 3) the wmr-plant process around it.
+# The plant: a pure core library, its configuration reader, and (issue 3) the wmr-plant process.
 add_subdirectory(core)
+add_subdirectory(config)

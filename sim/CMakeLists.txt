@@ -1,1 +1,14 @@
-# Filled in by the functional core.
+# Scenarios and the in-process runner wmr-sim (plant + controller with no DDS).
+add_library(wmr_sim src/scenario.cpp)
+add_library(wmr::sim ALIAS wmr_sim)
+target_include_directories(wmr_sim PUBLIC include)
+target_link_libraries(wmr_sim PUBLIC wmr::plant_config wmr::controller_config wmr::metrics
+                      PRIVATE wmr::build_options)
+
+add_executable(wmr-sim src/main.cpp)
+target_link_libraries(wmr-sim PRIVATE wmr::sim CLI11::CLI11 wmr::build_options)
+
+if(BUILD_TESTING)
+  wmr_add_gtest(wmr_sim_test SOURCES test/scenario_test.cpp LIBS wmr::sim)
+  target_compile_definitions(wmr_sim_test PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,6 +1,7 @@
 #include "wmr/config/yaml_reader.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 namespace wmr::config {
@@ -57,6 +58,47 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment) {
     cur.reset(next);
   }
   cur[keys.back()] = value;
+}
+
+YAML::Node DeepMerge(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = base[key] ? DeepMerge(base[key], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+namespace {
+
+YAML::Node LoadWithBase(const std::filesystem::path& path,
+                        const std::vector<std::string>& file_keys,
+                        std::vector<std::string>& chain) {
+  const std::string canonical = std::filesystem::weakly_canonical(path).string();
+  for (const auto& seen : chain) {
+    if (seen == canonical) throw ConfigError(path.string() + ": base files form a cycle");
+  }
+  chain.push_back(canonical);
+  YAML::Node node = LoadYamlFile(path.string());
+  for (const std::string& key : file_keys) {
+    if (node[key] && node[key].IsScalar() &&
+        std::filesystem::path(node[key].Scalar()).is_relative()) {
+      node[key] = (path.parent_path() / node[key].Scalar()).lexically_normal().string();
+    }
+  }
+  if (!node["base"]) return node;
+  if (!node["base"].IsScalar()) throw ConfigError(path.string() + ": base: must be a file name");
+  const std::filesystem::path base_path = path.parent_path() / node["base"].Scalar();
+  node.remove("base");
+  return DeepMerge(LoadWithBase(base_path, file_keys, chain), node);
+}
+
+}  // namespace
+
+YAML::Node LoadYamlWithBase(const std::string& path, const std::vector<std::string>& file_keys) {
+  std::vector<std::string> chain;
+  return LoadWithBase(path, file_keys, chain);
 }
 
 MapReader::MapReader(YAML::Node node, std::string file, std::string prefix)
@@ -176,12 +218,13 @@ std::string MapReader::String(const std::string& key, const std::string& fallbac
 
 std::string MapReader::Choice(const std::string& key, const std::vector<std::string>& choices,
                               const std::string& fallback) {
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  if (!Has(key) && fallback.empty()) Fail(key, "missing (required): one of " + list);
   const std::string v = String(key, fallback);
   for (const auto& c : choices) {
     if (v == c) return v;
   }
-  std::string list;
-  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
   Fail(key, "= '" + v + "': must be one of " + list);
 }
 

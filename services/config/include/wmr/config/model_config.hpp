@@ -24,15 +24,4 @@ model::Path ReadPath(MapReader& map);
 model::DisturbanceParams ReadDisturbance(MapReader& map);
 model::PotentiometerParams ReadPotentiometer(MapReader& map);
 
-/// Runs `fn`, turning a std::invalid_argument from a model constructor into a ConfigError that
-/// names the file and the section.
-template <typename Fn>
-auto Checked(const MapReader& map, const std::string& section, Fn&& fn) {
-  try {
-    return fn();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(map.file() + ": " + section + ": " + e.what());
-  }
-}
-
 }  // namespace wmr::config

@@ -26,6 +26,17 @@ YAML::Node LoadYamlFile(const std::string& path);
 /// "[1, 2]" is a list). Creates maps on the way. Throws ConfigError on a malformed override.
 void ApplyOverride(YAML::Node& root, const std::string& assignment);
 
+/// Merges `over` into `base`: maps merge key by key (recursively), anything else in `over`
+/// replaces what `base` holds. Returns a new tree; neither input changes.
+YAML::Node DeepMerge(const YAML::Node& base, const YAML::Node& over);
+
+/// Loads a YAML file; when its top level has `base: FILE`, that file (relative to this one) is
+/// loaded the same way and this file's keys are merged over it. Cycles are an error.
+/// Top-level keys named in `file_keys` hold file names; a relative one is made relative to the
+/// file that names it, so a base file can point at files beside itself.
+YAML::Node LoadYamlWithBase(const std::string& path,
+                            const std::vector<std::string>& file_keys = {});
+
 /// A view of one YAML map that records which keys were read. Call Finish() when done: any key
 /// not read is reported as unknown. Children share the record of their root.
 class MapReader {
@@ -43,7 +54,7 @@ class MapReader {
   bool Bool(const std::string& key, bool fallback);
   std::string String(const std::string& key);
   std::string String(const std::string& key, const std::string& fallback);
-  /// One of `choices`; the error lists them.
+  /// One of `choices`; the error lists them. An empty fallback makes the key required.
   std::string Choice(const std::string& key, const std::vector<std::string>& choices,
                      const std::string& fallback);
   /// A list of exactly n numbers.
@@ -68,5 +79,16 @@ class MapReader {
   std::string prefix_;
   std::shared_ptr<std::set<std::string>> used_;
 };
+
+/// Runs `fn`, turning a std::invalid_argument from a model constructor into a ConfigError that
+/// names the file and the section.
+template <typename Fn>
+auto Checked(const MapReader& map, const std::string& section, Fn&& fn) {
+  try {
+    return fn();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(map.file() + ": " + section + ": " + e.what());
+  }
+}
 
 }  // namespace wmr::config
