@@ -21,9 +21,20 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_C_COMPILER_ID MATCHES
   target_link_libraries(wmr_link_c_board_check PRIVATE wmr::build_options)
 endif()
 
+# The host half: SI messages, fixed-point conversion, the stream decoder.
+add_library(wmr_serial_protocol STATIC src/codec.cpp src/stream_decoder.cpp)
+add_library(wmr::serial_protocol ALIAS wmr_serial_protocol)
+target_include_directories(wmr_serial_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(wmr_serial_protocol PUBLIC cxx_std_20)
+set_target_properties(wmr_serial_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(wmr_serial_protocol PUBLIC wmr::link_c PRIVATE wmr::build_options)
+
 if(BUILD_TESTING)
   # The board half alone, driven from C++ byte by byte.
   wmr_add_gtest(wmr_serial_link_c_test LABEL unit
     SOURCES test/crc_cobs_test.cpp test/link_c_test.cpp
     LIBS wmr::link_c)
+  wmr_add_gtest(wmr_serial_protocol_test LABEL unit
+    SOURCES test/codec_test.cpp test/stream_decoder_test.cpp
+    LIBS wmr::serial_protocol)
 endif()
