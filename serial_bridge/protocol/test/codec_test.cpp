@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -45,11 +46,11 @@ class Uniform {
 };
 
 // The robot's working ranges (MODEL.md, task brief): they must encode without saturation.
-constexpr double kWheel = 20.0;         // rad/s
-constexpr double kTorchRate = 0.05;     // m/s
-constexpr double kTorchLength = 0.4;    // m
-constexpr double kErrLen = 0.05;        // m
-constexpr double kErrAngle = M_PI / 4;  // rad
+constexpr double kWheel = 20.0;                     // rad/s
+constexpr double kTorchRate = 0.05;                 // m/s
+constexpr double kTorchLength = 0.4;                // m
+constexpr double kErrLen = 0.05;                    // m
+constexpr double kErrAngle = std::numbers::pi / 4;  // rad
 
 TEST(CodecGolden, SetpointBytes) {
   // +1.5 rad/s, -1.5 rad/s, +1 mm/s, answers 0x2A, enabled: little-endian fields.

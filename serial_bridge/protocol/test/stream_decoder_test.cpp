@@ -126,6 +126,36 @@ TEST(StreamDecoder, ForeignVersionIsCountedAndReported) {
   EXPECT_EQ(d.counters().unknown_id_errors, 1u);
 }
 
+TEST(StreamDecoder, GarbageBytesAreCountedExactly) {
+  std::mt19937_64 rng(25);
+  const Bytes good = EncodeWire(RandomWire(rng, WMR_MSG_HEARTBEAT, 0));
+  Bytes stream = {0x00, 0x11, 0x22, 0x33, 0x44, 0x55, 0x66, 0x77, 0x00};  // 7-byte junk frame
+  stream.insert(stream.end(), good.begin(), good.end());
+  stream.insert(stream.end(), 30, 0x5A);  // over-long: 25 bytes until detected, 5 discarded
+  stream.insert(stream.end(), good.begin(), good.end());
+  StreamDecoder d;
+  EXPECT_EQ(d.Push(stream).size(), 2u);
+  EXPECT_EQ(d.counters().garbage_bytes, 37u);
+  EXPECT_EQ(d.counters().rejected_frames(), 2u);
+  EXPECT_EQ(d.counters().overlong_errors, 1u);
+  EXPECT_EQ(d.counters().resyncs, 1u);
+  EXPECT_EQ(d.counters().bytes, stream.size());
+  // The wrapped board receiver saw the same.
+  EXPECT_EQ(d.link_counters().frames_ok, 2);
+  EXPECT_EQ(d.link_counters().overlong_errors, 1);
+}
+
+TEST(StreamDecoder, ResetForgetsEverything) {
+  std::mt19937_64 rng(26);
+  const Bytes good = EncodeWire(RandomWire(rng, WMR_MSG_HEARTBEAT, 0));
+  StreamDecoder d;
+  d.Push(std::span(good).first(good.size() / 2));  // half a frame
+  d.Reset();
+  EXPECT_EQ(d.counters().bytes, 0u);
+  EXPECT_EQ(d.Push(good).size(), 1u);
+  EXPECT_EQ(d.counters().rejected_frames(), 0u);
+}
+
 // ---- The long corruption run ----------------------------------------------------------
 
 struct Channel {
