@@ -239,8 +239,11 @@ typedef struct {
 } wmr_link_counters;
 
 /* Incremental receiver, 48 bytes of RAM. Initialise with wmr_link_rx_init(). The CRC is updated
- * byte by byte, so the work per call is bounded by one CRC step (8 shift/xor rounds) plus, at a
- * delimiter, one payload copy: cheap enough for the USART receive interrupt. */
+ * byte by byte, so the work per call is bounded: one CRC step (8 shift/xor rounds), plus at a
+ * delimiter the header checks and two copies of at most 18 payload bytes. On the PIC the safe
+ * default is a receive interrupt that only queues bytes and a main loop that calls
+ * wmr_link_rx_push(); calling it from the interrupt itself is possible (no blocking, no
+ * recursion) but the worst case must fit the USART's two-byte receive FIFO. */
 typedef struct {
   uint8_t buf[WMR_LINK_MAX_FRAME]; /* decoded bytes of the frame in progress */
   uint8_t len;                     /* decoded bytes so far */
