@@ -18,6 +18,8 @@ packages=(
   gnuplot-nox
   # process tools used by the integration tests
   procps iproute2 python3
+  # independent MCAP reader for the recorder tests (npm packages pinned in tests/mcap-js)
+  nodejs npm
 )
 
 if [ "$(id -u)" -ne 0 ]; then

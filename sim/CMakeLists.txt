@@ -1,5 +1,5 @@
 # Scenarios and the in-process runner wmr-sim (plant + controller with no DDS).
-add_library(wmr_sim src/scenario.cpp)
+add_library(wmr_sim src/scenario.cpp src/verdict.cpp)
 add_library(wmr::sim ALIAS wmr_sim)
 target_include_directories(wmr_sim PUBLIC include)
 target_link_libraries(wmr_sim PUBLIC wmr::plant_config wmr::controller_config wmr::metrics
@@ -8,7 +8,16 @@ target_link_libraries(wmr_sim PUBLIC wmr::plant_config wmr::controller_config wm
 add_executable(wmr-sim src/main.cpp)
 target_link_libraries(wmr-sim PRIVATE wmr::sim CLI11::CLI11 wmr::build_options)
 
+add_executable(wmr-verdict src/verdict_main.cpp)
+target_link_libraries(wmr-verdict PRIVATE wmr::sim CLI11::CLI11 wmr::build_options)
+
 if(BUILD_TESTING)
   wmr_add_gtest(wmr_sim_test SOURCES test/scenario_test.cpp LIBS wmr::sim)
   target_compile_definitions(wmr_sim_test PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+if(BUILD_TESTING)
+  add_test(NAME wmr_sim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.sh
+                                    $<TARGET_FILE:wmr-sim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(wmr_sim_cli PROPERTIES LABELS integration)
 endif()
