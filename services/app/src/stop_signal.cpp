@@ -38,19 +38,24 @@ StopSignal::~StopSignal() {
 }
 
 void StopSignal::Request() {
+  if (requested_.exchange(true)) return;
   std::function<void()> callback;
   {
     std::lock_guard lock(mutex_);
-    if (requested_.exchange(true)) return;
     callback = callback_;
   }
-  cv_.notify_all();
   if (callback) callback();
+  // Waiters wake only after the callback has run, so they see its effects.
+  {
+    std::lock_guard lock(mutex_);
+    settled_ = true;
+  }
+  cv_.notify_all();
 }
 
 bool StopSignal::WaitFor(std::chrono::nanoseconds timeout) {
   std::unique_lock lock(mutex_);
-  return cv_.wait_for(lock, timeout, [this] { return requested_.load(); });
+  return cv_.wait_for(lock, timeout, [this] { return settled_; });
 }
 
 void StopSignal::OnStop(std::function<void()> callback) {

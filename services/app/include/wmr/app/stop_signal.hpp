@@ -24,7 +24,7 @@ class StopSignal {
   int signal_number() const noexcept { return signal_.load(); }
   /// Stops as if a signal had arrived (for the process's own reasons, and tests).
   void Request();
-  /// Waits up to `timeout`; true if a stop was requested.
+  /// Waits up to `timeout`; true if a stop was requested (and its callback has run).
   bool WaitFor(std::chrono::nanoseconds timeout);
   /// Called once, on the signal thread, when a stop is requested.
   void OnStop(std::function<void()> callback);
@@ -33,6 +33,7 @@ class StopSignal {
   std::atomic<bool> requested_{false};
   std::atomic<int> signal_{0};
   std::mutex mutex_;
+  bool settled_{false};  // the callback has run; guarded by mutex_
   std::condition_variable cv_;
   std::function<void()> callback_;
   std::thread thread_;
