@@ -2,11 +2,12 @@
 <!--
   wmr-hil DDS profiles, loopback only (UDPv4 on 127.0.0.1) - the shipped default.
 
-  Loaded by wmr::dds::LoadProfiles() unless an explicit file (config key dds.profiles or a
-  command-line option) or FASTRTPS_DEFAULT_PROFILES_FILE names another one. Every participant the
-  project creates uses the participant profile "wmr_participant" below (or, in a user's own file,
-  that file's default participant profile). The endpoint profiles are named
-  wmr_<topic>[_lockstep]_{writer,reader}; idl/README.md has the table of topics and their QoS.
+  Loaded by wmr::dds::LoadProfiles() unless an explicit file (ParticipantOptions::profiles_file,
+  which a process fills from its config or command line) or FASTRTPS_DEFAULT_PROFILES_FILE names
+  another one. Every participant the project creates uses the participant profile
+  "wmr_participant" below (or, in a user's own file, that file's default participant profile).
+  The endpoint profiles are named wmr_<topic>[_lockstep]_{writer,reader}; idl/README.md has the
+  table of topics and their QoS.
 
   Fast DDS 2.9.1 facts this file relies on:
   - useBuiltinTransports=false removes the built-in UDPv4 (every interface) and SHM transports,
@@ -17,8 +18,10 @@
     the unicast ports of participant ids 0..maxInitialPeersRange-1; 32 allows 32 participants per
     domain on this host) and metatrafficUnicastLocatorList pins the participant's own discovery
     locator. metatrafficMulticastLocatorList is left EMPTY on purpose: when a unicast metatraffic
-    locator is given, 2.9.1 adds no multicast locator (verified by the test
-    dds_loopback_test.ParticipantLocatorsAreLoopbackOnly), so no 239.255.0.1 traffic exists.
+    locator is given, 2.9.1 adds no multicast locator (verified by
+    LoopbackTest.ParticipantQosIsLoopbackOnly and .UdpSocketsAreBoundToLoopbackOnly in
+    services/dds/test/loopback_test.cpp; with the multicast list left to Fast DDS's default
+    the process holds a socket bound to 239.255.0.1), so no 239.255.0.1 traffic exists.
   - data_sharing is OFF on every endpoint so that user data always takes the one transport of the
     participant (data sharing would otherwise be chosen automatically for our plain types).
 -->

@@ -2,11 +2,12 @@
 <!--
   wmr-hil DDS profiles, shared memory only (no sockets).
 
-  Loaded by wmr::dds::LoadProfiles() unless an explicit file (config key dds.profiles or a
-  command-line option) or FASTRTPS_DEFAULT_PROFILES_FILE names another one. Every participant the
-  project creates uses the participant profile "wmr_participant" below (or, in a user's own file,
-  that file's default participant profile). The endpoint profiles are named
-  wmr_<topic>[_lockstep]_{writer,reader}; idl/README.md has the table of topics and their QoS.
+  Loaded by wmr::dds::LoadProfiles() unless an explicit file (ParticipantOptions::profiles_file,
+  which a process fills from its config or command line) or FASTRTPS_DEFAULT_PROFILES_FILE names
+  another one. Every participant the project creates uses the participant profile
+  "wmr_participant" below (or, in a user's own file, that file's default participant profile).
+  The endpoint profiles are named wmr_<topic>[_lockstep]_{writer,reader}; idl/README.md has the
+  table of topics and their QoS.
 
   Fast DDS 2.9.1 facts this file relies on:
   - useBuiltinTransports=false removes the built-in UDPv4 (every interface) and SHM transports,

@@ -53,7 +53,7 @@ void ExpectAllLoopback(const LocatorList_t& list, const char* what) {
 }
 
 TEST_F(LoopbackTest, ParticipantQosIsLoopbackOnly) {
-  ParticipantFactory factory;
+  ParticipantFactory factory(testing::IsolatedOptions());
   Node node(factory);
   const fdds::DomainParticipantQos qos = node.participant().get_qos();
   EXPECT_FALSE(qos.transport().use_builtin_transports);
@@ -107,15 +107,20 @@ class AnnouncedLocators : public fdds::DomainParticipantListener {
   std::atomic<int> discovered_{0};
 };
 
+// Catches a profile that announces the host's other addresses (measured: with Fast DDS's built-in
+// transports the proxies carry 192.0.2.2). Its multicast half is weak: in 2.9.1 the proxy of a
+// same-host participant came with no multicast locator even when that participant listened on
+// 239.255.0.1, so multicast is caught by ParticipantQosIsLoopbackOnly and the socket test instead.
 TEST_F(LoopbackTest, AnnouncedLocatorsAreLoopbackOnly) {
-  ParticipantFactory factory;
+  ParticipantFactory factory(testing::IsolatedOptions());
   Node observed(factory);
   // The observer is a bare participant of the same profile with a listener for discovery only
   // (StatusMask::none(): no QoS event can reach a participant listener).
   AnnouncedLocators listener;
   auto* dpf = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipant* observer = dpf->create_participant_with_profile(
-      std::string{msg::kParticipantProfile}, &listener, fdds::StatusMask::none());
+      testing::TestDomainId(), std::string{msg::kParticipantProfile}, &listener,
+      fdds::StatusMask::none());
   ASSERT_NE(observer, nullptr);
   EXPECT_TRUE(WaitUntil([&] { return listener.discovered() >= 1; }, 5s));
   const auto unicast = listener.unicast();
@@ -168,7 +173,7 @@ std::vector<UdpSocket> OwnUdpSockets(const char* table) {
 // 0.0.0.0 (which would receive multicast or traffic from any interface), none is IPv6. This could
 // fail: without the whitelist Fast DDS binds its unicast and multicast inputs to 0.0.0.0.
 TEST_F(LoopbackTest, UdpSocketsAreBoundToLoopbackOnly) {
-  ParticipantFactory factory;
+  ParticipantFactory factory(testing::IsolatedOptions());
   Node a(factory);
   Node b(factory);
   auto writer = a.CreateWriter<msg::SensorSample>();
@@ -258,7 +263,7 @@ TEST_F(LoopbackTest, NoDdsTrafficLeavesLoopback) {
   constexpr auto kRound = 500ms;
   constexpr int kRounds = 3;
   constexpr std::uint64_t kMargin = 10;
-  ParticipantFactory factory;
+  ParticipantFactory factory(testing::IsolatedOptions());
   std::uint64_t idle = 0, active = 0, lo = 0;
   for (int attempt = 0; attempt < 3; ++attempt) {
     const auto dds_start = std::chrono::steady_clock::now();

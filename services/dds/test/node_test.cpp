@@ -61,7 +61,7 @@ void ExpectRoundTrip(Node& writer_node, Node& reader_node, Make make) {
 }
 
 TEST_F(NodeTest, EveryTypeRoundTripsBitExactlyPerRobot) {
-  ParticipantFactory factory;
+  ParticipantFactory factory(testing::IsolatedOptions());
   EXPECT_EQ(factory.profiles().source, ProfileSource::kShipped);
   EXPECT_EQ(factory.profiles().file.filename(), "loopback.xml");
   Node a(factory);
@@ -76,7 +76,7 @@ TEST_F(NodeTest, EveryTypeRoundTripsBitExactlyPerRobot) {
 }
 
 TEST_F(NodeTest, ReaderCountsDeadlineMissedWhenTheWriterStops) {
-  ParticipantFactory factory;
+  ParticipantFactory factory(testing::IsolatedOptions());
   Node a(factory);
   Node b(factory);
   std::atomic<int> reader_deadline_events{0};
@@ -111,7 +111,7 @@ TEST_F(NodeTest, ReaderCountsDeadlineMissedWhenTheWriterStops) {
 }
 
 TEST_F(NodeTest, IncompatibleQosIsCountedOnBothSides) {
-  ParticipantFactory factory;
+  ParticipantFactory factory(testing::IsolatedOptions());
   Node a(factory);
   Node b(factory);
   // A BEST_EFFORT writer cannot serve a RELIABLE (lockstep) reader.
@@ -123,7 +123,7 @@ TEST_F(NodeTest, IncompatibleQosIsCountedOnBothSides) {
 }
 
 TEST_F(NodeTest, LockstepPingPongLosesNothing) {
-  ParticipantFactory factory;
+  ParticipantFactory factory(testing::IsolatedOptions());
   Node plant(factory);
   Node controller(factory);
   auto sensor_out = plant.CreateWriter<msg::SensorSample>(QosVariant::kLockstep);
@@ -171,7 +171,7 @@ TEST_F(NodeTest, LockstepPingPongLosesNothing) {
 TEST_F(NodeTest, EndpointQosIsTheTablesQos) {
   namespace fdds = eprosima::fastdds::dds;
   using eprosima::fastrtps::Duration_t;
-  ParticipantFactory factory;
+  ParticipantFactory factory(testing::IsolatedOptions());
   Node node(factory);
   const Duration_t k10ms(0, 10'000'000), k100ms(0, 100'000'000);
 
@@ -211,7 +211,7 @@ TEST_F(NodeTest, EndpointQosIsTheTablesQos) {
 }
 
 TEST_F(NodeTest, MissingProfileThrowsWithItsName) {
-  ParticipantFactory factory;
+  ParticipantFactory factory(testing::IsolatedOptions());
   Node a(factory);
   try {
     a.CreateWriterWithProfile<msg::SensorSample>("no_such_profile");
@@ -226,7 +226,7 @@ TEST_F(NodeTest, UnknownParticipantProfileFallsBackToTheFilesDefault) {
   ParticipantOptions options;
   options.participant_profile = "no_such_participant";
   // The shipped file has a default participant profile, which is then used (and logged).
-  ParticipantFactory factory(options, [](std::string_view) {});
+  ParticipantFactory factory(testing::IsolatedOptions(options), [](std::string_view) {});
   EXPECT_TRUE(factory.participant_profile().empty());
   Node a(factory);
 }

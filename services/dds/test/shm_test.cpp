@@ -58,7 +58,7 @@ TEST(ShmTest, SamplesFlowOverSharedMemoryWithoutSockets) {
   testing::UseTransportEvenInProcess();
   ParticipantOptions options;
   options.profiles_file = FindShippedProfilesFile("shm.xml");
-  ParticipantFactory factory(options);
+  ParticipantFactory factory(testing::IsolatedOptions(options));
   EXPECT_EQ(factory.profiles().source, ProfileSource::kExplicit);
   Node a(factory);
   Node b(factory);
