@@ -178,38 +178,41 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
-    <!-- wmr/ground_truth and wmr/controller_state in lockstep (no wall-clock deadline). -->
+    <!-- wmr/ground_truth and wmr/controller_state in lockstep (no wall-clock deadline): every
+         sample must reach the session launcher and the recorder, so KEEP_ALL with flow control:
+         once 2000 samples are unacknowledged the plant's write blocks (up to 5 s) until the
+         slowest reader catches up, instead of overwriting what it has not read yet. -->
     <data_writer profile_name="wmr_ground_truth_lockstep_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>2000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="wmr_ground_truth_lockstep_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>2000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
     <data_writer profile_name="wmr_controller_state_lockstep_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>2000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="wmr_controller_state_lockstep_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>2000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>

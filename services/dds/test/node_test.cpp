@@ -198,6 +198,13 @@ TEST_F(NodeTest, EndpointQosIsTheTablesQos) {
   EXPECT_EQ(truth.history().depth, 100);
   EXPECT_EQ(truth.deadline().period, k10ms);
 
+  // In lockstep every ground-truth sample must arrive: KEEP_ALL with a blocking writer.
+  const fdds::DataWriterQos lockstep_truth =
+      node.CreateWriter<msg::GroundTruth>(QosVariant::kLockstep).get()->get_qos();
+  EXPECT_EQ(lockstep_truth.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+  EXPECT_EQ(lockstep_truth.resource_limits().max_samples, 2000);
+  EXPECT_EQ(lockstep_truth.reliability().max_blocking_time, Duration_t(5, 0));
+
   const fdds::DataReaderQos state = node.CreateReader<msg::ControllerState>().get()->get_qos();
   EXPECT_EQ(state.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(state.history().depth, 100);
