@@ -44,7 +44,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -54,7 +54,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -64,7 +64,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -74,7 +74,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -122,7 +122,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -132,7 +132,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -142,7 +142,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -152,17 +152,17 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
     <!-- wmr/ground_truth and wmr/controller_state in lockstep (no wall-clock deadline): every
          sample must reach the session launcher and the recorder, so KEEP_ALL with flow control:
-         once 2000 samples are unacknowledged the plant's write blocks (up to 5 s) until the
+         once 2000 samples of one robot are unacknowledged the plant's write blocks (up to 5 s) until the
          slowest reader catches up, instead of overwriting what it has not read yet. -->
     <data_writer profile_name="wmr_ground_truth_lockstep_writer">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>2000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -171,7 +171,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="wmr_ground_truth_lockstep_reader">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>2000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -180,7 +180,7 @@
       </qos>
     </data_reader>
     <data_writer profile_name="wmr_controller_state_lockstep_writer">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>2000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -189,7 +189,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="wmr_controller_state_lockstep_reader">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>2000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>

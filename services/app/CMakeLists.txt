@@ -3,7 +3,7 @@ find_package(Threads REQUIRED)
 add_library(wmr_app src/log.cpp src/stop_signal.cpp)
 add_library(wmr::app ALIAS wmr_app)
 target_include_directories(wmr_app PUBLIC include)
-target_link_libraries(wmr_app PUBLIC Threads::Threads PRIVATE wmr::build_options)
+target_link_libraries(wmr_app PUBLIC Threads::Threads CLI11::CLI11 PRIVATE wmr::build_options)
 
 if(BUILD_TESTING)
   wmr_add_gtest(wmr_app_test SOURCES test/app_test.cpp LIBS wmr::app)

@@ -94,8 +94,7 @@ RunResult Run(const Scenario& s) {
       result.rejected_commands += applied.command_rejected ? 1 : 0;
     } else {
       // The last row reports what would be applied next, without integrating past the end.
-      plant::PlantSimulator probe = plant;
-      applied = probe.Advance(out.command, s.control_period_s);
+      applied = plant.Preview(out.command, s.control_period_s);
     }
     result.rows.push_back(MakeRow(truth, out, applied));
   }

@@ -70,4 +70,9 @@ StepReport PlantSimulator::Advance(const PlantCommand& requested, double dt) {
   return report;
 }
 
+StepReport PlantSimulator::Preview(const PlantCommand& command, double dt) const {
+  PlantSimulator copy = *this;
+  return copy.Advance(command, dt);
+}
+
 }  // namespace wmr::plant

@@ -173,14 +173,14 @@ TEST_F(NodeTest, EndpointQosIsTheTablesQos) {
   using eprosima::fastrtps::Duration_t;
   ParticipantFactory factory(testing::IsolatedOptions());
   Node node(factory);
-  const Duration_t k10ms(0, 10'000'000), k100ms(0, 100'000'000);
+  const Duration_t k15ms(0, 15'000'000), k100ms(0, 100'000'000);
 
   const fdds::DataWriterQos sensor = node.CreateWriter<msg::SensorSample>().get()->get_qos();
   EXPECT_EQ(sensor.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
   EXPECT_EQ(sensor.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
   EXPECT_EQ(sensor.history().depth, 1);
   EXPECT_EQ(sensor.durability().kind, fdds::VOLATILE_DURABILITY_QOS);
-  EXPECT_EQ(sensor.deadline().period, k10ms);
+  EXPECT_EQ(sensor.deadline().period, k15ms);
   EXPECT_EQ(sensor.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
   EXPECT_EQ(sensor.liveliness().lease_duration, k100ms);
   EXPECT_EQ(sensor.liveliness().announcement_period, Duration_t(0, 40'000'000));
@@ -196,13 +196,13 @@ TEST_F(NodeTest, EndpointQosIsTheTablesQos) {
   const fdds::DataWriterQos truth = node.CreateWriter<msg::GroundTruth>().get()->get_qos();
   EXPECT_EQ(truth.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(truth.history().depth, 100);
-  EXPECT_EQ(truth.deadline().period, k10ms);
+  EXPECT_EQ(truth.deadline().period, k15ms);
 
   // In lockstep every ground-truth sample must arrive: KEEP_ALL with a blocking writer.
   const fdds::DataWriterQos lockstep_truth =
       node.CreateWriter<msg::GroundTruth>(QosVariant::kLockstep).get()->get_qos();
   EXPECT_EQ(lockstep_truth.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
-  EXPECT_EQ(lockstep_truth.resource_limits().max_samples, 2000);
+  EXPECT_EQ(lockstep_truth.resource_limits().max_samples_per_instance, 2000);
   EXPECT_EQ(lockstep_truth.reliability().max_blocking_time, Duration_t(5, 0));
 
   const fdds::DataReaderQos state = node.CreateReader<msg::ControllerState>().get()->get_qos();

@@ -74,6 +74,10 @@ class PlantSimulator {
   /// safe, never throws.
   StepReport Advance(const PlantCommand& command, double dt_s);
 
+  /// What Advance() would report, without changing anything (for the last sample of a run,
+  /// whose command is never integrated).
+  StepReport Preview(const PlantCommand& command, double dt_s) const;
+
   const PlantState& state() const { return state_; }
   double time_s() const { return t_s_; }
   std::uint64_t seq() const { return seq_; }

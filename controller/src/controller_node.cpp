@@ -1,0 +1,159 @@
+#include "controller_node.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "wmr/app/log.hpp"
+#include "wmr/codec/codec.hpp"
+#include "wmr/control/controller_config.hpp"
+#include "wmr/dds/node.hpp"
+#include "wmr/dds/stamp.hpp"
+
+namespace wmr::control {
+namespace {
+
+msg::ControllerState ToStateMsg(const ControllerOutput& out, const model::Measurement& m,
+                                std::uint16_t robot_id) {
+  msg::ControllerState s;
+  s.robot_id(robot_id);
+  s.seq(m.seq);
+  s.t_s(m.t_s);
+  s.stamp_ns(dds::MonotonicNowNs());
+  s.s1(out.s1);
+  s.s2(out.s2);
+  s.u1(out.u1);
+  s.u2(out.u2);
+  s.e1_dot(out.rates.e1_dot_m_s);
+  s.e3_dot(out.rates.e3_dot_rad_s);
+  s.saturated(0);
+  return s;
+}
+
+class ControllerNode {
+ public:
+  ControllerNode(const ControllerNodeOptions& o, app::StopSignal& stop)
+      : o_(o),
+        stop_(stop),
+        robot_(o.scenario.plant.plant.robot),
+        controller_(o.scenario.controller, robot_),
+        factory_(o.dds,
+                 [](std::string_view line) {
+                   WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
+                 }),
+        node_(factory_) {
+    command_ = node_.CreateWriter<msg::Command>(o.qos);
+    state_ = node_.CreateWriter<msg::ControllerState>(o.qos);
+    health_ = node_.CreateWriter<msg::Health>();
+  }
+
+  int Run() {
+    PublishHealth(msg::STARTING, "");
+    // The sensor reader is created only once the state readers are there, so the plant (which
+    // waits for it) cannot start a run whose controller state would go unrecorded.
+    if (!state_.WaitForMatched(o_.min_state_readers, std::chrono::milliseconds(static_cast<long>(
+                                                         o_.startup_timeout_s * 1e3)))) {
+      WMR_LOG_ERROR("wmr/controller_state has fewer than %d readers after %.1f s",
+                    o_.min_state_readers, o_.startup_timeout_s);
+      exit_reason_ = "state readers missing";
+      return Finish(3);
+    }
+    sensor_ = node_.CreateReader<msg::SensorSample>(o_.qos, {}, [this] { OnSensorData(); });
+    WMR_LOG_INFO("%s (%s) ready for robot %u", LawName(o_.scenario.controller.law),
+                 SwitchingName(o_.scenario.controller.switching), o_.robot_id);
+    PublishHealth(msg::RUNNING, "");
+    while (!stop_.WaitFor(std::chrono::seconds(1))) PublishHealth(msg::RUNNING, "");
+    exit_reason_ = "stopped by signal";
+    return Finish(0);
+  }
+
+ private:
+  // Runs on the Fast DDS listener thread: the reply goes out from here, with no thread hop.
+  void OnSensorData() {
+    std::lock_guard lock(mutex_);
+    msg::SensorSample sample;
+    while (sensor_.Take(sample)) {
+      if (sample.robot_id() != o_.robot_id) continue;
+      const model::Measurement m = codec::ToMeasurement(sample);
+      const ControllerOutput out = controller_.Update(m, memory_);
+      if (out.status != Status::kOk) {
+        invalid_.fetch_add(1);
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_warning_ > std::chrono::seconds(1)) {
+          last_warning_ = now;
+          WMR_LOG_WARN("sensor sample %llu is not finite: answering with the safe command",
+                       static_cast<unsigned long long>(m.seq));
+        }
+      }
+      state_.Write(ToStateMsg(out, m, o_.robot_id));
+      command_.Write(codec::ToCommandMsg(out.command, o_.robot_id, m.seq, dds::MonotonicNowNs()));
+      cycles_.fetch_add(1);
+    }
+  }
+
+  void PublishHealth(msg::ProcessState state, const std::string& message) {
+    msg::Health h;
+    h.robot_id(o_.robot_id);
+    h.process("wmr-controller");
+    h.stamp_ns(dds::MonotonicNowNs());
+    h.state(state);
+    h.cycles(cycles_.load());
+    h.deadline_misses(command_.status().deadline_missed() +
+                      (sensor_.get() != nullptr ? sensor_.status().deadline_missed() : 0));
+    h.late_samples(0);
+    h.liveliness_lost(sensor_.get() != nullptr ? sensor_.status().counts().writers_lost : 0);
+    h.message(message.substr(0, 255));
+    health_.Write(h);
+  }
+
+  int Finish(int rc) {
+    PublishHealth(rc == 0 ? msg::STOPPING : msg::FAULT, exit_reason_);
+    WMR_LOG_INFO("%s after %llu updates (%llu invalid samples)", exit_reason_.c_str(),
+                 static_cast<unsigned long long>(cycles_.load()),
+                 static_cast<unsigned long long>(invalid_.load()));
+    if (!o_.stats_file.empty()) {
+      const bool have_sensor = sensor_.get() != nullptr;
+      nlohmann::json j = {
+          {"process", "wmr-controller"},
+          {"law", LawName(o_.scenario.controller.law)},
+          {"cycles", cycles_.load()},
+          {"invalid_measurements", invalid_.load()},
+          {"deadline_misses", command_.status().deadline_missed() +
+                                  (have_sensor ? sensor_.status().deadline_missed() : 0)},
+          {"liveliness_lost", have_sensor ? sensor_.status().counts().writers_lost : 0},
+          {"exit_code", rc},
+          {"exit_reason", exit_reason_}};
+      std::ofstream(o_.stats_file) << j.dump(2) << "\n";
+    }
+    return rc;
+  }
+
+  const ControllerNodeOptions& o_;
+  app::StopSignal& stop_;
+  model::RobotModel robot_;
+  SlidingModeController controller_;
+  dds::ParticipantFactory factory_;
+  dds::Node node_;
+  dds::Writer<msg::Command> command_;
+  dds::Writer<msg::ControllerState> state_;
+  dds::Writer<msg::Health> health_;
+  dds::Reader<msg::SensorSample> sensor_;
+
+  std::mutex mutex_;  // the listener may be called from more than one Fast DDS thread
+  ControllerMemory memory_;
+  std::atomic<std::uint64_t> cycles_{0};
+  std::atomic<std::uint64_t> invalid_{0};
+  std::chrono::steady_clock::time_point last_warning_{};
+  std::string exit_reason_;
+};
+
+}  // namespace
+
+int RunControllerNode(const ControllerNodeOptions& options, app::StopSignal& stop) {
+  ControllerNode node(options, stop);
+  return node.Run();
+}
+
+}  // namespace wmr::control

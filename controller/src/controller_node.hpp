@@ -1,0 +1,29 @@
+#pragma once
+// The wmr-controller process: answers every wmr/sensor sample with wmr/command (and
+// wmr/controller_state), from the DDS listener thread, with the controller of the scenario.
+
+#include <cstdint>
+#include <string>
+
+#include "wmr/app/stop_signal.hpp"
+#include "wmr/dds/participant_factory.hpp"
+#include "wmr/dds/topic_traits.hpp"
+#include "wmr/sim/scenario.hpp"
+
+namespace wmr::control {
+
+struct ControllerNodeOptions {
+  sim::Scenario scenario;
+  dds::QosVariant qos{dds::QosVariant::kLockstep};
+  std::uint16_t robot_id{1};
+  dds::ParticipantOptions dds;
+  int min_state_readers{0};  ///< wait for this many wmr/controller_state readers first
+  double startup_timeout_s{10.0};
+  std::string stats_file;
+};
+
+/// Runs until a stop is requested. Returns the exit code (0, or 3 if the state readers never
+/// appeared); throws std::runtime_error if DDS set-up fails.
+int RunControllerNode(const ControllerNodeOptions& options, app::StopSignal& stop);
+
+}  // namespace wmr::control

@@ -1,0 +1,46 @@
+// wmr-controller: the paper's sliding-mode controllers as a DDS process. See controller/README.md.
+
+#include "controller_node.hpp"
+#include "wmr/app/log.hpp"
+#include "wmr/app/node_cli.hpp"
+#include "wmr/app/stop_signal.hpp"
+
+int main(int argc, char** argv) {
+  using namespace wmr;
+  app::StopSignal stop;  // first: blocks SIGINT/SIGTERM before any DDS thread exists
+  CLI::App cli_app{
+      "wmr-controller: answers every wmr/sensor sample with wmr/command and\n"
+      "wmr/controller_state, using the controller of the scenario (controller.law).\n"
+      "Runs until SIGINT/SIGTERM. Exit codes: 0 stopped, 1 error, 2 bad configuration,\n"
+      "3 the state readers never appeared."};
+  app::NodeCli cli;
+  app::AddNodeOptions(cli_app, cli);
+  control::ControllerNodeOptions options;
+  cli_app.add_option("--min-state-readers", options.min_state_readers,
+                     "wait for this many wmr/controller_state readers before answering (the "
+                     "session launcher asks for 1)");
+  try {
+    cli_app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli_app.exit(e) == 0 ? 0 : 2;
+  }
+  app::InitLog("wmr-controller", app::ParseLogLevel(cli.log_level));
+  try {
+    options.scenario = sim::LoadScenario(cli.scenario, cli.overrides);
+  } catch (const std::exception& e) {
+    WMR_LOG_ERROR("bad scenario: %s", e.what());
+    return 2;
+  }
+  options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
+  options.robot_id = cli.robot_id;
+  options.dds.profiles_file = cli.profiles;
+  options.dds.domain_id = cli.domain;
+  options.startup_timeout_s = cli.startup_timeout_s;
+  options.stats_file = cli.stats_file;
+  try {
+    return control::RunControllerNode(options, stop);
+  } catch (const std::exception& e) {
+    WMR_LOG_ERROR("%s", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,62 @@
+// wmr-plant: the simulated robot as a DDS process. See plant_server/README.md.
+
+#include <iostream>
+
+#include "plant_node.hpp"
+#include "wmr/app/log.hpp"
+#include "wmr/app/node_cli.hpp"
+#include "wmr/app/stop_signal.hpp"
+
+int main(int argc, char** argv) {
+  using namespace wmr;
+  app::StopSignal stop;  // first: blocks SIGINT/SIGTERM before any DDS thread exists
+  CLI::App cli_app{
+      "wmr-plant: the simulated WMR (dynamics, torch slider, seam, sensors) on DDS.\n"
+      "Publishes wmr/sensor and wmr/ground_truth every 10 ms cycle and applies wmr/command.\n"
+      "Exit codes: 0 done or stopped, 1 error, 2 bad configuration, 3 no controller appeared,\n"
+      "4 the controller was lost in lockstep."};
+  app::NodeCli cli;
+  app::AddNodeOptions(cli_app, cli);
+  plant::PlantNodeOptions options;
+  double duration_s = 0.0;
+  cli_app.add_option("--duration", duration_s, "override the scenario's duration [s]")
+      ->check(CLI::PositiveNumber);
+  cli_app
+      .add_option("--command-timeout-cycles", options.command_timeout_cycles,
+                  "real time: consecutive cycles without a fresh command before the safe "
+                  "state (default 5 = 50 ms)")
+      ->check(CLI::Range(1, 1000));
+  cli_app
+      .add_option("--reply-timeout", options.reply_timeout_s,
+                  "lockstep: seconds to wait for the command answering one sample")
+      ->check(CLI::PositiveNumber);
+  cli_app.add_option("--min-truth-readers", options.min_truth_readers,
+                     "wait for this many wmr/ground_truth readers before starting (the session "
+                     "launcher asks for 1)");
+  try {
+    cli_app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli_app.exit(e) == 0 ? 0 : plant::kExitBadConfig;
+  }
+  app::InitLog("wmr-plant", app::ParseLogLevel(cli.log_level));
+  try {
+    std::vector<std::string> overrides = cli.overrides;
+    if (duration_s > 0.0) overrides.push_back("duration_s=" + std::to_string(duration_s));
+    options.scenario = sim::LoadScenario(cli.scenario, overrides);
+  } catch (const std::exception& e) {
+    WMR_LOG_ERROR("bad scenario: %s", e.what());
+    return plant::kExitBadConfig;
+  }
+  options.pacing = cli.pacing == "lockstep" ? plant::Pacing::kLockstep : plant::Pacing::kRealTime;
+  options.robot_id = cli.robot_id;
+  options.dds.profiles_file = cli.profiles;
+  options.dds.domain_id = cli.domain;
+  options.startup_timeout_s = cli.startup_timeout_s;
+  options.stats_file = cli.stats_file;
+  try {
+    return plant::RunPlantNode(options, stop);
+  } catch (const std::exception& e) {
+    WMR_LOG_ERROR("%s", e.what());
+    return plant::kExitError;
+  }
+}

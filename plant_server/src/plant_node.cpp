@@ -1,0 +1,388 @@
+#include "plant_node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "wmr/app/log.hpp"
+#include "wmr/codec/codec.hpp"
+#include "wmr/dds/node.hpp"
+#include "wmr/dds/stamp.hpp"
+#include "wmr/loop/periodic_executor.hpp"
+
+namespace wmr::plant {
+namespace {
+
+using std::chrono::duration;
+using std::chrono::milliseconds;
+using std::chrono::nanoseconds;
+
+constexpr std::uint64_t kNoCommand = std::numeric_limits<std::uint64_t>::max();
+
+msg::GroundTruth ToGroundTruthMsg(const GroundTruth& g, const StepReport& r, std::uint16_t robot_id,
+                                  bool safe, std::uint64_t command_seq) {
+  msg::GroundTruth m;
+  m.robot_id(robot_id);
+  m.seq(g.seq);
+  m.t_s(g.t_s);
+  m.stamp_ns(dds::MonotonicNowNs());
+  m.x_m(g.state.x_m);
+  m.y_m(g.state.y_m);
+  m.phi_rad(g.state.phi_rad);
+  m.xw_m(g.weld.x_m);
+  m.yw_m(g.weld.y_m);
+  m.xr_m(g.reference.pose.x_m);
+  m.yr_m(g.reference.pose.y_m);
+  m.phir_rad(g.reference.pose.phi_rad);
+  m.l_m(g.state.l_m);
+  m.v_m_s(g.v_m_s);
+  m.w_rad_s(g.omega_rad_s);
+  m.w_rw_rad_s(g.state.w_rw_rad_s);
+  m.w_lw_rad_s(g.state.w_lw_rad_s);
+  m.e1_m(g.errors.e1_m);
+  m.e2_m(g.errors.e2_m);
+  m.e3_rad(g.errors.e3_rad);
+  m.tau_rw_nm(r.tau_nm(0));
+  m.tau_lw_nm(r.tau_nm(1));
+  m.ldot_m_s(r.torch_rate_m_s);
+  m.v_weld_m_s(r.v_weld_m_s);
+  m.f1(r.f(0));
+  m.f2(r.f(1));
+  m.safe_state(safe);
+  m.command_seq(command_seq);
+  return m;
+}
+
+// Counters that end up in the stats file and on wmr/health.
+struct PlantCounters {
+  std::uint64_t cycles{0};
+  std::uint64_t late_commands{0};
+  std::uint64_t stale_commands{0};
+  std::uint64_t rejected_commands{0};
+  std::uint64_t safe_state_entries{0};
+  std::uint64_t safe_state_cycles{0};
+  std::string exit_reason;
+};
+
+class PlantNode {
+ public:
+  PlantNode(const PlantNodeOptions& o, app::StopSignal& stop)
+      : o_(o),
+        stop_(stop),
+        period_s_(o.scenario.control_period_s),
+        steps_(o.scenario.Steps()),
+        sim_(o.scenario.plant),
+        factory_(o.dds,
+                 [](std::string_view line) {
+                   WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
+                 }),
+        node_(factory_) {
+    const dds::QosVariant v =
+        o.pacing == Pacing::kLockstep ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
+    auto on_event = [](const dds::EndpointEvent& e) {
+      if (e.kind == dds::EndpointEventKind::kIncompatibleQos) {
+        WMR_LOG_WARN("%.*s: a remote endpoint has incompatible QoS (check the profiles file)",
+                     static_cast<int>(e.topic.size()), e.topic.data());
+      }
+    };
+    sensor_ = node_.CreateWriter<msg::SensorSample>(v, on_event);
+    truth_ = node_.CreateWriter<msg::GroundTruth>(v, on_event);
+    health_ = node_.CreateWriter<msg::Health>(dds::QosVariant::kDefault, on_event);
+    command_ = node_.CreateReader<msg::Command>(v, on_event);
+  }
+
+  int Run() {
+    PublishHealth(msg::STARTING, "waiting for the controller");
+    const int rc = WaitForPeers();
+    if (rc != kExitOk) return Finish(rc);
+    WMR_LOG_INFO("controller matched; running %llu cycles of %.0f ms (%s)",
+                 static_cast<unsigned long long>(steps_), period_s_ * 1e3,
+                 o_.pacing == Pacing::kLockstep ? "lockstep" : "real time");
+    PublishHealth(msg::RUNNING, "");
+    return Finish(o_.pacing == Pacing::kLockstep ? RunLockstep() : RunRealTime());
+  }
+
+ private:
+  int WaitForPeers() {
+    const auto deadline =
+        std::chrono::steady_clock::now() +
+        std::chrono::duration_cast<nanoseconds>(duration<double>(o_.startup_timeout_s));
+    while (!stop_.requested()) {
+      const bool sensor_ok = sensor_.status().matched() >= 1;
+      const bool command_ok = command_.status().matched() >= 1;
+      const bool truth_ok = truth_.status().matched() >= o_.min_truth_readers;
+      if (sensor_ok && command_ok && truth_ok) return kExitOk;
+      if (std::chrono::steady_clock::now() > deadline) {
+        std::string missing;
+        if (!sensor_ok) missing += " wmr/sensor has no reader;";
+        if (!command_ok) missing += " wmr/command has no writer;";
+        if (!truth_ok) missing += " wmr/ground_truth has too few readers;";
+        WMR_LOG_ERROR(
+            "no controller after %.1f s:%s is a controller running on the same domain "
+            "and profiles?",
+            o_.startup_timeout_s, missing.c_str());
+        counters_.exit_reason = "peer missing:" + missing;
+        return kExitPeerMissing;
+      }
+      stop_.WaitFor(milliseconds(20));
+    }
+    counters_.exit_reason = "stopped by signal before start";
+    return kExitOk;
+  }
+
+  // Takes every command that arrived; keeps the newest valid one. Returns false if none.
+  bool DrainCommands() {
+    bool got = false;
+    msg::Command c;
+    while (command_.Take(c)) {
+      bool valid = false;
+      model::Command cmd = codec::ToCommand(c, &valid);
+      if (!valid || !model::IsFinite(cmd)) {
+        ++counters_.rejected_commands;
+        WarnThrottled("rejected a command that is not finite or has an unknown mode (seq %llu)",
+                      static_cast<unsigned long long>(c.seq()));
+        continue;
+      }
+      if (have_command_ && c.seq() < command_seq_) {
+        ++counters_.stale_commands;
+        continue;
+      }
+      command_seq_ = c.seq();
+      command_value_ = cmd;
+      have_command_ = true;
+      got = true;
+    }
+    return got;
+  }
+
+  void PublishSensor() {
+    sensor_.Write(codec::ToSensorSample(sim_.Measure(), o_.robot_id, dds::MonotonicNowNs()));
+  }
+
+  // Applies `cmd` over one period (or previews it on the last sample) and publishes the truth.
+  void StepAndPublish(const model::Command& cmd, std::uint64_t cmd_seq) {
+    const GroundTruth truth = sim_.Truth();
+    const bool last = truth.seq >= steps_;
+    const StepReport report = last ? sim_.Preview(cmd, period_s_) : sim_.Advance(cmd, period_s_);
+    if (report.command_rejected) ++counters_.rejected_commands;
+    if (safe_) ++counters_.safe_state_cycles;
+    truth_.Write(ToGroundTruthMsg(truth, report, o_.robot_id, safe_, cmd_seq));
+    ++counters_.cycles;
+  }
+
+  int RunLockstep() {
+    const auto reply_timeout =
+        std::chrono::duration_cast<nanoseconds>(duration<double>(o_.reply_timeout_s));
+    for (std::uint64_t k = 0; k <= steps_; ++k) {
+      if (stop_.requested()) {
+        counters_.exit_reason = "stopped by signal at sample " + std::to_string(k);
+        return kExitOk;
+      }
+      PublishSensor();
+      const auto deadline = std::chrono::steady_clock::now() + reply_timeout;
+      while (!(have_command_ && command_seq_ == k)) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now > deadline || stop_.requested()) break;
+        command_.WaitForData(std::min<nanoseconds>(deadline - now, milliseconds(50)));
+        DrainCommands();
+      }
+      if (!(have_command_ && command_seq_ == k)) {
+        if (stop_.requested()) continue;  // reported at the top of the loop
+        EnterSafeState("no command for sample " + std::to_string(k) + " within " +
+                       std::to_string(o_.reply_timeout_s) + " s");
+        const bool gone = command_.status().matched() == 0 || !ControllerAlive();
+        counters_.exit_reason = gone ? "controller lost" : "controller stopped answering";
+        WMR_LOG_ERROR("lockstep: %s at sample %llu; the run cannot go on",
+                      counters_.exit_reason.c_str(), static_cast<unsigned long long>(k));
+        return kExitPeerLost;
+      }
+      StepAndPublish(command_value_, command_seq_);
+      MaybePublishHealth(msg::RUNNING);
+    }
+    counters_.exit_reason = "done";
+    return kExitOk;
+  }
+
+  int RunRealTime() {
+    loop::WallClockPacer pacer;
+    loop::ExecutorOptions eo;
+    eo.period = std::chrono::duration_cast<nanoseconds>(duration<double>(period_s_));
+    eo.minimal_timer_slack = true;
+    eo.on_warning = [](const loop::LoopWarning& w) {
+      WMR_LOG_WARN("%s", loop::Describe(w).c_str());
+    };
+    loop::PeriodicExecutor executor(pacer, eo);
+    executor_ = &executor;
+    stop_.OnStop([&executor] { executor.RequestStop(); });
+
+    PublishSensor();  // sample 0; the first cycle expects its answer
+    executor.Run([this](const loop::CycleInfo& info) {
+      // A host stall can skip slots: the robot's time goes on, so integrate the missed periods
+      // with the command held (the controller had no sample to answer).
+      for (std::uint64_t j = 0; j <= info.skipped; ++j) {
+        if (RealTimeStep() == loop::CycleResult::kStop) return loop::CycleResult::kStop;
+      }
+      PublishSensor();
+      MaybePublishHealth(safe_ ? msg::SAFE_STATE : msg::RUNNING);
+      return loop::CycleResult::kContinue;
+    });
+    stop_.OnStop({});
+    const loop::ExecutorStats st = executor.stats();
+    executor_stats_ = st;
+    executor_ = nullptr;
+    if (counters_.exit_reason.empty()) {
+      counters_.exit_reason = stop_.requested() ? "stopped by signal" : "done";
+    }
+    return kExitOk;
+  }
+
+  loop::CycleResult RealTimeStep() {
+    const std::uint64_t k = sim_.seq();
+    DrainCommands();
+    const bool on_time = have_command_ && command_seq_ == k;
+    if (on_time) {
+      late_run_ = 0;
+    } else {
+      ++counters_.late_commands;
+      ++late_run_;
+    }
+    const bool alive = ControllerAlive();
+    if (!safe_ && (late_run_ >= o_.command_timeout_cycles || (have_command_ && !alive))) {
+      EnterSafeState(late_run_ >= o_.command_timeout_cycles
+                         ? "no fresh command for " + std::to_string(late_run_) + " cycles"
+                         : "the controller's liveliness was lost");
+    } else if (safe_ && on_time && alive) {
+      safe_ = false;
+      WMR_LOG_INFO("controller answers again at sample %llu: tracking resumes",
+                   static_cast<unsigned long long>(k));
+      PublishHealth(msg::RUNNING, "tracking resumed");
+    }
+    // Before the first command, and in the safe state: wheels stopped, torch held.
+    const bool use_command = have_command_ && !safe_;
+    StepAndPublish(use_command ? command_value_ : model::SafeCommand(),
+                   use_command ? command_seq_ : kNoCommand);
+    if (k >= steps_) {
+      counters_.exit_reason = "done";
+      return loop::CycleResult::kStop;
+    }
+    return loop::CycleResult::kContinue;
+  }
+
+  bool ControllerAlive() const {
+    const dds::EndpointCounts c = command_.status().counts();
+    return c.matched > 0 && c.writers_recovered > c.writers_lost;
+  }
+
+  void EnterSafeState(const std::string& why) {
+    if (safe_) return;
+    safe_ = true;
+    ++counters_.safe_state_entries;
+    WMR_LOG_WARN("safe state at sample %llu (t = %.2f s): %s; wheels stopped, torch held",
+                 static_cast<unsigned long long>(sim_.seq()), sim_.time_s(), why.c_str());
+    PublishHealth(msg::SAFE_STATE, "safe state: " + why);
+  }
+
+  template <typename... Args>
+  void WarnThrottled(const char* fmt, Args... args) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_warning_ < std::chrono::seconds(1)) return;
+    last_warning_ = now;
+    WMR_LOG_WARN(fmt, args...);
+  }
+
+  void MaybePublishHealth(msg::ProcessState state) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_health_ < std::chrono::seconds(1)) return;
+    PublishHealth(state, "");
+  }
+
+  void PublishHealth(msg::ProcessState state, const std::string& message) {
+    last_health_ = std::chrono::steady_clock::now();
+    msg::Health h;
+    h.robot_id(o_.robot_id);
+    h.process("wmr-plant");
+    h.stamp_ns(dds::MonotonicNowNs());
+    h.state(state);
+    h.cycles(counters_.cycles);
+    h.deadline_misses(command_.status().deadline_missed() + sensor_.status().deadline_missed());
+    h.late_samples(counters_.late_commands);
+    const loop::ExecutorStats st = executor_ != nullptr ? executor_->stats() : executor_stats_;
+    h.overruns(st.overruns);
+    h.liveliness_lost(command_.status().counts().writers_lost);
+    h.jitter_p50_us(static_cast<double>(st.lateness.p50.count()) / 1e3);
+    h.jitter_max_us(static_cast<double>(st.lateness.max_total.count()) / 1e3);
+    h.message(message.substr(0, 255));
+    health_.Write(h);
+  }
+
+  int Finish(int rc) {
+    PublishHealth(rc == kExitOk ? msg::STOPPING : msg::FAULT, counters_.exit_reason);
+    WMR_LOG_INFO("%s after %llu cycles: %llu late commands, %llu safe-state entries",
+                 counters_.exit_reason.c_str(), static_cast<unsigned long long>(counters_.cycles),
+                 static_cast<unsigned long long>(counters_.late_commands),
+                 static_cast<unsigned long long>(counters_.safe_state_entries));
+    if (!o_.stats_file.empty()) {
+      const loop::ExecutorStats& st = executor_stats_;
+      const dds::EndpointCounts cc = command_.status().counts();
+      nlohmann::json j = {
+          {"process", "wmr-plant"},
+          {"pacing", o_.pacing == Pacing::kLockstep ? "lockstep" : "realtime"},
+          {"cycles", counters_.cycles},
+          {"deadline_misses", cc.deadline_missed + sensor_.status().deadline_missed()},
+          {"late_commands", counters_.late_commands},
+          {"stale_commands", counters_.stale_commands},
+          {"rejected_commands", counters_.rejected_commands},
+          {"safe_state_entries", counters_.safe_state_entries},
+          {"safe_state_cycles", counters_.safe_state_cycles},
+          {"overruns", st.overruns},
+          {"skipped_slots", st.skipped},
+          {"liveliness_lost", cc.writers_lost},
+          {"jitter_p50_us", static_cast<double>(st.lateness.p50.count()) / 1e3},
+          {"jitter_p99_us", static_cast<double>(st.lateness.p99.count()) / 1e3},
+          {"jitter_max_us", static_cast<double>(st.lateness.max_total.count()) / 1e3},
+          {"exit_code", rc},
+          {"exit_reason", counters_.exit_reason}};
+      std::ofstream(o_.stats_file) << j.dump(2) << "\n";
+    }
+    // Let reliable samples (the last ground truth, the final health) reach their readers.
+    truth_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    health_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    return rc;
+  }
+
+  const PlantNodeOptions& o_;
+  app::StopSignal& stop_;
+  const double period_s_;
+  const std::uint64_t steps_;
+  PlantSimulator sim_;
+  dds::ParticipantFactory factory_;
+  dds::Node node_;
+  dds::Writer<msg::SensorSample> sensor_;
+  dds::Writer<msg::GroundTruth> truth_;
+  dds::Writer<msg::Health> health_;
+  dds::Reader<msg::Command> command_;
+
+  bool have_command_{false};
+  std::uint64_t command_seq_{0};
+  model::Command command_value_;
+  int late_run_{0};
+  bool safe_{false};
+  PlantCounters counters_;
+  loop::PeriodicExecutor* executor_{nullptr};
+  loop::ExecutorStats executor_stats_{};
+  std::chrono::steady_clock::time_point last_health_{};
+  std::chrono::steady_clock::time_point last_warning_{};
+};
+
+}  // namespace
+
+int RunPlantNode(const PlantNodeOptions& options, app::StopSignal& stop) {
+  PlantNode node(options, stop);
+  return node.Run();
+}
+
+}  // namespace wmr::plant

@@ -1,0 +1,44 @@
+#pragma once
+// The command-line options every DDS process shares, so that wmr-plant, wmr-controller and the
+// tools spell them the same way.
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wmr::app {
+
+struct NodeCli {
+  std::string scenario;
+  std::vector<std::string> overrides;
+  std::string pacing{"lockstep"};
+  std::uint16_t robot_id{1};
+  std::uint32_t domain{0};
+  std::string profiles;
+  std::string log_level{"info"};
+  std::string stats_file;
+  double startup_timeout_s{10.0};
+};
+
+inline void AddNodeOptions(CLI::App& app, NodeCli& cli) {
+  app.add_option("--scenario", cli.scenario, "scenario YAML file (sim/README.md)")->required();
+  app.add_option("--set", cli.overrides, "override a scenario key: --set controller.gains.k1=0.6")
+      ->take_all();
+  app.add_option("--pacing", cli.pacing, "lockstep or realtime (chooses the QoS profiles)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--robot-id", cli.robot_id, "robot id: the DDS key of every sample");
+  app.add_option("--domain", cli.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--profiles", cli.profiles,
+                 "Fast DDS XML profiles file (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the "
+                 "shipped loopback-only config/dds/loopback.xml)");
+  app.add_option("--log-level", cli.log_level, "debug, info, warn or error")
+      ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
+  app.add_option("--stats-file", cli.stats_file,
+                 "write the process's counters here as JSON at exit");
+  app.add_option("--startup-timeout", cli.startup_timeout_s,
+                 "seconds to wait for the peers to appear")
+      ->check(CLI::PositiveNumber);
+}
+
+}  // namespace wmr::app
