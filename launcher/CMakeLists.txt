@@ -1,0 +1,74 @@
+# The session launcher wmr-hil (issue 3): starts a session's processes, supervises them, and
+# writes samples.csv / summary.json from what they publish. launcher/README.md.
+if(NOT WMR_BUILD_DDS)
+  return()
+endif()
+
+# Session files, the GT/CS join and child processes: no participant here.
+add_library(wmr_launcher_core
+  include/wmr/launcher/process.hpp
+  include/wmr/launcher/sample_join.hpp
+  include/wmr/launcher/session.hpp
+  src/process.cpp
+  src/sample_join.cpp
+  src/session.cpp)
+add_library(wmr::launcher_core ALIAS wmr_launcher_core)
+target_include_directories(wmr_launcher_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(wmr_launcher_core PUBLIC wmr::config wmr::metrics wmr::idl
+                      PRIVATE wmr::build_options)
+
+# The run: the launcher's participant and the supervision loop.
+add_library(wmr_launcher
+  include/wmr/launcher/collector.hpp
+  include/wmr/launcher/run.hpp
+  src/collector.cpp
+  src/run.cpp)
+add_library(wmr::launcher ALIAS wmr_launcher)
+target_include_directories(wmr_launcher PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(wmr_launcher PUBLIC wmr::launcher_core wmr::dds wmr::sim
+                      PRIVATE nlohmann_json::nlohmann_json wmr::build_options)
+
+add_executable(wmr-hil src/main.cpp)
+target_link_libraries(wmr-hil PRIVATE wmr::launcher CLI11::CLI11 wmr::build_options)
+# The components' executables of this build tree, when they are defined before this folder
+# (WMR_COMPONENTS order); otherwise wmr-hil looks next to itself (session.hpp, FindExecutable).
+foreach(entry "wmr-plant|PLANT" "wmr-controller|CONTROLLER")
+  string(REPLACE "|" ";" entry "${entry}")
+  list(GET entry 0 exe)
+  list(GET entry 1 macro)
+  string(REPLACE "-" "_" exe_underscored "${exe}")
+  foreach(target IN ITEMS ${exe} ${exe_underscored})
+    if(TARGET ${target})
+      target_compile_definitions(wmr-hil PRIVATE
+        WMR_LAUNCHER_${macro}_EXE="$<TARGET_FILE:${target}>")
+      break()
+    endif()
+  endforeach()
+endforeach()
+
+if(BUILD_TESTING)
+  wmr_add_gtest(wmr_launcher_session_test LABEL unit
+    SOURCES test/session_test.cpp
+    LIBS wmr::launcher_core)
+  target_compile_definitions(wmr_launcher_session_test PRIVATE
+    WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  wmr_add_gtest(wmr_launcher_join_test LABEL unit
+    SOURCES test/sample_join_test.cpp
+    LIBS wmr::launcher_core)
+
+  # A stand-in for wmr-plant / wmr-controller (its role from its file name): sleeps, exits with
+  # a given code, ignores SIGTERM, or publishes made-up ground truth / controller state.
+  add_executable(wmr_launcher_stand_in test/stand_in.cpp)
+  target_link_libraries(wmr_launcher_stand_in PRIVATE wmr::dds nlohmann_json::nlohmann_json
+                        wmr::build_options)
+  wmr_add_gtest(wmr_launcher_supervision_test LABEL integration
+    SOURCES test/supervision_test.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  add_dependencies(wmr_launcher_supervision_test wmr-hil wmr_launcher_stand_in)
+  target_compile_definitions(wmr_launcher_supervision_test PRIVATE
+    WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    WMR_HIL_EXE="$<TARGET_FILE:wmr-hil>"
+    WMR_STAND_IN_EXE="$<TARGET_FILE:wmr_launcher_stand_in>")
+endif()

@@ -1,0 +1,93 @@
+#pragma once
+
+// A session file: which scenario, which pacing, and which program plays each component (plant,
+// controller, later the recorder and the serial bridge). Keys: launcher/README.md. Set-up code:
+// everything here may throw config::ConfigError.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wmr/config/yaml_reader.hpp"
+
+namespace wmr::launcher {
+
+enum class Pacing { kLockstep, kRealtime };
+std::string_view ToString(Pacing pacing) noexcept;
+
+// One started (or deliberately not started) component of a session.
+struct ComponentSpec {
+  std::string kind;               // a row of KindTable() for this component
+  std::vector<std::string> set;   // forwarded as --set key=value
+  std::vector<std::string> args;  // extra raw arguments, appended last
+};
+
+struct Session {
+  std::filesystem::path file;  // the session file as given
+  std::string name;
+  std::string description;
+  std::filesystem::path scenario;  // resolved against the session file's folder
+  Pacing pacing{Pacing::kLockstep};
+  std::uint16_t robot_id{1};
+  std::uint32_t domain_id{0};
+  std::filesystem::path dds_profiles;  // empty: the shipped loopback profile
+  std::optional<double> duration_s;    // empty: the scenario's
+  double startup_timeout_s{10.0};
+  std::uint32_t command_timeout_cycles{5};  // realtime only
+  std::optional<double> watchdog_s;         // empty: WatchdogSeconds()'s formula
+  ComponentSpec plant{"sim", {}, {}};
+  ComponentSpec controller{"sim", {}, {}};
+  bool recorder_enabled{false};
+};
+
+// Reads a session file (strict: unknown keys, a bad pacing, a scenario file that does not exist
+// are errors naming the file, the key and the value). A session may start with `base: FILE`.
+Session LoadSession(const std::filesystem::path& file);
+Session ReadSession(const YAML::Node& root, const std::filesystem::path& file);
+
+// The session as it will run (absolute paths, every default spelt out), loadable again by
+// LoadSession: what the launcher writes to DIR/session.yaml.
+YAML::Node ToYaml(const Session& session, double effective_duration_s);
+
+// The wall-clock bound on a whole session: watchdog_s if set, else
+// startup_timeout + duration * (lockstep ? 2 : 1.5) + 30 s.
+double WatchdogSeconds(const Session& session, double effective_duration_s);
+
+// What the launcher passes to every component, whatever its kind.
+struct LaunchContext {
+  const Session& session;
+  std::filesystem::path profiles_file;  // the file the launcher's own participant uses
+  double duration_s{0};                 // effective (session or scenario)
+  std::filesystem::path stats_file;     // where this component writes its statistics
+};
+
+// The kind -> command table. Adding a kind (issue 5: `serial` for the plant) is one row.
+struct KindRow {
+  std::string_view component;   // "plant", "controller"
+  std::string_view kind;        // "sim", "none", ...
+  std::string_view executable;  // file name, looked up by FindExecutable; empty: not started
+  // The arguments after argv[0] (the component's `set:` and `args:` included).
+  std::vector<std::string> (*make_args)(const LaunchContext& context, const ComponentSpec& spec);
+};
+std::span<const KindRow> KindTable() noexcept;
+// The row of (component, kind); nullptr if there is none.
+const KindRow* FindKind(std::string_view component, std::string_view kind) noexcept;
+
+// The executable `name`: in bin_dir if given (and nowhere else); otherwise the build-tree path
+// compiled in (`compiled`, may be empty), then next to the running executable
+// (/proc/self/exe), then in the build tree's sibling folders (../plant_server, ../controller).
+// Returns the first that exists and is executable; empty if none. `looked_in` gets every place.
+std::filesystem::path FindExecutable(std::string_view name, const std::filesystem::path& bin_dir,
+                                     const std::filesystem::path& compiled,
+                                     std::vector<std::filesystem::path>* looked_in = nullptr);
+
+// Shortest text that reads back to the same double ("140", "0.5").
+std::string FormatDouble(double value);
+
+}  // namespace wmr::launcher

@@ -1,0 +1,107 @@
+#include "wmr/launcher/collector.hpp"
+
+namespace wmr::launcher {
+
+Collector::Collector(const dds::ParticipantFactory& factory, dds::QosVariant variant,
+                     std::uint16_t robot_id)
+    : robot_id_(robot_id) {
+  gt_.reserve(16384);
+  cs_.reserve(16384);
+  node_ = std::make_unique<dds::Node>(factory);
+  // Not under the lock: a listener that fires meanwhile sees ready_ false and leaves its samples
+  // in the reader, where the drain below finds them.
+  gt_reader_ = node_->CreateReader<msg::GroundTruth>(variant, {}, [this] { OnGroundTruth(); });
+  cs_reader_ =
+      node_->CreateReader<msg::ControllerState>(variant, {}, [this] { OnControllerState(); });
+  health_reader_ =
+      node_->CreateReader<msg::Health>(dds::QosVariant::kDefault, {}, [this] { OnHealth(); });
+  {
+    std::lock_guard lock(mutex_);
+    ready_ = true;
+  }
+  OnGroundTruth();
+  OnControllerState();
+  OnHealth();
+}
+
+Collector::~Collector() {
+  {
+    std::lock_guard lock(mutex_);
+    ready_ = false;
+  }
+  node_.reset();  // the listeners stop before the vectors go
+}
+
+// Listener callbacks (a Fast DDS thread): take everything there is, keep this robot's.
+void Collector::OnGroundTruth() {
+  std::lock_guard lock(mutex_);
+  if (!ready_) return;
+  msg::GroundTruth g;
+  while (gt_reader_.Take(g)) {
+    if (g.robot_id() != robot_id_) continue;
+    last_t_s_ = g.t_s();
+    last_safe_ = g.safe_state();
+    gt_.push_back(g);
+  }
+}
+
+void Collector::OnControllerState() {
+  std::lock_guard lock(mutex_);
+  if (!ready_) return;
+  msg::ControllerState c;
+  while (cs_reader_.Take(c)) {
+    if (c.robot_id() == robot_id_) cs_.push_back(c);
+  }
+}
+
+void Collector::OnHealth() {
+  std::lock_guard lock(mutex_);
+  if (!ready_) return;
+  msg::Health h;
+  while (health_reader_.Take(h)) {
+    if (h.robot_id() != robot_id_) continue;
+    HealthView& v = health_[std::string(h.process())];
+    v.state = h.state();
+    v.cycles = h.cycles();
+    v.deadline_misses = h.deadline_misses();
+    v.late_samples = h.late_samples();
+    v.message = std::string(h.message());
+  }
+}
+
+Progress Collector::progress() const {
+  std::lock_guard lock(mutex_);
+  Progress p;
+  p.ground_truth = gt_.size();
+  p.controller_state = cs_.size();
+  p.last_t_s = last_t_s_;
+  p.safe_state = last_safe_;
+  for (const auto& [name, h] : health_) {
+    p.deadline_misses += h.deadline_misses;
+    p.late_samples += h.late_samples;
+    p.safe_state = p.safe_state || h.state == msg::SAFE_STATE;
+  }
+  return p;
+}
+
+std::map<std::string, HealthView> Collector::health() const {
+  std::lock_guard lock(mutex_);
+  return health_;
+}
+
+std::uint64_t Collector::ground_truth_count() const {
+  std::lock_guard lock(mutex_);
+  return gt_.size();
+}
+
+std::vector<msg::GroundTruth> Collector::TakeGroundTruth() {
+  std::lock_guard lock(mutex_);
+  return std::move(gt_);
+}
+
+std::vector<msg::ControllerState> Collector::TakeControllerState() {
+  std::lock_guard lock(mutex_);
+  return std::move(cs_);
+}
+
+}  // namespace wmr::launcher

@@ -1,0 +1,68 @@
+// wmr-hil: runs a session (plant, controller, ... as separate processes over DDS) and writes
+// DIR/samples.csv and DIR/summary.json. launcher/README.md: session keys, outputs, exit codes.
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "wmr/launcher/run.hpp"
+
+namespace {
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "wmr-hil: run a wmr-hil session: its processes (wmr-plant, wmr-controller, ...) over DDS,\n"
+      "supervised, and DIR/samples.csv + DIR/summary.json from what they published.\n"
+      "Session keys, outputs and exit codes: launcher/README.md."};
+  app.require_subcommand(1);
+  wmr::launcher::RunOptions o;
+  CLI::App* run = app.add_subcommand("run", "run one session file");
+  std::string session;
+  std::string out;
+  std::string bin_dir;
+  std::uint32_t domain = 0;
+  double duration = 0;
+  double watchdog = 0;
+  run->add_option("SESSION", session, "session YAML file (sessions/*.yaml)")->required();
+  run->add_option("--out", out, "output folder (created if missing)")->required();
+  auto* domain_opt = run->add_option("--domain", domain, "DDS domain id (overrides domain_id)");
+  auto* duration_opt =
+      run->add_option("--duration", duration, "robot time to run [s] (overrides duration_s)");
+  auto* watchdog_opt = run->add_option(
+      "--watchdog", watchdog, "wall-clock bound on the whole session [s] (overrides watchdog_s)");
+  run->add_flag("-q,--quiet", o.quiet, "no progress lines; errors only");
+  run->add_option("--set-plant", o.set_plant, "extra --set key=value for the plant")->take_all();
+  run->add_option("--set-controller", o.set_controller, "extra --set key=value for the controller")
+      ->take_all();
+  run->add_option("--bin-dir", bin_dir,
+                  "folder holding wmr-plant, wmr-controller (default: the build tree)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : wmr::launcher::kExitBadInput;
+  }
+  o.session_file = session;
+  o.out_dir = out;
+  o.bin_dir = bin_dir;
+  if (*domain_opt) o.domain_id = domain;
+  if (*duration_opt) o.duration_s = duration;
+  if (*watchdog_opt) o.watchdog_s = watchdog;
+#ifdef WMR_LAUNCHER_PLANT_EXE
+  o.compiled_executables["wmr-plant"] = WMR_LAUNCHER_PLANT_EXE;
+#endif
+#ifdef WMR_LAUNCHER_CONTROLLER_EXE
+  o.compiled_executables["wmr-controller"] = WMR_LAUNCHER_CONTROLLER_EXE;
+#endif
+  return wmr::launcher::RunSession(o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "wmr-hil: " << e.what() << "\n";
+    return wmr::launcher::kExitFailed;
+  }
+}

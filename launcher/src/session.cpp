@@ -1,0 +1,272 @@
+#include "wmr/launcher/session.hpp"
+
+#include <unistd.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <system_error>
+
+namespace wmr::launcher {
+namespace fs = std::filesystem;
+using config::ConfigError;
+using config::MapReader;
+
+std::string_view ToString(Pacing pacing) noexcept {
+  return pacing == Pacing::kLockstep ? "lockstep" : "realtime";
+}
+
+std::string FormatDouble(double value) {
+  std::array<char, 64> buf{};
+  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);
+  return ec == std::errc{} ? std::string(buf.data(), end) : std::to_string(value);
+}
+
+namespace {
+
+// What every wmr-plant / wmr-controller shares (their command-line contract, issue 3).
+std::vector<std::string> CommonArgs(const LaunchContext& c, const ComponentSpec& spec) {
+  std::vector<std::string> a{"--scenario", c.session.scenario.string()};
+  for (const auto& s : spec.set) {
+    a.push_back("--set");
+    a.push_back(s);
+  }
+  a.insert(a.end(),
+           {"--pacing", std::string{ToString(c.session.pacing)}, "--robot-id",
+            std::to_string(c.session.robot_id), "--domain", std::to_string(c.session.domain_id)});
+  if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
+  if (!c.stats_file.empty()) a.insert(a.end(), {"--stats-file", c.stats_file.string()});
+  return a;
+}
+
+std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpec& spec) {
+  std::vector<std::string> a = CommonArgs(c, spec);
+  a.insert(a.end(), {"--duration", FormatDouble(c.duration_s), "--startup-timeout",
+                     FormatDouble(c.session.startup_timeout_s)});
+  if (c.session.pacing == Pacing::kRealtime) {
+    a.insert(a.end(),
+             {"--command-timeout-cycles", std::to_string(c.session.command_timeout_cycles)});
+  }
+  a.insert(a.end(), spec.args.begin(), spec.args.end());
+  return a;
+}
+
+std::vector<std::string> SimControllerArgs(const LaunchContext& c, const ComponentSpec& spec) {
+  std::vector<std::string> a = CommonArgs(c, spec);
+  a.insert(a.end(), spec.args.begin(), spec.args.end());
+  return a;
+}
+
+constexpr std::array<KindRow, 3> kKinds{{
+    {"plant", "sim", "wmr-plant", &SimPlantArgs},
+    {"controller", "sim", "wmr-controller", &SimControllerArgs},
+    {"controller", "none", "", nullptr},
+}};
+
+std::vector<std::string> KindsOf(std::string_view component) {
+  std::vector<std::string> out;
+  for (const auto& row : kKinds) {
+    if (row.component == component) out.emplace_back(row.kind);
+  }
+  return out;
+}
+
+// A list of strings (set:, args:); numbers and booleans are taken as their text.
+std::vector<std::string> StringList(const YAML::Node& node, const std::string& where) {
+  std::vector<std::string> out;
+  if (!node) return out;
+  if (!node.IsSequence()) throw ConfigError(where + ": must be a list of strings");
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    if (!node[i].IsScalar()) {
+      throw ConfigError(where + "[" + std::to_string(i) + "]: must be a string");
+    }
+    out.push_back(node[i].Scalar());
+  }
+  return out;
+}
+
+std::string JoinKinds(std::string_view component) {
+  std::string l;
+  for (const auto& k : KindsOf(component)) l += (l.empty() ? "" : ", ") + k;
+  return l;
+}
+
+// Takes `set:` and `args:` off a component's map (MapReader has no list-of-strings reader), so
+// that the rest can be read strictly.
+ComponentSpec TakeLists(YAML::Node& components, const std::string& name, const std::string& file) {
+  ComponentSpec spec;
+  if (!components.IsMap()) return spec;
+  YAML::Node c = components[name];
+  if (!c.IsMap()) return spec;
+  const std::string where = file + ": components." + name + ".";
+  spec.set = StringList(c["set"], where + "set");
+  spec.args = StringList(c["args"], where + "args");
+  for (const auto& s : spec.set) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw ConfigError(where + "set: '" + s + "': expected key.path=value");
+    }
+  }
+  c.remove("set");
+  c.remove("args");
+  return spec;
+}
+
+void ReadKind(MapReader& components, const std::string& name, ComponentSpec& spec) {
+  if (!components.Has(name)) {
+    components.Fail(name, "missing (required): a map with kind: one of " + JoinKinds(name));
+  }
+  MapReader c = components.Map(name);
+  std::vector<std::string> kinds = KindsOf(name);
+  spec.kind = c.Choice("kind", kinds, "");
+  c.Finish();
+}
+
+std::uint64_t Bounded(MapReader& map, const std::string& key, std::uint64_t fallback,
+                      std::uint64_t max) {
+  const std::uint64_t v = map.Unsigned(key, fallback);
+  if (v > max) map.Fail(key, "= " + std::to_string(v) + ": must be <= " + std::to_string(max));
+  return v;
+}
+
+}  // namespace
+
+std::span<const KindRow> KindTable() noexcept { return kKinds; }
+
+const KindRow* FindKind(std::string_view component, std::string_view kind) noexcept {
+  for (const auto& row : kKinds) {
+    if (row.component == component && row.kind == kind) return &row;
+  }
+  return nullptr;
+}
+
+Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
+  const std::string f = file.string();
+  YAML::Node root = YAML::Clone(root_in);
+  Session s;
+  s.file = file;
+  YAML::Node components = root["components"];
+  ComponentSpec plant_lists = TakeLists(components, "plant", f);
+  ComponentSpec controller_lists = TakeLists(components, "controller", f);
+
+  MapReader top(root, f);
+  s.name = top.String("name");
+  s.description = top.String("description", "");
+  s.scenario = top.String("scenario");
+  if (s.scenario.is_relative()) s.scenario = file.parent_path() / s.scenario;
+  s.scenario = s.scenario.lexically_normal();
+  std::error_code ec;
+  if (!fs::is_regular_file(s.scenario, ec)) {
+    top.Fail("scenario", "= '" + s.scenario.string() + "': no such file");
+  }
+  s.pacing = top.Choice("pacing", {"lockstep", "realtime"}, "") == "lockstep" ? Pacing::kLockstep
+                                                                              : Pacing::kRealtime;
+  s.robot_id = static_cast<std::uint16_t>(Bounded(top, "robot_id", 1, 65535));
+  s.domain_id = static_cast<std::uint32_t>(Bounded(top, "domain_id", 0, 232));
+  const std::string profiles = top.String("dds_profiles", "");
+  if (!profiles.empty()) {
+    s.dds_profiles = fs::path(profiles);
+    if (s.dds_profiles.is_relative()) s.dds_profiles = file.parent_path() / s.dds_profiles;
+    s.dds_profiles = s.dds_profiles.lexically_normal();
+    if (!fs::is_regular_file(s.dds_profiles, ec)) {
+      top.Fail("dds_profiles", "= '" + s.dds_profiles.string() + "': no such file");
+    }
+  }
+  if (top.Has("duration_s")) s.duration_s = top.Positive("duration_s");
+  s.startup_timeout_s = top.Positive("startup_timeout_s", s.startup_timeout_s);
+  if (top.Has("watchdog_s")) s.watchdog_s = top.Positive("watchdog_s");
+  if (top.Has("realtime")) {
+    MapReader rt = top.Map("realtime");
+    s.command_timeout_cycles =
+        static_cast<std::uint32_t>(Bounded(rt, "command_timeout_cycles", 5, 1'000'000));
+    if (s.command_timeout_cycles == 0) rt.Fail("command_timeout_cycles", "= 0: must be >= 1");
+    rt.Finish();
+  }
+
+  MapReader comps = top.Map("components");
+  s.plant = plant_lists;
+  s.controller = controller_lists;
+  ReadKind(comps, "plant", s.plant);
+  ReadKind(comps, "controller", s.controller);
+  if (comps.Has("recorder")) {
+    MapReader rec = comps.Map("recorder");
+    s.recorder_enabled = rec.Bool("enabled", false);
+    if (s.recorder_enabled) {
+      rec.Fail("enabled", "= true: the recorder process does not exist yet (issue 4)");
+    }
+    rec.Finish();
+  }
+  comps.Finish();
+  top.Finish();
+  return s;
+}
+
+Session LoadSession(const fs::path& file) {
+  // scenario and dds_profiles of a base file are relative to that base file.
+  const YAML::Node root = config::LoadYamlWithBase(file.string(), {"scenario", "dds_profiles"});
+  return ReadSession(root, file);
+}
+
+YAML::Node ToYaml(const Session& s, double effective_duration_s) {
+  YAML::Node n;
+  n["name"] = s.name;
+  if (!s.description.empty()) n["description"] = s.description;
+  n["scenario"] = fs::absolute(s.scenario).lexically_normal().string();
+  n["pacing"] = std::string{ToString(s.pacing)};
+  n["robot_id"] = s.robot_id;
+  n["domain_id"] = s.domain_id;
+  if (!s.dds_profiles.empty()) {
+    n["dds_profiles"] = fs::absolute(s.dds_profiles).lexically_normal().string();
+  }
+  n["duration_s"] = effective_duration_s;
+  n["startup_timeout_s"] = s.startup_timeout_s;
+  if (s.watchdog_s) n["watchdog_s"] = *s.watchdog_s;
+  n["realtime"]["command_timeout_cycles"] = s.command_timeout_cycles;
+  const auto component = [](const ComponentSpec& c) {
+    YAML::Node m;
+    m["kind"] = c.kind;
+    m["set"] = YAML::Node(YAML::NodeType::Sequence);
+    for (const auto& v : c.set) m["set"].push_back(v);
+    m["args"] = YAML::Node(YAML::NodeType::Sequence);
+    for (const auto& v : c.args) m["args"].push_back(v);
+    return m;
+  };
+  n["components"]["plant"] = component(s.plant);
+  n["components"]["controller"] = component(s.controller);
+  n["components"]["recorder"]["enabled"] = s.recorder_enabled;
+  return n;
+}
+
+double WatchdogSeconds(const Session& s, double effective_duration_s) {
+  if (s.watchdog_s) return *s.watchdog_s;
+  return s.startup_timeout_s + effective_duration_s * (s.pacing == Pacing::kLockstep ? 2.0 : 1.5) +
+         30.0;
+}
+
+fs::path FindExecutable(std::string_view name, const fs::path& bin_dir, const fs::path& compiled,
+                        std::vector<fs::path>* looked_in) {
+  std::vector<fs::path> candidates;
+  if (!bin_dir.empty()) {
+    candidates.push_back(bin_dir / name);
+  } else {
+    if (!compiled.empty()) candidates.push_back(compiled);
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+      const fs::path dir = self.parent_path();
+      candidates.push_back(dir / name);
+      // The build tree: build/launcher/wmr-hil next to build/plant_server/wmr-plant.
+      for (const char* sibling : {"plant_server", "controller", "serial_bridge"}) {
+        candidates.push_back(dir.parent_path() / sibling / name);
+      }
+    }
+  }
+  for (const auto& c : candidates) {
+    if (looked_in != nullptr) looked_in->push_back(c);
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec) && ::access(c.c_str(), X_OK) == 0) return c;
+  }
+  return {};
+}
+
+}  // namespace wmr::launcher

@@ -1,0 +1,114 @@
+// The ground truth / controller state join: every SampleRow field from the IDL member it
+// must come from, rows in seq order, gaps and missing controller states counted.
+
+#include "wmr/launcher/sample_join.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+namespace wmr::launcher {
+namespace {
+
+// Every member a different value, so a swapped field shows.
+msg::GroundTruth Truth(std::uint64_t k) {
+  msg::GroundTruth g;
+  const double b = 100.0 * static_cast<double>(k);
+  g.robot_id(1);
+  g.seq(k);
+  g.t_s(b + 0.01);
+  g.x_m(b + 1);
+  g.y_m(b + 2);
+  g.phi_rad(b + 3);
+  g.xw_m(b + 4);
+  g.yw_m(b + 5);
+  g.xr_m(b + 60);
+  g.yr_m(b + 61);
+  g.phir_rad(b + 62);
+  g.l_m(b + 6);
+  g.v_m_s(b + 7);
+  g.w_rad_s(b + 8);
+  g.w_rw_rad_s(b + 9);
+  g.w_lw_rad_s(b + 10);
+  g.e1_m(b + 11);
+  g.e2_m(b + 12);
+  g.e3_rad(b + 13);
+  g.tau_rw_nm(b + 16);
+  g.tau_lw_nm(b + 17);
+  g.ldot_m_s(b + 18);
+  g.v_weld_m_s(b + 19);
+  g.f1(b + 70);
+  g.f2(b + 71);
+  return g;
+}
+
+msg::ControllerState State(std::uint64_t k) {
+  msg::ControllerState c;
+  c.robot_id(1);
+  c.seq(k);
+  c.s1(100.0 * static_cast<double>(k) + 14);
+  c.s2(100.0 * static_cast<double>(k) + 15);
+  c.u1(-1);
+  c.u2(-2);
+  return c;
+}
+
+TEST(SampleJoinTest, EveryFieldComesFromItsMember) {
+  const msg::GroundTruth g = Truth(2);
+  const msg::ControllerState c = State(2);
+  const metrics::SampleRow r = MakeRow(g, &c);
+  // In samples.csv column order; 200 + the column's number (t is 200.01).
+  const double got[] = {r.x,  r.y,  r.phi, r.xw, r.yw, r.l,     r.v,     r.w,    r.w_rw,  r.w_lw,
+                        r.e1, r.e2, r.e3,  r.s1, r.s2, r.tau_r, r.tau_l, r.ldot, r.v_weld};
+  for (int i = 0; i < 19; ++i) EXPECT_EQ(got[i], 200.0 + (i + 1)) << "column " << i + 1;
+  EXPECT_EQ(r.t, 200.01);
+  const metrics::SampleRow without = MakeRow(g, nullptr);
+  EXPECT_EQ(without.s1, 0.0);
+  EXPECT_EQ(without.s2, 0.0);
+  EXPECT_EQ(without.x, r.x);
+}
+
+TEST(SampleJoinTest, JoinsBySeqWhateverTheArrivalOrder) {
+  std::vector<msg::GroundTruth> truth{Truth(2), Truth(0), Truth(1), Truth(3)};
+  std::vector<msg::ControllerState> states{State(3), State(1), State(0), State(2)};
+  const JoinResult j = JoinSamples(truth, states, 3);
+  ASSERT_EQ(j.rows.size(), 4U);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(j.rows[k].x, 100.0 * static_cast<double>(k) + 1);
+    EXPECT_EQ(j.rows[k].s1, 100.0 * static_cast<double>(k) + 14);
+  }
+  EXPECT_EQ(j.ground_truth_received, 4U);
+  EXPECT_EQ(j.ground_truth_missing, 0U);
+  EXPECT_EQ(j.controller_state_missing, 0U);
+}
+
+TEST(SampleJoinTest, CountsGapsDuplicatesAndMissingStates) {
+  // Expected seq 0..5: 1 and 5 never arrive, 3 arrives twice, no state for 4.
+  std::vector<msg::GroundTruth> truth{Truth(0), Truth(2), Truth(3), Truth(3), Truth(4)};
+  std::vector<msg::ControllerState> states{State(0), State(2), State(3)};
+  const JoinResult j = JoinSamples(truth, states, 5);
+  ASSERT_EQ(j.rows.size(), 4U);
+  EXPECT_EQ(j.ground_truth_received, 4U);
+  EXPECT_EQ(j.ground_truth_missing, 2U);
+  EXPECT_EQ(j.missing_seqs, (std::vector<std::uint64_t>{1, 5}));
+  EXPECT_EQ(j.ground_truth_duplicates, 1U);
+  EXPECT_EQ(j.controller_state_missing, 1U);
+  EXPECT_EQ(j.rows[3].s1, 0.0);
+  EXPECT_EQ(j.rows[3].x, 401.0);
+}
+
+TEST(SampleJoinTest, RowsWriteAsWmrSimWritesThem) {
+  // The CSV goes through metrics::WriteCsv, so it reads back to the very same doubles.
+  std::vector<msg::GroundTruth> truth{Truth(0), Truth(1)};
+  truth[1].x_m(0.1 + 0.2);  // not a short decimal
+  const JoinResult j = JoinSamples(truth, {State(0), State(1)}, 1);
+  std::stringstream csv;
+  metrics::WriteCsv(csv, j.rows);
+  const auto back = metrics::ReadCsv(csv);
+  ASSERT_EQ(back.size(), 2U);
+  EXPECT_EQ(back[1].x, 0.1 + 0.2);
+  EXPECT_EQ(back[1].v_weld, j.rows[1].v_weld);
+}
+
+}  // namespace
+}  // namespace wmr::launcher

@@ -1,0 +1,202 @@
+// Session files: what a good one yields, and the errors a bad one gives.
+
+#include "wmr/launcher/session.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+
+namespace wmr::launcher {
+namespace {
+
+namespace fs = std::filesystem;
+
+class SessionTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("wmr_launcher_session_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path Write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  static std::string Scenario() {
+    return std::string(WMR_SOURCE_DIR) + "/scenarios/paper-controllable-sat.yaml";
+  }
+  std::string Good() const {
+    return "name: test-session\n"
+           "description: a session of the tests\n"
+           "scenario: " +
+           Scenario() +
+           "\n"
+           "pacing: realtime\n"
+           "robot_id: 3\n"
+           "domain_id: 7\n"
+           "duration_s: 2.5\n"
+           "startup_timeout_s: 4\n"
+           "realtime: {command_timeout_cycles: 9}\n"
+           "components:\n"
+           "  plant: {kind: sim, set: [disturbance.enabled=false], args: [--log-level, debug]}\n"
+           "  controller: {kind: sim}\n"
+           "  recorder: {enabled: false}\n";
+  }
+  static std::string ErrorOf(const fs::path& file) {
+    try {
+      LoadSession(file);
+    } catch (const config::ConfigError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(SessionTest, GoodFileYieldsEveryKey) {
+  const Session s = LoadSession(Write("good.yaml", Good()));
+  EXPECT_EQ(s.name, "test-session");
+  EXPECT_EQ(s.description, "a session of the tests");
+  EXPECT_EQ(s.scenario, fs::path(Scenario()).lexically_normal());
+  EXPECT_EQ(s.pacing, Pacing::kRealtime);
+  EXPECT_EQ(s.robot_id, 3);
+  EXPECT_EQ(s.domain_id, 7U);
+  ASSERT_TRUE(s.duration_s.has_value());
+  EXPECT_EQ(*s.duration_s, 2.5);
+  EXPECT_EQ(s.startup_timeout_s, 4.0);
+  EXPECT_EQ(s.command_timeout_cycles, 9U);
+  EXPECT_EQ(s.plant.kind, "sim");
+  EXPECT_EQ(s.plant.set, std::vector<std::string>{"disturbance.enabled=false"});
+  EXPECT_EQ(s.plant.args, (std::vector<std::string>{"--log-level", "debug"}));
+  EXPECT_EQ(s.controller.kind, "sim");
+  EXPECT_TRUE(s.controller.set.empty());
+  EXPECT_FALSE(s.recorder_enabled);
+  EXPECT_FALSE(s.watchdog_s.has_value());
+  EXPECT_DOUBLE_EQ(WatchdogSeconds(s, 2.5), 4 + 2.5 * 1.5 + 30);
+}
+
+TEST_F(SessionTest, DefaultsAndPathsRelativeToTheSessionFile) {
+  fs::create_directories(dir_ / "sessions");
+  fs::create_directories(dir_ / "scenarios");
+  fs::copy_file(Scenario(), dir_ / "scenarios" / "s.yaml");
+  const Session s =
+      LoadSession(Write("sessions/min.yaml",
+                        "name: min\nscenario: ../scenarios/s.yaml\npacing: lockstep\n"
+                        "components: {plant: {kind: sim}, controller: {kind: none}}\n"));
+  EXPECT_EQ(s.scenario, (dir_ / "scenarios" / "s.yaml").lexically_normal());
+  EXPECT_EQ(s.pacing, Pacing::kLockstep);
+  EXPECT_EQ(s.robot_id, 1);
+  EXPECT_EQ(s.domain_id, 0U);
+  EXPECT_FALSE(s.duration_s.has_value());
+  EXPECT_EQ(s.startup_timeout_s, 10.0);
+  EXPECT_EQ(s.controller.kind, "none");
+  EXPECT_DOUBLE_EQ(WatchdogSeconds(s, 140), 10 + 140 * 2 + 30);
+}
+
+TEST_F(SessionTest, ResolvedYamlReadsBackTheSame) {
+  const Session s = LoadSession(Write("good.yaml", Good()));
+  std::ofstream(dir_ / "resolved.yaml") << ToYaml(s, 2.5);
+  const Session r = LoadSession(dir_ / "resolved.yaml");
+  EXPECT_EQ(r.name, s.name);
+  EXPECT_EQ(r.scenario, s.scenario);
+  EXPECT_EQ(r.pacing, s.pacing);
+  EXPECT_EQ(r.robot_id, s.robot_id);
+  EXPECT_EQ(r.domain_id, s.domain_id);
+  EXPECT_EQ(r.duration_s, s.duration_s);
+  EXPECT_EQ(r.command_timeout_cycles, s.command_timeout_cycles);
+  EXPECT_EQ(r.plant.set, s.plant.set);
+  EXPECT_EQ(r.plant.args, s.plant.args);
+}
+
+TEST_F(SessionTest, UnknownKeyIsAnErrorNamingIt) {
+  std::string text = Good() + "pacnig: lockstep\n";
+  EXPECT_NE(ErrorOf(Write("a.yaml", text)).find("unknown key(s): pacnig"), std::string::npos)
+      << ErrorOf(dir_ / "a.yaml");
+  text = Good();
+  text.replace(text.find("controller: {kind: sim}"), 23, "controller: {kind: sim, gains: 1}");
+  EXPECT_NE(ErrorOf(Write("b.yaml", text)).find("components.controller.gains"), std::string::npos)
+      << ErrorOf(dir_ / "b.yaml");
+}
+
+TEST_F(SessionTest, BadPacingNamesTheKeyTheValueAndTheChoices) {
+  std::string text = Good();
+  text.replace(text.find("pacing: realtime"), 16, "pacing: fast");
+  const std::string e = ErrorOf(Write("p.yaml", text));
+  EXPECT_NE(e.find("p.yaml: pacing: = 'fast': must be one of lockstep, realtime"),
+            std::string::npos)
+      << e;
+}
+
+TEST_F(SessionTest, MissingScenarioFileIsAnError) {
+  std::string text = Good();
+  text.replace(text.find(Scenario()), Scenario().size(), "no/such/scenario.yaml");
+  const std::string e = ErrorOf(Write("m.yaml", text));
+  EXPECT_NE(e.find("m.yaml: scenario: = '"), std::string::npos) << e;
+  EXPECT_NE(e.find("no/such/scenario.yaml': no such file"), std::string::npos) << e;
+}
+
+TEST_F(SessionTest, BadComponentKindListsTheKinds) {
+  std::string text = Good();
+  text.replace(text.find("controller: {kind: sim}"), 23, "controller: {kind: hardware}");
+  const std::string e = ErrorOf(Write("k.yaml", text));
+  EXPECT_NE(e.find("components.controller.kind: = 'hardware': must be one of sim, none"),
+            std::string::npos)
+      << e;
+}
+
+TEST_F(SessionTest, BadSetEntryAndEnabledRecorderAreErrors) {
+  std::string text = Good();
+  text.replace(text.find("[disturbance.enabled=false]"), 27, "[nonsense]");
+  EXPECT_NE(ErrorOf(Write("s.yaml", text)).find("expected key.path=value"), std::string::npos);
+  text = Good();
+  text.replace(text.find("enabled: false"), 14, "enabled: true");
+  EXPECT_NE(ErrorOf(Write("r.yaml", text)).find("recorder.enabled"), std::string::npos);
+}
+
+TEST_F(SessionTest, KindTableBuildsTheContractsCommandLine) {
+  const Session s = LoadSession(Write("good.yaml", Good()));
+  const KindRow* plant = FindKind("plant", "sim");
+  ASSERT_NE(plant, nullptr);
+  EXPECT_EQ(plant->executable, "wmr-plant");
+  LaunchContext ctx{s, "/p/loopback.xml", 2.5, "/out/plant.stats.json"};
+  const std::vector<std::string> args = plant->make_args(ctx, s.plant);
+  const std::vector<std::string> expected{"--scenario",
+                                          fs::path(Scenario()).lexically_normal().string(),
+                                          "--set",
+                                          "disturbance.enabled=false",
+                                          "--pacing",
+                                          "realtime",
+                                          "--robot-id",
+                                          "3",
+                                          "--domain",
+                                          "7",
+                                          "--profiles",
+                                          "/p/loopback.xml",
+                                          "--stats-file",
+                                          "/out/plant.stats.json",
+                                          "--duration",
+                                          "2.5",
+                                          "--startup-timeout",
+                                          "4",
+                                          "--command-timeout-cycles",
+                                          "9",
+                                          "--log-level",
+                                          "debug"};
+  EXPECT_EQ(args, expected);
+  const KindRow* none = FindKind("controller", "none");
+  ASSERT_NE(none, nullptr);
+  EXPECT_TRUE(none->executable.empty());
+  EXPECT_EQ(FindKind("plant", "none"), nullptr);
+  EXPECT_EQ(FormatDouble(140.0), "140");
+  EXPECT_EQ(FormatDouble(0.1), "0.1");
+}
+
+}  // namespace
+}  // namespace wmr::launcher
