@@ -1,0 +1,14 @@
+# paper-fixed-sat as separate wmr-plant and wmr-controller processes over DDS, lockstep (the plant waits for each command; compare samples.csv with wmr-sim's byte for byte).
+# Keys: launcher/README.md. Run: build/launcher/wmr-hil run sessions/paper-fixed-sat-lockstep.yaml --out out/sessions/paper-fixed-sat-lockstep
+name: paper-fixed-sat-lockstep
+description: Fixed torch as printed (21), (29), sat: e2 does not converge; lockstep
+scenario: ../scenarios/paper-fixed-sat.yaml
+pacing: lockstep
+robot_id: 1
+domain_id: 0
+dds_profiles: ../config/dds/loopback.xml
+startup_timeout_s: 10
+components:
+  plant: {kind: sim, set: [], args: []}
+  controller: {kind: sim, set: [], args: []}
+  recorder: {enabled: false}
