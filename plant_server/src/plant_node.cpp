@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -66,6 +67,7 @@ struct PlantCounters {
   std::uint64_t safe_state_entries{0};
   std::uint64_t safe_state_cycles{0};
   std::string exit_reason;
+  nlohmann::json safe_state_events = nlohmann::json::array();  // entries and resumptions
 };
 
 class PlantNode {
@@ -246,6 +248,7 @@ class PlantNode {
     const bool on_time = have_command_ && command_seq_ == k;
     if (on_time) {
       late_run_ = 0;
+      last_fresh_ = k;
     } else {
       ++counters_.late_commands;
       ++late_run_;
@@ -259,6 +262,10 @@ class PlantNode {
       safe_ = false;
       WMR_LOG_INFO("controller answers again at sample %llu: tracking resumes",
                    static_cast<unsigned long long>(k));
+      counters_.safe_state_events.push_back({{"event", "resume"},
+                                             {"sample", k},
+                                             {"t_s", sim_.time_s()},
+                                             {"stamp_ns", dds::MonotonicNowNs()}});
       PublishHealth(msg::RUNNING, "tracking resumed");
     }
     // Before the first command, and in the safe state: wheels stopped, torch held.
@@ -281,6 +288,13 @@ class PlantNode {
     if (safe_) return;
     safe_ = true;
     ++counters_.safe_state_entries;
+    counters_.safe_state_events.push_back(
+        {{"event", "enter"},
+         {"sample", sim_.seq()},
+         {"t_s", sim_.time_s()},
+         {"stamp_ns", dds::MonotonicNowNs()},
+         {"last_fresh_command_sample", last_fresh_ ? nlohmann::json(*last_fresh_) : nullptr},
+         {"reason", why}});
     WMR_LOG_WARN("safe state at sample %llu (t = %.2f s): %s; wheels stopped, torch held",
                  static_cast<unsigned long long>(sim_.seq()), sim_.time_s(), why.c_str());
     PublishHealth(msg::SAFE_STATE, "safe state: " + why);
@@ -344,6 +358,7 @@ class PlantNode {
           {"jitter_p50_us", static_cast<double>(st.lateness.p50.count()) / 1e3},
           {"jitter_p99_us", static_cast<double>(st.lateness.p99.count()) / 1e3},
           {"jitter_max_us", static_cast<double>(st.lateness.max_total.count()) / 1e3},
+          {"safe_state_events", counters_.safe_state_events},
           {"exit_code", rc},
           {"exit_reason", counters_.exit_reason}};
       std::ofstream(o_.stats_file) << j.dump(2) << "\n";
@@ -370,6 +385,7 @@ class PlantNode {
   std::uint64_t command_seq_{0};
   model::Command command_value_;
   int late_run_{0};
+  std::optional<std::uint64_t> last_fresh_;  // the last sample whose command came on time
   bool safe_{false};
   PlantCounters counters_;
   loop::PeriodicExecutor* executor_{nullptr};
