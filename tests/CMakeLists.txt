@@ -1,1 +1,14 @@
-# Filled in by its issue.
+# Cross-process scenarios: real processes over loopback DDS, driven by Python (stdlib only).
+if(NOT BUILD_TESTING OR NOT WMR_BUILD_DDS)
+  return()
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+function(wmr_add_integration_test name script)
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/integration/${script})
+  set_tests_properties(${name} PROPERTIES LABELS integration TIMEOUT 180
+                       ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+wmr_add_integration_test(it_kill_controller kill_controller.py)
+wmr_add_integration_test(it_missing_controller missing_controller.py)

@@ -1,0 +1,59 @@
+"""kill -9 of the controller in a real-time session: the plant reaches the safe state within
+the threshold plus 2 cycles and says so; a restarted controller resumes tracking."""
+import signal
+import subprocess
+import time
+
+from wmrtest import SOURCE, binary, check, main, read_json
+
+DOMAIN = "211"
+THRESHOLD = 5
+
+
+def test(tmp):
+    scenario = str(SOURCE / "scenarios/paper-controllable-sat.yaml")
+    common = ["--scenario", scenario, "--domain", DOMAIN, "--pacing", "realtime"]
+    ctrl_log = open(tmp / "controller1.log", "w")
+    ctrl = subprocess.Popen([binary("wmr-controller")] + common, stderr=ctrl_log)
+    plant_log = open(tmp / "plant.log", "w")
+    plant = subprocess.Popen([binary("wmr-plant")] + common +
+                             ["--duration", "8", "--command-timeout-cycles", str(THRESHOLD),
+                              "--stats-file", str(tmp / "plant.json")], stderr=plant_log)
+    try:
+        time.sleep(3.0)
+        check(plant.poll() is None, "the plant ended before the controller was killed")
+        ctrl.send_signal(signal.SIGKILL)
+        ctrl.wait(5)
+        time.sleep(1.5)
+        ctrl2 = subprocess.Popen([binary("wmr-controller")] + common,
+                                 stderr=open(tmp / "controller2.log", "w"))
+        check(plant.wait(30) == 0, f"plant exit code {plant.returncode}")
+    finally:
+        for p in (plant, ctrl):
+            if p.poll() is None:
+                p.kill()
+    ctrl2.send_signal(signal.SIGTERM)
+    check(ctrl2.wait(10) == 0, "the restarted controller did not stop cleanly on SIGTERM")
+
+    stats = read_json(tmp / "plant.json")
+    events = stats["safe_state_events"]
+    enters = [e for e in events if e["event"] == "enter"]
+    resumes = [e for e in events if e["event"] == "resume"]
+    check(len(enters) >= 1, f"no safe-state entry: {events}")
+    first = enters[0]
+    lag = first["sample"] - first["last_fresh_command_sample"]
+    print(f"safe state at sample {first['sample']}, {lag} cycles after the last fresh command "
+          f"({first['reason']})")
+    check(lag <= THRESHOLD + 2, f"safe state {lag} cycles after the controller stopped answering")
+    check(len(resumes) >= 1 and resumes[0]["sample"] > first["sample"],
+          f"tracking did not resume: {events}")
+    log = (tmp / "plant.log").read_text()
+    check("safe state at sample" in log and "tracking resumes" in log,
+          "the plant did not report the safe state and the resumption in its log")
+    # The killed controller's liveliness loss was seen, and only one entry was needed.
+    check(stats["liveliness_lost"] >= 1, "liveliness loss of the killed controller not counted")
+    check(len(enters) == 1, f"more than one safe-state entry: {events}")
+
+
+if __name__ == "__main__":
+    main(test)
