@@ -5,8 +5,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "wmr/app/log.hpp"
@@ -83,6 +83,7 @@ class PlantNode {
                    WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
                  }),
         node_(factory_) {
+    loop_latency_ns_.reserve(steps_ + 1);
     const dds::QosVariant v =
         o.pacing == Pacing::kLockstep ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
     auto on_event = [](const dds::EndpointEvent& e) {
@@ -140,7 +141,13 @@ class PlantNode {
   bool DrainCommands() {
     bool got = false;
     msg::Command c;
-    while (command_.Take(c)) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (command_.Take(c, &info)) {
+      if (c.seq() + kStampRing > sim_.seq() && c.seq() <= sim_.seq() &&
+          loop_latency_ns_.size() < loop_latency_ns_.capacity()) {
+        loop_latency_ns_.push_back(info.reception_timestamp.to_ns() -
+                                   sensor_written_rt_ns_[c.seq() % kStampRing]);
+      }
       bool valid = false;
       model::Command cmd = codec::ToCommand(c, &valid);
       if (!valid || !model::IsFinite(cmd)) {
@@ -162,7 +169,16 @@ class PlantNode {
   }
 
   void PublishSensor() {
+    sensor_written_rt_ns_[sim_.seq() % kStampRing] = RealtimeNowNs();
     sensor_.Write(codec::ToSensorSample(sim_.Measure(), o_.robot_id, dds::MonotonicNowNs()));
+  }
+
+  // Fast DDS stamps a sample's reception with the realtime clock, so the loop latency
+  // (sensor written -> controller -> command received here) is measured on that clock.
+  static std::int64_t RealtimeNowNs() {
+    timespec ts{};
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
   }
 
   // Applies `cmd` over one period (or previews it on the last sample) and publishes the truth.
@@ -333,6 +349,20 @@ class PlantNode {
     health_.Write(h);
   }
 
+  // Percentiles of sensor written -> command received, in microseconds.
+  nlohmann::json LatencyJson() {
+    if (loop_latency_ns_.empty()) return nullptr;
+    std::vector<std::int64_t> v = loop_latency_ns_;
+    std::sort(v.begin(), v.end());
+    auto at = [&v](double q) {
+      return static_cast<double>(
+                 v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]) /
+             1e3;
+    };
+    return {{"samples", v.size()}, {"p50", at(0.5)}, {"p90", at(0.9)},
+            {"p99", at(0.99)},     {"max", at(1.0)}, {"min", at(0.0)}};
+  }
+
   int Finish(int rc) {
     PublishHealth(rc == kExitOk ? msg::STOPPING : msg::FAULT, counters_.exit_reason);
     WMR_LOG_INFO("%s after %llu cycles: %llu late commands, %llu safe-state entries",
@@ -358,6 +388,7 @@ class PlantNode {
           {"jitter_p50_us", static_cast<double>(st.lateness.p50.count()) / 1e3},
           {"jitter_p99_us", static_cast<double>(st.lateness.p99.count()) / 1e3},
           {"jitter_max_us", static_cast<double>(st.lateness.max_total.count()) / 1e3},
+          {"loop_latency_us", LatencyJson()},
           {"safe_state_events", counters_.safe_state_events},
           {"exit_code", rc},
           {"exit_reason", counters_.exit_reason}};
@@ -384,6 +415,10 @@ class PlantNode {
   bool have_command_{false};
   std::uint64_t command_seq_{0};
   model::Command command_value_;
+  static constexpr std::uint64_t kStampRing = 64;
+  std::int64_t sensor_written_rt_ns_[kStampRing]{};
+  std::vector<std::int64_t>
+      loop_latency_ns_;  // reserved for the whole run: no allocation in the loop
   int late_run_{0};
   std::optional<std::uint64_t> last_fresh_;  // the last sample whose command came on time
   bool safe_{false};
