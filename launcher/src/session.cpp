@@ -26,7 +26,9 @@ namespace {
 
 // What every wmr-plant / wmr-controller shares (their command-line contract, issue 3).
 std::vector<std::string> CommonArgs(const LaunchContext& c, const ComponentSpec& spec) {
-  std::vector<std::string> a{"--scenario", c.session.scenario.string()};
+  // Absolute: the command lines in the logs and summary.json stay valid from any folder.
+  std::vector<std::string> a{"--scenario",
+                             fs::absolute(c.session.scenario).lexically_normal().string()};
   for (const auto& s : spec.set) {
     a.push_back("--set");
     a.push_back(s);
@@ -41,8 +43,10 @@ std::vector<std::string> CommonArgs(const LaunchContext& c, const ComponentSpec&
 
 std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpec& spec) {
   std::vector<std::string> a = CommonArgs(c, spec);
+  // --min-truth-readers 1: the plant starts only once the launcher's wmr/ground_truth reader has
+  // matched, so no sample is written before anyone keeps it (the topic is VOLATILE).
   a.insert(a.end(), {"--duration", FormatDouble(c.duration_s), "--startup-timeout",
-                     FormatDouble(c.session.startup_timeout_s)});
+                     FormatDouble(c.session.startup_timeout_s), "--min-truth-readers", "1"});
   if (c.session.pacing == Pacing::kRealtime) {
     a.insert(a.end(),
              {"--command-timeout-cycles", std::to_string(c.session.command_timeout_cycles)});
@@ -141,6 +145,8 @@ const KindRow* FindKind(std::string_view component, std::string_view kind) noexc
 }
 
 Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
+  // Relative file names are taken as they are: LoadSession has made them relative to the file
+  // that names them.
   const std::string f = file.string();
   YAML::Node root = YAML::Clone(root_in);
   Session s;
@@ -152,9 +158,7 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
   MapReader top(root, f);
   s.name = top.String("name");
   s.description = top.String("description", "");
-  s.scenario = top.String("scenario");
-  if (s.scenario.is_relative()) s.scenario = file.parent_path() / s.scenario;
-  s.scenario = s.scenario.lexically_normal();
+  s.scenario = fs::path(top.String("scenario")).lexically_normal();
   std::error_code ec;
   if (!fs::is_regular_file(s.scenario, ec)) {
     top.Fail("scenario", "= '" + s.scenario.string() + "': no such file");
@@ -165,9 +169,7 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
   s.domain_id = static_cast<std::uint32_t>(Bounded(top, "domain_id", 0, 232));
   const std::string profiles = top.String("dds_profiles", "");
   if (!profiles.empty()) {
-    s.dds_profiles = fs::path(profiles);
-    if (s.dds_profiles.is_relative()) s.dds_profiles = file.parent_path() / s.dds_profiles;
-    s.dds_profiles = s.dds_profiles.lexically_normal();
+    s.dds_profiles = fs::path(profiles).lexically_normal();
     if (!fs::is_regular_file(s.dds_profiles, ec)) {
       top.Fail("dds_profiles", "= '" + s.dds_profiles.string() + "': no such file");
     }
@@ -202,7 +204,7 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
 }
 
 Session LoadSession(const fs::path& file) {
-  // scenario and dds_profiles of a base file are relative to that base file.
+  // scenario and dds_profiles are relative to the file that names them (a base file's to it).
   const YAML::Node root = config::LoadYamlWithBase(file.string(), {"scenario", "dds_profiles"});
   return ReadSession(root, file);
 }

@@ -91,6 +91,11 @@ TEST_F(SessionTest, DefaultsAndPathsRelativeToTheSessionFile) {
                         "name: min\nscenario: ../scenarios/s.yaml\npacing: lockstep\n"
                         "components: {plant: {kind: sim}, controller: {kind: none}}\n"));
   EXPECT_EQ(s.scenario, (dir_ / "scenarios" / "s.yaml").lexically_normal());
+  // The same through a relative name of the session file (as `wmr-hil run sessions/x.yaml`).
+  const fs::path relative = fs::relative(dir_ / "sessions" / "min.yaml");
+  ASSERT_TRUE(relative.is_relative());
+  const Session r = LoadSession(relative);
+  EXPECT_EQ(fs::weakly_canonical(r.scenario), fs::weakly_canonical(dir_ / "scenarios" / "s.yaml"));
   EXPECT_EQ(s.pacing, Pacing::kLockstep);
   EXPECT_EQ(s.robot_id, 1);
   EXPECT_EQ(s.domain_id, 0U);
@@ -185,6 +190,8 @@ TEST_F(SessionTest, KindTableBuildsTheContractsCommandLine) {
                                           "2.5",
                                           "--startup-timeout",
                                           "4",
+                                          "--min-truth-readers",
+                                          "1",
                                           "--command-timeout-cycles",
                                           "9",
                                           "--log-level",

@@ -49,6 +49,7 @@ struct Session {
 // Reads a session file (strict: unknown keys, a bad pacing, a scenario file that does not exist
 // are errors naming the file, the key and the value). A session may start with `base: FILE`.
 Session LoadSession(const std::filesystem::path& file);
+// The same from a tree loaded by config::LoadYamlWithBase(file, {"scenario", "dds_profiles"}).
 Session ReadSession(const YAML::Node& root, const std::filesystem::path& file);
 
 // The session as it will run (absolute paths, every default spelt out), loadable again by
