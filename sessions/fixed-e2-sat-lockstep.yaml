@@ -1,7 +1,7 @@
 # fixed-e2-sat (the e2-correcting fixed-torch law, controller/README.md) as separate wmr-plant
 # and wmr-controller processes over DDS, lockstep. Keys: launcher/README.md.
 name: fixed-e2-sat-lockstep
-description: Fixed torch, e2-correcting law s2 = e3dot + k3 e3 + k4 e2, sat; lockstep
+description: "Fixed torch, e2-correcting law s2 = e3dot + k3 e3 + k4 e2, sat; lockstep"
 scenario: ../scenarios/fixed-e2-sat.yaml
 pacing: lockstep
 robot_id: 1

@@ -1,7 +1,7 @@
 # paper-controllable-sat as separate wmr-plant and wmr-controller processes over DDS, lockstep (the plant waits for each command; compare samples.csv with wmr-sim's byte for byte).
 # Keys: launcher/README.md. Run: build/launcher/wmr-hil run sessions/paper-controllable-sat-lockstep.yaml --out out/sessions/paper-controllable-sat-lockstep
 name: paper-controllable-sat-lockstep
-description: Controllable torch (33), (37), (38), sat(s/0.1); lockstep
+description: "Controllable torch (33), (37), (38), sat(s/0.1); lockstep"
 scenario: ../scenarios/paper-controllable-sat.yaml
 pacing: lockstep
 robot_id: 1

@@ -1,7 +1,7 @@
 # paper-controllable-sgn as separate wmr-plant and wmr-controller processes over DDS, lockstep (the plant waits for each command; compare samples.csv with wmr-sim's byte for byte).
 # Keys: launcher/README.md. Run: build/launcher/wmr-hil run sessions/paper-controllable-sgn-lockstep.yaml --out out/sessions/paper-controllable-sgn-lockstep
 name: paper-controllable-sgn-lockstep
-description: Controllable torch, sgn: chattering at the 10 ms rate; lockstep
+description: "Controllable torch, sgn: chattering at the 10 ms rate; lockstep"
 scenario: ../scenarios/paper-controllable-sgn.yaml
 pacing: lockstep
 robot_id: 1

@@ -1,7 +1,7 @@
 # paper-controllable-sgn as separate wmr-plant and wmr-controller processes over DDS, real time (10 ms wall-clock cycles).
 # Keys: launcher/README.md. Run: build/launcher/wmr-hil run sessions/paper-controllable-sgn-realtime.yaml --out out/sessions/paper-controllable-sgn-realtime
 name: paper-controllable-sgn-realtime
-description: Controllable torch, sgn: chattering at the 10 ms rate; realtime
+description: "Controllable torch, sgn: chattering at the 10 ms rate; realtime"
 scenario: ../scenarios/paper-controllable-sgn.yaml
 pacing: realtime
 robot_id: 1

@@ -1,7 +1,7 @@
 # paper-fixed-sat as separate wmr-plant and wmr-controller processes over DDS, lockstep (the plant waits for each command; compare samples.csv with wmr-sim's byte for byte).
 # Keys: launcher/README.md. Run: build/launcher/wmr-hil run sessions/paper-fixed-sat-lockstep.yaml --out out/sessions/paper-fixed-sat-lockstep
 name: paper-fixed-sat-lockstep
-description: Fixed torch as printed (21), (29), sat: e2 does not converge; lockstep
+description: "Fixed torch as printed (21), (29), sat: e2 does not converge; lockstep"
 scenario: ../scenarios/paper-fixed-sat.yaml
 pacing: lockstep
 robot_id: 1

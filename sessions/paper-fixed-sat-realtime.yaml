@@ -1,7 +1,7 @@
 # paper-fixed-sat as separate wmr-plant and wmr-controller processes over DDS, real time (10 ms wall-clock cycles).
 # Keys: launcher/README.md. Run: build/launcher/wmr-hil run sessions/paper-fixed-sat-realtime.yaml --out out/sessions/paper-fixed-sat-realtime
 name: paper-fixed-sat-realtime
-description: Fixed torch as printed (21), (29), sat: e2 does not converge; realtime
+description: "Fixed torch as printed (21), (29), sat: e2 does not converge; realtime"
 scenario: ../scenarios/paper-fixed-sat.yaml
 pacing: realtime
 robot_id: 1

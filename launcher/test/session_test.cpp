@@ -205,5 +205,23 @@ TEST_F(SessionTest, KindTableBuildsTheContractsCommandLine) {
   EXPECT_EQ(FormatDouble(0.1), "0.1");
 }
 
+TEST(ShippedSessionsTest, EveryFileInSessionsLoads) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(WMR_SOURCE_DIR) / "sessions")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    const Session s = LoadSession(e.path());
+    EXPECT_EQ(s.name + ".yaml", e.path().filename().string());
+    EXPECT_TRUE(fs::is_regular_file(s.scenario));
+    EXPECT_EQ(s.plant.kind, "sim");
+    EXPECT_EQ(s.controller.kind, "sim");
+    EXPECT_EQ(s.pacing, e.path().string().find("realtime") != std::string::npos
+                            ? Pacing::kRealtime
+                            : Pacing::kLockstep);
+    ++n;
+  }
+  EXPECT_EQ(n, 7);
+}
+
 }  // namespace
 }  // namespace wmr::launcher
