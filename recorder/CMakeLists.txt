@@ -1,3 +1,76 @@
-# The recorder component: the MCAP file format library (pure, no DDS) and, later, the recorder
-# process that feeds it from DDS.
+# The recorder component: the MCAP file format library (pure, no DDS) and the recorder, export,
+# plot and replay tools that feed it from DDS and read it back. recorder/README.md.
 add_subdirectory(mcap)
+if(NOT WMR_BUILD_DDS)
+  return()
+endif()
+
+# The schema of every channel is the real IDL the types are compiled from, embedded at build time.
+set(wmr_recorder_idl ${PROJECT_SOURCE_DIR}/idl/wmr.idl)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${wmr_recorder_idl})
+file(READ ${wmr_recorder_idl} WMR_IDL_TEXT)
+configure_file(src/schema_idl.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/schema_idl.hpp @ONLY)
+
+# Pure: topic filters, the queue, seq gaps (no DDS, no IDL).
+add_library(wmr_recorder_core
+  include/wmr/recorder/bounded_queue.hpp
+  include/wmr/recorder/seq_tracker.hpp
+  include/wmr/recorder/topic_filter.hpp
+  src/seq_tracker.cpp
+  src/topic_filter.cpp)
+add_library(wmr::recorder_core ALIAS wmr_recorder_core)
+target_include_directories(wmr_recorder_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+find_package(Threads REQUIRED)
+target_link_libraries(wmr_recorder_core PUBLIC Threads::Threads PRIVATE wmr::build_options)
+
+# Translation between samples and recordings: CDR payloads, fields, reading files back, the
+# swap-mode comparison. Links the IDL types and the MCAP library; creates no participant.
+add_library(wmr_recorder_io
+  include/wmr/recorder/command_compare.hpp
+  include/wmr/recorder/messages.hpp
+  include/wmr/recorder/recording.hpp
+  src/command_compare.cpp
+  src/messages.cpp
+  src/recording.cpp)
+add_library(wmr::recorder_io ALIAS wmr_recorder_io)
+target_include_directories(wmr_recorder_io PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(wmr_recorder_io PUBLIC wmr::recorder_core wmr::mcap wmr::dds
+                      wmr::launcher_core nlohmann_json::nlohmann_json
+                      PRIVATE wmr::build_options)
+
+add_executable(wmr-record src/record_main.cpp)
+target_include_directories(wmr-record PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(wmr-record PRIVATE wmr::recorder_io wmr::app wmr::build_options)
+
+add_executable(wmr-export src/export_main.cpp)
+target_link_libraries(wmr-export PRIVATE wmr::recorder_io wmr::sim CLI11::CLI11
+                      wmr::build_options)
+
+add_executable(wmr-plot src/plot_main.cpp)
+target_link_libraries(wmr-plot PRIVATE wmr::recorder_io CLI11::CLI11 wmr::build_options)
+target_compile_definitions(wmr-plot PRIVATE
+  WMR_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/plot_samples.gp")
+
+add_executable(wmr-replay src/replay_main.cpp)
+target_link_libraries(wmr-replay PRIVATE wmr::recorder_io wmr::app wmr::build_options)
+
+if(BUILD_TESTING)
+  wmr_add_gtest(wmr_recorder_test LABEL unit
+    SOURCES test/recorder_test.cpp
+    LIBS wmr::recorder_io)
+
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  set(wmr_recorder_it_dir ${PROJECT_SOURCE_DIR}/tests/recorder)
+  # record_lockstep, export_matches_sim and swap_controller need a loss-free lockstep recording,
+  # which the shipped QoS does not guarantee on a loaded host (README, "Known limits"): not yet
+  # registered.
+  foreach(script IN ITEMS record_sigkill bad_input)
+    add_test(NAME it_recorder_${script}
+             COMMAND ${Python3_EXECUTABLE} ${wmr_recorder_it_dir}/${script}.py)
+    set_tests_properties(it_recorder_${script} PROPERTIES LABELS integration TIMEOUT 90
+                         ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  endforeach()
+  set_tests_properties(it_recorder_record_sigkill PROPERTIES FIXTURES_REQUIRED mcap_js)
+endif()

@@ -1,0 +1,84 @@
+#pragma once
+// A bounded multi-producer queue between the DDS listener threads and the recorder's writer
+// thread. A push onto a full queue is refused and counted (never silent, never blocking the
+// listener); Close() lets the consumer drain what is left and then stop.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+
+namespace wmr::recorder {
+
+template <class T>
+class BoundedQueue {
+ public:
+  explicit BoundedQueue(std::size_t capacity) : capacity_(capacity) {
+    if (capacity == 0) throw std::invalid_argument("BoundedQueue: capacity 0");
+  }
+  BoundedQueue(const BoundedQueue&) = delete;
+  BoundedQueue& operator=(const BoundedQueue&) = delete;
+
+  // False (and counted in overflows()) when the queue is full or closed. Never blocks for long.
+  bool TryPush(T item) {
+    {
+      std::lock_guard lock(mutex_);
+      if (closed_ || items_.size() >= capacity_) {
+        ++overflows_;
+        return false;
+      }
+      items_.push_back(std::move(item));
+      if (items_.size() > high_water_) high_water_ = items_.size();
+    }
+    cv_.notify_one();
+    return true;
+  }
+
+  // The oldest item, waiting up to `timeout`; empty on timeout, or when closed and drained.
+  std::optional<T> Pop(std::chrono::nanoseconds timeout) {
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, timeout, [this] { return closed_ || !items_.empty(); });
+    if (items_.empty()) return std::nullopt;
+    T item = std::move(items_.front());
+    items_.pop_front();
+    return item;
+  }
+
+  // Refuses further pushes and wakes the consumer.
+  void Close() {
+    {
+      std::lock_guard lock(mutex_);
+      closed_ = true;
+    }
+    cv_.notify_all();
+  }
+
+  bool closed_and_empty() const {
+    std::lock_guard lock(mutex_);
+    return closed_ && items_.empty();
+  }
+  std::uint64_t overflows() const {
+    std::lock_guard lock(mutex_);
+    return overflows_;
+  }
+  std::size_t high_water() const {
+    std::lock_guard lock(mutex_);
+    return high_water_;
+  }
+  std::size_t capacity() const noexcept { return capacity_; }
+
+ private:
+  const std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<T> items_;
+  bool closed_ = false;
+  std::uint64_t overflows_ = 0;
+  std::size_t high_water_ = 0;
+};
+
+}  // namespace wmr::recorder

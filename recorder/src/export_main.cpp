@@ -1,0 +1,129 @@
+// wmr-export: a recording's topic as CSV, or its sample table and summary as the session
+// launcher writes them (samples.csv, summary.json). See recorder/README.md.
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "wmr/metrics/samples.hpp"
+#include "wmr/metrics/summary.hpp"
+#include "wmr/recorder/recording.hpp"
+#include "wmr/sim/scenario.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+constexpr int kExitBadInput = 2;
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "wmr-export: read a wmr-record MCAP file back.\n"
+      "  wmr-export FILE.mcap --topic wmr/ground_truth --out FILE.csv   one topic as CSV\n"
+      "  wmr-export FILE.mcap --summary --out DIR [--scenario S]       samples.csv, summary.json\n"
+      "Exit codes: 0 done, 1 error, 2 unreadable, truncated or corrupted input (or bad "
+      "arguments)."};
+  std::string file;
+  std::string topic;
+  std::string out;
+  std::string scenario_path;
+  std::vector<std::string> overrides;
+  bool summary = false;
+  bool allow_incomplete = false;
+  std::uint16_t robot_id = 1;
+  app.add_option("FILE", file, "the MCAP recording")->required();
+  auto* topic_opt = app.add_option("--topic", topic, "export this topic as CSV");
+  auto* summary_opt =
+      app.add_flag("--summary", summary, "write DIR/samples.csv and DIR/summary.json");
+  topic_opt->excludes(summary_opt);
+  app.add_option("--out", out, "CSV file (--topic; default stdout) or folder (--summary)");
+  app.add_option("--scenario", scenario_path,
+                 "--summary: the scenario of the run, for the path's joints (SummaryOptionsFor)");
+  app.add_option("--set", overrides, "--summary: scenario overrides, as the run had them")
+      ->take_all();
+  app.add_option("--robot-id", robot_id, "--summary: the robot whose samples to join");
+  app.add_flag("--allow-incomplete", allow_incomplete,
+               "accept a file without footer (recorder killed): use its complete chunks");
+  try {
+    app.parse(argc, argv);
+    if (!summary && topic.empty()) throw CLI::RequiredError("--topic or --summary");
+    if (summary && out.empty()) throw CLI::RequiredError("--out (with --summary)");
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+
+  wmr::recorder::LoadedRecording rec;
+  try {
+    rec = wmr::recorder::LoadRecording(file, allow_incomplete);
+  } catch (const wmr::recorder::RecordingError& e) {
+    std::cerr << "wmr-export: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (!rec.recording.report.complete) {
+    std::cerr << "wmr-export: warning: " << file << " is incomplete ("
+              << rec.recording.report.problem << "); using its "
+              << rec.recording.report.complete_chunks << " complete chunks\n";
+  }
+
+  try {
+    if (!summary) {
+      if (out.empty()) {
+        wmr::recorder::WriteTopicCsv(rec, topic, std::cout);
+      } else {
+        std::ofstream csv(out);
+        if (!csv) throw std::runtime_error("cannot write " + out);
+        const std::size_t rows = wmr::recorder::WriteTopicCsv(rec, topic, csv);
+        if (!csv) throw std::runtime_error("cannot write " + out);
+        std::cerr << "wmr-export: " << rows << " rows of " << topic << " -> " << out << "\n";
+      }
+      return kExitOk;
+    }
+
+    wmr::metrics::SummaryOptions options;
+    nlohmann::json scenario_json = nullptr;
+    if (!scenario_path.empty()) {
+      const wmr::sim::Scenario s = wmr::sim::LoadScenario(scenario_path, overrides);
+      options = wmr::sim::SummaryOptionsFor(s.plant);
+      scenario_json = {{"name", s.name}, {"file", scenario_path}, {"overrides", overrides}};
+    }
+    const wmr::launcher::JoinResult join = wmr::recorder::JoinRecordedSamples(rec, robot_id);
+    nlohmann::json j = wmr::metrics::ToJson(wmr::metrics::Summarize(join.rows, options), options);
+    j["scenario"] = scenario_json;
+    j["runner"] = {
+        {"kind", "recording"}, {"file", file}, {"complete", rec.recording.report.complete}};
+    j["dds"] = {{"ground_truth_received", join.ground_truth_received},
+                {"ground_truth_missing", join.ground_truth_missing},
+                {"ground_truth_duplicates", join.ground_truth_duplicates},
+                {"controller_state_missing", join.controller_state_missing}};
+    const std::filesystem::path dir(out);
+    std::filesystem::create_directories(dir);
+    std::ofstream csv(dir / "samples.csv");
+    wmr::metrics::WriteCsv(csv, join.rows);
+    std::ofstream json(dir / "summary.json");
+    json << j.dump(2) << "\n";
+    if (!csv || !json) throw std::runtime_error("cannot write into " + out);
+    std::cerr << "wmr-export: " << join.rows.size() << " samples -> " << (dir / "samples.csv")
+              << ", " << (dir / "summary.json");
+    if (join.ground_truth_missing > 0 || join.controller_state_missing > 0) {
+      std::cerr << " (" << join.ground_truth_missing << " ground-truth and "
+                << join.controller_state_missing << " controller-state samples missing)";
+    }
+    std::cerr << "\n";
+    return kExitOk;
+  } catch (const wmr::recorder::RecordingError& e) {
+    std::cerr << "wmr-export: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "wmr-export: " << e.what() << "\n";
+    return kExitError;
+  }
+}

@@ -1,0 +1,124 @@
+// wmr-plot: the paper's figures (tools/plot/plot_samples.gp, gnuplot, PNG) from a recording or a
+// samples.csv. See recorder/README.md.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "wmr/metrics/samples.hpp"
+#include "wmr/recorder/recording.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+constexpr int kExitBadInput = 2;
+
+// The script: next to the executable (installed or copied), else in the source tree this was
+// built from.
+std::filesystem::path FindScript(const char* argv0) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path dir =
+      ec ? std::filesystem::path(argv0).parent_path() : self.parent_path();
+  for (const auto& p : {dir / "plot_samples.gp", dir / "../share/wmr_hil/plot/plot_samples.gp",
+                        std::filesystem::path(WMR_PLOT_SCRIPT)}) {
+    if (std::filesystem::is_regular_file(p, ec)) return p;
+  }
+  throw std::runtime_error("plot_samples.gp not found next to " + dir.string() + " nor at " +
+                           WMR_PLOT_SCRIPT);
+}
+
+int RunGnuplot(const std::filesystem::path& script, const std::filesystem::path& dir,
+               const std::string& title) {
+  // Quotes in the names would end gnuplot's string literals.
+  for (const std::string& s : {dir.string(), title}) {
+    if (s.find('\'') != std::string::npos) {
+      throw std::runtime_error("a folder or title with ' cannot be passed to gnuplot: " + s);
+    }
+  }
+  const std::string expr = "dir='" + dir.string() + "'; title='" + title + "'";
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    execlp("gnuplot", "gnuplot", "-e", expr.c_str(), script.c_str(), static_cast<char*>(nullptr));
+    std::perror("wmr-plot: cannot run gnuplot");
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "wmr-plot: write the sample table of a recording (or copy a samples.csv) into DIR and draw\n"
+      "the paper's figures there with gnuplot (tools/plot/plot_samples.gp, PNG).\n"
+      "Exit codes: 0 done, 1 error (gnuplot failed), 2 unreadable input."};
+  std::string input;
+  std::string out;
+  std::string title;
+  std::uint16_t robot_id = 1;
+  bool allow_incomplete = false;
+  app.add_option("INPUT", input, "FILE.mcap or samples.csv")->required();
+  app.add_option("--out", out, "output folder (created if missing)")->required();
+  app.add_option("--title", title, "figure title (default: the input's name)");
+  app.add_option("--robot-id", robot_id, "the robot whose samples to plot (MCAP input)");
+  app.add_flag("--allow-incomplete", allow_incomplete, "accept a recording without footer");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  const std::filesystem::path dir(out);
+  std::filesystem::create_directories(dir);
+  std::vector<wmr::metrics::SampleRow> rows;
+  try {
+    if (std::filesystem::path(input).extension() == ".csv") {
+      std::ifstream in(input);
+      if (!in) throw wmr::recorder::RecordingError(input + ": cannot read");
+      try {
+        rows = wmr::metrics::ReadCsv(in);
+      } catch (const std::runtime_error& e) {
+        throw wmr::recorder::RecordingError(input + ": not a samples.csv: " + e.what());
+      }
+    } else {
+      rows = wmr::recorder::JoinRecordedSamples(
+                 wmr::recorder::LoadRecording(input, allow_incomplete), robot_id)
+                 .rows;
+    }
+  } catch (const wmr::recorder::RecordingError& e) {
+    std::cerr << "wmr-plot: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  {
+    std::ofstream csv(dir / "samples.csv");
+    wmr::metrics::WriteCsv(csv, rows);
+    if (!csv) throw std::runtime_error("cannot write " + (dir / "samples.csv").string());
+  }
+  const std::filesystem::path script = FindScript(argv[0]);
+  const int rc =
+      RunGnuplot(script, dir, title.empty() ? std::filesystem::path(input).stem().string() : title);
+  if (rc != 0) {
+    std::cerr << "wmr-plot: gnuplot " << script << " failed (exit " << rc << ")\n";
+    return kExitError;
+  }
+  std::cerr << "wmr-plot: " << rows.size() << " samples; figures in " << dir << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "wmr-plot: " << e.what() << "\n";
+    return kExitError;
+  }
+}

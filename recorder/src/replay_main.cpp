@@ -1,0 +1,389 @@
+// wmr-replay: republishes a recording on DDS with its original timing, or (--swap-controller)
+// feeds its sensor samples to a live controller in lockstep and compares the commands it sends
+// with the recorded ones. See recorder/README.md.
+
+#include <poll.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "wmr/app/log.hpp"
+#include "wmr/app/stop_signal.hpp"
+#include "wmr/dds/node.hpp"
+#include "wmr/recorder/command_compare.hpp"
+#include "wmr/recorder/recording.hpp"
+#include "wmr/recorder/topic_filter.hpp"
+
+namespace wmr::recorder {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::duration;
+using std::chrono::milliseconds;
+using std::chrono::nanoseconds;
+
+constexpr int kExitOk = 0;
+constexpr int kExitDivergent = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitError = 3;
+
+struct ReplayOptions {
+  std::string file;
+  std::uint32_t domain = 0;
+  std::string profiles;
+  std::string pacing = "lockstep";
+  double rate = 1.0;
+  bool loop = false;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  std::vector<std::string> topics;
+  std::vector<std::string> exclude;
+  bool paused = false;
+  int wait_readers = 0;
+  double startup_timeout_s = 10.0;
+  bool allow_incomplete = false;
+  bool swap_controller = false;
+  std::string report;
+  double reply_timeout_s = 2.0;
+  std::uint16_t robot_id = 1;
+};
+
+class Publisher {
+ public:
+  virtual ~Publisher() = default;
+  virtual bool Publish(std::span<const std::byte> payload) = 0;
+  virtual std::int32_t matched() const = 0;
+};
+
+template <class T>
+class TypedPublisher final : public Publisher {
+ public:
+  TypedPublisher(dds::Node& node, dds::QosVariant v) : writer_(node.CreateWriter<T>(v)) {}
+  bool Publish(std::span<const std::byte> payload) override {
+    return DeserializeCdr(payload, sample_) && writer_.Write(sample_);
+  }
+  std::int32_t matched() const override { return writer_.status().matched(); }
+
+ private:
+  dds::Writer<T> writer_;
+  T sample_;
+};
+
+std::unique_ptr<Publisher> MakePublisher(MessageType type, dds::Node& node, dds::QosVariant v) {
+  switch (type) {
+    case MessageType::kSensorSample:
+      return std::make_unique<TypedPublisher<msg::SensorSample>>(node, v);
+    case MessageType::kCommand:
+      return std::make_unique<TypedPublisher<msg::Command>>(node, v);
+    case MessageType::kGroundTruth:
+      return std::make_unique<TypedPublisher<msg::GroundTruth>>(node, v);
+    case MessageType::kControllerState:
+      return std::make_unique<TypedPublisher<msg::ControllerState>>(node, v);
+    case MessageType::kHealth:
+      return std::make_unique<TypedPublisher<msg::Health>>(node, dds::QosVariant::kDefault);
+  }
+  return nullptr;
+}
+
+// Waits for Enter on stdin or SIGUSR1 (blocked in main, taken here with sigtimedwait).
+void WaitWhilePaused(app::StopSignal& stop) {
+  std::fprintf(stderr, "wmr-replay: paused: press Enter or send SIGUSR1 (kill -USR1 %d)\n",
+               static_cast<int>(getpid()));
+  sigset_t usr1;
+  sigemptyset(&usr1);
+  sigaddset(&usr1, SIGUSR1);
+  const timespec zero{};
+  bool stdin_open = true;
+  while (!stop.requested()) {
+    if (sigtimedwait(&usr1, nullptr, &zero) == SIGUSR1) return;
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    if (stdin_open && poll(&p, 1, 100) > 0) {
+      char buf[256];
+      const ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
+      if (n > 0 && std::find(buf, buf + n, '\n') != buf + n) return;
+      if (n <= 0) stdin_open = false;  // EOF: only SIGUSR1 can resume now
+    } else if (!stdin_open) {
+      stop.WaitFor(milliseconds(100));
+    }
+  }
+}
+
+dds::ParticipantOptions ParticipantOptionsOf(const ReplayOptions& o) {
+  dds::ParticipantOptions po;
+  po.profiles_file = o.profiles;
+  po.domain_id = o.domain;
+  return po;
+}
+
+void LogLine(std::string_view line) {
+  WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
+}
+
+int Replay(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& stop) {
+  const TopicFilter filter(o.topics, o.exclude);
+  dds::ParticipantFactory factory(ParticipantOptionsOf(o), LogLine);
+  dds::Node node(factory);
+  const dds::QosVariant v =
+      o.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
+
+  std::map<std::uint16_t, std::unique_ptr<Publisher>> publishers;
+  for (const auto& c : rec.recording.channels) {
+    const auto type = rec.TypeOf(c.id);
+    if (!type || !filter.Accepts(c.topic)) continue;
+    publishers[c.id] = MakePublisher(*type, node, v);
+  }
+  if (publishers.empty()) {
+    std::cerr << "wmr-replay: no recorded topic passes --topics/--exclude\n";
+    return kExitBadInput;
+  }
+  const auto& all = rec.recording.messages;
+  if (all.empty()) {
+    std::cerr << "wmr-replay: the recording holds no message\n";
+    return kExitBadInput;
+  }
+  mcap::Timestamp first = all.front().log_time;
+  for (const auto& m : all) first = std::min(first, m.log_time);
+  const auto start_ns = static_cast<mcap::Timestamp>(o.start_s * 1e9);
+  const auto window_ns = static_cast<mcap::Timestamp>(o.duration_s * 1e9);
+  std::vector<const mcap::Message*> selected;
+  for (const auto& m : all) {
+    if (!publishers.contains(m.channel_id)) continue;
+    const mcap::Timestamp rel = m.log_time - first;
+    if (rel < start_ns || (window_ns > 0 && rel >= start_ns + window_ns)) continue;
+    selected.push_back(&m);
+  }
+  std::stable_sort(selected.begin(), selected.end(),
+                   [](const auto* a, const auto* b) { return a->log_time < b->log_time; });
+  if (selected.empty()) {
+    std::cerr << "wmr-replay: no message in the selected window\n";
+    return kExitBadInput;
+  }
+
+  if (o.wait_readers > 0) {
+    const bool ok = dds::WaitUntil(
+        [&] {
+          return stop.requested() ||
+                 std::all_of(publishers.begin(), publishers.end(),
+                             [&](const auto& p) { return p.second->matched() >= o.wait_readers; });
+        },
+        milliseconds(static_cast<std::int64_t>(o.startup_timeout_s * 1e3)));
+    if (!ok) WMR_LOG_WARN("not every topic has %d readers; replaying anyway", o.wait_readers);
+  }
+  if (o.paused) WaitWhilePaused(stop);
+
+  const mcap::Timestamp base = selected.front()->log_time;
+  const double span_s = static_cast<double>(selected.back()->log_time - base) * 1e-9;
+  std::uint64_t published = 0;
+  std::uint64_t failed = 0;
+  do {
+    const auto wall0 = Clock::now();
+    auto next_progress = wall0;
+    for (const mcap::Message* m : selected) {
+      if (stop.requested()) break;
+      const double rel_s = static_cast<double>(m->log_time - base) * 1e-9;
+      if (o.rate > 0) {
+        const auto due =
+            wall0 + std::chrono::duration_cast<nanoseconds>(duration<double>(rel_s / o.rate));
+        while (!stop.requested() && Clock::now() < due) {
+          std::this_thread::sleep_until(std::min(due, Clock::now() + milliseconds(100)));
+        }
+      }
+      if (publishers[m->channel_id]->Publish(m->data)) {
+        ++published;
+      } else {
+        ++failed;
+      }
+      if (Clock::now() >= next_progress) {
+        std::fprintf(stderr, "wmr-replay: %.1f / %.1f s, %llu messages\n", rel_s, span_s,
+                     static_cast<unsigned long long>(published));
+        next_progress += std::chrono::seconds(1);
+      }
+    }
+  } while (o.loop && !stop.requested());
+  std::fprintf(stderr, "wmr-replay: done: %llu messages published, %llu failed\n",
+               static_cast<unsigned long long>(published), static_cast<unsigned long long>(failed));
+  return failed == 0 ? kExitOk : kExitError;
+}
+
+int SwapController(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& stop) {
+  std::vector<msg::SensorSample> sensors;
+  std::map<std::uint64_t, msg::Command> recorded;
+  if (rec.FindChannel(msg::kSensorTopic) == nullptr ||
+      rec.FindChannel(msg::kCommandTopic) == nullptr) {
+    std::cerr << "wmr-replay: --swap-controller needs wmr/sensor and wmr/command in " << o.file
+              << "\n";
+    return kExitBadInput;
+  }
+  for (auto& s : DecodeTopic<msg::SensorSample>(rec, msg::kSensorTopic)) {
+    if (s.robot_id() == o.robot_id) sensors.push_back(std::move(s));
+  }
+  for (auto& c : DecodeTopic<msg::Command>(rec, msg::kCommandTopic)) {
+    if (c.robot_id() == o.robot_id) recorded.try_emplace(c.seq(), std::move(c));
+  }
+  std::stable_sort(sensors.begin(), sensors.end(),
+                   [](const auto& a, const auto& b) { return a.seq() < b.seq(); });
+  if (sensors.empty()) {
+    std::cerr << "wmr-replay: no wmr/sensor sample of robot " << o.robot_id << "\n";
+    return kExitBadInput;
+  }
+
+  dds::ParticipantFactory factory(ParticipantOptionsOf(o), LogLine);
+  dds::Node node(factory);
+  const dds::QosVariant v =
+      o.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
+  dds::Writer<msg::SensorSample> sensor = node.CreateWriter<msg::SensorSample>(v);
+  dds::Reader<msg::Command> command = node.CreateReader<msg::Command>(v);
+  const bool matched = dds::WaitUntil(
+      [&] {
+        return stop.requested() ||
+               (sensor.status().matched() >= 1 && command.status().matched() >= 1);
+      },
+      milliseconds(static_cast<std::int64_t>(o.startup_timeout_s * 1e3)));
+  if (!matched || stop.requested()) {
+    std::cerr << "wmr-replay: no controller on domain " << o.domain << " after "
+              << o.startup_timeout_s << " s (wmr/sensor readers " << sensor.status().matched()
+              << ", wmr/command writers " << command.status().matched() << ")\n";
+    return kExitError;
+  }
+  if (o.paused) WaitWhilePaused(stop);
+
+  std::map<std::uint64_t, msg::Command> live;
+  const auto reply_timeout =
+      std::chrono::duration_cast<nanoseconds>(duration<double>(o.reply_timeout_s));
+  const auto t0 = Clock::now();
+  auto next_progress = t0 + std::chrono::seconds(1);
+  std::uint64_t timeouts = 0;
+  msg::Command c;
+  for (const msg::SensorSample& s : sensors) {
+    if (stop.requested()) break;
+    sensor.Write(s);
+    const auto deadline = Clock::now() + reply_timeout;
+    while (!live.contains(s.seq())) {
+      const auto now = Clock::now();
+      if (now > deadline || stop.requested()) break;
+      command.WaitForData(std::min<nanoseconds>(deadline - now, milliseconds(50)));
+      while (command.Take(c)) {
+        if (c.robot_id() == o.robot_id) live.try_emplace(c.seq(), c);
+      }
+    }
+    if (!live.contains(s.seq())) ++timeouts;
+    if (Clock::now() >= next_progress) {
+      std::fprintf(stderr, "wmr-replay: swap: sample %llu of %zu\n",
+                   static_cast<unsigned long long>(s.seq()), sensors.size());
+      next_progress += std::chrono::seconds(1);
+    }
+  }
+  // Only the seqs fed are compared (an interrupted run compares what it got through).
+  std::map<std::uint64_t, msg::Command> expected;
+  for (const msg::SensorSample& s : sensors) {
+    if (const auto it = recorded.find(s.seq()); it != recorded.end()) expected.insert(*it);
+  }
+  const CommandComparison cmp = CompareCommands(expected, live);
+  nlohmann::json j = ToJson(cmp);
+  j["recording"] = o.file;
+  j["sensor_samples_fed"] = sensors.size();
+  j["reply_timeouts"] = timeouts;
+  j["wall_time_s"] = duration<double>(Clock::now() - t0).count();
+  j["interrupted"] = stop.requested();
+
+  std::printf(
+      "swap-controller: %s: %llu commands compared, %llu unanswered, %llu live without "
+      "a recorded one\n",
+      cmp.identical() ? "IDENTICAL" : "DIVERGENT", static_cast<unsigned long long>(cmp.compared),
+      static_cast<unsigned long long>(cmp.missing_live),
+      static_cast<unsigned long long>(cmp.missing_recorded));
+  if (cmp.first_divergent_seq) {
+    std::printf("  first divergent seq: %llu\n",
+                static_cast<unsigned long long>(*cmp.first_divergent_seq));
+  }
+  std::printf("  %-16s %14s %14s %10s %12s\n", "field", "max |diff|", "rms diff", "differing",
+              "first seq");
+  for (const auto& f : cmp.fields) {
+    std::printf("  %-16s %14.6g %14.6g %10llu %12s\n", f.field.c_str(), f.max_abs, f.rms,
+                static_cast<unsigned long long>(f.differing),
+                f.first_divergent_seq ? std::to_string(*f.first_divergent_seq).c_str() : "-");
+  }
+  if (!o.report.empty()) {
+    std::ofstream out(o.report);
+    out << j.dump(2) << "\n";
+    if (!out) {
+      std::cerr << "wmr-replay: cannot write " << o.report << "\n";
+      return kExitError;
+    }
+  }
+  return cmp.identical() && !stop.requested() ? kExitOk : kExitDivergent;
+}
+
+}  // namespace
+}  // namespace wmr::recorder
+
+int main(int argc, char** argv) {
+  using namespace wmr;
+  // SIGUSR1 (resume from --paused) is taken with sigtimedwait: block it before any thread starts.
+  sigset_t usr1;
+  sigemptyset(&usr1);
+  sigaddset(&usr1, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &usr1, nullptr);
+  app::StopSignal stop;  // blocks SIGINT/SIGTERM before any DDS thread exists
+  CLI::App cli{
+      "wmr-replay: republish a wmr-record MCAP file on DDS with its original timing, or\n"
+      "(--swap-controller) feed its wmr/sensor samples to a live wmr-controller in lockstep and\n"
+      "compare the commands it answers with the recorded wmr/command.\n"
+      "Exit codes: 0 done / identical, 1 divergent, 2 bad input, 3 error (no controller)."};
+  recorder::ReplayOptions o;
+  std::string log_level = "info";
+  cli.add_option("FILE", o.file, "the MCAP recording")->required();
+  cli.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  cli.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (default: loopback)");
+  cli.add_option("--pacing", o.pacing, "QoS profiles to publish with")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  cli.add_option("--rate", o.rate, "speed factor; 0 = as fast as possible")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_flag("--loop", o.loop, "start over at the end until stopped");
+  cli.add_option("--start", o.start_s, "skip the first S seconds of the recording")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--duration", o.duration_s, "replay only S seconds")->check(CLI::PositiveNumber);
+  cli.add_option("--topics", o.topics, "topics to replay (patterns with *)")->delimiter(',');
+  cli.add_option("--exclude", o.exclude, "topics not to replay")->delimiter(',');
+  cli.add_flag("--paused", o.paused, "wait for Enter or SIGUSR1 before starting");
+  cli.add_option("--wait-readers", o.wait_readers,
+                 "wait (up to --startup-timeout) for this many readers on every topic");
+  cli.add_option("--startup-timeout", o.startup_timeout_s, "seconds to wait for peers")
+      ->check(CLI::PositiveNumber);
+  cli.add_flag("--allow-incomplete", o.allow_incomplete, "accept a recording without footer");
+  cli.add_flag("--swap-controller", o.swap_controller,
+               "lockstep comparison against a live controller (see --report)");
+  cli.add_option("--report", o.report, "swap mode: write the comparison here as JSON");
+  cli.add_option("--reply-timeout", o.reply_timeout_s,
+                 "swap mode: seconds to wait for the command answering one sample")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--robot-id", o.robot_id, "swap mode: the robot whose samples to feed");
+  cli.add_option("--log-level", log_level, "debug, info, warn or error")
+      ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? 0 : recorder::kExitBadInput;
+  }
+  app::InitLog("wmr-replay", app::ParseLogLevel(log_level));
+  try {
+    const recorder::LoadedRecording rec = recorder::LoadRecording(o.file, o.allow_incomplete);
+    return o.swap_controller ? recorder::SwapController(o, rec, stop)
+                             : recorder::Replay(o, rec, stop);
+  } catch (const recorder::RecordingError& e) {
+    std::cerr << "wmr-replay: " << e.what() << "\n";
+    return recorder::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "wmr-replay: " << e.what() << "\n";
+    return recorder::kExitError;
+  }
+}

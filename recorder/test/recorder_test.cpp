@@ -1,0 +1,198 @@
+// The recorder's pure parts: topic patterns, the bounded queue, seq gaps, CDR round trips and
+// field tables, and the swap-mode comparison.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "wmr/recorder/bounded_queue.hpp"
+#include "wmr/recorder/command_compare.hpp"
+#include "wmr/recorder/messages.hpp"
+#include "wmr/recorder/seq_tracker.hpp"
+#include "wmr/recorder/topic_filter.hpp"
+
+namespace wmr::recorder {
+namespace {
+
+TEST(GlobMatch, StarsAndLiterals) {
+  EXPECT_TRUE(GlobMatch("wmr/sensor", "wmr/sensor"));
+  EXPECT_FALSE(GlobMatch("wmr/sensor", "wmr/sensors"));
+  EXPECT_TRUE(GlobMatch("*", ""));
+  EXPECT_TRUE(GlobMatch("*", "wmr/health"));
+  EXPECT_TRUE(GlobMatch("wmr/*", "wmr/ground_truth"));
+  EXPECT_TRUE(GlobMatch("*state", "wmr/controller_state"));
+  EXPECT_FALSE(GlobMatch("*state", "wmr/controller_states"));
+  EXPECT_TRUE(GlobMatch("wmr/*_*", "wmr/ground_truth"));
+  EXPECT_FALSE(GlobMatch("wmr/*_*", "wmr/sensor"));
+  EXPECT_TRUE(GlobMatch("**a*", "banana"));
+  EXPECT_FALSE(GlobMatch("", "x"));
+  EXPECT_TRUE(GlobMatch("", ""));
+}
+
+TEST(TopicFilter, AllowThenExclude) {
+  EXPECT_TRUE(TopicFilter().Accepts("wmr/sensor"));
+  const TopicFilter f({"wmr/*"}, {"wmr/health", "*command"});
+  EXPECT_TRUE(f.Accepts("wmr/sensor"));
+  EXPECT_FALSE(f.Accepts("wmr/health"));
+  EXPECT_FALSE(f.Accepts("wmr/command"));
+  EXPECT_FALSE(f.Accepts("other/sensor"));
+  const TopicFilter only_exclude({}, {"wmr/health"});
+  EXPECT_TRUE(only_exclude.Accepts("wmr/ground_truth"));
+  EXPECT_FALSE(only_exclude.Accepts("wmr/health"));
+}
+
+TEST(BoundedQueue, FullQueueCountsOverflows) {
+  BoundedQueue<int> q(2);
+  EXPECT_TRUE(q.TryPush(1));
+  EXPECT_TRUE(q.TryPush(2));
+  EXPECT_FALSE(q.TryPush(3));
+  EXPECT_EQ(q.overflows(), 1u);
+  EXPECT_EQ(q.high_water(), 2u);
+  EXPECT_EQ(q.Pop(std::chrono::milliseconds(0)), 1);
+  EXPECT_TRUE(q.TryPush(4));
+  q.Close();
+  EXPECT_FALSE(q.TryPush(5));  // refused after Close, and counted
+  EXPECT_EQ(q.overflows(), 2u);
+  EXPECT_EQ(q.Pop(std::chrono::milliseconds(0)), 2);
+  EXPECT_EQ(q.Pop(std::chrono::milliseconds(0)), 4);
+  EXPECT_FALSE(q.Pop(std::chrono::milliseconds(10)).has_value());
+  EXPECT_TRUE(q.closed_and_empty());
+  EXPECT_THROW(BoundedQueue<int>(0), std::invalid_argument);
+}
+
+TEST(BoundedQueue, ProducersAndConsumerAccountForEveryItem) {
+  BoundedQueue<int> q(64);
+  constexpr int kPerProducer = 20000;
+  std::vector<std::thread> producers;
+  for (int p = 0; p < 3; ++p) {
+    producers.emplace_back([&q] {
+      for (int i = 0; i < kPerProducer; ++i) q.TryPush(i);
+    });
+  }
+  std::uint64_t popped = 0;
+  std::thread consumer([&] {
+    while (true) {
+      if (q.Pop(std::chrono::milliseconds(10))) {
+        ++popped;
+      } else if (q.closed_and_empty()) {
+        break;
+      }
+    }
+  });
+  for (auto& t : producers) t.join();
+  q.Close();
+  consumer.join();
+  EXPECT_EQ(popped + q.overflows(), 3u * kPerProducer);
+}
+
+TEST(SeqTracker, GapsPerRobot) {
+  SeqTracker t;
+  t.Add(1, 5);  // joined late: not a gap
+  t.Add(1, 6);
+  t.Add(1, 9);  // 7, 8 missing
+  t.Add(2, 0);
+  t.Add(2, 1);
+  t.Add(1, 9);  // duplicate
+  t.Add(1, 3);  // backwards
+  EXPECT_EQ(t.counts().received, 7u);
+  EXPECT_EQ(t.counts().gaps, 2u);
+  EXPECT_EQ(t.counts().backwards, 2u);
+}
+
+msg::GroundTruth SomeTruth() {
+  msg::GroundTruth g;
+  g.robot_id(3);
+  g.seq(42);
+  g.t_s(0.42);
+  g.x_m(0.1 + 0.2);
+  g.phi_rad(-1e-300);
+  g.safe_state(true);
+  g.command_seq(41);
+  return g;
+}
+
+TEST(Cdr, RoundTripWithEncapsulationHeader) {
+  const msg::GroundTruth g = SomeTruth();
+  const std::vector<std::byte> bytes = SerializeCdr(g);
+  ASSERT_GE(bytes.size(), 4u);
+  // CDR_LE encapsulation: 0x00 0x01, options 0x00 0x00.
+  EXPECT_EQ(bytes[0], std::byte{0x00});
+  EXPECT_EQ(bytes[1], std::byte{0x01});
+  msg::GroundTruth back;
+  ASSERT_TRUE(DeserializeCdr(bytes, back));
+  EXPECT_TRUE(back == g);
+  EXPECT_EQ(SerializeCdr(back), bytes);
+}
+
+TEST(Cdr, MalformedPayloadsAreRefusedNotThrown) {
+  const std::vector<std::byte> bytes = SerializeCdr(SomeTruth());
+  msg::GroundTruth out;
+  EXPECT_FALSE(DeserializeCdr(std::span(bytes).first(2), out));
+  EXPECT_FALSE(DeserializeCdr(std::span(bytes).first(bytes.size() / 2), out));
+  msg::Health h;
+  h.process("wmr-plant");
+  h.message("x");
+  std::vector<std::byte> hb = SerializeCdr(h);
+  // Corrupt the length of the process string (after robot_id + padding) to something huge.
+  for (std::size_t i = 8; i < 12 && i < hb.size(); ++i) hb[i] = std::byte{0x7f};
+  msg::Health hout;
+  EXPECT_FALSE(DeserializeCdr(hb, hout));
+}
+
+TEST(Csv, HeaderIsTheFieldsAndRowsReadBack) {
+  EXPECT_EQ(CsvHeaderOf<msg::ControllerState>(),
+            "robot_id,seq,t_s,stamp_ns,s1,s2,u1,u2,e1_dot,e3_dot,saturated");
+  const std::string row = CsvRowOf(SomeTruth());
+  EXPECT_EQ(row.rfind("3,42,0.42,0,0.30000000000000004,0,-1e-300,", 0), 0u) << row;
+  msg::Health h;
+  h.message("a,\"b\"");
+  EXPECT_NE(CsvRowOf(h).find("\"a,\"\"b\"\"\""), std::string::npos);
+}
+
+msg::Command SomeCommand(std::uint64_t seq, double tau) {
+  msg::Command c;
+  c.robot_id(1);
+  c.seq(seq);
+  c.stamp_ns(static_cast<std::int64_t>(seq) * 7);
+  c.tau_rw_nm(tau);
+  c.tau_lw_nm(-tau);
+  return c;
+}
+
+TEST(CompareCommands, IdenticalIgnoresStamps) {
+  std::map<std::uint64_t, msg::Command> rec, live;
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    rec[k] = SomeCommand(k, 0.1 * static_cast<double>(k));
+    live[k] = SomeCommand(k, 0.1 * static_cast<double>(k));
+    live[k].stamp_ns(12345);
+  }
+  const CommandComparison c = CompareCommands(rec, live);
+  EXPECT_TRUE(c.identical());
+  EXPECT_EQ(c.compared, 5u);
+  EXPECT_EQ(c.fields.size(), 7u);
+}
+
+TEST(CompareCommands, FirstDivergenceMaxAndRms) {
+  std::map<std::uint64_t, msg::Command> rec, live;
+  for (std::uint64_t k = 0; k < 4; ++k) {
+    rec[k] = SomeCommand(k, 1.0);
+    live[k] = SomeCommand(k, k >= 2 ? 1.5 : 1.0);
+  }
+  live.erase(3);
+  const CommandComparison c = CompareCommands(rec, live);
+  EXPECT_FALSE(c.identical());
+  EXPECT_EQ(c.first_divergent_seq, 2u);
+  EXPECT_EQ(c.missing_live, 1u);
+  EXPECT_EQ(c.compared, 3u);
+  const FieldDifference& tau = c.fields[1];
+  EXPECT_EQ(tau.field, "tau_rw_nm");
+  EXPECT_DOUBLE_EQ(tau.max_abs, 0.5);
+  EXPECT_DOUBLE_EQ(tau.rms, std::sqrt(0.25 / 3.0));
+  EXPECT_EQ(tau.first_divergent_seq, 2u);
+  EXPECT_EQ(c.fields[0].field, "mode");
+  EXPECT_EQ(c.fields[0].differing, 0u);
+  EXPECT_EQ(ToJson(c)["first_divergent_seq"], 2);
+}
+
+}  // namespace
+}  // namespace wmr::recorder

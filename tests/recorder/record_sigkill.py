@@ -1,0 +1,60 @@
+"""SIGKILL of wmr-record in the middle of a real-time session: the file reads (with the
+independent reader too) up to its last complete chunk, says complete: false, and the chunks
+closed by the recorder's 1 s timer hold everything but about the last second."""
+import signal
+import time
+
+import subprocess
+
+from rectest import (SCENARIO, binary, check, csv_rows, main, run, start_controller,
+                     start_recorder, verify_js)
+
+DOMAIN = 151
+KILL_AFTER_S = 5.0
+
+
+def test(tmp):
+    out = tmp / "killed.mcap"
+    rec = start_recorder(tmp, DOMAIN, out, "realtime")
+    ctrl = start_controller(tmp, DOMAIN, "realtime", ["--min-state-readers", "1"])
+    plant = subprocess.Popen([binary("wmr-plant"), "--scenario", SCENARIO, "--domain",
+                              str(DOMAIN), "--pacing", "realtime", "--duration", "10",
+                              "--min-truth-readers", "1"], stderr=open(tmp / "plant.log", "w"))
+    try:
+        time.sleep(KILL_AFTER_S)
+        check(plant.poll() is None, "the plant ended before the recorder was killed")
+        killed_ns = time.time_ns()  # CLOCK_REALTIME, the clock of the messages' log_time
+        rec.send_signal(signal.SIGKILL)
+        rec.wait(5)
+        check(plant.wait(20) == 0, f"plant exit {plant.returncode}")
+    finally:
+        for p in (plant, rec, ctrl):
+            if p.poll() is None:
+                p.kill()
+                p.wait(5)
+    js = verify_js(out)
+    print("verify.mjs:", js)
+    check(js["complete"] is False, "a killed recording claims to be complete")
+    check(js["schemas"] == 5 and js["channels"] == 5, f"schemas/channels: {js}")
+
+    r = run([binary("wmr-export"), str(out), "--topic", "wmr/ground_truth"], 30)
+    check(r.returncode == 2 and "incomplete" in r.stderr,
+          f"export of a killed file without --allow-incomplete: exit {r.returncode} {r.stderr}")
+    csv = tmp / "gt.csv"
+    r = run([binary("wmr-export"), str(out), "--topic", "wmr/ground_truth", "--out", str(csv),
+             "--allow-incomplete"], 30)
+    check(r.returncode == 0, f"wmr-export --allow-incomplete: {r.stderr}")
+    _, rows = csv_rows(csv)
+    seqs = [int(x["seq"]) for x in rows]
+    check(seqs == list(range(len(seqs))), "the kept ground truth is not a gap-free prefix")
+    check(js["messages_per_topic"].get("wmr/ground_truth") == len(seqs), "JS and C++ disagree")
+    # What the kill cost: the time between the last message kept and the kill.
+    lost_s = (killed_ns - int(js["last_log_time"])) / 1e9
+    print(f"kept {len(seqs)} ground-truth samples; the last kept message was received "
+          f"{lost_s:.2f} s before the SIGKILL")
+    check(len(seqs) > 100, f"only {len(seqs)} samples kept")
+    # The contract is ~1 s (the flush timer) plus scheduling noise; 2 s leaves room for stalls.
+    check(0 <= lost_s < 2.0, f"{lost_s:.2f} s lost: more than the 1 s flush interval allows")
+
+if __name__ == "__main__":
+    main(test)
