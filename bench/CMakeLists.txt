@@ -2,3 +2,8 @@
 add_executable(wmr_core_bench core_bench.cpp)
 target_link_libraries(wmr_core_bench PRIVATE wmr::sim benchmark::benchmark wmr::build_options)
 target_compile_definitions(wmr_core_bench PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(WMR_BUILD_DDS)
+  add_executable(wmr_dds_pingpong dds_pingpong.cpp)
+  target_link_libraries(wmr_dds_pingpong PRIVATE wmr::idl wmr::build_options)
+endif()

@@ -12,3 +12,6 @@ endfunction()
 
 wmr_add_integration_test(it_kill_controller kill_controller.py)
 wmr_add_integration_test(it_missing_controller missing_controller.py)
+wmr_add_integration_test(it_lockstep_matches_sim lockstep_matches_sim.py)
+wmr_add_integration_test(it_realtime_session realtime_session.py)
+wmr_add_integration_test(it_session_missing_component session_missing_component.py)

@@ -1,5 +1,6 @@
 #include "controller_node.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <fstream>
@@ -60,7 +61,19 @@ class ControllerNode {
       exit_reason_ = "state readers missing";
       return Finish(3);
     }
-    sensor_ = node_.CreateReader<msg::SensorSample>(o_.qos, {}, [this] { OnSensorData(); });
+    // Deadline misses count only while a plant is matched: once the plant has finished, the
+    // reader's deadline keeps firing until this process is stopped, which is not a fault.
+    sensor_ = node_.CreateReader<msg::SensorSample>(
+        o_.qos,
+        [this](const dds::EndpointEvent& e) {
+          if (e.kind == dds::EndpointEventKind::kRequestedDeadlineMissed &&
+              sensor_matched_.load() > 0) {
+            deadline_misses_.fetch_add(static_cast<std::uint64_t>(std::max(e.change, 1)));
+          } else if (e.kind == dds::EndpointEventKind::kMatched) {
+            sensor_matched_ = e.total_count;
+          }
+        },
+        [this] { OnSensorData(); });
     WMR_LOG_INFO("%s (%s) ready for robot %u", LawName(o_.scenario.controller.law),
                  SwitchingName(o_.scenario.controller.switching), o_.robot_id);
     PublishHealth(msg::RUNNING, "");
@@ -100,8 +113,7 @@ class ControllerNode {
     h.stamp_ns(dds::MonotonicNowNs());
     h.state(state);
     h.cycles(cycles_.load());
-    h.deadline_misses(command_.status().deadline_missed() +
-                      (sensor_.get() != nullptr ? sensor_.status().deadline_missed() : 0));
+    h.deadline_misses(deadline_misses_.load());
     h.late_samples(0);
     h.liveliness_lost(sensor_.get() != nullptr ? sensor_.status().counts().writers_lost : 0);
     h.message(message.substr(0, 255));
@@ -120,8 +132,7 @@ class ControllerNode {
           {"law", LawName(o_.scenario.controller.law)},
           {"cycles", cycles_.load()},
           {"invalid_measurements", invalid_.load()},
-          {"deadline_misses", command_.status().deadline_missed() +
-                                  (have_sensor ? sensor_.status().deadline_missed() : 0)},
+          {"deadline_misses", deadline_misses_.load()},
           {"liveliness_lost", have_sensor ? sensor_.status().counts().writers_lost : 0},
           {"exit_code", rc},
           {"exit_reason", exit_reason_}};
@@ -145,6 +156,8 @@ class ControllerNode {
   ControllerMemory memory_;
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> invalid_{0};
+  std::atomic<std::uint64_t> deadline_misses_{0};  // requested, on wmr/sensor, while matched
+  std::atomic<std::int32_t> sensor_matched_{0};
   std::chrono::steady_clock::time_point last_warning_{};
   std::string exit_reason_;
 };

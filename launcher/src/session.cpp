@@ -57,6 +57,10 @@ std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpe
 
 std::vector<std::string> SimControllerArgs(const LaunchContext& c, const ComponentSpec& spec) {
   std::vector<std::string> a = CommonArgs(c, spec);
+  // --min-state-readers 1: the controller answers only once the launcher's
+  // wmr/controller_state reader has matched (s1, s2 of the first samples would be lost).
+  a.insert(a.end(), {"--startup-timeout", FormatDouble(c.session.startup_timeout_s),
+                     "--min-state-readers", "1"});
   a.insert(a.end(), spec.args.begin(), spec.args.end());
   return a;
 }

@@ -1,0 +1,35 @@
+"""A lockstep paper session over DDS gives the in-process runner's trajectory, bit for bit."""
+import time
+
+from wmrtest import SOURCE, binary, check, main, read_json, run
+
+
+def test(tmp):
+    sim_dir = tmp / "sim"
+    dds_dir = tmp / "dds"
+    r = run([binary("wmr-sim"), str(SOURCE / "scenarios/paper-controllable-sat.yaml"),
+             "--out", str(sim_dir), "-q"], timeout=60)
+    check(r.returncode == 0, f"wmr-sim failed: {r.stderr}")
+    t0 = time.monotonic()
+    r = run([binary("wmr-hil"), "run", str(SOURCE / "sessions/paper-controllable-sat-lockstep.yaml"),
+             "--out", str(dds_dir), "--domain", "213", "--quiet"], timeout=170)
+    wall = time.monotonic() - t0
+    check(r.returncode == 0, f"wmr-hil failed ({r.returncode}): {r.stderr[-2000:]}")
+    a = (sim_dir / "samples.csv").read_bytes()
+    b = (dds_dir / "samples.csv").read_bytes()
+    rows = a.count(b"\n") - 1
+    check(rows == 14001, f"wmr-sim wrote {rows} rows, want 14001")
+    if a != b:
+        la, lb = a.decode().splitlines(), b.decode().splitlines()
+        first = next((i for i, (x, y) in enumerate(zip(la, lb)) if x != y), min(len(la), len(lb)))
+        raise AssertionError(f"samples differ from line {first + 1}:\n sim {la[first] if first < len(la) else '<end>'}"
+                             f"\n dds {lb[first] if first < len(lb) else '<end>'}")
+    s = read_json(dds_dir / "summary.json")
+    check(s["convergence_time_s"] == read_json(sim_dir / "summary.json")["convergence_time_s"],
+          "summaries disagree on the convergence time")
+    check(s["dds"]["ground_truth_missing"] == 0, f"ground truth missing: {s['dds']}")
+    print(f"14001 rows identical; lockstep session took {wall:.1f} s of wall time")
+
+
+if __name__ == "__main__":
+    main(test)
