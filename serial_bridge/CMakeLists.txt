@@ -1,3 +1,75 @@
 # The serial bridge between wmr-hil and the robot's main board (issue 5). protocol/ is the
 # board link protocol (PROTOCOL.md): a plain-C board half and a C++ host half, no I/O.
 add_subdirectory(protocol)
+
+# The board's firmware core: session state machine and the fixed-point control law. C99, no heap,
+# no floats (checked below like the protocol's board half).
+add_library(wmr_board_c STATIC board/wmr_board.c)
+add_library(wmr::board_c ALIAS wmr_board_c)
+target_include_directories(wmr_board_c PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/board)
+set_target_properties(wmr_board_c PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                             C_EXTENSIONS OFF)
+target_compile_options(wmr_board_c PRIVATE -Wconversion -Wsign-conversion)
+target_link_libraries(wmr_board_c PUBLIC wmr::link_c PRIVATE wmr::build_options)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  add_library(wmr_board_c_board_check OBJECT board/wmr_board.c)
+  set_target_properties(wmr_board_c_board_check PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                           C_EXTENSIONS OFF)
+  target_include_directories(wmr_board_c_board_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/board
+                                                             ${CMAKE_CURRENT_SOURCE_DIR}/protocol/c)
+  target_compile_options(wmr_board_c_board_check PRIVATE -ffreestanding -mgeneral-regs-only
+                                                         -Wconversion -Wsign-conversion)
+  target_link_libraries(wmr_board_c_board_check PRIVATE wmr::build_options)
+endif()
+
+# The hardware boundary: SerialLink, its Boost.Asio implementation and the in-memory fake.
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+add_library(wmr_serial_link STATIC link/src/serial_link.cpp link/src/asio_serial_link.cpp
+                                   link/src/fake_serial_link.cpp)
+add_library(wmr::serial_link ALIAS wmr_serial_link)
+target_include_directories(wmr_serial_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/link/include)
+target_compile_features(wmr_serial_link PUBLIC cxx_std_20)
+target_link_libraries(wmr_serial_link PUBLIC Boost::headers Threads::Threads
+                                      PRIVATE wmr::build_options)
+
+if(WMR_BUILD_DDS)
+  # The board emulator: the boards behind a pseudo-terminal.
+  add_executable(wmr-board-sim emulator/board_sim_main.cpp emulator/board_sim.cpp
+                               emulator/pty.cpp)
+  target_include_directories(wmr-board-sim PRIVATE emulator)
+  target_link_libraries(wmr-board-sim PRIVATE wmr::board_c wmr::serial_protocol wmr::sim wmr::app
+                                              nlohmann_json::nlohmann_json wmr::build_options)
+
+  # The bridge: DDS on one side, the board's serial link on the other.
+  add_executable(wmr-serial-bridge bridge/main.cpp bridge/bridge_node.cpp)
+  target_include_directories(wmr-serial-bridge PRIVATE bridge)
+  target_link_libraries(wmr-serial-bridge PRIVATE wmr::serial_link wmr::serial_protocol wmr::sim
+                                                  wmr::codec wmr::dds wmr::app
+                                                  nlohmann_json::nlohmann_json wmr::build_options)
+
+  # A DDS observer for the tests: final and worst-after-settling errors of wmr/ground_truth.
+  add_executable(wmr-serial-truth-observer test/truth_observer.cpp)
+  target_link_libraries(wmr-serial-truth-observer PRIVATE wmr::dds wmr::app
+                                                          nlohmann_json::nlohmann_json
+                                                          wmr::build_options)
+endif()
+
+if(BUILD_TESTING)
+  wmr_add_gtest(wmr_serial_link_test LABEL unit
+    SOURCES test/serial_link_test.cpp
+    LIBS wmr::serial_link wmr::serial_protocol)
+  wmr_add_gtest(wmr_board_c_test LABEL unit
+    SOURCES test/board_test.cpp
+    LIBS wmr::board_c wmr::serial_protocol wmr::controller_core)
+
+  if(WMR_BUILD_DDS)
+    find_package(Python3 REQUIRED COMPONENTS Interpreter)
+    foreach(name hil_robot hil_controller)
+      add_test(NAME it_serial_${name}
+               COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/serial/${name}.py)
+      set_tests_properties(it_serial_${name} PROPERTIES LABELS integration TIMEOUT 90
+                           ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
+    endforeach()
+  endif()
+endif()

@@ -1,0 +1,136 @@
+/*
+ * wmr_board: what the main board's firmware does with the link (plain C99, the board half).
+ *
+ * The session state machine of PROTOCOL.md section 3 (HELLO, set-point timeouts, the safe state,
+ * ESTOP latching, HEARTBEAT) and the controllable-torch law (33), (34), (37) with sat(s/theta)
+ * and the error measurement (40) in fixed-point arithmetic (Q8.24 in int32). No heap, no floats,
+ * no stdlib beyond <stdint.h> and <string.h>; every function is real-time safe (bounded time).
+ *
+ * Used by wmr-board-sim (the board emulator); written so that it could be the firmware's core.
+ * One exception to the PIC's 8/16-bit budget: the Q8.24 product takes a 64-bit intermediate
+ * (wmr_q24_mul); on the PIC that one function would be a 32x32 shift-and-add routine.
+ */
+#ifndef WMR_BOARD_H
+#define WMR_BOARD_H
+
+#include <stdint.h>
+
+#include "wmr_link.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- Fixed point ------------------------------------------------------------------------- */
+
+/* Q8.24: value = raw / 2^24; range +-128, resolution 6.0e-8. */
+typedef int32_t wmr_q24;
+#define WMR_Q24_SHIFT 24
+#define WMR_Q24_ONE ((wmr_q24)1 << WMR_Q24_SHIFT)
+
+/* a * b, rounded to nearest, saturated to the int32 range. */
+wmr_q24 wmr_q24_mul(wmr_q24 a, wmr_q24 b);
+/* a + b saturated. */
+wmr_q24 wmr_q24_add(wmr_q24 a, wmr_q24 b);
+/* sin x and 1 - cos x by their Taylor polynomials (x clamped to +-pi/2; error < 2e-4 at the
+ * ends, < 1e-7 for |x| < 0.5 rad). */
+wmr_q24 wmr_q24_sin(wmr_q24 x);
+wmr_q24 wmr_q24_one_minus_cos(wmr_q24 x);
+/* An integer wire value with LSB 1/per_unit (e.g. per_unit = 1000 for 1e-3 rad/s) as Q8.24. */
+wmr_q24 wmr_q24_from_scaled(int32_t value, int32_t per_unit);
+/* Q8.24 to an integer with LSB 1/per_unit, rounded (ties away from zero), clamped to int16. */
+int16_t wmr_q24_to_scaled16(wmr_q24 value, int32_t per_unit);
+
+/* ---- The control law ----------------------------------------------------------------------- */
+
+/* The law's constants, computed once (the firmware's constant table). All Q8.24. */
+typedef struct {
+  wmr_q24 k1, k3, k22, p1, p2, q1, q2; /* gains, Section 4.2 */
+  wmr_q24 inv_theta;                   /* 1 / boundary layer theta of (38) */
+  uint8_t use_sign;                    /* 1: sw(s) = sgn(s); 0: sat(s / theta) */
+  wmr_q24 nu_r;                        /* welding speed [m/s] */
+  wmr_q24 r_half;                      /* r / 2 [m]: v = r/2 (w_rw + w_lw) */
+  wmr_q24 r_half_b;                    /* r / (2 b): omega = r/(2b) (w_rw - w_lw) */
+  wmr_q24 dt_over_r;                   /* period / r [s/m]: wheel set-point horizon */
+  wmr_q24 b_dt_over_r;                 /* b period / r [s] */
+  wmr_q24 roller_radius;               /* r_s [m], Eq. (40) */
+  wmr_q24 linear_half_span;            /* half the linear pot's span [m] */
+  wmr_q24 angle_half_span;             /* half the rotary pot's span [rad] */
+  uint16_t adc_max;                    /* 2^bits - 1, 1023 */
+} wmr_law_params;
+
+/* The law's input, as a SIM_SENSOR delivers it (the wire struct). Output in Q8.24, SI units. */
+typedef struct {
+  wmr_q24 wheel_right_sp, wheel_left_sp; /* wheel speed set-points [rad/s] */
+  wmr_q24 torch_rate;                    /* l-dot [m/s], Eq. (37) */
+  wmr_q24 s1, s2;                        /* sliding surfaces (33) [m/s], [rad/s] */
+  wmr_q24 e1, e2, e3;                    /* errors from the potentiometers, Eq. (40) */
+} wmr_law_output;
+
+/* Eq. (40) and the controllable-torch law on one sample. */
+void wmr_law_update(const wmr_law_params* p, const wmr_sim_sensor* in, wmr_law_output* out);
+/* The output in wire units (rounded, clamped to int16), answers and status left 0. */
+void wmr_law_to_wire(const wmr_law_output* out, wmr_board_setpoint* wire);
+
+/* ---- The session ---------------------------------------------------------------------------- */
+
+typedef struct {
+  uint8_t roles;          /* WMR_CAP_ROLE_ROBOT and/or WMR_CAP_ROLE_CONTROLLER */
+  uint8_t timeout_cycles; /* no valid input for this many cycles: safe state (5) */
+  uint8_t recent_frames;  /* a SETPOINT's `answers` must name one of the last N frames (8) */
+  uint8_t fw_version;
+  wmr_law_params law; /* controller role */
+} wmr_board_config;
+
+/* What the sensors read this cycle (robot role), in wire units. */
+typedef struct {
+  uint16_t adc_linear, adc_rotary;
+  int16_t wheel_right_mrad_s, wheel_left_mrad_s;
+  uint16_t torch_length_10um;
+  uint8_t faults; /* WMR_FAULT_* from the hardware */
+} wmr_board_inputs;
+
+typedef struct {
+  uint32_t setpoints_accepted;
+  uint32_t setpoints_refused; /* wrong role, not recent, or while latched */
+  uint32_t sim_sensors;
+  uint32_t safe_entries;
+  uint32_t hellos;
+  uint32_t estops;
+} wmr_board_counters;
+
+typedef struct {
+  wmr_board_config cfg;
+  uint8_t role;        /* accepted role, WMR_ROLE_NONE before HELLO */
+  uint8_t tx_seq;      /* seq of the next frame sent */
+  uint8_t safe;        /* 1: wheels stopped, torch held */
+  uint8_t latched;     /* ESTOP / FAULT latched until the next HELLO */
+  uint8_t idle_cycles; /* cycles since the last valid cyclic input, saturating at 255 */
+  uint8_t since_safe;  /* frames sent since the safe state was entered, saturating */
+  uint8_t hb_divider;  /* cycles until the next idle HEARTBEAT */
+  uint8_t rx_errors;   /* receive errors since the last report (set by the shell) */
+  uint16_t cycle;
+  wmr_setpoint active; /* the set-points applied (robot role); zero in the safe state */
+  wmr_law_output last_law;
+  wmr_board_counters counters;
+} wmr_board;
+
+void wmr_board_init(wmr_board* b, const wmr_board_config* cfg);
+
+/* Handles one valid received frame. Returns 1 and fills *reply if a frame is to be sent
+ * (HELLO_ACK, HEARTBEAT answer, BOARD_SETPOINT), else 0. */
+uint8_t wmr_board_on_frame(wmr_board* b, const wmr_msg* in, wmr_msg* reply);
+
+/* The 10 ms tick: timeouts, then SENSOR_REPORT (robot role, handshaken) or an idle HEARTBEAT
+ * every 10 cycles. `in` may be NULL outside the robot role. Returns 1 and fills *out if a frame
+ * is to be sent. */
+uint8_t wmr_board_cycle(wmr_board* b, const wmr_board_inputs* in, wmr_msg* out);
+
+/* The status byte as reported now. */
+uint8_t wmr_board_status(const wmr_board* b);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* WMR_BOARD_H */

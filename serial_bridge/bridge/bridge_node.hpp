@@ -1,0 +1,40 @@
+// wmr-serial-bridge: DDS on one side, the robot's main board on a serial link on the other.
+//   robot role:      board SENSOR_REPORT -> wmr/sensor;  wmr/command -> SETPOINT
+//   controller role: wmr/sensor -> SIM_SENSOR;  board BOARD_SETPOINT -> wmr/command
+// See serial_bridge/README.md for the watchdogs, the safe state and the statistics.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "wmr/app/stop_signal.hpp"
+#include "wmr/dds/participant_factory.hpp"
+#include "wmr/dds/topic_traits.hpp"
+#include "wmr/serial/messages.h"
+#include "wmr/sim/scenario.hpp"
+
+namespace wmr::serial {
+
+struct BridgeOptions {
+  std::string port;
+  unsigned baud_rate = 115200;
+  Role role = Role::kRobot;
+  std::uint16_t robot_id = 1;
+  dds::ParticipantOptions dds;
+  dds::QosVariant qos = dds::QosVariant::kDefault;
+  sim::Scenario scenario;           // robot role: the potentiometers (40) and the seam (omega_r)
+  double link_timeout_s = 0.05;     // no valid frame from the board for this long: safe state
+  int command_timeout_cycles = 5;   // robot role: reports without an answering wmr/command
+  double startup_timeout_s = 10.0;  // wait this long for the DDS peers
+  double duration_s = 0.0;          // stop after this long in session (0: until a signal)
+  std::string stats_file;
+};
+
+inline constexpr int kBridgeExitOk = 0;
+inline constexpr int kBridgeExitError = 1;
+inline constexpr int kBridgeExitBadConfig = 2;
+inline constexpr int kBridgeExitPeerMissing = 3;
+
+int RunBridge(const BridgeOptions& options, app::StopSignal& stop);
+
+}  // namespace wmr::serial

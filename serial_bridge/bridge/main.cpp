@@ -1,0 +1,65 @@
+// wmr-serial-bridge: wmr-hil's DDS topics to and from the robot's main board over a serial link.
+// See serial_bridge/README.md.
+
+#include "bridge_node.hpp"
+#include "wmr/app/log.hpp"
+#include "wmr/app/node_cli.hpp"
+
+int main(int argc, char** argv) {
+  using namespace wmr;
+  app::StopSignal stop;  // first: blocks SIGINT/SIGTERM before any DDS thread exists
+  CLI::App cli_app{
+      "wmr-serial-bridge: the robot's main board on DDS (board link protocol v1).\n"
+      "--role robot: publishes wmr/sensor from each SENSOR_REPORT and sends each wmr/command\n"
+      "(mode WHEEL_SPEED: run wmr-controller with --set controller.output=wheel_speed) as\n"
+      "SETPOINT. --role controller: sends each wmr/sensor as SIM_SENSOR and publishes each\n"
+      "BOARD_SETPOINT as wmr/command. Runs until SIGINT/SIGTERM.\n"
+      "Exit codes: 0 stopped, 1 error, 2 bad configuration, 3 the DDS peers never appeared."};
+  app::NodeCli cli;
+  app::AddNodeOptions(cli_app, cli);
+  serial::BridgeOptions options;
+  std::string role = "robot";
+  double link_timeout_ms = 50.0;
+  cli_app.add_option("--port", options.port, "serial device (or a symlink to a pty)")->required();
+  cli_app.add_option("--baud", options.baud_rate, "baud rate (8N1, raw)");
+  cli_app.add_option("--role", role, "robot or controller")
+      ->check(CLI::IsMember({"robot", "controller"}));
+  cli_app
+      .add_option("--link-timeout-ms", link_timeout_ms,
+                  "no valid frame from the board for this long: safe state (default 50 = 5 "
+                  "cycles)")
+      ->check(CLI::Range(10.0, 5000.0));
+  cli_app
+      .add_option("--command-timeout-cycles", options.command_timeout_cycles,
+                  "robot role: consecutive reports without an answering wmr/command before "
+                  "SETPOINT zero (default 5)")
+      ->check(CLI::Range(1, 1000));
+  cli_app.add_option("--duration", options.duration_s,
+                     "stop after this many seconds in session (0: until a signal)");
+  try {
+    cli_app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli_app.exit(e) == 0 ? 0 : serial::kBridgeExitBadConfig;
+  }
+  app::InitLog("wmr-serial-bridge", app::ParseLogLevel(cli.log_level));
+  try {
+    options.scenario = sim::LoadScenario(cli.scenario, cli.overrides);
+  } catch (const std::exception& e) {
+    WMR_LOG_ERROR("bad scenario: %s", e.what());
+    return serial::kBridgeExitBadConfig;
+  }
+  options.role = role == "robot" ? serial::Role::kRobot : serial::Role::kController;
+  options.link_timeout_s = link_timeout_ms * 1e-3;
+  options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
+  options.robot_id = cli.robot_id;
+  options.dds.profiles_file = cli.profiles;
+  options.dds.domain_id = cli.domain;
+  options.startup_timeout_s = cli.startup_timeout_s;
+  options.stats_file = cli.stats_file;
+  try {
+    return serial::RunBridge(options, stop);
+  } catch (const std::exception& e) {
+    WMR_LOG_ERROR("%s", e.what());
+    return serial::kBridgeExitError;
+  }
+}

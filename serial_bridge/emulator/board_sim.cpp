@@ -1,0 +1,412 @@
+#include "board_sim.hpp"
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "pty.hpp"
+#include "wmr/app/log.hpp"
+#include "wmr/control/sliding_mode.hpp"
+#include "wmr/model/sensor.hpp"
+#include "wmr/plant/plant_simulator.hpp"
+#include "wmr/serial/codec.h"
+#include "wmr_board.h"
+
+namespace wmr::serial {
+namespace {
+
+constexpr std::int64_t kPeriodNs = 10'000'000;
+
+std::int64_t MonotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+wmr_q24 ToQ24(double x) { return static_cast<wmr_q24>(std::lround(x * WMR_Q24_ONE)); }
+double FromQ24(wmr_q24 x) { return static_cast<double>(x) / WMR_Q24_ONE; }
+
+std::int16_t ClampI16(double x) {
+  return static_cast<std::int16_t>(std::clamp(std::lround(x), -32767L, 32767L));
+}
+
+// The firmware's constant table, from the scenario: what a firmware build would bake in.
+wmr_board_config MakeBoardConfig(const BoardSimOptions& o) {
+  const sim::Scenario& s = o.scenario;
+  const control::Gains& g = s.controller.gains;
+  const model::RobotParams& r = s.plant.plant.robot;
+  const model::PotentiometerParams& pot = s.plant.sensor.potentiometer;
+  wmr_board_config c{};
+  c.roles = o.role == BoardRole::kRobot ? WMR_CAP_ROLE_ROBOT : WMR_CAP_ROLE_CONTROLLER;
+  c.timeout_cycles = static_cast<std::uint8_t>(o.timeout_cycles);
+  c.recent_frames = 8;
+  c.fw_version = 1;
+  wmr_law_params& p = c.law;
+  p.k1 = ToQ24(g.k1);
+  p.k3 = ToQ24(g.k3);
+  p.k22 = ToQ24(g.k22);
+  p.p1 = ToQ24(g.p1);
+  p.p2 = ToQ24(g.p2);
+  p.q1 = ToQ24(g.q1);
+  p.q2 = ToQ24(g.q2);
+  p.inv_theta = ToQ24(1.0 / s.controller.boundary_layer);
+  p.use_sign = s.controller.switching == control::Switching::kSign ? 1 : 0;
+  p.nu_r = ToQ24(s.controller.nu_r_m_s);
+  p.r_half = ToQ24(r.r_m / 2.0);
+  p.r_half_b = ToQ24(r.r_m / (2.0 * r.b_m));
+  p.dt_over_r = ToQ24(s.control_period_s / r.r_m);
+  p.b_dt_over_r = ToQ24(r.b_m * s.control_period_s / r.r_m);
+  p.roller_radius = ToQ24(pot.roller_radius_m);
+  p.linear_half_span = ToQ24(pot.linear_full_scale_m / 2.0);
+  p.angle_half_span = ToQ24(pot.angle_full_scale_rad / 2.0);
+  p.adc_max = static_cast<std::uint16_t>((1u << pot.adc_bits) - 1u);
+  return c;
+}
+
+struct MaxAbs {
+  double value = 0.0;
+  void Add(double x) { value = std::max(value, std::abs(x)); }
+};
+
+class BoardSim {
+ public:
+  BoardSim(const BoardSimOptions& o, app::StopSignal& stop)
+      : o_(o),
+        stop_(stop),
+        pty_(o.pty_link),
+        plant_(o.scenario.plant),
+        robot_model_(o.scenario.plant.plant.robot),
+        float_law_(FloatLawParams(o.scenario), robot_model_) {
+    const wmr_board_config cfg = MakeBoardConfig(o);
+    wmr_board_init(&board_, &cfg);
+    wmr_link_rx_init(&rx_);
+    latency_ns_.reserve(200'000);
+    if (o.role == BoardRole::kController &&
+        o.scenario.controller.law != control::Law::kControllableTorch) {
+      WMR_LOG_WARN(
+          "the board implements the controllable-torch law only; the scenario's law "
+          "is ignored");
+    }
+    std::printf("%s\n", pty_.slave_path().c_str());
+    std::fflush(stdout);
+    WMR_LOG_INFO("%s role on %s (link %s)", o.role == BoardRole::kRobot ? "robot" : "controller",
+                 pty_.slave_path().c_str(), o.pty_link.c_str());
+  }
+
+  int Run() {
+    std::int64_t next = MonotonicNs();
+    while (!stop_.requested() && !done_) {
+      next += kPeriodNs;
+      ReceiveUntil(next);
+      // A host stall: run every missed tick (the robot's time goes on).
+      while (!stop_.requested() && !done_ && MonotonicNs() >= next) {
+        Tick();
+        if (MonotonicNs() < next + kPeriodNs) break;
+        next += kPeriodNs;
+        ++skipped_;
+      }
+    }
+    WriteStats();
+    return 0;
+  }
+
+ private:
+  static control::ControllerParams FloatLawParams(const sim::Scenario& s) {
+    control::ControllerParams p = s.controller;
+    p.law = control::Law::kControllableTorch;
+    p.output = model::CommandMode::kWheelSpeed;
+    p.printed_variant = false;
+    p.control_period_s = s.control_period_s;
+    return p;
+  }
+
+  void ReceiveUntil(std::int64_t deadline) {
+    for (;;) {
+      const std::int64_t now = MonotonicNs();
+      if (now >= deadline) return;
+      pollfd pfd{pty_.master_fd(), POLLIN, 0};
+      const int timeout_ms = static_cast<int>((deadline - now + 999'999) / 1'000'000);
+      const int r = poll(&pfd, 1, timeout_ms);
+      if (r <= 0) continue;
+      std::uint8_t buf[256];
+      const ssize_t n = read(pty_.master_fd(), buf, sizeof buf);
+      if (n <= 0) continue;
+      bytes_in_ += static_cast<std::uint64_t>(n);
+      for (ssize_t i = 0; i < n; ++i) PushByte(buf[i]);
+    }
+  }
+
+  void PushByte(std::uint8_t byte) {
+    wmr_msg msg{};
+    const wmr_link_status st = wmr_link_rx_push(&rx_, byte, &msg);
+    if (st == WMR_LINK_MSG_READY) {
+      OnFrame(msg);
+    } else if (st != WMR_LINK_NEED_MORE && st != WMR_LINK_DISCARDED) {
+      board_.rx_errors = 1;
+    }
+  }
+
+  void OnFrame(const wmr_msg& in) {
+    const std::uint32_t accepted_before = board_.counters.setpoints_accepted;
+    const bool was_safe = board_.safe != 0;
+    wmr_msg reply{};
+    const bool answer = wmr_board_on_frame(&board_, &in, &reply) != 0;
+    if (in.id == WMR_MSG_HELLO && board_.role != WMR_ROLE_NONE && !started_) {
+      started_ = true;
+      start_ns_ = MonotonicNs();
+      WMR_LOG_INFO("HELLO accepted (nonce %u): the run starts", in.u.hello.nonce);
+    }
+    if (in.id == WMR_MSG_SETPOINT && board_.counters.setpoints_accepted != accepted_before) {
+      const std::int64_t sent = report_sent_ns_[in.u.setpoint.answers];
+      if (sent != 0 && latency_ns_.size() < latency_ns_.capacity()) {
+        latency_ns_.push_back(MonotonicNs() - sent);
+      }
+      if (was_safe && board_.safe == 0) LogEvent("resume", "enabled set-point");
+    }
+    if (was_safe == false && board_.safe != 0) LogEvent("enter", "SETPOINT with ENABLE = 0");
+    if (in.id == WMR_MSG_SIM_SENSOR && answer) CompareWithFloat(in.u.sim_sensor);
+    if (answer) Send(reply);
+  }
+
+  void CompareWithFloat(const wmr_sim_sensor& wire) {
+    wmr_msg w{};
+    w.version = WMR_LINK_VERSION;
+    w.id = WMR_MSG_SIM_SENSOR;
+    w.u.sim_sensor = wire;
+    const auto si = std::get<SimSensor>(FromWire(w).payload);
+    model::Measurement m;
+    m.raw = {si.adc_linear, si.adc_rotary};
+    m.errors = model::ErrorsFromPotentiometers(m.raw, o_.scenario.plant.sensor.potentiometer);
+    m.w_rw_rad_s = si.wheel_speed_right_rad_s;
+    m.w_lw_rad_s = si.wheel_speed_left_rad_s;
+    m.l_m = si.torch_length_m;
+    m.omega_r_rad_s = si.omega_ref_rad_s;
+    const control::ControllerOutput f = float_law_.Update(m, memory_);
+    const wmr_law_output& q = board_.last_law;
+    diff_wheel_.Add(FromQ24(q.wheel_right_sp) - f.command.wheel_speed_sp_rad_s(0));
+    diff_wheel_.Add(FromQ24(q.wheel_left_sp) - f.command.wheel_speed_sp_rad_s(1));
+    diff_torch_.Add(FromQ24(q.torch_rate) - f.command.torch_rate_m_s);
+    diff_s1_.Add(FromQ24(q.s1) - f.s1);
+    diff_s2_.Add(FromQ24(q.s2) - f.s2);
+    diff_e12_.Add(FromQ24(q.e1) - m.errors.e1_m);
+    diff_e12_.Add(FromQ24(q.e2) - m.errors.e2_m);
+    diff_e3_.Add(FromQ24(q.e3) - m.errors.e3_rad);
+    max_wheel_sp_.Add(f.command.wheel_speed_sp_rad_s(0));
+    max_wheel_sp_.Add(f.command.wheel_speed_sp_rad_s(1));
+    ++compared_;
+    if (static_cast<double>(board_.counters.sim_sensors) * o_.scenario.control_period_s >=
+        o_.settle_s) {
+      settled_e1_.Add(FromQ24(q.e1));
+      settled_e2_.Add(FromQ24(q.e2));
+      settled_e3_.Add(FromQ24(q.e3));
+    }
+  }
+
+  void Tick() {
+    ++ticks_;
+    const bool was_safe = board_.safe != 0;
+    wmr_msg out{};
+    bool send = false;
+    if (o_.role == BoardRole::kRobot && started_) {
+      const model::Measurement truth_m = plant_.Measure();
+      const plant::GroundTruth truth = plant_.Truth();
+      const model::PotentiometerParams& pot = o_.scenario.plant.sensor.potentiometer;
+      const model::PotentiometerReading raw = model::ReadPotentiometers(truth.errors, pot);
+      wmr_board_inputs in{};
+      in.adc_linear = raw.linear_raw;
+      in.adc_rotary = raw.angle_raw;
+      in.wheel_right_mrad_s = ClampI16(truth_m.w_rw_rad_s * 1e3);
+      in.wheel_left_mrad_s = ClampI16(truth_m.w_lw_rad_s * 1e3);
+      in.torch_length_10um =
+          static_cast<std::uint16_t>(std::clamp(std::lround(truth_m.l_m * 1e5), 0L, 65535L));
+      send = wmr_board_cycle(&board_, &in, &out) != 0;
+      if (send) report_sent_ns_[out.seq] = MonotonicNs();
+      // Score what the board reports (Eq. (40) from its A/D) and the truth.
+      const model::TrackingErrors e40 = model::ErrorsFromPotentiometers(raw, pot);
+      if (truth.t_s >= o_.settle_s) {
+        reported_e1_.Add(e40.e1_m);
+        reported_e2_.Add(e40.e2_m);
+        reported_e3_.Add(e40.e3_rad);
+        truth_e2_.Add(truth.errors.e2_m);
+        truth_e3_.Add(truth.errors.e3_rad);
+      }
+      final_truth_ = truth;
+      final_e40_ = e40;
+      // The servo boards apply the set-points the main board holds (one I2C cycle late: the
+      // ones received during the last period), over the next 10 ms.
+      model::Command cmd = model::SafeCommand();
+      cmd.wheel_speed_sp_rad_s = {board_.active.wheel_right_mrad_s * kWheelSpeedLsbRadS,
+                                  board_.active.wheel_left_mrad_s * kWheelSpeedLsbRadS};
+      cmd.torch_rate_m_s = board_.active.torch_rate_2um_s * kTorchRateLsbMS;
+      if (board_.safe) cmd = model::SafeCommand();
+      plant_.Advance(cmd, o_.scenario.control_period_s);
+      if (board_.safe) ++safe_cycles_;
+      if (o_.duration_s > 0.0 && plant_.time_s() >= o_.duration_s) done_ = true;
+    } else {
+      send = wmr_board_cycle(&board_, nullptr, &out) != 0;
+      if (o_.role == BoardRole::kController && started_ && o_.duration_s > 0.0 &&
+          static_cast<double>(MonotonicNs() - start_ns_) * 1e-9 >= o_.duration_s) {
+        done_ = true;
+      }
+    }
+    if (!was_safe && board_.safe != 0) {
+      LogEvent("enter", "no valid input for " + std::to_string(o_.timeout_cycles) + " cycles");
+    }
+    if (send) Send(out);
+  }
+
+  void LogEvent(const char* event, const std::string& why) {
+    if (std::string_view(event) == "enter") ++safe_entries_;
+    const double t = o_.role == BoardRole::kRobot ? plant_.time_s() : 0.0;
+    events_.push_back({{"event", event},
+                       {"tick", ticks_},
+                       {"t_s", t},
+                       {"stamp_ns", MonotonicNs()},
+                       {"reason", why}});
+    WMR_LOG_INFO("%s safe state at tick %llu (t = %.2f s): %s",
+                 std::string_view(event) == "enter" ? "entered" : "left",
+                 static_cast<unsigned long long>(ticks_), t, why.c_str());
+  }
+
+  void Send(const wmr_msg& msg) {
+    std::uint8_t buf[WMR_LINK_MAX_ENCODED];
+    std::size_t len = 0;
+    if (wmr_link_encode(&msg, buf, sizeof buf, &len) != WMR_LINK_MSG_READY) {
+      ++encode_errors_;
+      return;
+    }
+    std::size_t off = 0;
+    while (off < len) {
+      const ssize_t n = write(pty_.master_fd(), buf + off, len - off);
+      if (n < 0) {
+        if (errno == EAGAIN || errno == EINTR) {
+          pollfd pfd{pty_.master_fd(), POLLOUT, 0};
+          poll(&pfd, 1, 5);
+          continue;
+        }
+        ++write_errors_;
+        return;
+      }
+      off += static_cast<std::size_t>(n);
+    }
+    ++frames_out_;
+  }
+
+  nlohmann::json LatencyJson() const {
+    if (latency_ns_.empty()) return nullptr;
+    std::vector<std::int64_t> v = latency_ns_;
+    std::sort(v.begin(), v.end());
+    auto at = [&v](double q) {
+      return static_cast<double>(
+                 v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]) /
+             1e3;
+    };
+    return {{"samples", v.size()}, {"p50", at(0.5)}, {"p90", at(0.9)},
+            {"p99", at(0.99)},     {"max", at(1.0)}, {"min", at(0.0)}};
+  }
+
+  void WriteStats() {
+    const wmr_link_counters& c = rx_.counters;
+    const wmr_board_counters& b = board_.counters;
+    nlohmann::json j = {
+        {"process", "wmr-board-sim"},
+        {"role", o_.role == BoardRole::kRobot ? "robot" : "controller"},
+        {"ticks", ticks_},
+        {"skipped_ticks", skipped_},
+        {"bytes_in", bytes_in_},
+        {"frames_in", c.frames_ok},
+        {"frames_out", frames_out_},
+        {"rx",
+         {{"crc_errors", c.crc_errors},
+          {"length_errors", c.length_errors},
+          {"version_errors", c.version_errors},
+          {"unknown_id_errors", c.unknown_id_errors},
+          {"cobs_errors", c.cobs_errors},
+          {"overlong_errors", c.overlong_errors},
+          {"range_errors", c.range_errors},
+          {"discarded_bytes", c.discarded_bytes}}},
+        {"hellos", b.hellos},
+        {"setpoints_accepted", b.setpoints_accepted},
+        {"setpoints_refused", b.setpoints_refused},
+        {"sim_sensors", b.sim_sensors},
+        {"estops", b.estops},
+        {"safe_entries", safe_entries_},
+        {"safe_cycles", safe_cycles_},
+        {"safe_state_events", events_},
+        {"write_errors", write_errors_},
+        {"report_to_setpoint_us", LatencyJson()},
+    };
+    if (o_.role == BoardRole::kRobot) {
+      j["t_s"] = plant_.time_s();
+      j["settle_s"] = o_.settle_s;
+      j["reported_max_abs_after_settle"] = {{"e1_m", reported_e1_.value},
+                                            {"e2_m", reported_e2_.value},
+                                            {"e3_rad", reported_e3_.value}};
+      j["truth_max_abs_after_settle"] = {{"e2_m", truth_e2_.value}, {"e3_rad", truth_e3_.value}};
+      j["final_truth"] = {{"e1_m", final_truth_.errors.e1_m},
+                          {"e2_m", final_truth_.errors.e2_m},
+                          {"e3_rad", final_truth_.errors.e3_rad},
+                          {"l_m", final_truth_.state.l_m}};
+      j["final_reported"] = {
+          {"e1_m", final_e40_.e1_m}, {"e2_m", final_e40_.e2_m}, {"e3_rad", final_e40_.e3_rad}};
+    } else {
+      j["compared_samples"] = compared_;
+      j["fixed_vs_float_max_abs"] = {{"wheel_speed_sp_rad_s", diff_wheel_.value},
+                                     {"torch_rate_m_s", diff_torch_.value},
+                                     {"s1_m_s", diff_s1_.value},
+                                     {"s2_rad_s", diff_s2_.value},
+                                     {"e1_e2_m", diff_e12_.value},
+                                     {"e3_rad", diff_e3_.value}};
+      j["float_wheel_speed_sp_max_abs_rad_s"] = max_wheel_sp_.value;
+      j["board_errors_max_abs_after_settle"] = {
+          {"e1_m", settled_e1_.value}, {"e2_m", settled_e2_.value}, {"e3_rad", settled_e3_.value}};
+      WMR_LOG_INFO(
+          "fixed point vs float over %llu samples: wheel set-points %.3g rad/s, torch "
+          "rate %.3g m/s, s1 %.3g m/s, s2 %.3g rad/s (largest differences)",
+          static_cast<unsigned long long>(compared_), diff_wheel_.value, diff_torch_.value,
+          diff_s1_.value, diff_s2_.value);
+    }
+    if (!o_.stats_file.empty()) std::ofstream(o_.stats_file) << j.dump(2) << "\n";
+  }
+
+  const BoardSimOptions& o_;
+  app::StopSignal& stop_;
+  Pty pty_;
+  plant::PlantSimulator plant_;
+  model::RobotModel robot_model_;
+  control::SlidingModeController float_law_;
+  control::ControllerMemory memory_;
+  wmr_board board_{};
+  wmr_link_rx rx_{};
+  bool started_ = false;
+  bool done_ = false;
+  std::int64_t start_ns_ = 0;
+  std::int64_t report_sent_ns_[256]{};
+  std::vector<std::int64_t> latency_ns_;
+  std::uint64_t ticks_ = 0, skipped_ = 0, bytes_in_ = 0, frames_out_ = 0;
+  std::uint64_t encode_errors_ = 0, write_errors_ = 0, safe_cycles_ = 0, safe_entries_ = 0;
+  std::uint64_t compared_ = 0;
+  nlohmann::json events_ = nlohmann::json::array();
+  MaxAbs reported_e1_, reported_e2_, reported_e3_, truth_e2_, truth_e3_;
+  MaxAbs diff_wheel_, diff_torch_, diff_s1_, diff_s2_, diff_e12_, diff_e3_, max_wheel_sp_;
+  MaxAbs settled_e1_, settled_e2_, settled_e3_;
+  plant::GroundTruth final_truth_;
+  model::TrackingErrors final_e40_;
+};
+
+}  // namespace
+
+int RunBoardSim(const BoardSimOptions& options, app::StopSignal& stop) {
+  BoardSim sim(options, stop);
+  return sim.Run();
+}
+
+}  // namespace wmr::serial

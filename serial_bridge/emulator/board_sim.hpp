@@ -1,0 +1,28 @@
+// wmr-board-sim: the robot's main board (and, in the robot role, the robot behind it) on a
+// pseudo-terminal, speaking the board link protocol. The board's message handling and its
+// control law are the plain-C firmware core (board/wmr_board.h); this shell adds the pty, the
+// 10 ms clock, the simulated robot (plant core) and the statistics.
+#pragma once
+
+#include <string>
+
+#include "wmr/app/stop_signal.hpp"
+#include "wmr/sim/scenario.hpp"
+
+namespace wmr::serial {
+
+enum class BoardRole { kRobot, kController };
+
+struct BoardSimOptions {
+  BoardRole role = BoardRole::kRobot;
+  std::string pty_link;
+  sim::Scenario scenario;
+  int timeout_cycles = 5;   // no valid SETPOINT / SIM_SENSOR for this long: safe state
+  double settle_s = 5.0;    // errors are scored from this time on
+  double duration_s = 0.0;  // stop this long after the handshake (0: run until a signal)
+  std::string stats_file;
+};
+
+int RunBoardSim(const BoardSimOptions& options, app::StopSignal& stop);
+
+}  // namespace wmr::serial

@@ -1,0 +1,67 @@
+"""HIL, controller role: wmr-plant (real time, potentiometer sensor) + wmr-serial-bridge --role
+controller + wmr-board-sim --role controller: the board's fixed-point controllable-torch law
+drives the simulated plant. The plant's ground truth converges in e2 and e3 as in the paper's
+controllable-torch case (e1 is not observable through Eq. (40) and stays near its initial value,
+as in the in-process run of the same scenario); the fixed-point law stays within a tenth of a
+wire LSB of the floating-point controller on the same input."""
+import subprocess
+import time
+
+from serialtest import POT_SCENARIO, binary, check, main, read_json, stop, wait_for_link
+
+DOMAIN = "121"
+
+
+def test(tmp):
+    port = str(tmp / "board")
+    common = ["--scenario", POT_SCENARIO, "--domain", DOMAIN, "--pacing", "realtime"]
+    board = subprocess.Popen([binary("wmr-board-sim"), "--role", "controller", "--pty-link", port,
+                              "--scenario", POT_SCENARIO, "--settle", "5",
+                              "--stats-file", str(tmp / "board.json")],
+                             stdout=subprocess.DEVNULL, stderr=open(tmp / "board.log", "w"))
+    observer = subprocess.Popen([binary("wmr-serial-truth-observer"), "--domain", DOMAIN,
+                                 "--settle", "5", "--out", str(tmp / "truth.json")])
+    bridge = None
+    try:
+        wait_for_link(port)
+        bridge = subprocess.Popen([binary("wmr-serial-bridge"), "--port", port,
+                                   "--role", "controller",
+                                   "--stats-file", str(tmp / "bridge.json")] + common,
+                                  stderr=open(tmp / "bridge.log", "w"))
+        t0 = time.monotonic()
+        plant = subprocess.run([binary("wmr-plant")] + common +
+                               ["--duration", "15", "--stats-file", str(tmp / "plant.json")],
+                               stderr=open(tmp / "plant.log", "w"), timeout=50)
+        print(f"plant ran {time.monotonic() - t0:.1f} s")
+        check(plant.returncode == 0, f"plant exit code {plant.returncode}")
+        time.sleep(0.5)
+        codes = stop(bridge, board, observer)
+        check(codes == [0, 0, 0], f"bridge/board/observer exit codes {codes}")
+    finally:
+        for p in (board, observer, bridge):
+            if p is not None and p.poll() is None:
+                p.kill()
+    truth = read_json(tmp / "truth.json")
+    b = read_json(tmp / "board.json")
+    s = read_json(tmp / "bridge.json")
+    p = read_json(tmp / "plant.json")
+    m = truth["max_abs_after_settle"]
+    d = b["fixed_vs_float_max_abs"]
+    print(f"truth after 5 s: max |e2| {m['e2_m'] * 1e3:.4f} mm, max |e3| {m['e3_rad']:.5f} rad, "
+          f"final e1 {truth['final']['e1_m'] * 1e3:.2f} mm; {truth['samples']} samples")
+    print(f"fixed vs float: {d}; board round trip {s['sim_sensor_to_board_setpoint_us']}; "
+          f"plant loop latency {p['loop_latency_us']}; late commands {p['late_commands']}")
+    check(truth["samples"] >= 1400, f"too few ground-truth samples: {truth['samples']}")
+    check(m["e2_m"] < 1e-3, f"e2 did not converge below 1 mm: {m}")
+    check(m["e3_rad"] < 0.01, f"e3 did not converge: {m}")
+    check(abs(truth["final"]["e1_m"]) < 0.0135, f"e1 grew: {truth['final']}")
+    check(truth["safe_state_samples"] == 0 and p["safe_state_entries"] == 0,
+          "the plant entered its safe state")
+    check(b["compared_samples"] >= 1400, f"too few board updates: {b['compared_samples']}")
+    check(d["wheel_speed_sp_rad_s"] < 1e-4 and d["torch_rate_m_s"] < 2e-7,
+          f"fixed point too far from float: {d}")
+    check(s["decoder"]["rejected_frames"] == 0, "frames rejected on a clean pty")
+
+
+if __name__ == "__main__":
+    main(test)
