@@ -100,42 +100,50 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
-    <!-- wmr/sensor and wmr/command in lockstep: every sample must arrive, no deadline. -->
+    <!-- wmr/sensor and wmr/command in lockstep: every sample must arrive, no deadline.
+         TRANSIENT_LOCAL: a reader that matches after the plant wrote sample 0 (the plant cannot
+         tell the controller's sensor reader from a recorder's) still gets it, so there is no
+         start-up race. Depth 1000 keeps a lagging recorder from losing samples in a stall; it
+         never blocks the loop (KEEP_LAST). -->
     <data_writer profile_name="wmr_sensor_lockstep_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_sensor_lockstep_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
     <data_writer profile_name="wmr_command_lockstep_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_command_lockstep_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
     <!-- wmr/ground_truth and wmr/controller_state: recorded, so reliable with 1 s of slack. -->
     <data_writer profile_name="wmr_ground_truth_writer">
@@ -181,7 +189,9 @@
     <!-- wmr/ground_truth and wmr/controller_state in lockstep (no wall-clock deadline): every
          sample must reach the session launcher and the recorder, so KEEP_ALL with flow control:
          once 2000 samples of one robot are unacknowledged the plant's write blocks (up to 5 s) until the
-         slowest reader catches up, instead of overwriting what it has not read yet. -->
+         slowest reader catches up, instead of overwriting what it has not read yet.
+         Lockstep writers send heartbeats every 50 ms (Fast DDS's default is 3 s), so a datagram
+         lost under load is repaired at once instead of stalling the loop or losing the tail. -->
     <data_writer profile_name="wmr_ground_truth_lockstep_writer">
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
@@ -190,6 +200,7 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_ground_truth_lockstep_reader">
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
@@ -199,6 +210,7 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
     <data_writer profile_name="wmr_controller_state_lockstep_writer">
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
@@ -208,6 +220,7 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_controller_state_lockstep_reader">
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
@@ -217,6 +230,7 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
     <!-- wmr/health: about 1 Hz and on change; late joiners get the last state of each process. -->
     <data_writer profile_name="wmr_health_writer">

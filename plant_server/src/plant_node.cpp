@@ -395,8 +395,8 @@ class PlantNode {
       std::ofstream(o_.stats_file) << j.dump(2) << "\n";
     }
     // Let reliable samples (the last ground truth, the final health) reach their readers.
-    truth_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
-    health_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    truth_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+    health_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
     return rc;
   }
 
