@@ -66,6 +66,7 @@ struct PlantCounters {
   std::uint64_t rejected_commands{0};
   std::uint64_t safe_state_entries{0};
   std::uint64_t safe_state_cycles{0};
+  std::uint64_t cycles_before_first_command{0};
   std::string exit_reason;
   nlohmann::json safe_state_events = nlohmann::json::array();  // entries and resumptions
 };
@@ -265,6 +266,15 @@ class PlantNode {
     if (on_time) {
       late_run_ = 0;
       last_fresh_ = k;
+    } else if (!have_command_) {
+      // Start-up: the controller matched but its first answer is not here yet (discovery is
+      // not symmetric, so the first samples may not reach it). The wheels are held stopped;
+      // this is not a lost controller, so it is counted apart and never enters the safe state.
+      if (++counters_.cycles_before_first_command ==
+          static_cast<std::uint64_t>(o_.command_timeout_cycles) * 20) {
+        WMR_LOG_WARN("no command after %llu cycles: wheels held stopped until one arrives",
+                     static_cast<unsigned long long>(counters_.cycles_before_first_command));
+      }
     } else {
       ++counters_.late_commands;
       ++late_run_;
@@ -382,6 +392,7 @@ class PlantNode {
           {"rejected_commands", counters_.rejected_commands},
           {"safe_state_entries", counters_.safe_state_entries},
           {"safe_state_cycles", counters_.safe_state_cycles},
+          {"cycles_before_first_command", counters_.cycles_before_first_command},
           {"overruns", st.overruns},
           {"skipped_slots", st.skipped},
           {"liveliness_lost", cc.writers_lost},
