@@ -65,7 +65,7 @@ if(BUILD_TESTING)
 
   if(WMR_BUILD_DDS)
     find_package(Python3 REQUIRED COMPONENTS Interpreter)
-    foreach(name hil_robot hil_controller)
+    foreach(name hil_robot hil_controller fault_injection)
       add_test(NAME it_serial_${name}
                COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/serial/${name}.py)
       set_tests_properties(it_serial_${name} PROPERTIES LABELS integration TIMEOUT 90
