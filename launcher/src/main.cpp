@@ -53,6 +53,9 @@ int Main(int argc, char** argv) {
 #ifdef WMR_LAUNCHER_CONTROLLER_EXE
   o.compiled_executables["wmr-controller"] = WMR_LAUNCHER_CONTROLLER_EXE;
 #endif
+#ifdef WMR_LAUNCHER_RECORDER_EXE
+  o.compiled_executables["wmr-record"] = WMR_LAUNCHER_RECORDER_EXE;
+#endif
   return wmr::launcher::RunSession(o);
 }
 

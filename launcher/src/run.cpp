@@ -170,9 +170,11 @@ int RunSession(const RunOptions& o) {
 
   // 2. The executables, before anything starts.
   std::vector<Component> components;
-  for (const auto& [name, spec] :
-       {std::pair<std::string, const ComponentSpec*>{"controller", &session.controller},
-        {"plant", &session.plant}}) {
+  std::vector<std::pair<std::string, const ComponentSpec*>> wanted;
+  if (session.recorder_enabled) wanted.emplace_back("recorder", &session.recorder);
+  wanted.emplace_back("controller", &session.controller);
+  wanted.emplace_back("plant", &session.plant);
+  for (const auto& [name, spec] : wanted) {
     const KindRow* row = FindKind(name, spec->kind);
     if (row == nullptr) {
       Say("bad session: components." + name + ".kind = '" + spec->kind + "' has no command");
@@ -211,8 +213,8 @@ int RunSession(const RunOptions& o) {
   const fs::path dir = o.out_dir;
   try {
     fs::create_directories(dir);
-    for (const char* stale :
-         {"samples.csv", "summary.json", "plant.stats.json", "controller.stats.json"}) {
+    for (const char* stale : {"samples.csv", "summary.json", "plant.stats.json",
+                              "controller.stats.json", "recorder.stats.json"}) {
       fs::remove(dir / stale);
     }
     std::ofstream yaml(dir / "session.yaml");
@@ -256,8 +258,8 @@ int RunSession(const RunOptions& o) {
   End end = End::kFailed;
   std::string failure;
   for (const auto& c : components) {
-    LaunchContext ctx{session, factory->profiles().file, duration_s,
-                      dir / (c.name + ".stats.json")};
+    LaunchContext ctx{session, factory->profiles().file, duration_s, dir / (c.name + ".stats.json"),
+                      session.recorder_enabled ? 1 : 0};
     std::vector<std::string> argv{c.executable.string()};
     const auto rest = c.row->make_args(ctx, *c.spec);
     argv.insert(argv.end(), rest.begin(), rest.end());
@@ -393,6 +395,9 @@ int RunSession(const RunOptions& o) {
                   {"robot_id", session.robot_id},
                   {"profiles", factory->profiles().file.string()}};
   double last_t = join.rows.empty() ? 0.0 : join.rows.back().t;
+  if (session.recorder_enabled) {
+    j["recording"] = (dir / (session.name + ".mcap")).string();
+  }
   j["runner"] = {{"kind", "dds-session"},
                  {"wall_time_s", wall_s},
                  {"speed_vs_real_time", wall_s > 0 ? last_t / wall_s : 0.0},

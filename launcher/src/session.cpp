@@ -46,7 +46,8 @@ std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpe
   // --min-truth-readers 1: the plant starts only once the launcher's wmr/ground_truth reader has
   // matched, so no sample is written before anyone keeps it (the topic is VOLATILE).
   a.insert(a.end(), {"--duration", FormatDouble(c.duration_s), "--startup-timeout",
-                     FormatDouble(c.session.startup_timeout_s), "--min-truth-readers", "1"});
+                     FormatDouble(c.session.startup_timeout_s), "--min-truth-readers",
+                     std::to_string(1 + c.extra_readers)});
   if (c.session.pacing == Pacing::kRealtime) {
     a.insert(a.end(),
              {"--command-timeout-cycles", std::to_string(c.session.command_timeout_cycles)});
@@ -60,12 +61,25 @@ std::vector<std::string> SimControllerArgs(const LaunchContext& c, const Compone
   // --min-state-readers 1: the controller answers only once the launcher's
   // wmr/controller_state reader has matched (s1, s2 of the first samples would be lost).
   a.insert(a.end(), {"--startup-timeout", FormatDouble(c.session.startup_timeout_s),
-                     "--min-state-readers", "1"});
+                     "--min-state-readers", std::to_string(1 + c.extra_readers)});
   a.insert(a.end(), spec.args.begin(), spec.args.end());
   return a;
 }
 
-constexpr std::array<KindRow, 3> kKinds{{
+// wmr-record writes DIR/<session name>.mcap (DIR = the folder of the stats file).
+std::vector<std::string> RecorderArgs(const LaunchContext& c, const ComponentSpec& spec) {
+  std::vector<std::string> a{
+      "--out",    (c.stats_file.parent_path() / (c.session.name + ".mcap")).string(),
+      "--domain", std::to_string(c.session.domain_id),
+      "--pacing", std::string{ToString(c.session.pacing)}};
+  if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
+  if (!c.stats_file.empty()) a.insert(a.end(), {"--stats-file", c.stats_file.string()});
+  a.insert(a.end(), spec.args.begin(), spec.args.end());
+  return a;
+}
+
+constexpr std::array<KindRow, 4> kKinds{{
+    {"recorder", "mcap", "wmr-record", &RecorderArgs},
     {"plant", "sim", "wmr-plant", &SimPlantArgs},
     {"controller", "sim", "wmr-controller", &SimControllerArgs},
     {"controller", "none", "", nullptr},
@@ -158,6 +172,7 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
   YAML::Node components = root["components"];
   ComponentSpec plant_lists = TakeLists(components, "plant", f);
   ComponentSpec controller_lists = TakeLists(components, "controller", f);
+  ComponentSpec recorder_lists = TakeLists(components, "recorder", f);
 
   MapReader top(root, f);
   s.name = top.String("name");
@@ -197,9 +212,8 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
   if (comps.Has("recorder")) {
     MapReader rec = comps.Map("recorder");
     s.recorder_enabled = rec.Bool("enabled", false);
-    if (s.recorder_enabled) {
-      rec.Fail("enabled", "= true: the recorder process does not exist yet (issue 4)");
-    }
+    s.recorder.args = recorder_lists.args;
+    if (!recorder_lists.set.empty()) rec.Fail("set", "the recorder takes no scenario overrides");
     rec.Finish();
   }
   comps.Finish();
@@ -240,6 +254,8 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   n["components"]["plant"] = component(s.plant);
   n["components"]["controller"] = component(s.controller);
   n["components"]["recorder"]["enabled"] = s.recorder_enabled;
+  n["components"]["recorder"]["args"] = YAML::Node(YAML::NodeType::Sequence);
+  for (const auto& v : s.recorder.args) n["components"]["recorder"]["args"].push_back(v);
   return n;
 }
 
@@ -262,7 +278,7 @@ fs::path FindExecutable(std::string_view name, const fs::path& bin_dir, const fs
       const fs::path dir = self.parent_path();
       candidates.push_back(dir / name);
       // The build tree: build/launcher/wmr-hil next to build/plant_server/wmr-plant.
-      for (const char* sibling : {"plant_server", "controller", "serial_bridge"}) {
+      for (const char* sibling : {"plant_server", "controller", "serial_bridge", "recorder"}) {
         candidates.push_back(dir.parent_path() / sibling / name);
       }
     }

@@ -161,8 +161,32 @@ TEST_F(SessionTest, BadSetEntryAndEnabledRecorderAreErrors) {
   text.replace(text.find("[disturbance.enabled=false]"), 27, "[nonsense]");
   EXPECT_NE(ErrorOf(Write("s.yaml", text)).find("expected key.path=value"), std::string::npos);
   text = Good();
-  text.replace(text.find("enabled: false"), 14, "enabled: true");
+  text.replace(text.find("enabled: false"), 14, "enabled: maybe");
   EXPECT_NE(ErrorOf(Write("r.yaml", text)).find("recorder.enabled"), std::string::npos);
+  text = Good();
+  text.replace(text.find("enabled: false"), 14, "enabled: true, extra: 1");
+  EXPECT_NE(ErrorOf(Write("r2.yaml", text)).find("unknown key(s): components.recorder.extra"),
+            std::string::npos);
+}
+
+TEST_F(SessionTest, RecorderStartsFirstAndWritesTheSessionsMcap) {
+  std::string text = Good();
+  text.replace(text.find("enabled: false"), 14, "enabled: true");
+  const Session s = LoadSession(Write("rec.yaml", text));
+  ASSERT_TRUE(s.recorder_enabled);
+  const KindRow* rec = FindKind("recorder", s.recorder.kind);
+  ASSERT_NE(rec, nullptr);
+  EXPECT_EQ(rec->executable, "wmr-record");
+  LaunchContext ctx{s, "/p/loopback.xml", 2.5, "/out/recorder.stats.json", 1};
+  const std::vector<std::string> args = rec->make_args(ctx, s.recorder);
+  ASSERT_GE(args.size(), 2u);
+  EXPECT_EQ(args[0], "--out");
+  EXPECT_EQ(args[1], "/out/" + s.name + ".mcap");
+  // With a recorder the plant and the controller wait for two readers of their outputs.
+  const auto plant_args = FindKind("plant", "sim")->make_args(ctx, s.plant);
+  const auto it = std::find(plant_args.begin(), plant_args.end(), "--min-truth-readers");
+  ASSERT_NE(it, plant_args.end());
+  EXPECT_EQ(*(it + 1), "2");
 }
 
 TEST_F(SessionTest, KindTableBuildsTheContractsCommandLine) {

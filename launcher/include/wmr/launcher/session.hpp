@@ -43,7 +43,9 @@ struct Session {
   std::optional<double> watchdog_s;         // empty: WatchdogSeconds()'s formula
   ComponentSpec plant{"sim", {}, {}};
   ComponentSpec controller{"sim", {}, {}};
+  // components.recorder: {enabled: true} starts wmr-record, writing DIR/<name>.mcap.
   bool recorder_enabled{false};
+  ComponentSpec recorder{"mcap", {}, {}};
 };
 
 // Reads a session file (strict: unknown keys, a bad pacing, a scenario file that does not exist
@@ -66,6 +68,7 @@ struct LaunchContext {
   std::filesystem::path profiles_file;  // the file the launcher's own participant uses
   double duration_s{0};                 // effective (session or scenario)
   std::filesystem::path stats_file;     // where this component writes its statistics
+  int extra_readers{0};  // readers besides the launcher's that must match first (the recorder)
 };
 
 // The kind -> command table. Adding a kind (issue 5: `serial` for the plant) is one row.
