@@ -63,14 +63,13 @@ if(BUILD_TESTING)
 
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   set(wmr_recorder_it_dir ${PROJECT_SOURCE_DIR}/tests/recorder)
-  # record_lockstep, export_matches_sim and swap_controller need a loss-free lockstep recording,
-  # which the shipped QoS does not guarantee on a loaded host (README, "Known limits"): not yet
-  # registered.
-  foreach(script IN ITEMS record_sigkill bad_input)
+  foreach(script IN ITEMS record_sigkill bad_input record_lockstep export_matches_sim
+                         swap_controller)
     add_test(NAME it_recorder_${script}
              COMMAND ${Python3_EXECUTABLE} ${wmr_recorder_it_dir}/${script}.py)
     set_tests_properties(it_recorder_${script} PROPERTIES LABELS integration TIMEOUT 90
                          ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endforeach()
-  set_tests_properties(it_recorder_record_sigkill PROPERTIES FIXTURES_REQUIRED mcap_js)
+  set_tests_properties(it_recorder_record_sigkill it_recorder_record_lockstep
+                       PROPERTIES FIXTURES_REQUIRED mcap_js)
 endif()
