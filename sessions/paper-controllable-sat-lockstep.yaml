@@ -11,4 +11,4 @@ startup_timeout_s: 10
 components:
   plant: {kind: sim, set: [], args: []}
   controller: {kind: sim, set: [], args: []}
-  recorder: {enabled: false}
+  recorder: {enabled: true}    # DIR/<name>.mcap: every topic of the run

@@ -13,4 +13,4 @@ realtime:
 components:
   plant: {kind: sim, set: [], args: []}
   controller: {kind: sim, set: [], args: []}
-  recorder: {enabled: false}
+  recorder: {enabled: true}    # DIR/<name>.mcap: every topic of the run
