@@ -101,13 +101,16 @@ class PlantNode {
 
   int Run() {
     PublishHealth(msg::STARTING, "waiting for the controller");
-    const int rc = WaitForPeers();
-    if (rc != kExitOk) return Finish(rc);
+    const int peers = WaitForPeers();
+    if (peers != kExitOk) return Finish(peers);
     WMR_LOG_INFO("controller matched; running %llu cycles of %.0f ms (%s)",
                  static_cast<unsigned long long>(steps_), period_s_ * 1e3,
                  o_.pacing == Pacing::kLockstep ? "lockstep" : "real time");
     PublishHealth(msg::RUNNING, "");
-    return Finish(o_.pacing == Pacing::kLockstep ? RunLockstep() : RunRealTime());
+    const auto t0 = std::chrono::steady_clock::now();
+    const int rc = o_.pacing == Pacing::kLockstep ? RunLockstep() : RunRealTime();
+    run_wall_s_ = duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return Finish(rc);
   }
 
  private:
@@ -400,6 +403,7 @@ class PlantNode {
           {"jitter_p99_us", static_cast<double>(st.lateness.p99.count()) / 1e3},
           {"jitter_max_us", static_cast<double>(st.lateness.max_total.count()) / 1e3},
           {"loop_latency_us", LatencyJson()},
+          {"run_wall_s", run_wall_s_},
           {"safe_state_events", counters_.safe_state_events},
           {"exit_code", rc},
           {"exit_reason", counters_.exit_reason}};
@@ -431,6 +435,7 @@ class PlantNode {
   std::vector<std::int64_t>
       loop_latency_ns_;  // reserved for the whole run: no allocation in the loop
   int late_run_{0};
+  double run_wall_s_{0.0};  // wall time of the cycles, start-up and discovery excluded
   std::optional<std::uint64_t> last_fresh_;  // the last sample whose command came on time
   bool safe_{false};
   PlantCounters counters_;
