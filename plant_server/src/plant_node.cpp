@@ -14,6 +14,7 @@
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
 #include "wmr/loop/periodic_executor.hpp"
+#include "wmr/plant/truth_codec.hpp"
 
 namespace wmr::plant {
 namespace {
@@ -23,40 +24,6 @@ using std::chrono::milliseconds;
 using std::chrono::nanoseconds;
 
 constexpr std::uint64_t kNoCommand = std::numeric_limits<std::uint64_t>::max();
-
-msg::GroundTruth ToGroundTruthMsg(const GroundTruth& g, const StepReport& r, std::uint16_t robot_id,
-                                  bool safe, std::uint64_t command_seq) {
-  msg::GroundTruth m;
-  m.robot_id(robot_id);
-  m.seq(g.seq);
-  m.t_s(g.t_s);
-  m.stamp_ns(dds::MonotonicNowNs());
-  m.x_m(g.state.x_m);
-  m.y_m(g.state.y_m);
-  m.phi_rad(g.state.phi_rad);
-  m.xw_m(g.weld.x_m);
-  m.yw_m(g.weld.y_m);
-  m.xr_m(g.reference.pose.x_m);
-  m.yr_m(g.reference.pose.y_m);
-  m.phir_rad(g.reference.pose.phi_rad);
-  m.l_m(g.state.l_m);
-  m.v_m_s(g.v_m_s);
-  m.w_rad_s(g.omega_rad_s);
-  m.w_rw_rad_s(g.state.w_rw_rad_s);
-  m.w_lw_rad_s(g.state.w_lw_rad_s);
-  m.e1_m(g.errors.e1_m);
-  m.e2_m(g.errors.e2_m);
-  m.e3_rad(g.errors.e3_rad);
-  m.tau_rw_nm(r.tau_nm(0));
-  m.tau_lw_nm(r.tau_nm(1));
-  m.ldot_m_s(r.torch_rate_m_s);
-  m.v_weld_m_s(r.v_weld_m_s);
-  m.f1(r.f(0));
-  m.f2(r.f(1));
-  m.safe_state(safe);
-  m.command_seq(command_seq);
-  return m;
-}
 
 // Counters that end up in the stats file and on wmr/health.
 struct PlantCounters {
@@ -192,7 +159,8 @@ class PlantNode {
     const StepReport report = last ? sim_.Preview(cmd, period_s_) : sim_.Advance(cmd, period_s_);
     if (report.command_rejected) ++counters_.rejected_commands;
     if (safe_) ++counters_.safe_state_cycles;
-    truth_.Write(ToGroundTruthMsg(truth, report, o_.robot_id, safe_, cmd_seq));
+    truth_.Write(
+        ToGroundTruthMsg(truth, report, o_.robot_id, dds::MonotonicNowNs(), safe_, cmd_seq));
     ++counters_.cycles;
   }
 

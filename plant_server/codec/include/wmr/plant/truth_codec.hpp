@@ -1,0 +1,16 @@
+#pragma once
+// The plant's truth as a wmr/ground_truth sample. Translation only: no participant, no clock.
+
+#include <cstdint>
+
+#include "wmr/msg/wmr.h"
+#include "wmr/plant/plant_simulator.hpp"
+
+namespace wmr::plant {
+
+/// Cycle k's truth (state at t_k) with what was applied over [t_k, t_k + period).
+msg::GroundTruth ToGroundTruthMsg(const GroundTruth& truth, const StepReport& applied,
+                                  std::uint16_t robot_id, std::int64_t stamp_ns, bool safe_state,
+                                  std::uint64_t command_seq);
+
+}  // namespace wmr::plant

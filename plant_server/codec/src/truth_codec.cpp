@@ -1,0 +1,39 @@
+#include "wmr/plant/truth_codec.hpp"
+
+namespace wmr::plant {
+
+msg::GroundTruth ToGroundTruthMsg(const GroundTruth& g, const StepReport& r, std::uint16_t robot_id,
+                                  std::int64_t stamp_ns, bool safe, std::uint64_t command_seq) {
+  msg::GroundTruth m;
+  m.robot_id(robot_id);
+  m.seq(g.seq);
+  m.t_s(g.t_s);
+  m.stamp_ns(stamp_ns);
+  m.x_m(g.state.x_m);
+  m.y_m(g.state.y_m);
+  m.phi_rad(g.state.phi_rad);
+  m.xw_m(g.weld.x_m);
+  m.yw_m(g.weld.y_m);
+  m.xr_m(g.reference.pose.x_m);
+  m.yr_m(g.reference.pose.y_m);
+  m.phir_rad(g.reference.pose.phi_rad);
+  m.l_m(g.state.l_m);
+  m.v_m_s(g.v_m_s);
+  m.w_rad_s(g.omega_rad_s);
+  m.w_rw_rad_s(g.state.w_rw_rad_s);
+  m.w_lw_rad_s(g.state.w_lw_rad_s);
+  m.e1_m(g.errors.e1_m);
+  m.e2_m(g.errors.e2_m);
+  m.e3_rad(g.errors.e3_rad);
+  m.tau_rw_nm(r.tau_nm(0));
+  m.tau_lw_nm(r.tau_nm(1));
+  m.ldot_m_s(r.torch_rate_m_s);
+  m.v_weld_m_s(r.v_weld_m_s);
+  m.f1(r.f(0));
+  m.f2(r.f(1));
+  m.safe_state(safe);
+  m.command_seq(command_seq);
+  return m;
+}
+
+}  // namespace wmr::plant
