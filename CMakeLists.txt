@@ -29,7 +29,7 @@ endif()
 
 # The tree is the dependency graph: services (model, config, metrics) <- plant_server, controller
 # <- sim; idl <- services/dds <- the DDS processes.
-set(WMR_COMPONENTS "services;plant_server;controller;sim;idl;serial_bridge;recorder;launcher;tests"
+set(WMR_COMPONENTS "services;plant_server;controller;sim;idl;serial_bridge;recorder;launcher;latency;tests"
     CACHE STRING "Top-level components to build (a subset builds faster while working on one)")
 foreach(component IN LISTS WMR_COMPONENTS)
   add_subdirectory(${component})

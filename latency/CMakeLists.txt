@@ -1,0 +1,79 @@
+# wmr-latency (issue 6): DDS round-trip latency between two processes, over the shipped profiles,
+# with the raw UDP and bare Fast DDS baselines. latency.idl is compiled by fastddsgen at build
+# time, like idl/; nothing generated is committed.
+if(NOT WMR_BUILD_DDS)
+  return()
+endif()
+
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(Threads REQUIRED)
+find_program(WMR_FASTDDSGEN fastddsgen REQUIRED)
+
+set(wmr_latency_gen_root ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(wmr_latency_gen_dir ${wmr_latency_gen_root}/wmr/latency)
+set(wmr_latency_gen_outputs
+    ${wmr_latency_gen_dir}/latency.h
+    ${wmr_latency_gen_dir}/latency.cxx
+    ${wmr_latency_gen_dir}/latencyPubSubTypes.h
+    ${wmr_latency_gen_dir}/latencyPubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${wmr_latency_gen_outputs}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${wmr_latency_gen_dir}
+  COMMAND ${WMR_FASTDDSGEN} -replace -d ${wmr_latency_gen_dir}
+          ${CMAKE_CURRENT_SOURCE_DIR}/latency.idl
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/latency.idl
+  COMMENT "fastddsgen: generating the wmr::latency payload types from latency/latency.idl"
+  VERBATIM)
+
+# The generated payload types (no wmr-hil code: the bare Fast DDS baseline links them too).
+add_library(wmr_latency_idl
+  ${wmr_latency_gen_dir}/latency.cxx
+  ${wmr_latency_gen_dir}/latencyPubSubTypes.cxx)
+add_library(wmr::latency_idl ALIAS wmr_latency_idl)
+target_include_directories(wmr_latency_idl PUBLIC $<BUILD_INTERFACE:${wmr_latency_gen_root}>)
+target_link_libraries(wmr_latency_idl PUBLIC fastcdr fastrtps PRIVATE wmr::build_options)
+
+# Pure: statistics, machine description, report formatting. No DDS.
+add_library(wmr_latency_report
+  src/stats.hpp
+  src/stats.cpp)
+target_include_directories(wmr_latency_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(wmr_latency_report PUBLIC nlohmann_json::nlohmann_json
+                      PRIVATE wmr::build_options)
+
+add_executable(wmr-latency
+  src/main.cpp
+  src/options.hpp
+  src/options.cpp
+  src/dds_peer.hpp
+  src/dds_peer.cpp
+  src/udp_peer.hpp
+  src/udp_peer.cpp
+  src/proc_stats.hpp
+  src/proc_stats.cpp
+  src/orchestrator.hpp
+  src/orchestrator.cpp)
+target_link_libraries(wmr-latency PRIVATE wmr_latency_report wmr::latency_idl wmr::dds wmr::idl
+                      wmr::app wmr::loop nlohmann_json::nlohmann_json Threads::Threads
+                      wmr::build_options)
+
+# The bare Fast DDS baseline: the same XML file and profiles, no wmr-hil code (only the
+# generated message types).
+add_executable(wmr-latency-bare-dds bare_dds_pingpong.cpp)
+target_link_libraries(wmr-latency-bare-dds PRIVATE wmr::idl wmr::latency_idl
+                      nlohmann_json::nlohmann_json Threads::Threads wmr::build_options)
+
+if(BUILD_TESTING)
+  wmr_add_gtest(wmr_latency_stats_test LABEL unit
+    SOURCES test/stats_test.cpp
+    LIBS wmr_latency_report)
+
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  foreach(script quick_json netns_veth)
+    add_test(NAME it_latency_${script}
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/latency/${script}.py)
+    set_tests_properties(it_latency_${script} PROPERTIES LABELS integration TIMEOUT 90
+                         ENVIRONMENT "WMR_LATENCY=$<TARGET_FILE:wmr-latency>")
+  endforeach()
+endif()

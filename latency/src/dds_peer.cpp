@@ -1,0 +1,498 @@
+#include "dds_peer.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <nlohmann/json.hpp>
+
+#include "proc_stats.hpp"
+#include "wmr/app/log.hpp"
+#include "wmr/app/stop_signal.hpp"
+#include "wmr/dds/node.hpp"
+#include "wmr/dds/stamp.hpp"
+#include "wmr/latency/latencyPubSubTypes.h"
+#include "wmr/loop/periodic_executor.hpp"
+
+namespace wmr::dds {
+
+// The blob payloads are not topics of the running system: own topic names, the sensor/command
+// endpoint profiles (the profiles are QoS only, not bound to a type).
+template <>
+struct TopicTraits<latency::BlobPing> {
+  using PubSubType = latency::BlobPingPubSubType;
+  static constexpr std::string_view kTopic = "wmr/latency/ping";
+  static constexpr std::string_view kProfileStem = "wmr_sensor";
+  static constexpr bool kHasLockstepVariant = true;
+};
+template <>
+struct TopicTraits<latency::BlobEcho> {
+  using PubSubType = latency::BlobEchoPubSubType;
+  static constexpr std::string_view kTopic = "wmr/latency/echo";
+  static constexpr std::string_view kProfileStem = "wmr_command";
+  static constexpr bool kHasLockstepVariant = true;
+};
+
+}  // namespace wmr::dds
+
+namespace wmr::latency {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+std::uint64_t Seq(const msg::SensorSample& s) { return s.seq(); }
+std::uint64_t Seq(const msg::Command& c) { return c.seq(); }
+std::uint64_t Seq(const BlobPing& p) { return p.seq(); }
+std::uint64_t Seq(const BlobEcho& e) { return e.seq(); }
+
+struct SensorPayload {
+  using Ping = msg::SensorSample;
+  using Reply = msg::Command;
+  static void Init(Ping& p, std::size_t /*bytes*/) { p.robot_id(1); }
+  static void Stamp(Ping& p, std::uint64_t seq, std::int64_t now_ns) {
+    p.seq(seq);
+    p.stamp_ns(now_ns);
+  }
+  static void Answer(const Ping& p, Reply& r, std::int64_t now_ns) {
+    r.robot_id(p.robot_id());
+    r.seq(p.seq());
+    r.stamp_ns(now_ns);
+  }
+};
+
+struct BlobPayload {
+  using Ping = BlobPing;
+  using Reply = BlobEcho;
+  static void Init(Ping& p, std::size_t bytes) { p.data().assign(bytes, 0x5a); }
+  static void Stamp(Ping& p, std::uint64_t seq, std::int64_t now_ns) {
+    p.seq(seq);
+    p.stamp_ns(now_ns);
+  }
+  static void Answer(const Ping& p, Reply& r, std::int64_t now_ns) {
+    r.seq(p.seq());
+    r.stamp_ns(now_ns);
+    r.data() = p.data();  // reuses r's capacity after the first answer
+  }
+};
+
+template <class T>
+std::uint32_t SerializedBytes(T& sample) {
+  typename dds::TopicTraits<T>::PubSubType type;
+  return type.getSerializedSizeProvider(&sample)();
+}
+
+dds::ParticipantFactory MakeFactory(const PeerOptions& o) {
+  dds::ParticipantOptions po;
+  po.profiles_file = o.profiles.empty()
+                         ? dds::FindShippedProfilesFile(o.transport == "shm" ? "shm.xml"
+                                                                              : "loopback.xml")
+                         : std::filesystem::path(o.profiles);
+  po.domain_id = o.domain;
+  return dds::ParticipantFactory(po, [](std::string_view line) {
+    WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
+  });
+}
+
+// A WaitSet on a reader's DATA_AVAILABLE status.
+class DataWaitSet {
+ public:
+  explicit DataWaitSet(fdds::DataReader* reader) : condition_(reader->get_statuscondition()) {
+    condition_.set_enabled_statuses(fdds::StatusMask::data_available());
+    if (waitset_.attach_condition(condition_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot attach the reader's status condition to a WaitSet");
+    }
+  }
+  ~DataWaitSet() { waitset_.detach_condition(condition_); }
+  DataWaitSet(const DataWaitSet&) = delete;
+  DataWaitSet& operator=(const DataWaitSet&) = delete;
+  // True if data is available (false on timeout).
+  bool Wait(std::chrono::nanoseconds timeout) {
+    const auto ns = std::max<std::int64_t>(timeout.count(), 0);
+    active_.clear();
+    return waitset_.wait(active_, eprosima::fastrtps::Duration_t(
+                                      static_cast<std::int32_t>(ns / 1'000'000'000),
+                                      static_cast<std::uint32_t>(ns % 1'000'000'000))) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
+ private:
+  fdds::StatusCondition& condition_;
+  fdds::WaitSet waitset_;
+  fdds::ConditionSeq active_;
+};
+
+std::chrono::nanoseconds Seconds(double s) {
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9));
+}
+
+void WriteJson(const std::string& path, const nlohmann::json& j) {
+  if (path.empty()) return;
+  std::ofstream out(path);
+  out << j.dump(1) << '\n';
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+// ---------------------------------------------------------------------------------------------
+// ping
+
+template <class Payload>
+class PingRun {
+ public:
+  using P = typename Payload::Ping;
+  using R = typename Payload::Reply;
+
+  explicit PingRun(const PeerOptions& o)
+      : o_(o),
+        total_(o.warmup + o.count),
+        send_ns_(total_, 0),
+        rtt_ns_(total_, -1),
+        chain_(o.mode == "afap" && o.dispatch == "listener") {
+    Payload::Init(ping_, ParsePayloadBytes(o.payload));
+  }
+
+  int Run() {
+    dds::Node node(MakeFactory(o_));
+    writer_ = node.CreateWriterWithProfile<P>(ProfileFor("wmr_sensor", o_.reliability, "writer"));
+    const bool listener = o_.dispatch == "listener";
+    reader_ = node.CreateReaderWithProfile<R>(
+        ProfileFor("wmr_command", o_.reliability, "reader"), {}, [this, listener] {
+          if (listener && ready_.load()) OnReplies();
+        });
+    std::unique_ptr<DataWaitSet> waitset;
+    if (!listener) waitset = std::make_unique<DataWaitSet>(reader_.get());
+    ready_ = true;
+
+    const auto startup = std::chrono::milliseconds(static_cast<int>(o_.startup_timeout_s * 1e3));
+    if (!writer_.WaitForMatched(1, startup) || !reader_.WaitForMatched(1, startup)) {
+      WMR_LOG_ERROR("no echo matched within %.1f s", o_.startup_timeout_s);
+      return 3;
+    }
+    if (!Handshake(waitset.get())) {
+      WMR_LOG_ERROR("the echo did not answer within %.1f s", o_.startup_timeout_s);
+      return 3;
+    }
+    const std::uint64_t dl0 = DeadlineMisses();
+    const CpuTimes cpu0 = ProcessCpu();
+    const std::int64_t t0 = dds::MonotonicNowNs();
+    loop::ExecutorStats loop_stats;
+    if (o_.mode == "afap") {
+      if (chain_) {
+        RunChained();
+      } else {
+        RunWaitSet(*waitset);
+      }
+    } else {
+      loop_stats = RunRate(waitset.get());
+    }
+    // rate: the window ends with the last ping's slot, before the drain for late answers (a
+    // drain of up to reply_timeout without traffic would count deadline misses of its own).
+    const std::int64_t t1 = o_.mode == "afap" ? dds::MonotonicNowNs() : rate_end_ns_;
+    const CpuTimes cpu1 = o_.mode == "afap" ? ProcessCpu() : rate_end_cpu_;
+    const std::uint64_t dl1 = o_.mode == "afap" ? DeadlineMisses() : rate_end_dl_;
+    ready_ = false;
+
+    std::vector<std::int64_t> measured;
+    {
+      std::lock_guard lock(mutex_);
+      for (std::uint64_t k = o_.warmup; k < total_; ++k) {
+        if (rtt_ns_[k] >= 0) measured.push_back(rtt_ns_[k]);
+      }
+    }
+    const double wall_s = static_cast<double>(t1 - t0) / 1e9;
+    nlohmann::json j{
+        {"payload_bytes", SerializedBytes(ping_)},
+        {"sent", o_.count},
+        {"received", measured.size()},
+        {"lost", o_.count - measured.size()},
+        {"warmup", o_.warmup},
+        {"reply_timeouts", timeouts_},
+        {"wall_s", wall_s},
+        {"cpu", CpuJson(cpu0, cpu1, wall_s)},
+        {"deadline_misses", dl1 - dl0},
+        {"loop", {{"overruns", loop_stats.overruns}, {"skipped", loop_stats.skipped}}},
+        {"rtt_ns", measured}};
+    WriteJson(o_.out, j);
+    WMR_LOG_INFO("%zu of %llu round trips in %.2f s", measured.size(),
+                 static_cast<unsigned long long>(o_.count), wall_s);
+    return 0;
+  }
+
+ private:
+  static constexpr std::uint64_t kDone = ~0ULL;
+
+  std::uint64_t DeadlineMisses() const {
+    return writer_.status().deadline_missed() + reader_.status().deadline_missed();
+  }
+
+  // Caller holds mutex_.
+  void SendLocked(std::uint64_t seq) {
+    const std::int64_t now = dds::MonotonicNowNs();
+    Payload::Stamp(ping_, seq, now);
+    if (seq < total_) send_ns_[seq] = now;
+    writer_.Write(ping_);
+  }
+
+  // Takes every available answer: on the listener thread, the WaitSet thread or the main thread.
+  void OnReplies() {
+    while (reader_.Take(reply_)) {
+      const std::int64_t now = dds::MonotonicNowNs();
+      const std::uint64_t seq = Seq(reply_);
+      std::lock_guard lock(mutex_);
+      if (seq >= kHandshakeSeqBase) {
+        handshake_ok_ = true;
+      } else if (seq < total_) {
+        if (rtt_ns_[seq] < 0) rtt_ns_[seq] = now - send_ns_[seq];
+        ++received_;
+        if (chain_ && seq == outstanding_) {
+          outstanding_ = seq + 1 < total_ ? seq + 1 : kDone;
+          if (outstanding_ != kDone) SendLocked(outstanding_);
+        }
+      }
+      cv_.notify_all();
+    }
+  }
+
+  // Pings from the handshake range every 50 ms until one answer comes back: both directions are
+  // matched on both sides (discovery is not symmetric in time).
+  bool Handshake(DataWaitSet* waitset) {
+    const auto end = Clock::now() + Seconds(o_.startup_timeout_s);
+    for (std::uint64_t i = 0; Clock::now() < end; ++i) {
+      std::unique_lock lock(mutex_);
+      SendLocked(kHandshakeSeqBase + i);
+      if (waitset != nullptr) {
+        lock.unlock();
+        if (waitset->Wait(std::chrono::milliseconds(50))) OnReplies();
+        lock.lock();
+      } else {
+        cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return handshake_ok_; });
+      }
+      if (handshake_ok_) {
+        lock.unlock();
+        // Let the answers to the other handshake pings go by; they are ignored.
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        if (waitset != nullptr) OnReplies();
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // afap + listener: the reply listener writes the next ping; this thread only steps past a
+  // ping whose answer did not come within reply_timeout (lost).
+  void RunChained() {
+    const auto deadline = Clock::now() + Seconds(o_.max_seconds);
+    std::unique_lock lock(mutex_);
+    outstanding_ = 0;
+    SendLocked(0);
+    while (outstanding_ != kDone && Clock::now() < deadline) {
+      const std::uint64_t before = outstanding_;
+      if (!cv_.wait_for(lock, Seconds(o_.reply_timeout_s),
+                        [&] { return outstanding_ != before; })) {
+        ++timeouts_;
+        outstanding_ = before + 1 < total_ ? before + 1 : kDone;
+        if (outstanding_ != kDone) SendLocked(outstanding_);
+      }
+    }
+  }
+
+  // afap + waitset: write, then wait on the WaitSet on this thread until the answer is taken.
+  void RunWaitSet(DataWaitSet& waitset) {
+    const auto deadline = Clock::now() + Seconds(o_.max_seconds);
+    for (std::uint64_t k = 0; k < total_ && Clock::now() < deadline; ++k) {
+      {
+        std::lock_guard lock(mutex_);
+        SendLocked(k);
+      }
+      const auto give_up = Clock::now() + Seconds(o_.reply_timeout_s);
+      while (rtt_ns_[k] < 0) {  // only this thread writes rtt_ns_ here
+        const auto left = give_up - Clock::now();
+        if (left <= std::chrono::nanoseconds::zero()) {
+          ++timeouts_;
+          break;
+        }
+        if (waitset.Wait(left)) OnReplies();
+      }
+    }
+  }
+
+  // rate: a PeriodicExecutor on absolute deadlines writes; the listener or a WaitSet thread takes.
+  loop::ExecutorStats RunRate(DataWaitSet* waitset) {
+    std::atomic<bool> stop{false};
+    std::thread receiver;
+    if (waitset != nullptr) {
+      receiver = std::thread([&] {
+        while (!stop.load()) {
+          if (waitset->Wait(std::chrono::milliseconds(100))) OnReplies();
+        }
+      });
+    }
+    loop::WallClockPacer pacer;
+    loop::ExecutorOptions eo;
+    eo.period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o_.rate_hz));
+    eo.minimal_timer_slack = true;
+    loop::PeriodicExecutor executor(pacer, eo);
+    std::uint64_t next = 0;
+    const auto deadline = Clock::now() + Seconds(o_.max_seconds);
+    executor.Run([&](const loop::CycleInfo&) {
+      {
+        std::lock_guard lock(mutex_);
+        SendLocked(next++);
+      }
+      return next >= total_ || Clock::now() >= deadline ? loop::CycleResult::kStop
+                                                        : loop::CycleResult::kContinue;
+    });
+    {
+      std::unique_lock lock(mutex_);
+      // The last answer is due one round trip after the last slot; give it a period at least.
+      cv_.wait_for(lock, eo.period + std::chrono::milliseconds(5),
+                   [&] { return received_ >= next; });
+    }
+    rate_end_ns_ = dds::MonotonicNowNs();
+    rate_end_cpu_ = ProcessCpu();
+    rate_end_dl_ = DeadlineMisses();
+    {
+      std::unique_lock lock(mutex_);
+      cv_.wait_for(lock, Seconds(o_.reply_timeout_s), [&] { return received_ >= next; });
+    }
+    stop = true;
+    if (receiver.joinable()) receiver.join();
+    return executor.stats();
+  }
+
+  const PeerOptions& o_;
+  const std::uint64_t total_;
+  dds::Writer<P> writer_;
+  dds::Reader<R> reader_;
+  std::atomic<bool> ready_{false};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  P ping_{};   // guarded by mutex_
+  R reply_{};  // used by the one thread that takes at a time
+  std::vector<std::int64_t> send_ns_;  // guarded by mutex_
+  std::vector<std::int64_t> rtt_ns_;   // guarded by mutex_
+  std::uint64_t received_ = 0;         // guarded by mutex_
+  std::uint64_t outstanding_ = kDone;  // guarded by mutex_
+  std::uint64_t timeouts_ = 0;
+  bool handshake_ok_ = false;  // guarded by mutex_
+  const bool chain_;
+  std::int64_t rate_end_ns_ = 0;
+  CpuTimes rate_end_cpu_{};
+  std::uint64_t rate_end_dl_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// echo
+
+template <class Payload>
+class EchoRun {
+ public:
+  using P = typename Payload::Ping;
+  using R = typename Payload::Reply;
+
+  explicit EchoRun(const PeerOptions& o) : o_(o) {}
+
+  int Run(app::StopSignal& stop) {
+    {
+      dds::Node node(MakeFactory(o_));
+      writer_ =
+          node.CreateWriterWithProfile<R>(ProfileFor("wmr_command", o_.reliability, "writer"));
+      const bool listener = o_.dispatch == "listener";
+      reader_ = node.CreateReaderWithProfile<P>(
+          ProfileFor("wmr_sensor", o_.reliability, "reader"), {}, [this, listener] {
+            if (listener && ready_.load()) OnPings();
+          });
+      ready_ = true;
+      WMR_LOG_INFO("echo ready (%s, %s, %s, payload %s, domain %u)", o_.transport.c_str(),
+                   o_.reliability.c_str(), o_.dispatch.c_str(), o_.payload.c_str(), o_.domain);
+      if (listener) {
+        stop.WaitFor(Seconds(o_.max_seconds));
+      } else {
+        DataWaitSet waitset(reader_.get());
+        const auto deadline = Clock::now() + Seconds(o_.max_seconds);
+        while (!stop.requested() && Clock::now() < deadline) {
+          if (waitset.Wait(std::chrono::milliseconds(100))) OnPings();
+        }
+      }
+      ready_ = false;
+    }  // the Node (and its listener thread) is gone: the counters below are ours alone
+    const double wall_s = static_cast<double>(last_ns_ - first_ns_) / 1e9;
+    WriteJson(o_.out, {{"echoed", echoed_},
+                       {"wall_s", wall_s},
+                       {"cpu", CpuJson(first_cpu_, last_cpu_, wall_s)},
+                       {"deadline_misses", last_dl_ - first_dl_}});
+    return 0;
+  }
+
+ private:
+  // Answers every available ping. The CPU time and deadline counters are read after the answer
+  // is written, so they delay the next ping's answer, not this one.
+  void OnPings() {
+    while (reader_.Take(ping_)) {
+      Payload::Answer(ping_, reply_, dds::MonotonicNowNs());
+      writer_.Write(reply_);
+      if (Seq(ping_) >= kHandshakeSeqBase) continue;
+      const std::int64_t now = dds::MonotonicNowNs();
+      const CpuTimes cpu = ProcessCpu();
+      const std::uint64_t dl =
+          writer_.status().deadline_missed() + reader_.status().deadline_missed();
+      if (echoed_++ == 0) {
+        first_ns_ = now;
+        first_cpu_ = cpu;
+        first_dl_ = dl;
+      }
+      last_ns_ = now;
+      last_cpu_ = cpu;
+      last_dl_ = dl;
+    }
+  }
+
+  const PeerOptions& o_;
+  dds::Writer<R> writer_;
+  dds::Reader<P> reader_;
+  std::atomic<bool> ready_{false};
+  P ping_{};
+  R reply_{};
+  std::uint64_t echoed_ = 0;
+  std::int64_t first_ns_ = 0;
+  std::int64_t last_ns_ = 0;
+  CpuTimes first_cpu_{};
+  CpuTimes last_cpu_{};
+  std::uint64_t first_dl_ = 0;
+  std::uint64_t last_dl_ = 0;
+};
+
+}  // namespace
+
+std::size_t PingSerializedBytes(const std::string& payload) {
+  if (payload == "sensor") {
+    SensorPayload::Ping p;
+    SensorPayload::Init(p, 0);
+    return SerializedBytes(p);
+  }
+  BlobPayload::Ping p;
+  BlobPayload::Init(p, ParsePayloadBytes(payload));
+  return SerializedBytes(p);
+}
+
+int RunDdsPing(const PeerOptions& o) {
+  if (o.payload == "sensor") return PingRun<SensorPayload>(o).Run();
+  return PingRun<BlobPayload>(o).Run();
+}
+
+int RunDdsEcho(const PeerOptions& o, app::StopSignal& stop) {
+  if (o.payload == "sensor") return EchoRun<SensorPayload>(o).Run(stop);
+  return EchoRun<BlobPayload>(o).Run(stop);
+}
+
+}  // namespace wmr::latency

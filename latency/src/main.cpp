@@ -1,0 +1,152 @@
+// wmr-latency: DDS round-trip latency between two processes over the shipped profiles, with the
+// raw UDP and bare Fast DDS baselines (latency/README.md). main() parses and dispatches; the
+// matrix runner re-executes this binary as the ping, echo, udp-ping and udp-echo sides.
+
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "dds_peer.hpp"
+#include "orchestrator.hpp"
+#include "udp_peer.hpp"
+#include "wmr/app/log.hpp"
+#include "wmr/app/stop_signal.hpp"
+
+namespace {
+
+using wmr::latency::PeerOptions;
+using wmr::latency::RunOptions;
+
+const std::vector<std::string> kTransports{"udp", "shm", "custom"};
+const std::vector<std::string> kReliabilities{"best_effort", "reliable"};
+const std::vector<std::string> kDispatches{"listener", "waitset"};
+
+void AddPeerOptions(CLI::App& app, PeerOptions& o, bool dds) {
+  if (dds) {
+    app.add_option("--transport", o.transport, "udp (config/dds/loopback.xml) or shm (shm.xml)")
+        ->check(CLI::IsMember(kTransports));
+    app.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (overrides --transport)");
+    app.add_option("--reliability", o.reliability,
+                   "best_effort (wmr_<topic>_* profiles) or reliable (wmr_<topic>_lockstep_*)")
+        ->check(CLI::IsMember(kReliabilities));
+    app.add_option("--dispatch", o.dispatch, "listener or waitset")
+        ->check(CLI::IsMember(kDispatches));
+    app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
+    app.add_option("--mode", o.mode, "afap (one in flight) or rate")
+        ->check(CLI::IsMember({"afap", "rate"}));
+    app.add_option("--rate", o.rate_hz, "pings per second in --mode rate")
+        ->check(CLI::Range(0.1, 100000.0));
+    app.add_option("--startup-timeout", o.startup_timeout_s, "seconds to match the peer")
+        ->check(CLI::PositiveNumber);
+  }
+  app.add_option("--payload", o.payload, "sensor, or a size in bytes up to 64k (e.g. 1024, 16k)");
+  app.add_option("--count", o.count, "measured round trips")->check(CLI::Range(1, 10'000'000));
+  app.add_option("--warmup", o.warmup, "round trips before the measured ones");
+  app.add_option("--reply-timeout", o.reply_timeout_s, "seconds after which a reply is lost")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-seconds", o.max_seconds, "hard bound on this process's life")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--out", o.out, "result JSON (ping) or statistics JSON (echo)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "wmr-latency: DDS round-trip latency between two processes (ping and echo) over the "
+      "project's loopback-only profiles, with raw UDP and bare Fast DDS baselines.\n"
+      "Without a subcommand it runs the matrix of the options below (lists are comma-separated) "
+      "and prints a table; the subcommands are the two sides, which it starts itself."};
+  app.require_subcommand(0, 1);
+  RunOptions run;
+  std::string log_level = "info";
+  app.add_option("--transport", run.transports, "udp,shm")
+      ->delimiter(',')
+      ->check(CLI::IsMember(kTransports));
+  app.add_option("--reliability", run.reliabilities, "best_effort,reliable")
+      ->delimiter(',')
+      ->check(CLI::IsMember(kReliabilities));
+  app.add_option("--dispatch", run.dispatches, "listener,waitset")
+      ->delimiter(',')
+      ->check(CLI::IsMember(kDispatches));
+  app.add_option("--payload", run.payloads,
+                 "sensor (wmr::msg::SensorSample, answered by a Command) and/or blob sizes in "
+                 "bytes up to 64k, e.g. sensor,1k,16k,64k")
+      ->delimiter(',');
+  app.add_option("--mode", run.mode, "afap: one round trip in flight, back to back; rate: fixed rate")
+      ->check(CLI::IsMember({"afap", "rate"}));
+  app.add_option("--rate", run.rate_hz, "pings per second in --mode rate")
+      ->check(CLI::Range(0.1, 100000.0));
+  app.add_option("--count", run.count, "measured round trips per configuration")
+      ->check(CLI::Range(1, 10'000'000));
+  app.add_option("--warmup", run.warmup, "round trips before the measured ones (not counted)");
+  app.add_option("--domain", run.domain, "first DDS domain id (configuration i uses domain + i)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--profiles", run.profiles,
+                 "your own Fast DDS XML profiles file for every configuration (default: the "
+                 "transport's shipped config/dds/loopback.xml or shm.xml)");
+  app.add_option("--json", run.json, "write the results as JSON to FILE");
+  app.add_option("--plot", run.plot, "write a percentile plot (gnuplot) to FILE.png");
+  app.add_flag("--baselines", run.baselines,
+               "also measure raw UDP on 127.0.0.1, the bare Fast DDS ping-pong and ddsperf");
+  app.add_flag("--quick", run.quick,
+               "the default matrix in a few seconds: udp,shm x best_effort,reliable, listener, "
+               "sensor payload, 2000 round trips each, with --baselines");
+  app.add_flag("--external-echo", run.external_echo,
+               "do not start the echo: it was started by hand with `wmr-latency echo` (one "
+               "configuration, --domain is used as is)");
+  app.add_flag("--keep-temp", run.keep_temp, "keep the children's JSON files in /tmp");
+  app.add_option("--reply-timeout", run.reply_timeout_s, "seconds after which a reply is lost")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--startup-timeout", run.startup_timeout_s, "seconds to match the peer")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--log-level", log_level, "debug, info, warn or error")
+      ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
+
+  PeerOptions peer;
+  auto* ping = app.add_subcommand("ping", "the ping side of one configuration (one process)");
+  auto* echo = app.add_subcommand("echo", "the echo side: answers every ping until SIGTERM");
+  auto* udp_ping = app.add_subcommand("udp-ping", "raw UDP ping to 127.0.0.1:--port");
+  auto* udp_echo = app.add_subcommand("udp-echo", "raw UDP echo on 127.0.0.1");
+  for (auto* sub : {ping, echo}) {
+    AddPeerOptions(*sub, peer, true);
+    sub->add_option("--log-level", log_level, "debug, info, warn or error");
+  }
+  AddPeerOptions(*udp_ping, peer, false);
+  udp_ping->add_option("--port", peer.port, "the echo's UDP port on 127.0.0.1")->required();
+  udp_ping->add_option("--log-level", log_level, "debug, info, warn or error");
+  AddPeerOptions(*udp_echo, peer, false);
+  udp_echo->add_option("--port-file", peer.port_file, "write the bound port here")->required();
+  udp_echo->add_option("--log-level", log_level, "debug, info, warn or error");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const std::string process = ping->parsed()       ? "wmr-latency ping"
+                                : echo->parsed()     ? "wmr-latency echo"
+                                : udp_ping->parsed() ? "wmr-latency udp-ping"
+                                : udp_echo->parsed() ? "wmr-latency udp-echo"
+                                                     : "wmr-latency";
+    wmr::app::InitLog(process, wmr::app::ParseLogLevel(log_level));
+    if (ping->parsed()) return wmr::latency::RunDdsPing(peer);
+    if (udp_ping->parsed()) {
+      // The raw datagram is as large as the DDS ping of the same payload would be on the wire
+      // (its CDR size, encapsulation included).
+      return wmr::latency::RunUdpPing(peer, wmr::latency::PingSerializedBytes(peer.payload));
+    }
+    if (echo->parsed() || udp_echo->parsed()) {
+      wmr::app::StopSignal stop;  // before any DDS entity or socket thread
+      return echo->parsed() ? wmr::latency::RunDdsEcho(peer, stop)
+                            : wmr::latency::RunUdpEcho(peer, stop);
+    }
+    run.log_level = log_level;
+    if (run.quick) wmr::latency::ApplyQuick(run);
+    if (!run.profiles.empty()) run.transports = {"custom"};
+    return wmr::latency::RunMatrix(run);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wmr-latency: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,521 @@
+#include "orchestrator.hpp"
+
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "proc_stats.hpp"
+#include "stats.hpp"
+#include "wmr/app/log.hpp"
+#include "wmr/dds/profiles.hpp"
+
+namespace wmr::latency {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+std::string Fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// A child process: fork + exec, with the signal mask cleared (a parent's blocked SIGTERM must not
+// outlive exec) and SIGTERM when this process dies, so no child outlives a killed run.
+class Child {
+ public:
+  explicit Child(const std::vector<std::string>& argv) {
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    pid_ = ::fork();
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (pid_ == 0) {
+      sigset_t none;
+      sigemptyset(&none);
+      sigprocmask(SIG_SETMASK, &none, nullptr);
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      ::unsetenv(dds::kProfilesEnvVar);  // every child gets its profiles file explicitly
+      ::execv(args[0], args.data());
+      std::perror(args[0]);
+      ::_exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) Stop(std::chrono::seconds(5));
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  // The exit code, or nullopt if the child still runs after `timeout`.
+  std::optional<int> Wait(std::chrono::milliseconds timeout) {
+    const auto end = Clock::now() + timeout;
+    for (;;) {
+      int status = 0;
+      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+      if (r == pid_) {
+        reaped_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      if (Clock::now() >= end) return std::nullopt;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  // SIGTERM, then SIGKILL after `grace`.
+  int Stop(std::chrono::milliseconds grace) {
+    if (reaped_) return 0;
+    ::kill(pid_, SIGTERM);
+    if (auto rc = Wait(grace)) return *rc;
+    ::kill(pid_, SIGKILL);
+    return Wait(std::chrono::seconds(5)).value_or(-1);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+};
+
+json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return nullptr;
+  try {
+    return json::parse(in);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+fs::path SelfExe() { return fs::read_symlink("/proc/self/exe"); }
+
+std::optional<fs::path> FindInPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return std::nullopt;
+  std::string p = path;
+  for (std::size_t start = 0;;) {
+    const std::size_t colon = p.find(':', start);
+    const fs::path dir = p.substr(start, colon == std::string::npos ? colon : colon - start);
+    std::error_code ec;
+    if (!dir.empty() && fs::is_regular_file(dir / name, ec) && ::access((dir / name).c_str(), X_OK) == 0) {
+      return dir / name;
+    }
+    if (colon == std::string::npos) return std::nullopt;
+    start = colon + 1;
+  }
+}
+
+struct Config {
+  std::string kind;  // wmr, raw_udp, bare_fastdds
+  std::string transport;
+  std::string reliability;
+  std::string dispatch;
+  std::string payload;
+  fs::path profiles;
+  std::uint32_t domain = 0;
+  std::string name() const {
+    if (kind == "raw_udp") return "raw_udp/" + payload;
+    std::string n = kind == "bare_fastdds" ? "bare_fastdds/" : "";
+    return n + transport + "/" + reliability + "/" + dispatch + "/" + payload;
+  }
+};
+
+class Runner {
+ public:
+  explicit Runner(const RunOptions& o) : o_(o) {
+    char tmpl[] = "/tmp/wmr-latency.XXXXXX";
+    if (::mkdtemp(tmpl) == nullptr) throw std::runtime_error("mkdtemp failed");
+    tmp_ = tmpl;
+    self_ = SelfExe();
+    bare_ = self_.parent_path() / "wmr-latency-bare-dds";
+  }
+  ~Runner() {
+    std::error_code ec;
+    if (!o_.keep_temp) fs::remove_all(tmp_, ec);
+  }
+  Runner(const Runner&) = delete;
+  Runner& operator=(const Runner&) = delete;
+
+  fs::path ProfilesFor(const std::string& transport) const {
+    if (!o_.profiles.empty()) return fs::absolute(o_.profiles);
+    return dds::FindShippedProfilesFile(transport == "shm" ? "shm.xml" : "loopback.xml");
+  }
+
+  std::vector<std::string> PeerArgs(const Config& c) const {
+    return {"--profiles",        c.profiles.string(),
+            "--transport",       c.transport,
+            "--reliability",     c.reliability,
+            "--payload",         c.payload,
+            "--domain",          std::to_string(c.domain),
+            "--startup-timeout", Fmt(o_.startup_timeout_s),
+            "--reply-timeout",   Fmt(o_.reply_timeout_s),
+            "--log-level",       o_.log_level};
+  }
+
+  double MaxSeconds() const {
+    const double per_sample = o_.mode == "rate" ? 1.0 / o_.rate_hz : 0.002;
+    return o_.startup_timeout_s + 30.0 + static_cast<double>(o_.count + o_.warmup) * per_sample;
+  }
+
+  // Runs one ping-pong; returns the entry (without statistics, with ping/echo JSON).
+  json RunOne(const Config& c) {
+    const std::string tag = std::to_string(n_++);
+    const fs::path ping_out = tmp_ / ("ping" + tag + ".json");
+    const fs::path echo_out = tmp_ / ("echo" + tag + ".json");
+    const std::string max_s = Fmt(MaxSeconds());
+    const std::string count = std::to_string(o_.count);
+    const std::string warmup = std::to_string(o_.warmup);
+    json entry{{"kind", c.kind}, {"name", c.name()}};
+    WMR_LOG_INFO("running %s", c.name().c_str());
+    std::unique_ptr<Child> echo;
+    std::unique_ptr<Child> ping;
+    if (c.kind == "raw_udp") {
+      const fs::path port_file = tmp_ / ("port" + tag);
+      echo = std::make_unique<Child>(std::vector<std::string>{
+          self_.string(), "udp-echo", "--port-file", port_file.string(), "--out",
+          echo_out.string(), "--max-seconds", max_s, "--log-level", o_.log_level});
+      const auto end = Clock::now() + std::chrono::seconds(10);
+      while (!fs::exists(port_file) && Clock::now() < end) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      std::string port;
+      std::ifstream(port_file) >> port;
+      if (port.empty()) {
+        entry["error"] = "udp-echo did not report its port";
+        return entry;
+      }
+      ping = std::make_unique<Child>(std::vector<std::string>{
+          self_.string(), "udp-ping", "--port", port, "--payload", c.payload, "--count", count,
+          "--warmup", warmup, "--reply-timeout", Fmt(o_.reply_timeout_s), "--out",
+          ping_out.string(), "--log-level", o_.log_level});
+    } else {
+      std::vector<std::string> common = PeerArgs(c);
+      std::vector<std::string> echo_argv;
+      std::vector<std::string> ping_argv;
+      if (c.kind == "bare_fastdds") {
+        echo_argv = {bare_.string(), "pong"};
+        ping_argv = {bare_.string(), "ping", "--count", count, "--warmup", warmup};
+        // The bare baseline knows no --transport / --log-level: the file says it all.
+        common = {"--profiles",        c.profiles.string(),
+                  "--reliability",     c.reliability,
+                  "--payload",         c.payload,
+                  "--domain",          std::to_string(c.domain),
+                  "--startup-timeout", Fmt(o_.startup_timeout_s),
+                  "--reply-timeout",   Fmt(o_.reply_timeout_s)};
+      } else {
+        echo_argv = {self_.string(), "echo", "--dispatch", c.dispatch};
+        ping_argv = {self_.string(), "ping", "--dispatch", c.dispatch, "--mode", o_.mode,
+                     "--rate", Fmt(o_.rate_hz), "--count", count, "--warmup", warmup};
+      }
+      echo_argv.insert(echo_argv.end(), common.begin(), common.end());
+      ping_argv.insert(ping_argv.end(), common.begin(), common.end());
+      echo_argv.insert(echo_argv.end(), {"--out", echo_out.string(), "--max-seconds", max_s});
+      ping_argv.insert(ping_argv.end(), {"--out", ping_out.string(), "--max-seconds", max_s});
+      if (!(c.kind == "wmr" && o_.external_echo)) echo = std::make_unique<Child>(echo_argv);
+      ping = std::make_unique<Child>(ping_argv);
+    }
+    const auto rc = ping->Wait(std::chrono::milliseconds(static_cast<int>(MaxSeconds() * 1e3)));
+    if (!rc) ping->Stop(std::chrono::seconds(2));
+    if (echo) echo->Stop(std::chrono::seconds(5));
+    entry["ping"] = ReadJson(ping_out);
+    entry["echo"] = echo ? ReadJson(echo_out) : json(nullptr);
+    if (!rc || *rc != 0 || entry["ping"].is_null()) {
+      entry["error"] = "ping side failed (exit " + (rc ? std::to_string(*rc) : "timeout") + ")";
+    }
+    return entry;
+  }
+
+  // The full entry of one run: configuration, samples, statistics, CPU, deadline misses.
+  json Complete(const Config& c, json run) {
+    json e{{"kind", c.kind},
+           {"name", c.name()},
+           {"transport", c.kind == "raw_udp" ? "udp_socket" : c.transport},
+           {"reliability", c.kind == "raw_udp" ? "none" : c.reliability},
+           {"dispatch", c.kind == "wmr" ? c.dispatch
+                                        : (c.kind == "raw_udp" ? "poll" : "listener")},
+           {"payload", c.payload},
+           {"mode", c.kind == "wmr" ? o_.mode : "afap"},
+           {"rate_hz", c.kind == "wmr" && o_.mode == "rate" ? json(o_.rate_hz) : json(nullptr)},
+           {"profiles_file", c.kind == "raw_udp" ? json(nullptr) : json(c.profiles.string())},
+           {"domain", c.kind == "raw_udp" ? json(nullptr) : json(c.domain)}};
+    const json& ping = run["ping"];
+    const json& echo = run["echo"];
+    std::vector<std::int64_t> rtt;
+    if (ping.is_object()) rtt = ping.value("rtt_ns", std::vector<std::int64_t>{});
+    const RttSummary s = Summarize(rtt);
+    e["payload_bytes"] = ping.is_object() ? ping.value("payload_bytes", 0) : 0;
+    e["samples"] = {{"sent", ping.is_object() ? ping.value("sent", 0) : 0},
+                    {"received", rtt.size()},
+                    {"lost", ping.is_object() ? ping.value("lost", 0) : 0},
+                    {"warmup", o_.warmup}};
+    e["rtt_us"] = ToJson(s);
+    e["one_way_us"] = ToJson(Halve(s));
+    // null where a side does not count them (the bare baseline, an external echo).
+    auto misses = [](const json& side) -> json {
+      return side.is_object() && side.contains("deadline_misses") ? side["deadline_misses"]
+                                                                  : json(nullptr);
+    };
+    const json dl_ping = misses(ping);
+    const json dl_echo = misses(echo);
+    e["deadline_misses"] = {
+        {"ping", dl_ping},
+        {"echo", dl_echo},
+        {"total", dl_ping.is_number() || dl_echo.is_number()
+                      ? json((dl_ping.is_number() ? dl_ping.get<std::uint64_t>() : 0) +
+                             (dl_echo.is_number() ? dl_echo.get<std::uint64_t>() : 0))
+                      : json(nullptr)}};
+    e["loop"] = ping.is_object() ? ping.value("loop", json::object()) : json::object();
+    e["cpu"] = {{"ping", ping.is_object() ? ping.value("cpu", json(nullptr)) : json(nullptr)},
+                {"echo", echo.is_object() ? echo.value("cpu", json(nullptr)) : json(nullptr)}};
+    e["wall_s"] = ping.is_object() ? ping.value("wall_s", 0.0) : 0.0;
+    if (run.contains("error")) e["error"] = run["error"];
+    rtts_[c.name()] = std::move(rtt);
+    return e;
+  }
+
+  json Ddsperf() {
+    const auto exe = FindInPath("ddsperf");
+    if (!exe) {
+      return {{"available", false},
+              {"note", "ddsperf (cyclonedds-tools) is not installed: peer comparison skipped"}};
+    }
+    // Cyclone DDS restricted to loopback: one interface, no multicast, unicast peer 127.0.0.1.
+    const std::string uri =
+        "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface "
+        "address=\"127.0.0.1\"/></Interfaces><AllowMulticast>false</AllowMulticast></General>"
+        "<Discovery><ParticipantIndex>auto</ParticipantIndex><Peers><Peer "
+        "Address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
+    ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+    const fs::path out = tmp_ / "ddsperf_ping.txt";
+    Child pong({"/bin/sh", "-c", exe->string() + " -D 8 pong > /dev/null 2>&1"});
+    Child ping({"/bin/sh", "-c", exe->string() + " -D 5 ping > " + out.string() + " 2>&1"});
+    const auto rc = ping.Wait(std::chrono::seconds(20));
+    pong.Stop(std::chrono::seconds(2));
+    ::unsetenv("CYCLONEDDS_URI");
+    std::ifstream in(out);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.size() > 8000) text = text.substr(text.size() - 8000);
+    return {{"available", true},
+            {"exit_code", rc ? json(*rc) : json(nullptr)},
+            {"note", "ddsperf's own output (its RTT statistics, not parsed), loopback-only config"},
+            {"output", text}};
+  }
+
+  const std::map<std::string, std::vector<std::int64_t>>& rtts() const { return rtts_; }
+  const fs::path& tmp() const { return tmp_; }
+
+ private:
+  const RunOptions& o_;
+  fs::path tmp_;
+  fs::path self_;
+  fs::path bare_;
+  int n_ = 0;
+  std::map<std::string, std::vector<std::int64_t>> rtts_;
+};
+
+void AddRatios(json& e, const json* udp, const json* bare) {
+  auto ratio = [](const json& a, const json* b, const char* key) -> json {
+    if (b == nullptr) return nullptr;
+    const double den = (*b)["rtt_us"][key].get<double>();
+    return den > 0 ? json(a["rtt_us"][key].get<double>() / den) : json(nullptr);
+  };
+  e["vs_baselines"] = {{"raw_udp", udp ? json((*udp)["name"]) : json(nullptr)},
+                       {"bare_fastdds", bare ? json((*bare)["name"]) : json(nullptr)},
+                       {"p50_over_raw_udp", ratio(e, udp, "p50")},
+                       {"p99_over_raw_udp", ratio(e, udp, "p99")},
+                       {"p50_over_bare_fastdds", ratio(e, bare, "p50")},
+                       {"p99_over_bare_fastdds", ratio(e, bare, "p99")}};
+}
+
+std::string Cell(const json& v, const char* fmt = "%.1f") {
+  if (!v.is_number()) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, fmt, v.get<double>());
+  return buf;
+}
+
+void PrintTable(const json& report) {
+  std::printf("\nRTT in microseconds (one way = RTT / 2); cpu = %% of one core over the run\n");
+  std::printf("%-46s %6s %5s %7s %7s %7s %7s %7s %8s %7s %7s %6s %6s %5s %6s %6s\n",
+              "configuration", "recv", "lost", "min", "p50", "p90", "p99", "p99.9", "max",
+              "mean", "stddev", "xUDP", "xbare", "dl", "cpuP", "cpuE");
+  for (const json& e : report["configurations"]) {
+    const json& r = e["rtt_us"];
+    const json& vs = e.value("vs_baselines", json::object());
+    const json& cpu = e["cpu"];
+    auto pct = [](const json& c) {
+      return c.is_object() ? Cell(c["percent_of_one_core"], "%.0f") : std::string("-");
+    };
+    std::printf("%-46s %6s %5s %7s %7s %7s %7s %7s %8s %7s %7s %6s %6s %5s %6s %6s\n",
+                e["name"].get<std::string>().c_str(), Cell(e["samples"]["received"], "%.0f").c_str(),
+                Cell(e["samples"]["lost"], "%.0f").c_str(), Cell(r["min"]).c_str(),
+                Cell(r["p50"]).c_str(), Cell(r["p90"]).c_str(), Cell(r["p99"]).c_str(),
+                Cell(r["p99_9"]).c_str(), Cell(r["max"]).c_str(), Cell(r["mean"]).c_str(),
+                Cell(r["stddev"]).c_str(), Cell(vs.value("p50_over_raw_udp", json()), "%.2f").c_str(),
+                Cell(vs.value("p50_over_bare_fastdds", json()), "%.2f").c_str(),
+                Cell(e["deadline_misses"]["total"], "%.0f").c_str(), pct(cpu["ping"]).c_str(),
+                pct(cpu["echo"]).c_str());
+    if (e.contains("error")) std::printf("  ! %s\n", e["error"].get<std::string>().c_str());
+  }
+  const json& m = report["machine"];
+  std::printf("\nmachine: %s, %s CPUs, %s, governor %s, load %s\n",
+              m.value("cpu_model", json("?")).is_string() ? m["cpu_model"].get<std::string>().c_str() : "?",
+              std::to_string(m.value("nproc", 0)).c_str(),
+              m.value("kernel", std::string("?")).c_str(),
+              m["governor"].is_string() ? m["governor"].get<std::string>().c_str() : "unreadable",
+              m.value("loadavg", std::string("?")).c_str());
+  if (report.contains("ddsperf")) {
+    const json& d = report["ddsperf"];
+    std::printf("ddsperf: %s\n", d.value("note", std::string()).c_str());
+  }
+}
+
+// Percentile plot: x = percentile on a "nines" axis (-log10(1 - p)), y = RTT [us], log scale.
+std::string Plot(const json& report, const std::map<std::string, std::vector<std::int64_t>>& rtts,
+                 const fs::path& tmp, const std::string& png) {
+  const auto gnuplot = FindInPath("gnuplot");
+  if (!gnuplot) return "gnuplot not found: no plot";
+  std::string plots;
+  int i = 0;
+  for (const json& e : report["configurations"]) {
+    const std::string name = e["name"];
+    const auto it = rtts.find(name);
+    if (it == rtts.end() || it->second.empty()) continue;
+    std::vector<std::int64_t> v = it->second;
+    std::sort(v.begin(), v.end());
+    const fs::path dat = tmp / ("plot" + std::to_string(i++) + ".dat");
+    std::ofstream out(dat);
+    const double n = static_cast<double>(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const double p = static_cast<double>(k + 1) / n;
+      const double nines = p >= 1.0 ? std::log10(n) : -std::log10(1.0 - p);
+      out << nines << ' ' << static_cast<double>(v[k]) / 1e3 << '\n';
+    }
+    if (!plots.empty()) plots += ", ";
+    plots += "'" + dat.string() + "' using 1:2 with lines lw 2 title '" + name + "'";
+  }
+  if (plots.empty()) return "no samples: no plot";
+  const fs::path script = tmp / "plot.gp";
+  std::ofstream(script) << "set terminal pngcairo size 1280,800 noenhanced\n"
+                        << "set output '" << png << "'\n"
+                        << "set title 'wmr-latency: round-trip time percentiles'\n"
+                        << "set xlabel 'percentile'\nset ylabel 'RTT [us]'\n"
+                        << "set logscale y\nset grid\nset key top left\n"
+                        << "set xtics ('0' 0, '50' 0.30103, '90' 1, '99' 2, '99.9' 3, '99.99' 4)\n"
+                        << "plot " << plots << "\n";
+  Child g({gnuplot->string(), script.string()});
+  const auto rc = g.Wait(std::chrono::seconds(30));
+  return rc && *rc == 0 ? "plot written to " + png : "gnuplot failed";
+}
+
+}  // namespace
+
+void ApplyQuick(RunOptions& o) {
+  o.transports = {"udp", "shm"};
+  o.reliabilities = {"best_effort", "reliable"};
+  o.dispatches = {"listener"};
+  o.payloads = {"sensor"};
+  o.mode = "afap";
+  o.count = 2000;
+  o.warmup = 100;
+  o.baselines = true;
+}
+
+int RunMatrix(const RunOptions& o) {
+  for (const auto& p : o.payloads) ParsePayloadBytes(p);  // throws on a bad size, before any run
+  if (o.external_echo && o.transports.size() * o.reliabilities.size() * o.dispatches.size() *
+                                 o.payloads.size() != 1) {
+    throw std::invalid_argument("--external-echo runs exactly one configuration");
+  }
+  Runner runner(o);
+  json report{{"tool", "wmr-latency"},
+              {"schema", 1},
+              {"machine", MachineJson()},
+              {"method",
+               {{"rtt", "CLOCK_MONOTONIC from just before write() to when the answer is taken"},
+                {"one_way", "RTT / 2"},
+                {"percentiles", "nearest rank"},
+                {"count", o.count},
+                {"warmup", o.warmup}}}};
+  json entries = json::array();
+  std::map<std::string, std::size_t> udp_by_payload;
+  std::map<std::string, std::size_t> bare_by_key;
+  std::uint32_t domain = o.domain;
+  auto next_domain = [&] {
+    if (domain > 232) throw std::invalid_argument("out of DDS domain ids (max 232)");
+    return domain++;
+  };
+  bool all_ok = true;
+  if (o.baselines) {
+    for (const auto& p : o.payloads) {
+      Config c{"raw_udp", "udp", "none", "poll", p, {}, 0};
+      udp_by_payload[p] = entries.size();
+      entries.push_back(runner.Complete(c, runner.RunOne(c)));
+      all_ok = all_ok && !entries.back().contains("error");
+    }
+  }
+  for (const auto& t : o.transports) {
+    for (const auto& r : o.reliabilities) {
+      for (const auto& d : o.dispatches) {
+        for (const auto& p : o.payloads) {
+          const fs::path profiles = runner.ProfilesFor(t);
+          Config c{"wmr", t, r, d, p, profiles, o.external_echo ? o.domain : next_domain()};
+          json e = runner.Complete(c, runner.RunOne(c));
+          all_ok = all_ok && !e.contains("error") && e["samples"]["received"].get<int>() > 0;
+          const std::string key = t + "/" + r + "/" + p;
+          entries.push_back(std::move(e));
+          if (o.baselines && !bare_by_key.contains(key)) {
+            Config b{"bare_fastdds", t, r, "listener", p, profiles, next_domain()};
+            bare_by_key[key] = entries.size();
+            entries.push_back(runner.Complete(b, runner.RunOne(b)));
+            all_ok = all_ok && !entries.back().contains("error");
+          }
+        }
+      }
+    }
+  }
+  for (json& e : entries) {
+    if (e["kind"] != "wmr") continue;
+    const std::string key = e["transport"].get<std::string>() + "/" +
+                            e["reliability"].get<std::string>() + "/" +
+                            e["payload"].get<std::string>();
+    const auto u = udp_by_payload.find(e["payload"].get<std::string>());
+    const auto b = bare_by_key.find(key);
+    AddRatios(e, u == udp_by_payload.end() ? nullptr : &entries[u->second],
+              b == bare_by_key.end() ? nullptr : &entries[b->second]);
+  }
+  report["configurations"] = std::move(entries);
+  if (o.baselines) report["ddsperf"] = runner.Ddsperf();
+  PrintTable(report);
+  if (!o.plot.empty()) {
+    const std::string note = Plot(report, runner.rtts(), runner.tmp(), o.plot);
+    std::printf("%s\n", note.c_str());
+    report["plot"] = {{"file", o.plot}, {"note", note}};
+  }
+  if (!o.json.empty()) {
+    std::ofstream out(o.json);
+    out << report.dump(2) << '\n';
+    if (!out) throw std::runtime_error("cannot write " + o.json);
+    std::printf("JSON written to %s\n", o.json.c_str());
+  }
+  return all_ok ? 0 : 1;
+}
+
+}  // namespace wmr::latency

@@ -1,0 +1,44 @@
+#pragma once
+
+// `wmr-latency` without a subcommand: runs the matrix of configurations, each as a ping process
+// and an echo process (this executable, re-executed), the baselines on request, and reports a
+// table, a JSON file and a percentile plot. It creates no DDS entity itself: Fast DDS keeps one
+// profile store per process, so each configuration's XML file is loaded by its own processes.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "options.hpp"
+
+namespace wmr::latency {
+
+struct RunOptions {
+  std::vector<std::string> transports{"udp"};
+  std::vector<std::string> reliabilities{"best_effort"};
+  std::vector<std::string> dispatches{"listener"};
+  std::vector<std::string> payloads{"sensor"};
+  std::string mode{"afap"};
+  double rate_hz{100.0};
+  std::uint64_t count{2000};
+  std::uint64_t warmup{100};
+  std::uint32_t domain{100};  // configuration i uses domain + i
+  std::string profiles;       // explicit XML file instead of the transport's shipped one
+  std::string json;
+  std::string plot;
+  bool baselines{false};
+  bool quick{false};
+  bool external_echo{false};  // the echo is started by the user (e.g. in another netns)
+  bool keep_temp{false};
+  double reply_timeout_s{1.0};
+  double startup_timeout_s{20.0};
+  std::string log_level{"info"};
+};
+
+// Sets the --quick matrix into `o`.
+void ApplyQuick(RunOptions& o);
+
+// Returns the exit code: 0 when every configuration produced round trips.
+int RunMatrix(const RunOptions& o);
+
+}  // namespace wmr::latency

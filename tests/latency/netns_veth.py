@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+"""wmr-latency across two network namespaces joined by a veth pair (10.200.0.1/24 and
+10.200.0.2/24, inside the namespaces only), with profiles derived from config/dds/loopback.xml
+and restricted to the veth addresses. The echo runs in one namespace (`wmr-latency echo`), the
+ping in the other (`--external-echo`). Everything is created here and torn down at the end. If
+`ip netns` is not permitted, prints SKIPPED with the reason and exits 0."""
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+
+EXE = os.environ.get("WMR_LATENCY", "wmr-latency")
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+PID = os.getpid()
+NS = ["wmrlat%da" % PID, "wmrlat%db" % PID]
+VETH = ["wl%da" % (PID % 100000), "wl%db" % (PID % 100000)]
+ADDR = ["10.200.0.1", "10.200.0.2"]
+
+
+def ip(*args, check=True):
+    return subprocess.run(["ip", *args], capture_output=True, text=True, check=check, timeout=10)
+
+
+def fail(msg):
+    print("FAILED: " + msg)
+    sys.exit(1)
+
+
+def profile_for(own, peer):
+    """loopback.xml with every 127.0.0.1 replaced by this side's veth address, except the
+    initial peer, which is the other side's."""
+    with open(os.path.join(ROOT, "config", "dds", "loopback.xml")) as f:
+        xml = f.read()
+    head, sep, rest = xml.partition("<initialPeersList>")
+    peers, sep2, tail = rest.partition("</initialPeersList>")
+    if not sep or not sep2:
+        fail("loopback.xml has no initialPeersList")
+    head = head.replace("127.0.0.1", own)
+    tail = tail.replace("127.0.0.1", own)
+    peers = peers.replace("127.0.0.1", peer)
+    out = head + sep + peers + sep2 + tail
+    if "127.0.0.1" in re.sub(r"<!--.*?-->", "", out, flags=re.S):
+        fail("a loopback address is left in the derived profile")
+    return out
+
+
+def setup():
+    ip("netns", "add", NS[0])
+    ip("netns", "add", NS[1])
+    ip("link", "add", VETH[0], "type", "veth", "peer", "name", VETH[1])
+    for i in range(2):
+        ip("link", "set", VETH[i], "netns", NS[i])
+        ip("-n", NS[i], "addr", "add", ADDR[i] + "/24", "dev", VETH[i])
+        ip("-n", NS[i], "link", "set", VETH[i], "up")
+
+
+def teardown():
+    for ns in NS:
+        ip("netns", "del", ns, check=False)  # deleting a namespace deletes its veth end
+
+
+def tx_packets(i):
+    out = ip("-n", NS[i], "-s", "-j", "link", "show", VETH[i]).stdout
+    return json.loads(out)[0]["stats64"]["tx"]["packets"]
+
+
+def main():
+    try:
+        setup()
+    except (subprocess.CalledProcessError, FileNotFoundError, PermissionError) as e:
+        reason = getattr(e, "stderr", "") or str(e)
+        teardown()
+        print("SKIPPED: cannot create network namespaces / veth here: %s" % reason.strip())
+        return 0
+    echo = None
+    try:
+        domain = 210 + PID % 20
+        with tempfile.TemporaryDirectory(prefix="wmr-latency-netns.") as tmp:
+            files = []
+            for i in range(2):
+                path = os.path.join(tmp, "veth%d.xml" % i)
+                with open(path, "w") as f:
+                    f.write(profile_for(ADDR[i], ADDR[1 - i]))
+                files.append(path)
+            echo_json = os.path.join(tmp, "echo.json")
+            out = os.path.join(tmp, "run.json")
+            common = ["--reliability", "reliable", "--domain", str(domain), "--log-level", "warn"]
+            echo = subprocess.Popen(["ip", "netns", "exec", NS[1], EXE, "echo", "--profiles",
+                                     files[1], "--out", echo_json, "--max-seconds", "50",
+                                     *common])
+            tx_before = tx_packets(0)
+            cmd = ["ip", "netns", "exec", NS[0], EXE, "--external-echo", "--profiles", files[0],
+                   "--count", "1000", "--warmup", "50", "--json", out, *common]
+            print("$ " + " ".join(cmd), flush=True)
+            proc = subprocess.run(cmd, timeout=45, capture_output=True, text=True)
+            print(proc.stdout)
+            if proc.returncode != 0:
+                print(proc.stderr)
+                fail("wmr-latency exited with %d" % proc.returncode)
+            tx_after = tx_packets(0)
+            echo.send_signal(signal.SIGTERM)
+            echo.wait(timeout=10)
+            with open(out) as f:
+                report = json.load(f)
+            with open(echo_json) as f:
+                echoed = json.load(f)["echoed"]
+        (e,) = report["configurations"]
+        s, r = e["samples"], e["rtt_us"]
+        if s["received"] != 1000 or s["lost"] != 0:
+            fail("RELIABLE across the veth: %s" % s)
+        if not 0 < r["min"] <= r["p50"] <= r["p99"] <= r["max"]:
+            fail("percentiles out of order: %s" % r)
+        if echoed < 1000:
+            fail("the echo answered %d pings" % echoed)
+        # Every round trip crossed the veth: at least one datagram out of namespace A each.
+        if tx_after - tx_before < 1000:
+            fail("only %d packets left %s: traffic did not take the veth" %
+                 (tx_after - tx_before, VETH[0]))
+        print("PASSED: %d round trips across %s <-> %s, p50 %.1f us, %d packets on the veth"
+              % (s["received"], ADDR[0], ADDR[1], r["p50"], tx_after - tx_before))
+        return 0
+    finally:
+        if echo is not None and echo.poll() is None:
+            echo.kill()
+            echo.wait()
+        teardown()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
