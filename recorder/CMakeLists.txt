@@ -25,14 +25,17 @@ find_package(Threads REQUIRED)
 target_link_libraries(wmr_recorder_core PUBLIC Threads::Threads PRIVATE wmr::build_options)
 
 # Translation between samples and recordings: CDR payloads, fields, reading files back, the
-# swap-mode comparison. Links the IDL types and the MCAP library; creates no participant.
+# swap-mode comparison, comparing two recordings. Links the IDL types and the MCAP library;
+# creates no participant.
 add_library(wmr_recorder_io
   include/wmr/recorder/command_compare.hpp
   include/wmr/recorder/messages.hpp
   include/wmr/recorder/recording.hpp
+  include/wmr/recorder/recording_compare.hpp
   src/command_compare.cpp
   src/messages.cpp
-  src/recording.cpp)
+  src/recording.cpp
+  src/recording_compare.cpp)
 add_library(wmr::recorder_io ALIAS wmr_recorder_io)
 target_include_directories(wmr_recorder_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -64,7 +67,7 @@ if(BUILD_TESTING)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   set(wmr_recorder_it_dir ${PROJECT_SOURCE_DIR}/tests/recorder)
   foreach(script IN ITEMS record_sigkill bad_input record_lockstep export_matches_sim
-                         swap_controller)
+                         swap_controller replay_roundtrip)
     add_test(NAME it_recorder_${script}
              COMMAND ${Python3_EXECUTABLE} ${wmr_recorder_it_dir}/${script}.py)
     set_tests_properties(it_recorder_${script} PROPERTIES LABELS integration TIMEOUT 90

@@ -1,7 +1,9 @@
-// wmr-export: a recording's topic as CSV, or its sample table and summary as the session
-// launcher writes them (samples.csv, summary.json). See recorder/README.md.
+// wmr-export: a recording's topic as CSV, its sample table and summary as the session launcher
+// writes them (samples.csv, summary.json), or whether it holds the same messages as another
+// recording (--compare). See recorder/README.md.
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -9,6 +11,8 @@
 #include "wmr/metrics/samples.hpp"
 #include "wmr/metrics/summary.hpp"
 #include "wmr/recorder/recording.hpp"
+#include "wmr/recorder/recording_compare.hpp"
+#include "wmr/recorder/topic_filter.hpp"
 #include "wmr/sim/scenario.hpp"
 
 namespace {
@@ -16,18 +20,57 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitError = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitDifferent = 1;   // --compare only
+constexpr int kExitCompareError = 3;  // --compare only
+
+// --compare: prints a table per topic, writes the JSON to `out` if given. 0 same, 1 different.
+int Compare(const wmr::recorder::LoadedRecording& a, const wmr::recorder::LoadedRecording& b,
+            const wmr::recorder::TopicFilter& filter, const std::string& out) {
+  const wmr::recorder::RecordingComparison c =
+      wmr::recorder::CompareRecordings(a.recording, b.recording, filter);
+  std::printf("compare %s (A) with %s (B): %s\n", a.file.string().c_str(),
+              b.file.string().c_str(), c.same() ? "SAME" : "DIFFERENT");
+  std::printf("  %-22s %10s %10s %10s %10s %8s %8s %10s\n", "topic", "A", "B", "identical",
+              "differing", "only A", "only B", "first seq");
+  for (const auto& t : c.topics) {
+    std::string name = t.topic;
+    if (!t.in_a) name += " (not in A)";
+    if (!t.in_b) name += " (not in B)";
+    std::printf("  %-22s %10llu %10llu %10llu %10llu %8llu %8llu %10s\n", name.c_str(),
+                static_cast<unsigned long long>(t.messages_a),
+                static_cast<unsigned long long>(t.messages_b),
+                static_cast<unsigned long long>(t.identical),
+                static_cast<unsigned long long>(t.differing),
+                static_cast<unsigned long long>(t.only_a),
+                static_cast<unsigned long long>(t.only_b),
+                t.first_divergent_sequence ? std::to_string(*t.first_divergent_sequence).c_str()
+                                           : "-");
+  }
+  for (const auto& t : c.excluded) std::printf("  %-22s excluded\n", t.c_str());
+  if (!out.empty()) {
+    std::ofstream json(out);
+    json << wmr::recorder::ToJson(c).dump(2) << "\n";
+    if (!json) throw std::runtime_error("cannot write " + out);
+  }
+  return c.same() ? kExitOk : kExitDifferent;
+}
 
 int Main(int argc, char** argv) {
   CLI::App app{
       "wmr-export: read a wmr-record MCAP file back.\n"
       "  wmr-export FILE.mcap --topic wmr/ground_truth --out FILE.csv   one topic as CSV\n"
       "  wmr-export FILE.mcap --summary --out DIR [--scenario S]       samples.csv, summary.json\n"
+      "  wmr-export A.mcap --compare B.mcap [--exclude wmr/health] [--out R.json]\n"
+      "                                              same messages (topic, count, seq -> bytes)?\n"
       "Exit codes: 0 done, 1 error, 2 unreadable, truncated or corrupted input (or bad "
-      "arguments)."};
+      "arguments). --compare: 0 same, 1 different, 2 unreadable input, 3 error."};
   std::string file;
   std::string topic;
   std::string out;
   std::string scenario_path;
+  std::string compare_file;
+  std::vector<std::string> compare_topics;
+  std::vector<std::string> compare_exclude;
   std::vector<std::string> overrides;
   bool summary = false;
   bool allow_incomplete = false;
@@ -36,8 +79,18 @@ int Main(int argc, char** argv) {
   auto* topic_opt = app.add_option("--topic", topic, "export this topic as CSV");
   auto* summary_opt =
       app.add_flag("--summary", summary, "write DIR/samples.csv and DIR/summary.json");
+  auto* compare_opt = app.add_option(
+      "--compare", compare_file,
+      "compare with this recording: per topic the message count and the payload bytes per seq");
   topic_opt->excludes(summary_opt);
-  app.add_option("--out", out, "CSV file (--topic; default stdout) or folder (--summary)");
+  compare_opt->excludes(topic_opt)->excludes(summary_opt);
+  app.add_option("--topics", compare_topics, "--compare: topics to compare (patterns with *)")
+      ->delimiter(',');
+  app.add_option("--exclude", compare_exclude, "--compare: topics not to compare")
+      ->delimiter(',');
+  app.add_option("--out", out,
+                 "CSV file (--topic; default stdout), folder (--summary) or JSON report "
+                 "(--compare)");
   app.add_option("--scenario", scenario_path,
                  "--summary: the scenario of the run, for the path's joints (SummaryOptionsFor)");
   app.add_option("--set", overrides, "--summary: scenario overrides, as the run had them")
@@ -47,7 +100,12 @@ int Main(int argc, char** argv) {
                "accept a file without footer (recorder killed): use its complete chunks");
   try {
     app.parse(argc, argv);
-    if (!summary && topic.empty()) throw CLI::RequiredError("--topic or --summary");
+    if (!summary && topic.empty() && compare_file.empty()) {
+      throw CLI::RequiredError("--topic, --summary or --compare");
+    }
+    if (compare_file.empty() && (!compare_topics.empty() || !compare_exclude.empty())) {
+      throw CLI::ValidationError("--topics/--exclude", "apply to --compare only");
+    }
     if (summary && out.empty()) throw CLI::RequiredError("--out (with --summary)");
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
@@ -64,6 +122,20 @@ int Main(int argc, char** argv) {
     std::cerr << "wmr-export: warning: " << file << " is incomplete ("
               << rec.recording.report.problem << "); using its "
               << rec.recording.report.complete_chunks << " complete chunks\n";
+  }
+
+  if (!compare_file.empty()) {
+    try {
+      const wmr::recorder::LoadedRecording other =
+          wmr::recorder::LoadRecording(compare_file, allow_incomplete);
+      return Compare(rec, other, wmr::recorder::TopicFilter(compare_topics, compare_exclude), out);
+    } catch (const wmr::recorder::RecordingError& e) {
+      std::cerr << "wmr-export: " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "wmr-export: " << e.what() << "\n";
+      return kExitCompareError;
+    }
   }
 
   try {

@@ -35,6 +35,10 @@ constexpr int kExitOk = 0;
 constexpr int kExitDivergent = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitError = 3;
+// --rate 0 with reliable writers: at most this many samples per writer in flight before waiting
+// for the readers' acknowledgments. Below the lockstep writers' KEEP_LAST 1000, which would
+// otherwise overwrite (lose) samples a reader has not acknowledged yet.
+constexpr std::uint64_t kAckWindow = 500;
 
 struct ReplayOptions {
   std::string file;
@@ -62,6 +66,9 @@ class Publisher {
   virtual ~Publisher() = default;
   virtual bool Publish(std::span<const std::byte> payload) = 0;
   virtual std::int32_t matched() const = 0;
+  // Waits until every matched reliable reader acknowledged everything written (true at once for
+  // best effort). Deleting a writer drops what its readers have not acknowledged yet.
+  virtual bool WaitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
 };
 
 template <class T>
@@ -72,6 +79,13 @@ class TypedPublisher final : public Publisher {
     return DeserializeCdr(payload, sample_) && writer_.Write(sample_);
   }
   std::int32_t matched() const override { return writer_.status().matched(); }
+  bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
+    const auto ms = timeout.count();
+    return writer_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<std::int32_t>(ms / 1000),
+               static_cast<std::uint32_t>(ms % 1000) * 1'000'000u)) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
 
  private:
   dds::Writer<T> writer_;
@@ -184,6 +198,8 @@ int Replay(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& 
   const double span_s = static_cast<double>(selected.back()->log_time - base) * 1e-9;
   std::uint64_t published = 0;
   std::uint64_t failed = 0;
+  const bool pace_by_acks = o.rate == 0 && v == dds::QosVariant::kLockstep;
+  std::map<std::uint16_t, std::uint64_t> in_flight;
   do {
     const auto wall0 = Clock::now();
     auto next_progress = wall0;
@@ -197,7 +213,15 @@ int Replay(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& 
           std::this_thread::sleep_until(std::min(due, Clock::now() + milliseconds(100)));
         }
       }
-      if (publishers[m->channel_id]->Publish(m->data)) {
+      Publisher& p = *publishers[m->channel_id];
+      if (pace_by_acks && ++in_flight[m->channel_id] > kAckWindow) {
+        if (!p.WaitForAcknowledgments(std::chrono::seconds(5))) {
+          WMR_LOG_WARN("channel %u: readers did not acknowledge within 5 s",
+                       static_cast<unsigned>(m->channel_id));
+        }
+        in_flight[m->channel_id] = 1;
+      }
+      if (p.Publish(m->data)) {
         ++published;
       } else {
         ++failed;
@@ -209,6 +233,16 @@ int Replay(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& 
       }
     }
   } while (o.loop && !stop.requested());
+  // As the lockstep plant does: the reliable samples still in flight (all of them, with
+  // --rate 0) reach the readers before the writers are deleted.
+  const auto acks_deadline = Clock::now() + std::chrono::seconds(5);
+  for (auto& [id, p] : publishers) {
+    const auto left = std::chrono::duration_cast<milliseconds>(acks_deadline - Clock::now());
+    if (!p->WaitForAcknowledgments(std::max(left, milliseconds(1)))) {
+      WMR_LOG_WARN("channel %u: not every reader acknowledged every sample within 5 s",
+                   static_cast<unsigned>(id));
+    }
+  }
   std::fprintf(stderr, "wmr-replay: done: %llu messages published, %llu failed\n",
                static_cast<unsigned long long>(published), static_cast<unsigned long long>(failed));
   return failed == 0 ? kExitOk : kExitError;

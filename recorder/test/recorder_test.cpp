@@ -1,13 +1,15 @@
 // The recorder's pure parts: topic patterns, the bounded queue, seq gaps, CDR round trips and
-// field tables, and the swap-mode comparison.
+// field tables, the swap-mode comparison, and comparing two recordings.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
 
 #include "wmr/recorder/bounded_queue.hpp"
 #include "wmr/recorder/command_compare.hpp"
 #include "wmr/recorder/messages.hpp"
+#include "wmr/recorder/recording_compare.hpp"
 #include "wmr/recorder/seq_tracker.hpp"
 #include "wmr/recorder/topic_filter.hpp"
 
@@ -192,6 +194,86 @@ TEST(CompareCommands, FirstDivergenceMaxAndRms) {
   EXPECT_EQ(c.fields[0].field, "mode");
   EXPECT_EQ(c.fields[0].differing, 0u);
   EXPECT_EQ(ToJson(c)["first_divergent_seq"], 2);
+}
+
+// Two channels, `n` messages each with seq 0..n-1 and a payload made of the seq; log times differ
+// per file so that only the payload bytes can make them equal.
+mcap::Recording TwoTopics(std::uint32_t n, mcap::Timestamp t0) {
+  mcap::Recording r;
+  r.channels.push_back({1, 1, "wmr/sensor", "cdr", {}});
+  r.channels.push_back({2, 2, "wmr/health", "cdr", {}});
+  for (std::uint32_t k = 0; k < n; ++k) {
+    for (std::uint16_t c : {1, 2}) {
+      r.messages.push_back({c, k, t0 + k, t0 + k,
+                            {std::byte{0}, std::byte{1}, std::byte(k), std::byte(c)}});
+    }
+  }
+  return r;
+}
+
+TEST(CompareRecordings, SameMessagesAtOtherTimesAndInOtherOrderAreTheSame) {
+  const mcap::Recording a = TwoTopics(5, 1000);
+  mcap::Recording b = TwoTopics(5, 99999);
+  std::ranges::reverse(b.messages);
+  std::swap(b.channels[0].id, b.channels[1].id);  // ids are per file; topics are compared
+  for (auto& m : b.messages) m.channel_id = m.channel_id == 1 ? 2 : 1;
+  const RecordingComparison c = CompareRecordings(a, b, TopicFilter());
+  EXPECT_TRUE(c.same());
+  ASSERT_EQ(c.topics.size(), 2u);
+  EXPECT_EQ(c.topics[0].topic, "wmr/health");
+  EXPECT_EQ(c.topics[1].identical, 5u);
+  EXPECT_EQ(c.topics[1].messages_b, 5u);
+  EXPECT_FALSE(c.topics[1].first_divergent_sequence.has_value());
+}
+
+TEST(CompareRecordings, AByteAMissingMessageAndAMissingTopicDiffer) {
+  const mcap::Recording a = TwoTopics(5, 0);
+  mcap::Recording b = TwoTopics(5, 0);
+  b.messages[2 * 3].data[3] = std::byte{0x7f};  // wmr/sensor seq 3
+  std::erase_if(b.messages, [](const mcap::Message& m) {
+    return m.channel_id == 2 && m.sequence == 1;  // wmr/health seq 1
+  });
+  RecordingComparison c = CompareRecordings(a, b, TopicFilter());
+  EXPECT_FALSE(c.same());
+  const TopicComparison& health = c.topics[0];
+  EXPECT_EQ(health.only_a, 1u);
+  EXPECT_EQ(health.only_b, 0u);
+  EXPECT_EQ(health.first_divergent_sequence, 1u);
+  const TopicComparison& sensor = c.topics[1];
+  EXPECT_EQ(sensor.differing, 1u);
+  EXPECT_EQ(sensor.identical, 4u);
+  EXPECT_EQ(sensor.first_divergent_sequence, 3u);
+  EXPECT_EQ(ToJson(c)["topics"]["wmr/sensor"]["first_divergent_sequence"], 3);
+
+  // Left out by the filter, a differing topic does not count; a topic only one file has does.
+  c = CompareRecordings(a, b, TopicFilter({}, {"wmr/*"}));
+  EXPECT_TRUE(c.same());
+  EXPECT_EQ(c.excluded, (std::vector<std::string>{"wmr/health", "wmr/sensor"}));
+  mcap::Recording only_sensor = a;
+  only_sensor.channels.pop_back();
+  c = CompareRecordings(a, only_sensor, TopicFilter({}, {"wmr/sensor"}));
+  ASSERT_EQ(c.topics.size(), 1u);
+  EXPECT_TRUE(c.topics[0].in_a);
+  EXPECT_FALSE(c.topics[0].in_b);
+  EXPECT_EQ(c.topics[0].only_a, 5u);
+  EXPECT_FALSE(c.same());
+}
+
+TEST(CompareRecordings, RepeatedSequencesCompareAsMultisets) {
+  // Two robots publish the same seqs: the order they interleave in must not matter.
+  mcap::Recording a;
+  a.channels.push_back({1, 1, "wmr/sensor", "cdr", {}});
+  a.messages.push_back({1, 7, 0, 0, {std::byte{1}}});
+  a.messages.push_back({1, 7, 0, 0, {std::byte{2}}});
+  mcap::Recording b = a;
+  std::ranges::reverse(b.messages);
+  EXPECT_TRUE(CompareRecordings(a, b, TopicFilter()).same());
+  b.messages.push_back({1, 7, 0, 0, {std::byte{2}}});  // a duplicate in B only
+  const RecordingComparison c = CompareRecordings(a, b, TopicFilter());
+  EXPECT_FALSE(c.same());
+  EXPECT_EQ(c.topics[0].identical, 2u);
+  EXPECT_EQ(c.topics[0].only_b, 1u);
+  EXPECT_EQ(c.topics[0].differing, 0u);
 }
 
 }  // namespace

@@ -1,0 +1,167 @@
+#!/usr/bin/env bash
+# The recorder's benchmark (prints figures; not a test). recorder/BENCHMARK.md has the results
+# and the method.
+#   bench/recorder_bench.sh [BUILD_DIR] [OUT_DIR]
+# 1. Zero-loss throughput: wmr-record (its defaults: zstd, 1 MiB chunks, 1 s flushes) against
+#    wmr_recorder_flood publishing SensorSamples on loopback, stepping the rate up for the
+#    lockstep (RELIABLE, KEEP_LAST 1000) and the real-time (BEST_EFFORT, KEEP_LAST 1) QoS until
+#    the recorder loses a message (received/written < published, or a loss counter > 0).
+#    Each step: a fresh recorder, then ~1 s of samples (at most 60000). Bounded: ~30 s in all.
+# 2. The limit: the same payload bytes written to a file on the same disk, no DDS, no encoding.
+# 3. The recorder's CPU share during a 20 s real-time paper session (wmr-hil run), from
+#    /proc/<pid>/stat utime+stime over its wall time.
+# Domains WMR_BENCH_DOMAIN (default 195) and +1. Loopback only (the shipped profiles).
+set -euo pipefail
+SRC=$(cd "$(dirname "$0")/.." && pwd)
+BUILD=$(cd "${1:-${WMR_BUILD_DIR:-$SRC/build}}" && pwd)
+OUT=${2:-$(mktemp -d /tmp/wmr-recorder-bench.XXXXXX)}
+mkdir -p "$OUT"
+OUT=$(cd "$OUT" && pwd)
+DOMAIN=${WMR_BENCH_DOMAIN:-195}
+RECORD=$BUILD/recorder/wmr-record
+FLOOD=$BUILD/bench/recorder_bench/wmr_recorder_flood
+HIL=$BUILD/launcher/wmr-hil
+for exe in "$RECORD" "$FLOOD" "$HIL"; do
+  [[ -x $exe ]] || { echo "recorder_bench: $exe not built" >&2; exit 2; }
+done
+FLOOD_BUDGET_S=${WMR_BENCH_FLOOD_BUDGET_S:-30}
+STEP_S=1
+MAX_STEP_COUNT=60000
+
+echo "machine: $(nproc) CPUs, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'),"\
+     "kernel $(uname -r)"
+echo "output folder: $OUT ($(df -hT "$OUT" | awk 'NR==2 {print $2 " on " $1}'))"
+echo
+
+# One step: a fresh recorder, the flood, then SIGTERM. Prints one line; exit 1 if anything lost.
+flood_step() {  # pacing rate(0 = as fast as possible)
+  local pacing=$1 rate=$2 count
+  if [[ $rate == 0 ]]; then count=$MAX_STEP_COUNT; else count=$(( rate * STEP_S )); fi
+  (( count > MAX_STEP_COUNT )) && count=$MAX_STEP_COUNT
+  rm -f "$OUT/flood.mcap" "$OUT/flood.json"
+  "$RECORD" --domain "$DOMAIN" --pacing "$pacing" --topics wmr/sensor --out "$OUT/flood.mcap" \
+    --stats-file "$OUT/flood.json" 2>"$OUT/flood-record.log" &
+  local rec=$!
+  local pub
+  if ! pub=$(timeout 30 "$FLOOD" flood --domain "$DOMAIN" --pacing "$pacing" --rate "$rate" \
+               --count "$count" 2>"$OUT/flood-pub.log"); then
+    kill -TERM "$rec" 2>/dev/null || true
+    wait "$rec" || true
+    echo "  $pacing rate $rate: the publisher failed: $(tail -2 "$OUT/flood-pub.log")"
+    return 1
+  fi
+  sleep 0.5  # best effort: nothing left in flight; reliable: acknowledged already
+  kill -TERM "$rec"
+  wait "$rec" || { echo "  wmr-record failed: $(tail -2 "$OUT/flood-record.log")"; return 1; }
+  python3 - "$pub" "$OUT/flood.json" "$OUT/flood.mcap" "$OUT/steps.jsonl" <<'PY'
+import json, os, sys
+pub = json.loads(sys.argv[1])
+st = json.load(open(sys.argv[2]))
+g = lambda k: int(st.get(f"wmr/sensor.{k}", "0"))
+lost = {k: g(k) for k in ("dds_samples_lost", "dds_samples_rejected", "queue_overflows",
+                          "seq_gaps", "seq_backwards")}
+written = g("written")
+clean = written == pub["published"] and g("received") == pub["published"] and not any(lost.values())
+rate = pub["rate_msg_s"]
+mb_s = rate * pub["payload_bytes"] / 1e6
+file_mb = os.path.getsize(sys.argv[3]) / 1e6
+target = "max" if pub["target_rate_msg_s"] == 0 else f"{pub['target_rate_msg_s']:.0f}"
+print(f"  {pub['pacing']:8s} target {target:>6s}/s: published {pub['published']:6d} in "
+      f"{pub['elapsed_s']:.2f} s = {rate:8.0f} msg/s {mb_s:6.2f} MB/s; recorded {written:6d}; "
+      f"{'no loss' if clean else 'LOSS ' + json.dumps({k: v for k, v in lost.items() if v})}; "
+      f"file {file_mb:.2f} MB, queue high water {st.get('queue.high_water')}")
+with open(sys.argv[4], "a") as f:
+    f.write(json.dumps({"pacing": pub["pacing"], "target": pub["target_rate_msg_s"],
+                        "rate_msg_s": rate, "mb_s": mb_s, "published": pub["published"],
+                        "written": written, "clean": clean, "lost": lost,
+                        "payload_bytes": pub["payload_bytes"]}) + "\n")
+sys.exit(0 if clean else 1)
+PY
+}
+
+echo "1. zero-loss recording throughput, wmr/sensor (SensorSample), ${STEP_S} s per step"
+rm -f "$OUT/steps.jsonl"
+start=$SECONDS
+for pacing in lockstep realtime; do
+  for rate in 2000 5000 7000 10000 20000 50000 0; do
+    if (( SECONDS - start > FLOOD_BUDGET_S )); then
+      echo "  (time budget of ${FLOOD_BUDGET_S} s spent: no more steps)"
+      break 2
+    fi
+    flood_step "$pacing" "$rate" || break
+  done
+done
+echo "  ($(( SECONDS - start )) s)"
+python3 - "$OUT/steps.jsonl" <<'PY'
+import json, sys
+steps = [json.loads(l) for l in open(sys.argv[1])]
+for pacing in ("lockstep", "realtime"):
+    clean = [s for s in steps if s["pacing"] == pacing and s["clean"]]
+    lossy = [s for s in steps if s["pacing"] == pacing and not s["clean"]]
+    if clean:
+        best = max(clean, key=lambda s: s["rate_msg_s"])
+        print(f"  {pacing}: highest rate with zero loss {best['rate_msg_s']:.0f} msg/s = "
+              f"{best['mb_s']:.2f} MB/s of payload ({best['payload_bytes']} B per message)"
+              + (f"; first loss at {lossy[0]['rate_msg_s']:.0f} msg/s" if lossy else
+                 "; no step lost anything"))
+PY
+echo
+
+echo "2. the limit: the same payload bytes to the same disk, no DDS, no encoding"
+"$FLOOD" disk --out "$OUT/disk.bin" --count 1000000 >"$OUT/disk.json"
+python3 - "$OUT/disk.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+print(f"  {d['messages']} payloads of {d['payload_bytes']} B = {d['bytes'] / 1e6:.0f} MB in "
+      f"{d['elapsed_s']:.2f} s: {d['mb_s']:.0f} MB/s = {d['rate_msg_s']:.0f} msg/s "
+      "(1 MiB write() calls, fdatasync every second and at the end)")
+PY
+rm -f "$OUT/disk.bin" "$OUT/flood.mcap"
+echo
+
+echo "3. CPU share during a 20 s real-time session (sessions/paper-controllable-sat-realtime.yaml)"
+"$HIL" run "$SRC/sessions/paper-controllable-sat-realtime.yaml" --out "$OUT/rt" --duration 20 \
+  --domain $(( DOMAIN + 1 )) --quiet 2>"$OUT/rt.log" &
+hil=$!
+python3 - "$hil" <<'PY'
+import os, sys, time
+hil = sys.argv[1]
+tck = os.sysconf("SC_CLK_TCK")
+def stat(pid):
+    with open(f"/proc/{pid}/stat") as f:
+        s = f.read()
+    comm = s[s.index("(") + 1:s.rindex(")")]
+    rest = s[s.rindex(")") + 2:].split()
+    # fields 4 (ppid), 14 (utime), 15 (stime), 22 (starttime), counted from 1
+    return comm, rest[1], int(rest[11]) + int(rest[12]), int(rest[19])
+def uptime():
+    with open("/proc/uptime") as f:
+        return float(f.read().split()[0])
+last = {}   # comm -> (cpu ticks, wall s since start) at the latest sample
+first = {}  # comm -> the first sample 2 s or more after the process started
+while os.path.exists(f"/proc/{hil}"):
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            comm, ppid, cpu, start = stat(pid)
+        except (OSError, ValueError, IndexError):
+            continue
+        if ppid != hil or comm not in ("wmr-record", "wmr-plant", "wmr-controller"):
+            continue
+        wall = uptime() - start / tck
+        last[comm] = (cpu / tck, wall)
+        if wall >= 2.0 and comm not in first:
+            first[comm] = (cpu / tck, wall)
+    time.sleep(0.1)
+for comm in ("wmr-record", "wmr-plant", "wmr-controller"):
+    if comm not in last:
+        print(f"  {comm}: not seen")
+        continue
+    cpu, wall = last[comm]
+    line = f"  {comm:15s} {cpu:6.2f} s CPU in {wall:5.1f} s = {100 * cpu / wall:5.1f} % of one core"
+    if comm in first and last[comm][1] > first[comm][1] + 1:
+        c0, w0 = first[comm]
+        line += f"; steady (from 2 s on) {100 * (cpu - c0) / (wall - w0):5.1f} %"
+    print(line)
+PY
+wait "$hil" || echo "  wmr-hil run exit $?: $(tail -3 "$OUT/rt.log")"
+ls -l "$OUT/rt/"*.mcap 2>/dev/null | awk '{print "  recording: " $5 " bytes, " $9}'

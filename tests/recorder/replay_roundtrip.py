@@ -1,0 +1,100 @@
+"""Record, replay, record again: a 10 s lockstep paper session recorded by the session launcher
+(wmr-hil run, domain 176), replayed by wmr-replay as fast as possible with the lockstep QoS into
+a fresh wmr-record on domain 177, holds the same messages in both files: the same topics, the
+same count per topic and the same CDR payload bytes per (topic, seq), checked by
+`wmr-export A --compare B` and, independently of that code, by the CSV export of every topic.
+
+wmr/health is left out of the comparison: each file holds the health of the processes that
+were running when it was written (the second recorder's own health among them), so it differs
+by design; the test checks that --compare does see that difference when health is included.
+
+The round trip is checked against what the session's recording holds. That recording is normally
+complete (1001 messages per cyclic topic), but in about one launcher run in five its recorder
+misses a run of ~16 wmr/command samples with no DDS loss status (seq_gaps > 0; see
+recorder/README.md, Known limits): then the second recording must hold the same messages, no
+fewer."""
+import json
+
+from rectest import SOURCE, binary, check, main, read_json, run, start_recorder, stop
+
+DOMAIN_SESSION = 176
+DOMAIN_REPLAY = 177
+SESSION = "paper-controllable-sat-lockstep"
+CYCLIC = ("wmr/command", "wmr/controller_state", "wmr/ground_truth", "wmr/sensor")
+CYCLES = 1001  # seq 0..1000 for 10 s at 10 ms
+
+
+def test(tmp):
+    # 1. The session records itself: DIR/<session name>.mcap.
+    r = run([binary("wmr-hil"), "run", str(SOURCE / f"sessions/{SESSION}.yaml"), "--out",
+             str(tmp / "A"), "--duration", "10", "--domain", str(DOMAIN_SESSION), "--quiet"], 50)
+    check(r.returncode == 0, f"wmr-hil run exit {r.returncode}: {r.stderr[-2000:]}")
+    a = tmp / "A" / f"{SESSION}.mcap"
+    check(a.exists(), f"the session wrote no {a}")
+    stats_a = read_json(tmp / "A" / "recorder.stats.json")
+    gaps_a = {t: int(stats_a.get(f"{t}.seq_gaps", "0")) for t in CYCLIC}
+    written_a = {t: int(stats_a[f"{t}.written"]) for t in CYCLIC}
+    if any(gaps_a.values()) or any(n != CYCLES for n in written_a.values()):
+        print(f"note: the session's own recording is incomplete: written {written_a}, "
+              f"seq gaps {gaps_a} (known recorder issue; the round trip is checked against it)")
+
+    # 2. Replay it as fast as possible into a fresh recorder on another domain.
+    b = tmp / "B.mcap"
+    rec = start_recorder(tmp, DOMAIN_REPLAY, b, "lockstep")
+    try:
+        r = run([binary("wmr-replay"), str(a), "--domain", str(DOMAIN_REPLAY), "--pacing",
+                 "lockstep", "--rate", "0", "--wait-readers", "1"], 40)
+        (tmp / "replay.log").write_text(r.stderr)
+        check(r.returncode == 0, f"wmr-replay exit {r.returncode}: {r.stderr[-2000:]}")
+        print(r.stderr.strip().splitlines()[-1])
+        check(stop(rec) == 0, f"wmr-record exit {rec.returncode}: "
+              f"{(tmp / 'record.log').read_text()[-2000:]}")
+    finally:
+        if rec.poll() is None:
+            rec.kill()
+            rec.wait(5)
+    stats = read_json(tmp / "record.json")
+    for topic in CYCLIC:
+        for name in ("dds_samples_lost", "dds_samples_rejected", "queue_overflows"):
+            key = f"{topic}.{name}"
+            check(stats.get(key, "0") == "0", f"second recording: {key} = {stats.get(key)}")
+    # seq_gaps/seq_backwards are printed, not checked: a sample that arrives out of order counts
+    # there without being lost; the comparison below is what says whether anything is missing.
+    print("second recorder, seq gaps/backwards:",
+          {t: (stats[f"{t}.seq_gaps"], stats[f"{t}.seq_backwards"]) for t in CYCLIC})
+
+    # 3. The same messages: topics, counts, payload bytes per (topic, seq).
+    report = tmp / "compare.json"
+    r = run([binary("wmr-export"), str(a), "--compare", str(b), "--exclude", "wmr/health",
+             "--out", str(report)], 60)
+    print(r.stdout.rstrip())
+    check(r.returncode == 0, f"wmr-export --compare exit {r.returncode}: {r.stdout}{r.stderr}")
+    cmp = json.loads(report.read_text())
+    check(cmp["same"] is True and cmp["excluded"] == ["wmr/health"], f"report: {cmp}")
+    check(sorted(cmp["topics"]) == list(CYCLIC), f"topics compared: {sorted(cmp['topics'])}")
+    for topic, t in cmp["topics"].items():
+        n = written_a[topic]
+        check(n > CYCLES - 100 and t["messages_a"] == n and t["messages_b"] == n and
+              t["identical"] == n, f"{topic}: {t} (the session's recorder wrote {n})")
+
+    # Independently of --compare: every field of every message, by CSV export, in seq order.
+    for topic in CYCLIC:
+        rows = []
+        for f in (a, b):
+            r = run([binary("wmr-export"), str(f), "--topic", topic], 30)
+            check(r.returncode == 0, f"wmr-export {f} --topic {topic}: {r.stderr}")
+            lines = r.stdout.splitlines()
+            rows.append([lines[0]] + sorted(lines[1:], key=lambda line: int(line.split(",")[1])))
+        check(len(rows[0]) == written_a[topic] + 1, f"{topic}: {len(rows[0]) - 1} rows in A")
+        check(rows[0] == rows[1], f"{topic}: the CSV exports of A and B differ")
+    print(f"CSV exports identical for {', '.join(CYCLIC)}")
+
+    # The comparison is not blind: with health included the files differ (other processes).
+    r = run([binary("wmr-export"), str(a), "--compare", str(b)], 60)
+    check(r.returncode == 1, f"--compare with wmr/health: exit {r.returncode}, expected 1 "
+          f"(different): {r.stdout}")
+    print("with wmr/health: DIFFERENT, as expected")
+
+
+if __name__ == "__main__":
+    main(test)
