@@ -45,15 +45,18 @@ class ControllerNode {
                    WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
                  }),
         node_(factory_) {
-    command_ = node_.CreateWriter<msg::Command>(o.qos);
+    // The command writer comes later (Run): the plant starts a run once a command writer has
+    // matched, so it must exist only when this controller is about to listen.
     state_ = node_.CreateWriter<msg::ControllerState>(o.qos);
     health_ = node_.CreateWriter<msg::Health>();
   }
 
   int Run() {
     PublishHealth(msg::STARTING, "");
-    // The sensor reader is created only once the state readers are there, so the plant (which
-    // waits for it) cannot start a run whose controller state would go unrecorded.
+    // The command writer and the sensor reader are created only once the state readers are
+    // there: the plant starts when it sees a command writer, so it cannot start a run whose
+    // controller state would go unrecorded, nor one whose controller is not listening yet
+    // (a recorder's sensor reader does not count as a controller).
     if (!state_.WaitForMatched(o_.min_state_readers, std::chrono::milliseconds(static_cast<long>(
                                                          o_.startup_timeout_s * 1e3)))) {
       WMR_LOG_ERROR("wmr/controller_state has fewer than %d readers after %.1f s",
@@ -61,6 +64,7 @@ class ControllerNode {
       exit_reason_ = "state readers missing";
       return Finish(3);
     }
+    command_ = node_.CreateWriter<msg::Command>(o_.qos);
     // Deadline misses count only while a plant is matched: once the plant has finished, the
     // reader's deadline keeps firing until this process is stopped, which is not a fault.
     sensor_ = node_.CreateReader<msg::SensorSample>(
