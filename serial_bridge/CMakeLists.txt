@@ -38,8 +38,10 @@ if(WMR_BUILD_DDS)
   add_executable(wmr-board-sim emulator/board_sim_main.cpp emulator/board_sim.cpp
                                emulator/pty.cpp)
   target_include_directories(wmr-board-sim PRIVATE emulator)
+  # wmr::dds for --publish-truth only (the emulated robot's true state, for scoring).
   target_link_libraries(wmr-board-sim PRIVATE wmr::board_c wmr::serial_protocol wmr::sim wmr::app
-                                              nlohmann_json::nlohmann_json wmr::build_options)
+                                              wmr::dds nlohmann_json::nlohmann_json
+                                              wmr::build_options)
 
   # The bridge: DDS on one side, the board's serial link on the other.
   add_executable(wmr-serial-bridge bridge/main.cpp bridge/bridge_node.cpp)
@@ -65,7 +67,7 @@ if(BUILD_TESTING)
 
   if(WMR_BUILD_DDS)
     find_package(Python3 REQUIRED COMPONENTS Interpreter)
-    foreach(name hil_robot hil_controller fault_injection)
+    foreach(name hil_robot hil_controller fault_injection hil_session_robot hil_session_controller)
       add_test(NAME it_serial_${name}
                COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/serial/${name}.py)
       set_tests_properties(it_serial_${name} PROPERTIES LABELS integration TIMEOUT 90

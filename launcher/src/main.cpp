@@ -34,7 +34,7 @@ int Main(int argc, char** argv) {
   run->add_option("--set-controller", o.set_controller, "extra --set key=value for the controller")
       ->take_all();
   run->add_option("--bin-dir", bin_dir,
-                  "folder holding wmr-plant, wmr-controller (default: the build tree)");
+                  "folder holding wmr-plant, wmr-controller, ... (default: the build tree)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -55,6 +55,12 @@ int Main(int argc, char** argv) {
 #endif
 #ifdef WMR_LAUNCHER_RECORDER_EXE
   o.compiled_executables["wmr-record"] = WMR_LAUNCHER_RECORDER_EXE;
+#endif
+#ifdef WMR_LAUNCHER_BOARD_SIM_EXE
+  o.compiled_executables["wmr-board-sim"] = WMR_LAUNCHER_BOARD_SIM_EXE;
+#endif
+#ifdef WMR_LAUNCHER_SERIAL_BRIDGE_EXE
+  o.compiled_executables["wmr-serial-bridge"] = WMR_LAUNCHER_SERIAL_BRIDGE_EXE;
 #endif
   return wmr::launcher::RunSession(o);
 }

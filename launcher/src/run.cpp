@@ -2,11 +2,14 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -111,12 +114,33 @@ std::uint64_t SumStat(const nlohmann::json& processes, const std::string& key) {
   return sum;
 }
 
-struct Component {
-  std::string name;
+// One process to start: a component's kind may start several (emulator, then bridge).
+struct Launch {
+  std::string name;       // "plant", or "plant.board" for a kind with several processes
+  std::string component;  // "plant", "controller", "recorder"
   const ComponentSpec* spec;
-  const KindRow* row;
+  const KindRow* kind;
+  const ProcessRow* process;
   fs::path executable;
+  fs::path port;  // serial kinds: the device or the emulator's pty link
 };
+
+std::string ProcessName(const std::string& component, const ProcessRow& p) {
+  return p.suffix.empty() ? component : component + "." + std::string{p.suffix};
+}
+
+// Waits for the path a process creates (wmr-board-sim's --pty-link); false if the process ended
+// or `timeout` passed first.
+bool WaitForPort(ChildProcess& child, const fs::path& port, Clock::duration timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline && g_signal.load() == 0) {
+    std::error_code ec;
+    if (fs::exists(port, ec)) return true;  // follows the symlink: the pty slave exists
+    if (!child.running()) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
 
 enum class End { kPlantFinished, kFailed, kWatchdog, kInterrupted };
 std::string_view ToString(End e) {
@@ -131,6 +155,35 @@ std::string_view ToString(End e) {
       return "interrupted";
   }
   return "?";
+}
+
+// With the potentiometer sensor (40) the along-track error e1 is not observable (e1 = -r_s sin e3):
+// the summary's convergence (e1, e2, e3 within tolerance) never comes. This is the same rule on
+// what the controller can see, e2 and e3: the first time from which both stay within
+// tolerance up to the first joint of the path (metrics::Summarize's rule without e1).
+nlohmann::json ObservableConvergence(const std::vector<metrics::SampleRow>& rows,
+                                     const metrics::SummaryOptions& o) {
+  const auto within = [&o](const metrics::SampleRow& r) {
+    return std::abs(r.e2) < o.tolerance_e12_m && std::abs(r.e3) < o.tolerance_e3_rad;
+  };
+  const double first_joint =
+      o.joint_times_s.empty() ? std::numeric_limits<double>::infinity() : o.joint_times_s.front();
+  std::size_t horizon = 0;
+  while (horizon < rows.size() && rows[horizon].t < first_joint) ++horizon;
+  nlohmann::json time = nullptr;
+  if (horizon > 0 && within(rows[horizon - 1])) {
+    std::size_t i = horizon - 1;
+    while (i > 0 && within(rows[i - 1])) --i;
+    time = rows[i].t;
+  }
+  return {{"time_s", time},
+          {"errors", {"e2", "e3"}},
+          {"e2_mm", o.tolerance_e12_m * 1e3},
+          {"e3_deg", o.tolerance_e3_rad * 180.0 / 3.14159265358979323846},
+          {"held_until_s", std::min(first_joint, rows.empty() ? 0.0 : rows.back().t)},
+          {"note",
+           "potentiometer sensor (40): e1 is not observable, so convergence_time_s (e1, e2, e3) "
+           "stays null; this is the convergence of e2 and e3, what the controller sees"}};
 }
 
 }  // namespace
@@ -169,53 +222,70 @@ int RunSession(const RunOptions& o) {
   const bool lockstep = session.pacing == Pacing::kLockstep;
 
   // 2. The executables, before anything starts.
-  std::vector<Component> components;
+  std::vector<Launch> components;
   std::vector<std::pair<std::string, const ComponentSpec*>> wanted;
   if (session.recorder_enabled) wanted.emplace_back("recorder", &session.recorder);
   wanted.emplace_back("controller", &session.controller);
   wanted.emplace_back("plant", &session.plant);
+  const fs::path dir = o.out_dir;
+  TruthSource truth_source = TruthSource::kSimulator;
   for (const auto& [name, spec] : wanted) {
     const KindRow* row = FindKind(name, spec->kind);
     if (row == nullptr) {
       Say("bad session: components." + name + ".kind = '" + spec->kind + "' has no command");
       return kExitBadInput;
     }
-    if (row->executable.empty()) {
+    if (name == "plant") truth_source = row->truth;
+    if (row->processes.empty()) {
       Say("note: components." + name + " is kind: " + spec->kind + ": not started" +
           (name == "controller" ? "; nothing will answer wmr/sensor, so the plant should stop "
                                   "after its startup timeout"
                                 : ""));
       continue;
     }
-    const std::string exe_name{row->executable};
-    const auto compiled = o.compiled_executables.find(exe_name);
-    std::vector<fs::path> looked;
-    fs::path exe = FindExecutable(
-        exe_name, o.bin_dir,
-        compiled == o.compiled_executables.end() ? fs::path{} : compiled->second, &looked);
-    if (exe.empty()) {
-      std::string where;
-      for (const auto& l : looked) where += "\n    " + l.string();
-      Say(name + ": no executable " + exe_name +
-          " (build it, or pass --bin-dir); looked in:" + where);
-      return kExitBadInput;
+    fs::path port;
+    if (row->serial) port = spec->port.empty() ? dir / (name + ".pty") : spec->port;
+    for (const ProcessRow& process : row->processes) {
+      const std::string exe_name{process.executable};
+      const auto compiled = o.compiled_executables.find(exe_name);
+      std::vector<fs::path> looked;
+      fs::path exe = FindExecutable(
+          exe_name, o.bin_dir,
+          compiled == o.compiled_executables.end() ? fs::path{} : compiled->second, &looked);
+      if (exe.empty()) {
+        std::string where;
+        for (const auto& l : looked) where += "\n    " + l.string();
+        Say(name + ": no executable " + exe_name +
+            " (build it, or pass --bin-dir); looked in:" + where);
+        return kExitBadInput;
+      }
+      components.push_back({ProcessName(name, process), name, spec, row, &process, exe, port});
     }
-    components.push_back({name, spec, row, exe});
   }
-  const bool has_plant = std::any_of(components.begin(), components.end(),
-                                     [](const Component& c) { return c.name == "plant"; });
-  if (!has_plant) {
+  const auto ender = std::find_if(components.begin(), components.end(),
+                                  [](const Launch& c) { return c.process->ends_session; });
+  if (ender == components.end()) {
     Say("bad session: components.plant is not started: the session would never end");
     return kExitBadInput;
   }
+  const std::string ender_component = ender->component;
+  if (truth_source == TruthSource::kEmulator && !o.quiet) {
+    Say("note: plant kind " + session.plant.kind +
+        ": wmr/ground_truth is the emulator's true state (wmr-board-sim --publish-truth), for "
+        "scoring only; the controller sees only what the board reports");
+  }
 
   // 3. The output folder and the resolved session.
-  const fs::path dir = o.out_dir;
   try {
     fs::create_directories(dir);
     for (const char* stale : {"samples.csv", "summary.json", "plant.stats.json",
                               "controller.stats.json", "recorder.stats.json"}) {
       fs::remove(dir / stale);
+    }
+    for (const auto& c : components) {
+      fs::remove(dir / (c.name + ".stats.json"));
+      // A link left by an earlier run would look like the emulator's pty: only links go.
+      if (c.process->makes_port && fs::is_symlink(c.port)) fs::remove(c.port);
     }
     std::ofstream yaml(dir / "session.yaml");
     yaml << "# The session as wmr-hil ran it (" << o.session_file.string()
@@ -254,14 +324,18 @@ int RunSession(const RunOptions& o) {
   // 5. Start (controller first: the plant waits for it) and supervise.
   SignalGuard signals;
   std::vector<std::unique_ptr<ChildProcess>> children;
-  ChildProcess* plant = nullptr;
+  ChildProcess* plant = nullptr;  // the process whose clean exit ends the session
   End end = End::kFailed;
   std::string failure;
   for (const auto& c : components) {
-    LaunchContext ctx{session, factory->profiles().file, duration_s, dir / (c.name + ".stats.json"),
-                      session.recorder_enabled ? 1 : 0};
+    LaunchContext ctx{session,
+                      factory->profiles().file,
+                      duration_s,
+                      dir / (c.name + ".stats.json"),
+                      session.recorder_enabled ? 1 : 0,
+                      c.port};
     std::vector<std::string> argv{c.executable.string()};
-    const auto rest = c.row->make_args(ctx, *c.spec);
+    const auto rest = c.process->make_args(ctx, *c.spec);
     argv.insert(argv.end(), rest.begin(), rest.end());
     try {
       children.push_back(std::make_unique<ChildProcess>(c.name, argv, dir / (c.name + ".log")));
@@ -269,11 +343,26 @@ int RunSession(const RunOptions& o) {
       failure = e.what();
       break;
     }
-    if (c.name == "plant") plant = children.back().get();
+    if (c.process->ends_session) plant = children.back().get();
     if (!o.quiet) {
       std::string cmd;
       for (const auto& a : argv) cmd += (cmd.empty() ? "" : " ") + a;
       Say("started " + c.name + " (pid " + std::to_string(children.back()->pid()) + "): " + cmd);
+    }
+    if (c.process->makes_port) {
+      const auto timeout = std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(session.startup_timeout_s));
+      if (!WaitForPort(*children.back(), c.port, timeout)) {
+        if (g_signal.load() != 0) break;  // the supervision loop reports the interruption
+        failure = c.name + " (" + argv[0] + ") did not create " + c.port.string() + " within " +
+                  FormatDouble(session.startup_timeout_s) + " s (startup_timeout_s)";
+        if (const auto& st = children.back()->Poll(); st) {
+          failure += ": it ended with " + st->Describe() + Meaning(*st);
+        }
+        failure += "; " + Tail(*children.back());
+        break;
+      }
+      if (!o.quiet) Say(c.name + ": " + c.port.string() + " is there; starting the next process");
     }
   }
 
@@ -307,9 +396,10 @@ int RunSession(const RunOptions& o) {
         done = true;
       } else if (c.get() == plant || !st->ok()) {
         end = End::kFailed;
-        failure = c->name() + " (" + c->argv()[0] + ") " +
-                  (c.get() == plant ? "failed" : "ended before the plant finished") + ": " +
-                  st->Describe() + Meaning(*st);
+        failure =
+            c->name() + " (" + c->argv()[0] + ") " +
+            (c.get() == plant ? "failed" : "ended before the " + ender_component + " finished") +
+            ": " + st->Describe() + Meaning(*st);
         if (c.get() == plant && session.controller.kind == "none") {
           failure += "; the controller is kind: none, so nothing answered wmr/sensor";
         }
@@ -352,7 +442,7 @@ int RunSession(const RunOptions& o) {
       }
     }
   }
-  if (end == End::kPlantFinished) {
+  if (end == End::kPlantFinished && truth_source != TruthSource::kNone) {
     const auto drain_end = Clock::now() + kDrainAfterPlant;
     while (collector->ground_truth_count() < last_seq + 1 && Clock::now() < drain_end) {
       std::this_thread::sleep_for(10ms);
@@ -381,6 +471,17 @@ int RunSession(const RunOptions& o) {
   const metrics::SummaryOptions summary_options = sim::SummaryOptionsFor(scenario.plant);
   if (!join.rows.empty()) {
     j = metrics::ToJson(metrics::Summarize(join.rows, summary_options), summary_options);
+    if (scenario.plant.sensor.source == model::ErrorSource::kPotentiometer) {
+      j["convergence_observable"] = ObservableConvergence(join.rows, summary_options);
+    }
+  } else if (truth_source == TruthSource::kNone) {
+    // A real robot: nothing measures its true state, so there is no table to score.
+    j = nlohmann::json::object();
+    if (!o.quiet) {
+      Say("note: plant kind " + session.plant.kind +
+          ": a real robot publishes no wmr/ground_truth; no samples.csv, and summary.json holds "
+          "the processes, their stats and health only");
+    }
   } else {
     j = nlohmann::json::object();
     fail("no ground-truth sample of robot " + std::to_string(session.robot_id) +
@@ -398,13 +499,24 @@ int RunSession(const RunOptions& o) {
   if (session.recorder_enabled) {
     j["recording"] = (dir / (session.name + ".mcap")).string();
   }
+  j["ground_truth_source"] = std::string{ToString(truth_source)};
+  if (truth_source == TruthSource::kEmulator) {
+    j["ground_truth_note"] =
+        "wmr/ground_truth is the emulated robot's true state, published by wmr-board-sim "
+        "--publish-truth for scoring only; a real robot has none. The controller saw only the "
+        "board's SENSOR_REPORT (Eq. (40) from 10-bit potentiometers) through the bridge.";
+  } else if (truth_source == TruthSource::kNone) {
+    j["ground_truth_note"] = "a real robot: no wmr/ground_truth, so no samples.csv";
+  }
   j["runner"] = {{"kind", "dds-session"},
                  {"wall_time_s", wall_s},
                  {"speed_vs_real_time", wall_s > 0 ? last_t / wall_s : 0.0},
                  {"end", std::string(ToString(end))}};
   nlohmann::json processes = nlohmann::json::object();
   for (const auto& c : components) {
-    processes[c.name] = {{"kind", c.spec->kind}, {"executable", c.executable.string()}};
+    processes[c.name] = {
+        {"component", c.component}, {"kind", c.spec->kind}, {"executable", c.executable.string()}};
+    if (!c.port.empty()) processes[c.name]["port"] = c.port.string();
   }
   if (session.controller.kind == "none") processes["controller"] = {{"kind", "none"}};
   for (const auto& c : children) {
@@ -454,7 +566,8 @@ int RunSession(const RunOptions& o) {
         {"controller_state_samples_lost", cs_counts.samples_lost},
         {"incompatible_qos", gt_counts.incompatible_qos + cs_counts.incompatible_qos}}}};
 
-  if (end == End::kPlantFinished && join.ground_truth_missing > 0) {
+  if (end == End::kPlantFinished && truth_source != TruthSource::kNone &&
+      join.ground_truth_missing > 0) {
     std::string seqs;
     for (auto s : join.missing_seqs) seqs += (seqs.empty() ? "" : ", ") + std::to_string(s);
     const std::string what =

@@ -78,14 +78,92 @@ std::vector<std::string> RecorderArgs(const LaunchContext& c, const ComponentSpe
   return a;
 }
 
-constexpr std::array<KindRow, 4> kKinds{{
-    {"recorder", "mcap", "wmr-record", &RecorderArgs},
-    {"plant", "sim", "wmr-plant", &SimPlantArgs},
-    {"controller", "sim", "wmr-controller", &SimControllerArgs},
-    {"controller", "none", "", nullptr},
+// The serial bridge's command line, both roles: the node contract of every DDS process plus the
+// port. The bridge waits startup_timeout_s for its DDS peers (the controller or the plant).
+std::vector<std::string> BridgeArgs(const LaunchContext& c, const ComponentSpec& spec,
+                                    std::string_view role, bool ends_session) {
+  std::vector<std::string> a{"--port", c.port.string(), "--role", std::string{role}};
+  const std::vector<std::string> common = CommonArgs(c, spec);
+  a.insert(a.end(), common.begin(), common.end());
+  a.insert(a.end(), {"--startup-timeout", FormatDouble(c.session.startup_timeout_s)});
+  // With a real robot nothing else holds robot time: the bridge stops after the session's
+  // duration (counted from the handshake) and its exit ends the session.
+  if (ends_session) a.insert(a.end(), {"--duration", FormatDouble(c.duration_s)});
+  a.insert(a.end(), spec.args.begin(), spec.args.end());
+  return a;
+}
+
+std::vector<std::string> RobotBridgeArgs(const LaunchContext& c, const ComponentSpec& spec) {
+  return BridgeArgs(c, spec, "robot", false);
+}
+std::vector<std::string> RobotSerialBridgeArgs(const LaunchContext& c, const ComponentSpec& spec) {
+  return BridgeArgs(c, spec, "robot", true);
+}
+std::vector<std::string> ControllerBridgeArgs(const LaunchContext& c, const ComponentSpec& spec) {
+  return BridgeArgs(c, spec, "controller", false);
+}
+
+// wmr-board-sim: the board (and, robot role, the robot behind it) on the pty link `port`.
+std::vector<std::string> BoardArgs(const LaunchContext& c, const ComponentSpec& spec,
+                                   std::string_view role) {
+  std::vector<std::string> a{
+      "--role",     std::string{role},
+      "--pty-link", c.port.string(),
+      "--scenario", fs::absolute(c.session.scenario).lexically_normal().string()};
+  for (const auto& s : spec.set) {
+    a.push_back("--set");
+    a.push_back(s);
+  }
+  if (!c.stats_file.empty()) a.insert(a.end(), {"--stats-file", c.stats_file.string()});
+  return a;
+}
+
+std::vector<std::string> RobotBoardArgs(const LaunchContext& c, const ComponentSpec& spec) {
+  std::vector<std::string> a = BoardArgs(c, spec, "robot");
+  // The emulated robot owns robot time (--duration, from the handshake) and, for scoring only,
+  // publishes its true state on wmr/ground_truth; it creates its pty once the launcher's reader
+  // (and the recorder's) has matched, so no sample is lost.
+  a.insert(a.end(),
+           {"--duration", FormatDouble(c.duration_s), "--publish-truth", "--robot-id",
+            std::to_string(c.session.robot_id), "--domain", std::to_string(c.session.domain_id)});
+  if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
+  a.insert(a.end(), {"--min-truth-readers", std::to_string(1 + c.extra_readers),
+                     "--startup-timeout", FormatDouble(c.session.startup_timeout_s)});
+  return a;
+}
+std::vector<std::string> ControllerBoardArgs(const LaunchContext& c, const ComponentSpec& spec) {
+  return BoardArgs(c, spec, "controller");
+}
+
+constexpr std::array<ProcessRow, 1> kRecorderMcap{{{"", "wmr-record", &RecorderArgs}}};
+constexpr std::array<ProcessRow, 1> kPlantSim{{{"", "wmr-plant", &SimPlantArgs, false, true}}};
+constexpr std::array<ProcessRow, 1> kControllerSim{{{"", "wmr-controller", &SimControllerArgs}}};
+// The emulator first (its pty link must exist before the bridge opens it), then the bridge.
+constexpr std::array<ProcessRow, 2> kPlantSerialEmulated{{
+    {"board", "wmr-board-sim", &RobotBoardArgs, true, true},
+    {"bridge", "wmr-serial-bridge", &RobotBridgeArgs},
+}};
+constexpr std::array<ProcessRow, 1> kPlantSerial{
+    {{"bridge", "wmr-serial-bridge", &RobotSerialBridgeArgs, false, true}}};
+constexpr std::array<ProcessRow, 2> kControllerSerialEmulated{{
+    {"board", "wmr-board-sim", &ControllerBoardArgs, true, false},
+    {"bridge", "wmr-serial-bridge", &ControllerBridgeArgs},
+}};
+constexpr std::array<ProcessRow, 1> kControllerSerial{
+    {{"bridge", "wmr-serial-bridge", &ControllerBridgeArgs}}};
+
+constexpr std::array<KindRow, 8> kKinds{{
+    {"recorder", "mcap", kRecorderMcap},
+    {"plant", "sim", kPlantSim, TruthSource::kSimulator},
+    {"plant", "serial-emulated", kPlantSerialEmulated, TruthSource::kEmulator, true},
+    {"plant", "serial", kPlantSerial, TruthSource::kNone, true},
+    {"controller", "sim", kControllerSim},
+    {"controller", "serial-emulated", kControllerSerialEmulated, TruthSource::kNotPlant, true},
+    {"controller", "serial", kControllerSerial, TruthSource::kNotPlant, true},
+    {"controller", "none", {}},
 }};
 
-std::vector<std::string> KindsOf(std::string_view component) {
+std::vector<std::string> KindList(std::string_view component) {
   std::vector<std::string> out;
   for (const auto& row : kKinds) {
     if (row.component == component) out.emplace_back(row.kind);
@@ -105,12 +183,6 @@ std::vector<std::string> StringList(const YAML::Node& node, const std::string& w
     out.push_back(node[i].Scalar());
   }
   return out;
-}
-
-std::string JoinKinds(std::string_view component) {
-  std::string l;
-  for (const auto& k : KindsOf(component)) l += (l.empty() ? "" : ", ") + k;
-  return l;
 }
 
 // Takes `set:` and `args:` off a component's map (MapReader has no list-of-strings reader), so
@@ -136,11 +208,22 @@ ComponentSpec TakeLists(YAML::Node& components, const std::string& name, const s
 
 void ReadKind(MapReader& components, const std::string& name, ComponentSpec& spec) {
   if (!components.Has(name)) {
-    components.Fail(name, "missing (required): a map with kind: one of " + JoinKinds(name));
+    components.Fail(name, "missing (required): a map with kind: one of " + KindsOf(name));
   }
   MapReader c = components.Map(name);
-  std::vector<std::string> kinds = KindsOf(name);
+  std::vector<std::string> kinds = KindList(name);
   spec.kind = c.Choice("kind", kinds, "");
+  const KindRow* row = FindKind(name, spec.kind);
+  if (c.Has("port")) {
+    const std::string port = c.String("port");
+    if (row == nullptr || !row->serial) {
+      c.Fail("port", "= '" + port + "': only the serial kinds take a port");
+    }
+    if (port.empty()) c.Fail("port", "= '': must name a device or a pty link");
+    spec.port = port;
+  } else if (spec.kind == "serial") {
+    c.Fail("port", "missing (required for kind: serial): the serial device, e.g. /dev/ttyUSB0");
+  }
   c.Finish();
 }
 
@@ -154,6 +237,26 @@ std::uint64_t Bounded(MapReader& map, const std::string& key, std::uint64_t fall
 }  // namespace
 
 std::span<const KindRow> KindTable() noexcept { return kKinds; }
+
+std::string KindsOf(std::string_view component) {
+  std::string l;
+  for (const auto& k : KindList(component)) l += (l.empty() ? "" : ", ") + k;
+  return l;
+}
+
+std::string_view ToString(TruthSource source) noexcept {
+  switch (source) {
+    case TruthSource::kNotPlant:
+      return "not-a-plant";
+    case TruthSource::kSimulator:
+      return "simulator";
+    case TruthSource::kEmulator:
+      return "emulator";
+    case TruthSource::kNone:
+      return "none";
+  }
+  return "?";
+}
 
 const KindRow* FindKind(std::string_view component, std::string_view kind) noexcept {
   for (const auto& row : kKinds) {
@@ -216,6 +319,15 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
     if (!recorder_lists.set.empty()) rec.Fail("set", "the recorder takes no scenario overrides");
     rec.Finish();
   }
+  for (const auto& [name, spec] : {std::pair<std::string, const ComponentSpec*>{"plant", &s.plant},
+                                   {"controller", &s.controller}}) {
+    const KindRow* row = FindKind(name, spec->kind);
+    if (row != nullptr && row->serial && s.pacing == Pacing::kLockstep) {
+      comps.Fail(
+          name + ".kind",
+          "= '" + spec->kind + "': needs pacing: realtime (the board has its own 10 ms clock)");
+    }
+  }
   comps.Finish();
   top.Finish();
   return s;
@@ -249,6 +361,7 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
     for (const auto& v : c.set) m["set"].push_back(v);
     m["args"] = YAML::Node(YAML::NodeType::Sequence);
     for (const auto& v : c.args) m["args"].push_back(v);
+    if (!c.port.empty()) m["port"] = c.port.string();
     return m;
   };
   n["components"]["plant"] = component(s.plant);

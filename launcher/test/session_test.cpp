@@ -151,7 +151,8 @@ TEST_F(SessionTest, BadComponentKindListsTheKinds) {
   std::string text = Good();
   text.replace(text.find("controller: {kind: sim}"), 23, "controller: {kind: hardware}");
   const std::string e = ErrorOf(Write("k.yaml", text));
-  EXPECT_NE(e.find("components.controller.kind: = 'hardware': must be one of sim, none"),
+  EXPECT_NE(e.find("components.controller.kind: = 'hardware': must be one of sim, serial-emulated, "
+                   "serial, none"),
             std::string::npos)
       << e;
 }
@@ -176,14 +177,15 @@ TEST_F(SessionTest, RecorderStartsFirstAndWritesTheSessionsMcap) {
   ASSERT_TRUE(s.recorder_enabled);
   const KindRow* rec = FindKind("recorder", s.recorder.kind);
   ASSERT_NE(rec, nullptr);
-  EXPECT_EQ(rec->executable, "wmr-record");
+  ASSERT_EQ(rec->processes.size(), 1u);
+  EXPECT_EQ(rec->processes[0].executable, "wmr-record");
   LaunchContext ctx{s, "/p/loopback.xml", 2.5, "/out/recorder.stats.json", 1};
-  const std::vector<std::string> args = rec->make_args(ctx, s.recorder);
+  const std::vector<std::string> args = rec->processes[0].make_args(ctx, s.recorder);
   ASSERT_GE(args.size(), 2u);
   EXPECT_EQ(args[0], "--out");
   EXPECT_EQ(args[1], "/out/" + s.name + ".mcap");
   // With a recorder the plant and the controller wait for two readers of their outputs.
-  const auto plant_args = FindKind("plant", "sim")->make_args(ctx, s.plant);
+  const auto plant_args = FindKind("plant", "sim")->processes[0].make_args(ctx, s.plant);
   const auto it = std::find(plant_args.begin(), plant_args.end(), "--min-truth-readers");
   ASSERT_NE(it, plant_args.end());
   EXPECT_EQ(*(it + 1), "2");
@@ -193,9 +195,11 @@ TEST_F(SessionTest, KindTableBuildsTheContractsCommandLine) {
   const Session s = LoadSession(Write("good.yaml", Good()));
   const KindRow* plant = FindKind("plant", "sim");
   ASSERT_NE(plant, nullptr);
-  EXPECT_EQ(plant->executable, "wmr-plant");
+  ASSERT_EQ(plant->processes.size(), 1u);
+  EXPECT_EQ(plant->processes[0].executable, "wmr-plant");
+  EXPECT_TRUE(plant->processes[0].ends_session);
   LaunchContext ctx{s, "/p/loopback.xml", 2.5, "/out/plant.stats.json"};
-  const std::vector<std::string> args = plant->make_args(ctx, s.plant);
+  const std::vector<std::string> args = plant->processes[0].make_args(ctx, s.plant);
   const std::vector<std::string> expected{"--scenario",
                                           fs::path(Scenario()).lexically_normal().string(),
                                           "--set",
@@ -223,20 +227,115 @@ TEST_F(SessionTest, KindTableBuildsTheContractsCommandLine) {
   EXPECT_EQ(args, expected);
   const KindRow* none = FindKind("controller", "none");
   ASSERT_NE(none, nullptr);
-  EXPECT_TRUE(none->executable.empty());
+  EXPECT_TRUE(none->processes.empty());
   EXPECT_EQ(FindKind("plant", "none"), nullptr);
   EXPECT_EQ(FormatDouble(140.0), "140");
   EXPECT_EQ(FormatDouble(0.1), "0.1");
 }
 
+TEST_F(SessionTest, SerialEmulatedPlantStartsTheEmulatorThenTheBridge) {
+  std::string text = Good();
+  text.replace(text.find("plant: {kind: sim,"), 18, "plant: {kind: serial-emulated,");
+  const Session s = LoadSession(Write("hil.yaml", text));
+  EXPECT_EQ(s.plant.kind, "serial-emulated");
+  EXPECT_TRUE(s.plant.port.empty());
+  const KindRow* row = FindKind("plant", s.plant.kind);
+  ASSERT_NE(row, nullptr);
+  EXPECT_TRUE(row->serial);
+  EXPECT_EQ(row->truth, TruthSource::kEmulator);
+  ASSERT_EQ(row->processes.size(), 2u);
+  const ProcessRow& board = row->processes[0];
+  const ProcessRow& bridge = row->processes[1];
+  EXPECT_EQ(board.executable, "wmr-board-sim");
+  EXPECT_TRUE(board.makes_port);
+  EXPECT_TRUE(board.ends_session);  // the emulated robot owns robot time
+  EXPECT_EQ(bridge.executable, "wmr-serial-bridge");
+  EXPECT_FALSE(bridge.ends_session);
+  LaunchContext ctx{s, "/p/loopback.xml", 2.5, "/out/plant.board.stats.json", 0, "/out/plant.pty"};
+  const auto b = board.make_args(ctx, s.plant);
+  const auto has = [](const std::vector<std::string>& a, const std::string& k,
+                      const std::string& v) {
+    const auto it = std::find(a.begin(), a.end(), k);
+    return it != a.end() && it + 1 != a.end() && *(it + 1) == v;
+  };
+  EXPECT_TRUE(has(b, "--role", "robot"));
+  EXPECT_TRUE(has(b, "--pty-link", "/out/plant.pty"));
+  EXPECT_TRUE(has(b, "--duration", "2.5"));
+  EXPECT_TRUE(has(b, "--domain", "7"));
+  EXPECT_TRUE(has(b, "--min-truth-readers", "1"));
+  EXPECT_TRUE(has(b, "--set", "disturbance.enabled=false"));
+  EXPECT_NE(std::find(b.begin(), b.end(), "--publish-truth"), b.end());
+  ctx.stats_file = "/out/plant.bridge.stats.json";
+  const auto g = bridge.make_args(ctx, s.plant);
+  EXPECT_TRUE(has(g, "--port", "/out/plant.pty"));
+  EXPECT_TRUE(has(g, "--role", "robot"));
+  EXPECT_TRUE(has(g, "--pacing", "realtime"));
+  EXPECT_TRUE(has(g, "--profiles", "/p/loopback.xml"));
+  EXPECT_TRUE(has(g, "--stats-file", "/out/plant.bridge.stats.json"));
+  EXPECT_EQ(std::find(g.begin(), g.end(), "--duration"), g.end());  // stopped by the launcher
+  EXPECT_EQ(g.back(), "debug");                                     // args: go to the bridge, last
+}
+
+TEST_F(SessionTest, SerialPlantNeedsAPortAndEndsTheSessionThroughTheBridge) {
+  std::string text = Good();
+  text.replace(text.find("plant: {kind: sim,"), 18, "plant: {kind: serial,");
+  EXPECT_NE(ErrorOf(Write("noport.yaml", text)).find("components.plant.port: missing"),
+            std::string::npos)
+      << ErrorOf(Write("noport.yaml", text));
+  text.replace(text.find("kind: serial,"), 13, "kind: serial, port: /dev/ttyUSB0,");
+  const Session s = LoadSession(Write("port.yaml", text));
+  EXPECT_EQ(s.plant.port, "/dev/ttyUSB0");
+  const KindRow* row = FindKind("plant", "serial");
+  ASSERT_NE(row, nullptr);
+  EXPECT_EQ(row->truth, TruthSource::kNone);
+  ASSERT_EQ(row->processes.size(), 1u);
+  EXPECT_TRUE(row->processes[0].ends_session);
+  LaunchContext ctx{s, "", 2.5, "/out/plant.bridge.stats.json", 0, s.plant.port};
+  const auto a = row->processes[0].make_args(ctx, s.plant);
+  EXPECT_EQ(a[0], "--port");
+  EXPECT_EQ(a[1], "/dev/ttyUSB0");
+  const auto it = std::find(a.begin(), a.end(), "--duration");
+  ASSERT_NE(it, a.end());
+  EXPECT_EQ(*(it + 1), "2.5");
+  // session.yaml keeps the port.
+  const YAML::Node y = ToYaml(s, 2.5);
+  EXPECT_EQ(y["components"]["plant"]["port"].as<std::string>(), "/dev/ttyUSB0");
+}
+
+TEST_F(SessionTest, SerialKindsNeedRealtimeAndOnlyTheyTakeAPort) {
+  std::string text = Good();
+  text.replace(text.find("pacing: realtime"), 16, "pacing: lockstep");
+  text.replace(text.find("controller: {kind: sim}"), 23, "controller: {kind: serial-emulated}");
+  EXPECT_NE(ErrorOf(Write("ls.yaml", text)).find("needs pacing: realtime"), std::string::npos)
+      << ErrorOf(Write("ls.yaml", text));
+  text = Good();
+  text.replace(text.find("controller: {kind: sim}"), 23, "controller: {kind: sim, port: /x}");
+  EXPECT_NE(ErrorOf(Write("p.yaml", text)).find("only the serial kinds take a port"),
+            std::string::npos);
+  const KindRow* c = FindKind("controller", "serial-emulated");
+  ASSERT_NE(c, nullptr);
+  ASSERT_EQ(c->processes.size(), 2u);
+  EXPECT_FALSE(c->processes[0].ends_session);  // the simulated plant ends the session
+  EXPECT_EQ(c->truth, TruthSource::kNotPlant);
+}
+
 TEST(ShippedSessionsTest, EveryFileInSessionsLoads) {
   int n = 0;
+  int hil = 0;
   for (const auto& e : fs::directory_iterator(fs::path(WMR_SOURCE_DIR) / "sessions")) {
     if (e.path().extension() != ".yaml") continue;
     SCOPED_TRACE(e.path().string());
     const Session s = LoadSession(e.path());
     EXPECT_EQ(s.name + ".yaml", e.path().filename().string());
     EXPECT_TRUE(fs::is_regular_file(s.scenario));
+    if (e.path().filename().string().rfind("hil-", 0) == 0) {
+      // The HIL sessions: one component is a serial kind, and they run in real time.
+      EXPECT_TRUE(FindKind("plant", s.plant.kind)->serial ||
+                  FindKind("controller", s.controller.kind)->serial);
+      EXPECT_EQ(s.pacing, Pacing::kRealtime);
+      ++hil;
+      continue;
+    }
     EXPECT_EQ(s.plant.kind, "sim");
     EXPECT_EQ(s.controller.kind, "sim");
     EXPECT_EQ(s.pacing, e.path().string().find("realtime") != std::string::npos
@@ -244,7 +343,8 @@ TEST(ShippedSessionsTest, EveryFileInSessionsLoads) {
                             : Pacing::kLockstep);
     ++n;
   }
-  EXPECT_EQ(n, 7);
+  EXPECT_GE(n, 7);
+  EXPECT_EQ(hil, 4);
 }
 
 }  // namespace

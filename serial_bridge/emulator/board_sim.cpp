@@ -5,16 +5,20 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <vector>
 
 #include "pty.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/control/sliding_mode.hpp"
+#include "wmr/dds/node.hpp"
+#include "wmr/dds/stamp.hpp"
 #include "wmr/model/sensor.hpp"
 #include "wmr/plant/plant_simulator.hpp"
 #include "wmr/serial/codec.h"
@@ -71,6 +75,67 @@ wmr_board_config MakeBoardConfig(const BoardSimOptions& o) {
   return c;
 }
 
+// The emulated robot's true state as wmr-plant publishes it (plant_server's ToGroundTruthMsg):
+// scoring only, never an input of the controller.
+msg::GroundTruth ToGroundTruthMsg(const plant::GroundTruth& g, const plant::StepReport& r,
+                                  std::uint16_t robot_id, bool safe) {
+  msg::GroundTruth m;
+  m.robot_id(robot_id);
+  m.seq(g.seq);
+  m.t_s(g.t_s);
+  m.stamp_ns(dds::MonotonicNowNs());
+  m.x_m(g.state.x_m);
+  m.y_m(g.state.y_m);
+  m.phi_rad(g.state.phi_rad);
+  m.xw_m(g.weld.x_m);
+  m.yw_m(g.weld.y_m);
+  m.xr_m(g.reference.pose.x_m);
+  m.yr_m(g.reference.pose.y_m);
+  m.phir_rad(g.reference.pose.phi_rad);
+  m.l_m(g.state.l_m);
+  m.v_m_s(g.v_m_s);
+  m.w_rad_s(g.omega_rad_s);
+  m.w_rw_rad_s(g.state.w_rw_rad_s);
+  m.w_lw_rad_s(g.state.w_lw_rad_s);
+  m.e1_m(g.errors.e1_m);
+  m.e2_m(g.errors.e2_m);
+  m.e3_rad(g.errors.e3_rad);
+  m.tau_rw_nm(r.tau_nm(0));
+  m.tau_lw_nm(r.tau_nm(1));
+  m.ldot_m_s(r.torch_rate_m_s);
+  m.v_weld_m_s(r.v_weld_m_s);
+  m.f1(r.f(0));
+  m.f2(r.f(1));
+  m.safe_state(safe);
+  m.command_seq(g.seq);  // the set-point the board held; the bridge numbers its own samples
+  return m;
+}
+
+// The DDS side of --publish-truth: one participant, one wmr/ground_truth writer.
+class TruthPublisher {
+ public:
+  explicit TruthPublisher(const BoardSimOptions& o)
+      : factory_(o.dds), node_(factory_), writer_(node_.CreateWriter<msg::GroundTruth>()) {}
+  TruthPublisher(const TruthPublisher&) = delete;
+  TruthPublisher& operator=(const TruthPublisher&) = delete;
+  bool WaitForReaders(int readers, double timeout_s) const {
+    return writer_.WaitForMatched(readers,
+                                  std::chrono::milliseconds(static_cast<long>(timeout_s * 1e3)));
+  }
+  void Write(const msg::GroundTruth& m) {
+    if (writer_.Write(m)) ++written_;
+  }
+  // Lets the last samples reach their readers before the process ends.
+  void Flush() { writer_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0)); }
+  std::uint64_t written() const { return written_; }
+
+ private:
+  dds::ParticipantFactory factory_;
+  dds::Node node_;
+  dds::Writer<msg::GroundTruth> writer_;
+  std::uint64_t written_ = 0;
+};
+
 struct MaxAbs {
   double value = 0.0;
   void Add(double x) { value = std::max(value, std::abs(x)); }
@@ -78,9 +143,10 @@ struct MaxAbs {
 
 class BoardSim {
  public:
-  BoardSim(const BoardSimOptions& o, app::StopSignal& stop)
+  BoardSim(const BoardSimOptions& o, app::StopSignal& stop, TruthPublisher* truth)
       : o_(o),
         stop_(stop),
+        truth_pub_(truth),
         pty_(o.pty_link),
         plant_(o.scenario.plant),
         robot_model_(o.scenario.plant.plant.robot),
@@ -247,9 +313,20 @@ class BoardSim {
                                   board_.active.wheel_left_mrad_s * kWheelSpeedLsbRadS};
       cmd.torch_rate_m_s = board_.active.torch_rate_2um_s * kTorchRateLsbMS;
       if (board_.safe) cmd = model::SafeCommand();
-      plant_.Advance(cmd, o_.scenario.control_period_s);
+      const plant::StepReport step = plant_.Advance(cmd, o_.scenario.control_period_s);
+      if (truth_pub_ != nullptr) {
+        truth_pub_->Write(ToGroundTruthMsg(truth, step, o_.robot_id, board_.safe != 0));
+      }
       if (board_.safe) ++safe_cycles_;
-      if (o_.duration_s > 0.0 && plant_.time_s() >= o_.duration_s) done_ = true;
+      if (o_.duration_s > 0.0 && plant_.time_s() >= o_.duration_s) {
+        done_ = true;
+        // The last sample (t = duration), as wmr-plant's: its command is never integrated.
+        if (truth_pub_ != nullptr) {
+          truth_pub_->Write(ToGroundTruthMsg(plant_.Truth(),
+                                             plant_.Preview(cmd, o_.scenario.control_period_s),
+                                             o_.robot_id, board_.safe != 0));
+        }
+      }
     } else {
       send = wmr_board_cycle(&board_, nullptr, &out) != 0;
       if (o_.role == BoardRole::kController && started_ && o_.duration_s > 0.0 &&
@@ -379,6 +456,7 @@ class BoardSim {
 
   const BoardSimOptions& o_;
   app::StopSignal& stop_;
+  TruthPublisher* truth_pub_;  // null without --publish-truth
   Pty pty_;
   plant::PlantSimulator plant_;
   model::RobotModel robot_model_;
@@ -405,8 +483,36 @@ class BoardSim {
 }  // namespace
 
 int RunBoardSim(const BoardSimOptions& options, app::StopSignal& stop) {
-  BoardSim sim(options, stop);
-  return sim.Run();
+  std::unique_ptr<TruthPublisher> truth;
+  if (options.publish_truth && options.role == BoardRole::kRobot) {
+    truth = std::make_unique<TruthPublisher>(options);
+    // Before the pty exists: whoever waits for the pty link (wmr-hil) then knows that no
+    // ground-truth sample can be written before its reader has matched.
+    if (options.min_truth_readers > 0 &&
+        !truth->WaitForReaders(options.min_truth_readers, options.startup_timeout_s)) {
+      WMR_LOG_ERROR("wmr/ground_truth: fewer than %d reader(s) within %.1f s",
+                    options.min_truth_readers, options.startup_timeout_s);
+      return kBoardSimExitPeerMissing;
+    }
+    WMR_LOG_INFO(
+        "publishing the emulated robot's true state on wmr/ground_truth (domain %u, robot %u): "
+        "emulator truth, for scoring only",
+        static_cast<unsigned>(options.dds.domain_id.value_or(0)),
+        static_cast<unsigned>(options.robot_id));
+  } else if (options.publish_truth) {
+    WMR_LOG_WARN("--publish-truth is for the robot role only: ignored");
+  }
+  int rc = 0;
+  {
+    BoardSim sim(options, stop, truth.get());
+    rc = sim.Run();
+  }
+  if (truth) {
+    truth->Flush();
+    WMR_LOG_INFO("published %llu ground-truth samples",
+                 static_cast<unsigned long long>(truth->written()));
+  }
+  return rc;
 }
 
 }  // namespace wmr::serial

@@ -4,9 +4,11 @@
 // 10 ms clock, the simulated robot (plant core) and the statistics.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "wmr/app/stop_signal.hpp"
+#include "wmr/dds/participant_factory.hpp"
 #include "wmr/sim/scenario.hpp"
 
 namespace wmr::serial {
@@ -21,7 +23,16 @@ struct BoardSimOptions {
   double settle_s = 5.0;    // errors are scored from this time on
   double duration_s = 0.0;  // stop this long after the handshake (0: run until a signal)
   std::string stats_file;
+  // Robot role, for scoring only: publish the emulated robot's true state on wmr/ground_truth
+  // (what wmr-plant publishes; a real robot has none). The controller never sees it.
+  bool publish_truth = false;
+  std::uint16_t robot_id = 1;
+  dds::ParticipantOptions dds;
+  int min_truth_readers = 0;        // wait for this many wmr/ground_truth readers before the pty
+  double startup_timeout_s = 10.0;  // how long to wait for them
 };
+
+inline constexpr int kBoardSimExitPeerMissing = 3;  // the truth readers never appeared
 
 int RunBoardSim(const BoardSimOptions& options, app::StopSignal& stop);
 

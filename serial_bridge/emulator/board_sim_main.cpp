@@ -37,6 +37,23 @@ int main(int argc, char** argv) {
   cli_app.add_option("--duration", options.duration_s,
                      "stop this many seconds after the handshake (0: until a signal)");
   cli_app.add_option("--stats-file", options.stats_file, "write the counters here as JSON at exit");
+  cli_app.add_flag("--publish-truth", options.publish_truth,
+                   "robot role: publish the emulated robot's true state on wmr/ground_truth, "
+                   "for scoring only (a real robot has none)");
+  cli_app.add_option("--robot-id", options.robot_id, "--publish-truth: the samples' robot id");
+  std::uint32_t domain = 0;
+  std::string profiles;
+  cli_app.add_option("--domain", domain, "--publish-truth: DDS domain id")
+      ->check(CLI::Range(0, 232));
+  cli_app.add_option("--profiles", profiles,
+                     "--publish-truth: Fast DDS XML profiles (default: the shipped loopback)");
+  cli_app
+      .add_option("--min-truth-readers", options.min_truth_readers,
+                  "--publish-truth: wait for this many wmr/ground_truth readers before creating "
+                  "the pty")
+      ->check(CLI::Range(0, 16));
+  cli_app.add_option("--startup-timeout", options.startup_timeout_s,
+                     "--publish-truth: how long to wait for those readers [s]");
   cli_app.add_option("--log-level", log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
   try {
@@ -45,6 +62,8 @@ int main(int argc, char** argv) {
     return cli_app.exit(e) == 0 ? 0 : 2;
   }
   app::InitLog("wmr-board-sim", app::ParseLogLevel(log_level));
+  options.dds.domain_id = domain;
+  if (!profiles.empty()) options.dds.profiles_file = profiles;
   options.role = role == "robot" ? serial::BoardRole::kRobot : serial::BoardRole::kController;
   try {
     options.scenario = sim::LoadScenario(scenario, overrides);

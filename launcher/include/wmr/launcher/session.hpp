@@ -26,6 +26,9 @@ struct ComponentSpec {
   std::string kind;               // a row of KindTable() for this component
   std::vector<std::string> set;   // forwarded as --set key=value
   std::vector<std::string> args;  // extra raw arguments, appended last
+  // Serial kinds: the serial device (`serial`, required) or the emulator's pty link
+  // (`serial-emulated`; empty: DIR/<component>.pty). Other kinds: must be empty.
+  std::filesystem::path port{};
 };
 
 struct Session {
@@ -69,19 +72,49 @@ struct LaunchContext {
   double duration_s{0};                 // effective (session or scenario)
   std::filesystem::path stats_file;     // where this component writes its statistics
   int extra_readers{0};  // readers besides the launcher's that must match first (the recorder)
+  std::filesystem::path port{};  // serial kinds: the device or the emulator's pty link (resolved)
 };
 
-// The kind -> command table. Adding a kind (issue 5: `serial` for the plant) is one row.
+using ArgsBuilder = std::vector<std::string> (*)(const LaunchContext& context,
+                                                 const ComponentSpec& spec);
+
+// One process a kind starts. Processes start in the row's order.
+struct ProcessRow {
+  // The process's name is the component's ("plant") when empty, else "<component>.<suffix>"
+  // ("plant.board"): its log is DIR/<name>.log, its stats file DIR/<name>.stats.json.
+  std::string_view suffix;
+  std::string_view executable;  // file name, looked up by FindExecutable
+  ArgsBuilder make_args;        // the arguments after argv[0] (set: and args: included)
+  // The process creates LaunchContext::port (wmr-board-sim --pty-link): the launcher waits for
+  // that path to appear (up to startup_timeout_s) before it starts the next process.
+  bool makes_port{false};
+  // Its clean exit ends the session (the process that owns robot time). One per session.
+  bool ends_session{false};
+};
+
+// Who publishes wmr/ground_truth when this kind plays the plant.
+enum class TruthSource {
+  kNotPlant,   // the kind is not a plant
+  kSimulator,  // wmr-plant: the simulated robot
+  kEmulator,   // wmr-board-sim --publish-truth: the emulated robot's true state, scoring only
+  kNone,       // a real robot: nothing measures its true state; samples.csv is not written
+};
+std::string_view ToString(TruthSource source) noexcept;
+
+// The kind -> command table. Adding a kind is one row (and its process list).
 struct KindRow {
-  std::string_view component;   // "plant", "controller"
-  std::string_view kind;        // "sim", "none", ...
-  std::string_view executable;  // file name, looked up by FindExecutable; empty: not started
-  // The arguments after argv[0] (the component's `set:` and `args:` included).
-  std::vector<std::string> (*make_args)(const LaunchContext& context, const ComponentSpec& spec);
+  std::string_view component;             // "plant", "controller", "recorder"
+  std::string_view kind;                  // "sim", "none", "serial", "serial-emulated", ...
+  std::span<const ProcessRow> processes;  // empty: not started
+  TruthSource truth{TruthSource::kNotPlant};
+  bool serial{false};  // takes `port:`, realtime pacing only (a board has its own clock)
 };
 std::span<const KindRow> KindTable() noexcept;
 // The row of (component, kind); nullptr if there is none.
 const KindRow* FindKind(std::string_view component, std::string_view kind) noexcept;
+
+// Which kinds exist for `component`, comma-separated (for messages).
+std::string KindsOf(std::string_view component);
 
 // The executable `name`: in bin_dir if given (and nowhere else); otherwise the build-tree path
 // compiled in (`compiled`, may be empty), then next to the running executable
