@@ -18,6 +18,8 @@ packages=(
   gnuplot-nox
   # process tools used by the integration tests
   procps iproute2 python3
+  # libFuzzer for the board link decoder (serial_bridge/protocol/fuzz/run.sh, in scripts/test.sh)
+  clang libclang-rt-dev
   # independent MCAP reader for the recorder tests (npm packages pinned in tests/mcap-js)
   nodejs npm
 )

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds everything and runs every test, then runs the unit tests again under AddressSanitizer
-# and UndefinedBehaviorSanitizer. Run scripts/install-deps.sh first on a fresh machine.
+# and UndefinedBehaviorSanitizer, then fuzzes the board link decoder with libFuzzer for 60 s.
+# Run scripts/install-deps.sh first on a fresh machine (it installs clang and libclang-rt-dev).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,3 +13,7 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWMR_SANITI
 cmake --build build-asan -j2
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure --timeout 600 -L unit
+
+# libFuzzer, bounded to 60 s. run.sh exits 1 on a crash or sanitizer report and 2 without clang
+# or the libFuzzer runtime; install-deps.sh installs both, so any non-zero exit fails the run.
+bash serial_bridge/protocol/fuzz/run.sh 60
