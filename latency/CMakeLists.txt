@@ -34,10 +34,12 @@ add_library(wmr::latency_idl ALIAS wmr_latency_idl)
 target_include_directories(wmr_latency_idl PUBLIC $<BUILD_INTERFACE:${wmr_latency_gen_root}>)
 target_link_libraries(wmr_latency_idl PUBLIC fastcdr fastrtps PRIVATE wmr::build_options)
 
-# Pure: statistics, machine description, report formatting. No DDS.
+# Pure: statistics, the loop budget's arithmetic (budget.cpp), report formatting. No DDS.
 add_library(wmr_latency_report
   src/stats.hpp
-  src/stats.cpp)
+  src/stats.cpp
+  src/budget.hpp
+  src/budget.cpp)
 target_include_directories(wmr_latency_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wmr_latency_report PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE wmr::build_options)
@@ -53,10 +55,13 @@ add_executable(wmr-latency
   src/proc_stats.hpp
   src/proc_stats.cpp
   src/orchestrator.hpp
-  src/orchestrator.cpp)
+  src/orchestrator.cpp
+  src/subcommands.hpp
+  src/budget_main.cpp
+  src/wakeup.cpp)
 target_link_libraries(wmr-latency PRIVATE wmr_latency_report wmr::latency_idl wmr::dds wmr::idl
-                      wmr::app wmr::loop nlohmann_json::nlohmann_json Threads::Threads
-                      wmr::build_options)
+                      wmr::recorder_io wmr::app wmr::loop nlohmann_json::nlohmann_json
+                      Threads::Threads wmr::build_options)
 
 # The bare Fast DDS baseline: the same XML file and profiles, no wmr-hil code (only the
 # generated message types).
@@ -68,6 +73,9 @@ if(BUILD_TESTING)
   wmr_add_gtest(wmr_latency_stats_test LABEL unit
     SOURCES test/stats_test.cpp
     LIBS wmr_latency_report)
+  wmr_add_gtest(wmr_latency_budget_test LABEL unit
+    SOURCES test/budget_test.cpp
+    LIBS wmr_latency_report)
 
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   foreach(script quick_json netns_veth)
@@ -76,4 +84,10 @@ if(BUILD_TESTING)
     set_tests_properties(it_latency_${script} PROPERTIES LABELS integration TIMEOUT 90
                          ENVIRONMENT "WMR_LATENCY=$<TARGET_FILE:wmr-latency>")
   endforeach()
+  # The loop budget of a 5 s real-time session recorded by wmr-hil (domain 190).
+  add_test(NAME it_latency_budget
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/budget_session.py)
+  set_tests_properties(it_latency_budget PROPERTIES LABELS integration TIMEOUT 40
+    ENVIRONMENT "WMR_LATENCY=$<TARGET_FILE:wmr-latency>;WMR_HIL=$<TARGET_FILE:wmr-hil>;\
+WMR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

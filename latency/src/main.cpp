@@ -11,6 +11,7 @@
 
 #include "dds_peer.hpp"
 #include "orchestrator.hpp"
+#include "subcommands.hpp"
 #include "udp_peer.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/stop_signal.hpp"
@@ -122,7 +123,40 @@ int main(int argc, char** argv) {
   udp_echo->add_option("--port-file", peer.port_file, "write the bound port here")->required();
   udp_echo->add_option("--log-level", log_level, "debug, info, warn or error");
 
+  wmr::latency::BudgetOptions budget_opts;
+  auto* budget = app.add_subcommand(
+      "budget",
+      "the real-time loop's budget per cycle from a recording (wmr-record / wmr-hil run): "
+      "sensor written -> command written -> plant applied, joined by seq (stamp_ns)");
+  budget->add_option("file", budget_opts.file, "the recording (.mcap)")->required();
+  budget->add_option("--json", budget_opts.json, "write the budget as JSON to FILE");
+  budget->add_option("--plot", budget_opts.plot, "write a plot (gnuplot) to FILE.png");
+  budget->add_option("--robot-id", budget_opts.robot_id, "the robot whose cycles to join");
+  budget->add_option("--period-ms", budget_opts.period_ms, "the control period [ms]")
+      ->check(CLI::PositiveNumber);
+  budget->add_flag("--allow-incomplete", budget_opts.allow_incomplete,
+                   "read a recording without a footer (recorder killed)");
+  wmr::latency::WakeupOptions wakeup_opts;
+  auto* wakeup = app.add_subcommand(
+      "wakeup", "wake-up lateness of a bare periodic loop (wmr::loop::PeriodicExecutor)");
+  wakeup->add_option("--seconds", wakeup_opts.seconds, "how long to run")
+      ->check(CLI::Range(0.01, 3600.0));
+  wakeup->add_option("--period-ms", wakeup_opts.period_ms, "the period [ms]")
+      ->check(CLI::Range(0.01, 10000.0));
+  wakeup->add_flag("!--default-slack", wakeup_opts.minimal_timer_slack,
+                   "keep the kernel's default timer slack (default: 1 ns)");
+  wakeup->add_option("--json", wakeup_opts.json, "write the result as JSON to FILE");
+
   CLI11_PARSE(app, argc, argv);
+  if (budget->parsed()) return wmr::latency::RunBudget(budget_opts);
+  if (wakeup->parsed()) {
+    try {
+      return wmr::latency::RunWakeup(wakeup_opts);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "wmr-latency wakeup: %s\n", e.what());
+      return 2;
+    }
+  }
   try {
     const std::string process = ping->parsed()       ? "wmr-latency ping"
                                 : echo->parsed()     ? "wmr-latency echo"
