@@ -1,4 +1,5 @@
 #include "board_sim.hpp"
+#include "wmr/plant/truth_codec.hpp"
 
 #include <poll.h>
 #include <unistd.h>
@@ -73,42 +74,6 @@ wmr_board_config MakeBoardConfig(const BoardSimOptions& o) {
   p.angle_half_span = ToQ24(pot.angle_full_scale_rad / 2.0);
   p.adc_max = static_cast<std::uint16_t>((1u << pot.adc_bits) - 1u);
   return c;
-}
-
-// The emulated robot's true state as wmr-plant publishes it (plant_server's ToGroundTruthMsg):
-// scoring only, never an input of the controller.
-msg::GroundTruth ToGroundTruthMsg(const plant::GroundTruth& g, const plant::StepReport& r,
-                                  std::uint16_t robot_id, bool safe) {
-  msg::GroundTruth m;
-  m.robot_id(robot_id);
-  m.seq(g.seq);
-  m.t_s(g.t_s);
-  m.stamp_ns(dds::MonotonicNowNs());
-  m.x_m(g.state.x_m);
-  m.y_m(g.state.y_m);
-  m.phi_rad(g.state.phi_rad);
-  m.xw_m(g.weld.x_m);
-  m.yw_m(g.weld.y_m);
-  m.xr_m(g.reference.pose.x_m);
-  m.yr_m(g.reference.pose.y_m);
-  m.phir_rad(g.reference.pose.phi_rad);
-  m.l_m(g.state.l_m);
-  m.v_m_s(g.v_m_s);
-  m.w_rad_s(g.omega_rad_s);
-  m.w_rw_rad_s(g.state.w_rw_rad_s);
-  m.w_lw_rad_s(g.state.w_lw_rad_s);
-  m.e1_m(g.errors.e1_m);
-  m.e2_m(g.errors.e2_m);
-  m.e3_rad(g.errors.e3_rad);
-  m.tau_rw_nm(r.tau_nm(0));
-  m.tau_lw_nm(r.tau_nm(1));
-  m.ldot_m_s(r.torch_rate_m_s);
-  m.v_weld_m_s(r.v_weld_m_s);
-  m.f1(r.f(0));
-  m.f2(r.f(1));
-  m.safe_state(safe);
-  m.command_seq(g.seq);  // the set-point the board held; the bridge numbers its own samples
-  return m;
 }
 
 // The DDS side of --publish-truth: one participant, one wmr/ground_truth writer.
@@ -315,16 +280,20 @@ class BoardSim {
       if (board_.safe) cmd = model::SafeCommand();
       const plant::StepReport step = plant_.Advance(cmd, o_.scenario.control_period_s);
       if (truth_pub_ != nullptr) {
-        truth_pub_->Write(ToGroundTruthMsg(truth, step, o_.robot_id, board_.safe != 0));
+        // The emulated robot's truth, for scoring only; command_seq = the cycle (the bridge
+        // numbers its own samples).
+        truth_pub_->Write(plant::ToGroundTruthMsg(truth, step, o_.robot_id, dds::MonotonicNowNs(),
+                                                  board_.safe != 0, truth.seq));
       }
       if (board_.safe) ++safe_cycles_;
       if (o_.duration_s > 0.0 && plant_.time_s() >= o_.duration_s) {
         done_ = true;
         // The last sample (t = duration), as wmr-plant's: its command is never integrated.
         if (truth_pub_ != nullptr) {
-          truth_pub_->Write(ToGroundTruthMsg(plant_.Truth(),
-                                             plant_.Preview(cmd, o_.scenario.control_period_s),
-                                             o_.robot_id, board_.safe != 0));
+          const plant::GroundTruth last = plant_.Truth();
+          truth_pub_->Write(plant::ToGroundTruthMsg(
+              last, plant_.Preview(cmd, o_.scenario.control_period_s), o_.robot_id,
+              dds::MonotonicNowNs(), board_.safe != 0, last.seq));
         }
       }
     } else {
