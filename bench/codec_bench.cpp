@@ -131,10 +131,12 @@ void BM_CdrDecode(benchmark::State& state, T sample) {
 
 template <class PubSub, class T>
 void RegisterCdr(const char* name, const T& sample) {
-  benchmark::RegisterBenchmark((std::string("BM_CdrEncode/") + name).c_str(),
-                               [sample](benchmark::State& st) { BM_CdrEncode<PubSub>(st, sample); });
-  benchmark::RegisterBenchmark((std::string("BM_CdrDecode/") + name).c_str(),
-                               [sample](benchmark::State& st) { BM_CdrDecode<PubSub>(st, sample); });
+  benchmark::RegisterBenchmark(
+      (std::string("BM_CdrEncode/") + name).c_str(),
+      [sample](benchmark::State& st) { BM_CdrEncode<PubSub>(st, sample); });
+  benchmark::RegisterBenchmark(
+      (std::string("BM_CdrDecode/") + name).c_str(),
+      [sample](benchmark::State& st) { BM_CdrDecode<PubSub>(st, sample); });
 }
 
 wmr::serial::Message SensorReportFrame() {

@@ -56,7 +56,10 @@ nlohmann::json Cpu(const rusage& a, const rusage& b, double wall_s) {
   auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + t.tv_usec / 1e6; };
   const double user = s(b.ru_utime) - s(a.ru_utime);
   const double sys = s(b.ru_stime) - s(a.ru_stime);
-  return {{"user_s", user}, {"sys_s", sys}, {"total_s", user + sys}, {"wall_s", wall_s},
+  return {{"user_s", user},
+          {"sys_s", sys},
+          {"total_s", user + sys},
+          {"wall_s", wall_s},
           {"percent_of_one_core", wall_s > 0 ? 100 * (user + sys) / wall_s : 0.0}};
 }
 
@@ -262,7 +265,8 @@ int RunPing(const Args& a) {
   const std::uint64_t count = std::stoull(a.Get("--count", "2000"));
   const std::uint64_t warmup = std::stoull(a.Get("--warmup", "100"));
   const std::uint64_t total = count + warmup;
-  const auto reply_timeout = std::chrono::duration<double>(std::stod(a.Get("--reply-timeout", "1")));
+  const auto reply_timeout =
+      std::chrono::duration<double>(std::stod(a.Get("--reply-timeout", "1")));
   const auto startup = std::chrono::duration<double>(std::stod(a.Get("--startup-timeout", "20")));
   Ping<P> ping(total);
   P::Init(ping.ping, Bytes(a.Get("--payload", "sensor")));

@@ -33,8 +33,8 @@ wmr::msg::SensorSample SampleOf(std::uint64_t k, std::uint16_t robot_id) {
   s.robot_id(robot_id);
   s.seq(k);
   s.t_s(0.01 * static_cast<double>(k));
-  s.stamp_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                 Clock::now().time_since_epoch()).count());
+  s.stamp_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+                 .count());
   s.e1_m(1e-3 * static_cast<double>(k % 97));
   s.e2_m(-2e-3);
   s.e3_rad(0.01);
@@ -57,8 +57,7 @@ int Flood(std::uint32_t domain, const std::string& pacing, double rate, std::uin
       pacing == "lockstep" ? wmr::dds::QosVariant::kLockstep : wmr::dds::QosVariant::kDefault;
   auto writer = node.CreateWriter<wmr::msg::SensorSample>(variant);
   if (!writer.WaitForMatched(wait_readers, std::chrono::seconds(10))) {
-    std::fprintf(stderr, "wmr_recorder_flood: %d reader(s) not matched after 10 s\n",
-                 wait_readers);
+    std::fprintf(stderr, "wmr_recorder_flood: %d reader(s) not matched after 10 s\n", wait_readers);
     return 3;
   }
   // The writer sees the match before the reader has matched the writer; a best-effort sample
@@ -89,14 +88,11 @@ int Flood(std::uint32_t domain, const std::string& pacing, double rate, std::uin
             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
   const std::size_t payload = wmr::recorder::SerializeCdr(SampleOf(0, 1)).size();
-  nlohmann::json j = {{"pacing", pacing},
-                      {"target_rate_msg_s", rate},
-                      {"published", published},
-                      {"failed", failed},
-                      {"elapsed_s", elapsed_s},
-                      {"rate_msg_s", static_cast<double>(published) / elapsed_s},
-                      {"payload_bytes", payload},
-                      {"acknowledged", acked}};
+  nlohmann::json j = {
+      {"pacing", pacing},         {"target_rate_msg_s", rate},
+      {"published", published},   {"failed", failed},
+      {"elapsed_s", elapsed_s},   {"rate_msg_s", static_cast<double>(published) / elapsed_s},
+      {"payload_bytes", payload}, {"acknowledged", acked}};
   std::printf("%s\n", j.dump().c_str());
   return failed == 0 ? 0 : 1;
 }

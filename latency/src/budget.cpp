@@ -49,7 +49,9 @@ const HopDef kHops[] = {
 
 json ShareOfPeriod(const RttSummary& s, double period_us) {
   auto pct = [period_us](double v) { return std::round(v / period_us * 1e5) / 1e3; };
-  return {{"p50", pct(s.p50_us)}, {"p90", pct(s.p90_us)}, {"p99", pct(s.p99_us)},
+  return {{"p50", pct(s.p50_us)},
+          {"p90", pct(s.p90_us)},
+          {"p99", pct(s.p99_us)},
           {"max", pct(s.max_us)}};
 }
 

@@ -21,8 +21,8 @@ namespace wmr::latency {
 
 struct CycleStamps {
   std::uint64_t seq = 0;
-  std::optional<std::int64_t> sensor_ns;  // SensorSample k written (plant)
-  std::optional<std::int64_t> state_ns;   // ControllerState k written (controller, after Update)
+  std::optional<std::int64_t> sensor_ns;   // SensorSample k written (plant)
+  std::optional<std::int64_t> state_ns;    // ControllerState k written (controller, after Update)
   std::optional<std::int64_t> command_ns;  // Command k written (controller)
   std::optional<std::int64_t> truth_ns;    // GroundTruth k written (plant, after the step)
   std::optional<std::uint64_t> truth_command_seq;  // the command the plant applied in cycle k

@@ -90,8 +90,8 @@ std::string Plot(const json& report, const std::vector<CycleStamps>& cycles, dou
   std::ofstream(script)
       << "set terminal pngcairo size 1280,1000 noenhanced\n"
       << "set output '" << png << "'\n"
-      << "set multiplot layout 2,1 title 'wmr-latency budget: " << report.value("file", "")
-      << " (" << c.value("applied_own_command", 0) << " cycles applied their own command, "
+      << "set multiplot layout 2,1 title 'wmr-latency budget: " << report.value("file", "") << " ("
+      << c.value("applied_own_command", 0) << " cycles applied their own command, "
       << c.value("applied_older_or_safe_command", 0) << " did not)'\n"
       << "set title 'per cycle (stamp_ns of the writers, CLOCK_MONOTONIC)'\n"
       << "set xlabel 'simulated time t = seq * period [s]'\nset ylabel '[ms]'\nset grid\n"
@@ -116,22 +116,22 @@ std::string Plot(const json& report, const std::vector<CycleStamps>& cycles, dou
 
 void PrintTable(const json& j) {
   const json& c = j["cycles"];
-  std::printf("%s: robot %d, period %.3g ms; %zu seqs, %zu with sensor, %zu with command, %zu "
-              "with ground truth; %zu applied their own command, %zu an older one or the safe "
-              "state\n",
-              j.value("file", "").c_str(), j.value("robot_id", 0), j.value("period_ms", 0.0),
-              c.value("seqs", std::size_t{0}), c.value("with_sensor", std::size_t{0}),
-              c.value("with_command", std::size_t{0}), c.value("with_ground_truth", std::size_t{0}),
-              c.value("applied_own_command", std::size_t{0}),
-              c.value("applied_older_or_safe_command", std::size_t{0}));
+  std::printf(
+      "%s: robot %d, period %.3g ms; %zu seqs, %zu with sensor, %zu with command, %zu "
+      "with ground truth; %zu applied their own command, %zu an older one or the safe "
+      "state\n",
+      j.value("file", "").c_str(), j.value("robot_id", 0), j.value("period_ms", 0.0),
+      c.value("seqs", std::size_t{0}), c.value("with_sensor", std::size_t{0}),
+      c.value("with_command", std::size_t{0}), c.value("with_ground_truth", std::size_t{0}),
+      c.value("applied_own_command", std::size_t{0}),
+      c.value("applied_older_or_safe_command", std::size_t{0}));
   std::printf("%-20s %8s %9s %9s %9s %9s %9s %9s\n", "hop [us]", "n", "min", "p50", "p90", "p99",
               "max", "p99 %T");
   for (const std::string& name : BudgetHopNames()) {
     const json& h = j["hops"][name];
     const json& u = h["us"];
-    const double share = h["share_of_period_pct"].is_object()
-                             ? h["share_of_period_pct"].value("p99", 0.0)
-                             : 0.0;
+    const double share =
+        h["share_of_period_pct"].is_object() ? h["share_of_period_pct"].value("p99", 0.0) : 0.0;
     std::printf("%-20s %8zu %9.1f %9.1f %9.1f %9.1f %9.1f %8.2f%%\n", name.c_str(),
                 u.value("samples", std::size_t{0}), u.value("min", 0.0), u.value("p50", 0.0),
                 u.value("p90", 0.0), u.value("p99", 0.0), u.value("max", 0.0), share);

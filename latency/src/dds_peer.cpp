@@ -94,10 +94,10 @@ std::uint32_t SerializedBytes(T& sample) {
 
 dds::ParticipantFactory MakeFactory(const PeerOptions& o) {
   dds::ParticipantOptions po;
-  po.profiles_file = o.profiles.empty()
-                         ? dds::FindShippedProfilesFile(o.transport == "shm" ? "shm.xml"
-                                                                              : "loopback.xml")
-                         : std::filesystem::path(o.profiles);
+  po.profiles_file =
+      o.profiles.empty()
+          ? dds::FindShippedProfilesFile(o.transport == "shm" ? "shm.xml" : "loopback.xml")
+          : std::filesystem::path(o.profiles);
   po.domain_id = o.domain;
   return dds::ParticipantFactory(po, [](std::string_view line) {
     WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
@@ -109,7 +109,8 @@ class DataWaitSet {
  public:
   explicit DataWaitSet(fdds::DataReader* reader) : condition_(reader->get_statuscondition()) {
     condition_.set_enabled_statuses(fdds::StatusMask::data_available());
-    if (waitset_.attach_condition(condition_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (waitset_.attach_condition(condition_) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("cannot attach the reader's status condition to a WaitSet");
     }
   }
@@ -165,10 +166,10 @@ class PingRun {
     dds::Node node(MakeFactory(o_));
     writer_ = node.CreateWriterWithProfile<P>(ProfileFor("wmr_sensor", o_.reliability, "writer"));
     const bool listener = o_.dispatch == "listener";
-    reader_ = node.CreateReaderWithProfile<R>(
-        ProfileFor("wmr_command", o_.reliability, "reader"), {}, [this, listener] {
-          if (listener && ready_.load()) OnReplies();
-        });
+    reader_ = node.CreateReaderWithProfile<R>(ProfileFor("wmr_command", o_.reliability, "reader"),
+                                              {}, [this, listener] {
+                                                if (listener && ready_.load()) OnReplies();
+                                              });
     std::unique_ptr<DataWaitSet> waitset;
     if (!listener) waitset = std::make_unique<DataWaitSet>(reader_.get());
     ready_ = true;
@@ -210,18 +211,17 @@ class PingRun {
       }
     }
     const double wall_s = static_cast<double>(t1 - t0) / 1e9;
-    nlohmann::json j{
-        {"payload_bytes", SerializedBytes(ping_)},
-        {"sent", o_.count},
-        {"received", measured.size()},
-        {"lost", o_.count - measured.size()},
-        {"warmup", o_.warmup},
-        {"reply_timeouts", timeouts_},
-        {"wall_s", wall_s},
-        {"cpu", CpuJson(cpu0, cpu1, wall_s)},
-        {"deadline_misses", dl1 - dl0},
-        {"loop", {{"overruns", loop_stats.overruns}, {"skipped", loop_stats.skipped}}},
-        {"rtt_ns", measured}};
+    nlohmann::json j{{"payload_bytes", SerializedBytes(ping_)},
+                     {"sent", o_.count},
+                     {"received", measured.size()},
+                     {"lost", o_.count - measured.size()},
+                     {"warmup", o_.warmup},
+                     {"reply_timeouts", timeouts_},
+                     {"wall_s", wall_s},
+                     {"cpu", CpuJson(cpu0, cpu1, wall_s)},
+                     {"deadline_misses", dl1 - dl0},
+                     {"loop", {{"overruns", loop_stats.overruns}, {"skipped", loop_stats.skipped}}},
+                     {"rtt_ns", measured}};
     WriteJson(o_.out, j);
     WMR_LOG_INFO("%zu of %llu round trips in %.2f s", measured.size(),
                  static_cast<unsigned long long>(o_.count), wall_s);
@@ -377,8 +377,8 @@ class PingRun {
   std::atomic<bool> ready_{false};
   std::mutex mutex_;
   std::condition_variable cv_;
-  P ping_{};   // guarded by mutex_
-  R reply_{};  // used by the one thread that takes at a time
+  P ping_{};                           // guarded by mutex_
+  R reply_{};                          // used by the one thread that takes at a time
   std::vector<std::int64_t> send_ns_;  // guarded by mutex_
   std::vector<std::int64_t> rtt_ns_;   // guarded by mutex_
   std::uint64_t received_ = 0;         // guarded by mutex_
@@ -408,10 +408,10 @@ class EchoRun {
       writer_ =
           node.CreateWriterWithProfile<R>(ProfileFor("wmr_command", o_.reliability, "writer"));
       const bool listener = o_.dispatch == "listener";
-      reader_ = node.CreateReaderWithProfile<P>(
-          ProfileFor("wmr_sensor", o_.reliability, "reader"), {}, [this, listener] {
-            if (listener && ready_.load()) OnPings();
-          });
+      reader_ = node.CreateReaderWithProfile<P>(ProfileFor("wmr_sensor", o_.reliability, "reader"),
+                                                {}, [this, listener] {
+                                                  if (listener && ready_.load()) OnPings();
+                                                });
       ready_ = true;
       WMR_LOG_INFO("echo ready (%s, %s, %s, payload %s, domain %u)", o_.transport.c_str(),
                    o_.reliability.c_str(), o_.dispatch.c_str(), o_.payload.c_str(), o_.domain);

@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
                  "sensor (wmr::msg::SensorSample, answered by a Command) and/or blob sizes in "
                  "bytes up to 64k, e.g. sensor,1k,16k,64k")
       ->delimiter(',');
-  app.add_option("--mode", run.mode, "afap: one round trip in flight, back to back; rate: fixed rate")
+  app.add_option("--mode", run.mode,
+                 "afap: one round trip in flight, back to back; rate: fixed rate")
       ->check(CLI::IsMember({"afap", "rate"}));
   app.add_option("--rate", run.rate_hz, "pings per second in --mode rate")
       ->check(CLI::Range(0.1, 100000.0));

@@ -26,8 +26,7 @@ std::size_t ParsePayloadBytes(const std::string& payload) {
   return static_cast<std::size_t>(n);
 }
 
-std::string ProfileFor(const std::string& stem, const std::string& reliability,
-                       const char* role) {
+std::string ProfileFor(const std::string& stem, const std::string& reliability, const char* role) {
   return stem + (reliability == "reliable" ? "_lockstep_" : "_") + role;
 }
 

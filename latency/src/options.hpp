@@ -9,22 +9,22 @@
 namespace wmr::latency {
 
 struct PeerOptions {
-  std::string transport{"udp"};        // udp (config/dds/loopback.xml) or shm (shm.xml)
-  std::string profiles;                // explicit Fast DDS XML file; overrides transport's file
+  std::string transport{"udp"};            // udp (config/dds/loopback.xml) or shm (shm.xml)
+  std::string profiles;                    // explicit Fast DDS XML file; overrides transport's file
   std::string reliability{"best_effort"};  // best_effort (default profiles) or reliable (_lockstep)
-  std::string dispatch{"listener"};    // listener or waitset
-  std::string payload{"sensor"};       // "sensor" (SensorSample / Command) or a size in bytes
+  std::string dispatch{"listener"};        // listener or waitset
+  std::string payload{"sensor"};           // "sensor" (SensorSample / Command) or a size in bytes
   std::uint32_t domain{100};
-  std::string mode{"afap"};            // afap (one in flight, back to back) or rate
+  std::string mode{"afap"};  // afap (one in flight, back to back) or rate
   double rate_hz{100.0};
-  std::uint64_t count{2000};           // measured round trips
-  std::uint64_t warmup{100};           // round trips before them, not counted
-  double reply_timeout_s{1.0};         // afap: a reply later than this is lost; rate: drain time
-  double startup_timeout_s{20.0};      // to match the peer and get a first reply
-  double max_seconds{120.0};           // hard bound on a child's life
-  std::string out;                     // ping: result JSON; echo: stats JSON written at exit
-  std::uint16_t port{0};               // udp-ping: the echo's port on 127.0.0.1
-  std::string port_file;               // udp-echo: where to write the port it bound
+  std::uint64_t count{2000};       // measured round trips
+  std::uint64_t warmup{100};       // round trips before them, not counted
+  double reply_timeout_s{1.0};     // afap: a reply later than this is lost; rate: drain time
+  double startup_timeout_s{20.0};  // to match the peer and get a first reply
+  double max_seconds{120.0};       // hard bound on a child's life
+  std::string out;                 // ping: result JSON; echo: stats JSON written at exit
+  std::uint16_t port{0};           // udp-ping: the echo's port on 127.0.0.1
+  std::string port_file;           // udp-echo: where to write the port it bound
 };
 
 // Bytes of the blob payload ("sensor" is 0: the SensorSample payload). Accepts 1234, 4k, 64k
@@ -32,7 +32,6 @@ struct PeerOptions {
 std::size_t ParsePayloadBytes(const std::string& payload);
 
 // The reliability's endpoint profiles: wmr_<stem>_{writer,reader} or wmr_<stem>_lockstep_...
-std::string ProfileFor(const std::string& stem, const std::string& reliability,
-                       const char* role);
+std::string ProfileFor(const std::string& stem, const std::string& reliability, const char* role);
 
 }  // namespace wmr::latency

@@ -114,7 +114,8 @@ std::optional<fs::path> FindInPath(const std::string& name) {
     const std::size_t colon = p.find(':', start);
     const fs::path dir = p.substr(start, colon == std::string::npos ? colon : colon - start);
     std::error_code ec;
-    if (!dir.empty() && fs::is_regular_file(dir / name, ec) && ::access((dir / name).c_str(), X_OK) == 0) {
+    if (!dir.empty() && fs::is_regular_file(dir / name, ec) &&
+        ::access((dir / name).c_str(), X_OK) == 0) {
       return dir / name;
     }
     if (colon == std::string::npos) return std::nullopt;
@@ -189,8 +190,8 @@ class Runner {
     if (c.kind == "raw_udp") {
       const fs::path port_file = tmp_ / ("port" + tag);
       echo = std::make_unique<Child>(std::vector<std::string>{
-          self_.string(), "udp-echo", "--port-file", port_file.string(), "--out",
-          echo_out.string(), "--max-seconds", max_s, "--log-level", o_.log_level});
+          self_.string(), "udp-echo", "--port-file", port_file.string(), "--out", echo_out.string(),
+          "--max-seconds", max_s, "--log-level", o_.log_level});
       const auto end = Clock::now() + std::chrono::seconds(10);
       while (!fs::exists(port_file) && Clock::now() < end) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -221,8 +222,8 @@ class Runner {
                   "--reply-timeout",   Fmt(o_.reply_timeout_s)};
       } else {
         echo_argv = {self_.string(), "echo", "--dispatch", c.dispatch};
-        ping_argv = {self_.string(), "ping", "--dispatch", c.dispatch, "--mode", o_.mode,
-                     "--rate", Fmt(o_.rate_hz), "--count", count, "--warmup", warmup};
+        ping_argv = {self_.string(), "ping",          "--dispatch", c.dispatch, "--mode",   o_.mode,
+                     "--rate",       Fmt(o_.rate_hz), "--count",    count,      "--warmup", warmup};
       }
       echo_argv.insert(echo_argv.end(), common.begin(), common.end());
       ping_argv.insert(ping_argv.end(), common.begin(), common.end());
@@ -248,8 +249,7 @@ class Runner {
            {"name", c.name()},
            {"transport", c.kind == "raw_udp" ? "udp_socket" : c.transport},
            {"reliability", c.kind == "raw_udp" ? "none" : c.reliability},
-           {"dispatch", c.kind == "wmr" ? c.dispatch
-                                        : (c.kind == "raw_udp" ? "poll" : "listener")},
+           {"dispatch", c.kind == "wmr" ? c.dispatch : (c.kind == "raw_udp" ? "poll" : "listener")},
            {"payload", c.payload},
            {"mode", c.kind == "wmr" ? o_.mode : "afap"},
            {"rate_hz", c.kind == "wmr" && o_.mode == "rate" ? json(o_.rate_hz) : json(nullptr)},
@@ -354,8 +354,8 @@ std::string Cell(const json& v, const char* fmt = "%.1f") {
 void PrintTable(const json& report) {
   std::printf("\nRTT in microseconds (one way = RTT / 2); cpu = %% of one core over the run\n");
   std::printf("%-46s %6s %5s %7s %7s %7s %7s %7s %8s %7s %7s %6s %6s %5s %6s %6s\n",
-              "configuration", "recv", "lost", "min", "p50", "p90", "p99", "p99.9", "max",
-              "mean", "stddev", "xUDP", "xbare", "dl", "cpuP", "cpuE");
+              "configuration", "recv", "lost", "min", "p50", "p90", "p99", "p99.9", "max", "mean",
+              "stddev", "xUDP", "xbare", "dl", "cpuP", "cpuE");
   for (const json& e : report["configurations"]) {
     const json& r = e["rtt_us"];
     const json& vs = e.value("vs_baselines", json::object());
@@ -363,24 +363,25 @@ void PrintTable(const json& report) {
     auto pct = [](const json& c) {
       return c.is_object() ? Cell(c["percent_of_one_core"], "%.0f") : std::string("-");
     };
-    std::printf("%-46s %6s %5s %7s %7s %7s %7s %7s %8s %7s %7s %6s %6s %5s %6s %6s\n",
-                e["name"].get<std::string>().c_str(), Cell(e["samples"]["received"], "%.0f").c_str(),
-                Cell(e["samples"]["lost"], "%.0f").c_str(), Cell(r["min"]).c_str(),
-                Cell(r["p50"]).c_str(), Cell(r["p90"]).c_str(), Cell(r["p99"]).c_str(),
-                Cell(r["p99_9"]).c_str(), Cell(r["max"]).c_str(), Cell(r["mean"]).c_str(),
-                Cell(r["stddev"]).c_str(), Cell(vs.value("p50_over_raw_udp", json()), "%.2f").c_str(),
-                Cell(vs.value("p50_over_bare_fastdds", json()), "%.2f").c_str(),
-                Cell(e["deadline_misses"]["total"], "%.0f").c_str(), pct(cpu["ping"]).c_str(),
-                pct(cpu["echo"]).c_str());
+    std::printf(
+        "%-46s %6s %5s %7s %7s %7s %7s %7s %8s %7s %7s %6s %6s %5s %6s %6s\n",
+        e["name"].get<std::string>().c_str(), Cell(e["samples"]["received"], "%.0f").c_str(),
+        Cell(e["samples"]["lost"], "%.0f").c_str(), Cell(r["min"]).c_str(), Cell(r["p50"]).c_str(),
+        Cell(r["p90"]).c_str(), Cell(r["p99"]).c_str(), Cell(r["p99_9"]).c_str(),
+        Cell(r["max"]).c_str(), Cell(r["mean"]).c_str(), Cell(r["stddev"]).c_str(),
+        Cell(vs.value("p50_over_raw_udp", json()), "%.2f").c_str(),
+        Cell(vs.value("p50_over_bare_fastdds", json()), "%.2f").c_str(),
+        Cell(e["deadline_misses"]["total"], "%.0f").c_str(), pct(cpu["ping"]).c_str(),
+        pct(cpu["echo"]).c_str());
     if (e.contains("error")) std::printf("  ! %s\n", e["error"].get<std::string>().c_str());
   }
   const json& m = report["machine"];
-  std::printf("\nmachine: %s, %s CPUs, %s, governor %s, load %s\n",
-              m.value("cpu_model", json("?")).is_string() ? m["cpu_model"].get<std::string>().c_str() : "?",
-              std::to_string(m.value("nproc", 0)).c_str(),
-              m.value("kernel", std::string("?")).c_str(),
-              m["governor"].is_string() ? m["governor"].get<std::string>().c_str() : "unreadable",
-              m.value("loadavg", std::string("?")).c_str());
+  std::printf(
+      "\nmachine: %s, %s CPUs, %s, governor %s, load %s\n",
+      m.value("cpu_model", json("?")).is_string() ? m["cpu_model"].get<std::string>().c_str() : "?",
+      std::to_string(m.value("nproc", 0)).c_str(), m.value("kernel", std::string("?")).c_str(),
+      m["governor"].is_string() ? m["governor"].get<std::string>().c_str() : "unreadable",
+      m.value("loadavg", std::string("?")).c_str());
   if (report.contains("ddsperf")) {
     const json& d = report["ddsperf"];
     std::printf("ddsperf: %s\n", d.value("note", std::string()).c_str());
@@ -440,8 +441,8 @@ void ApplyQuick(RunOptions& o) {
 
 int RunMatrix(const RunOptions& o) {
   for (const auto& p : o.payloads) ParsePayloadBytes(p);  // throws on a bad size, before any run
-  if (o.external_echo && o.transports.size() * o.reliabilities.size() * o.dispatches.size() *
-                                 o.payloads.size() != 1) {
+  if (o.external_echo &&
+      o.transports.size() * o.reliabilities.size() * o.dispatches.size() * o.payloads.size() != 1) {
     throw std::invalid_argument("--external-echo runs exactly one configuration");
   }
   Runner runner(o);

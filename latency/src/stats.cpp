@@ -43,8 +43,8 @@ RttSummary Summarize(const std::vector<std::int64_t>& rtt_ns) {
 
 RttSummary Halve(const RttSummary& rtt) {
   RttSummary s = rtt;
-  for (double* v : {&s.min_us, &s.p50_us, &s.p90_us, &s.p99_us, &s.p999_us, &s.max_us,
-                    &s.mean_us, &s.stddev_us}) {
+  for (double* v : {&s.min_us, &s.p50_us, &s.p90_us, &s.p99_us, &s.p999_us, &s.max_us, &s.mean_us,
+                    &s.stddev_us}) {
     *v /= 2.0;
   }
   return s;

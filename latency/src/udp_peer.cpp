@@ -89,7 +89,8 @@ int RunUdpPing(const PeerOptions& o, std::size_t bytes) {
   std::vector<std::int64_t> rtt;
   rtt.reserve(o.count);
   std::uint64_t timeouts = 0;
-  const auto reply_timeout = std::chrono::nanoseconds(static_cast<std::int64_t>(o.reply_timeout_s * 1e9));
+  const auto reply_timeout =
+      std::chrono::nanoseconds(static_cast<std::int64_t>(o.reply_timeout_s * 1e9));
   const CpuTimes cpu0 = ProcessCpu();
   const std::int64_t t0 = dds::MonotonicNowNs();
   for (std::uint64_t k = 0; k < total; ++k) {
@@ -101,7 +102,8 @@ int RunUdpPing(const PeerOptions& o, std::size_t bytes) {
     }
     bool got = false;
     while (!got) {
-      const auto left = std::chrono::nanoseconds(sent + reply_timeout.count() - dds::MonotonicNowNs());
+      const auto left =
+          std::chrono::nanoseconds(sent + reply_timeout.count() - dds::MonotonicNowNs());
       if (left.count() <= 0 || !s.Readable(left)) break;
       const ssize_t n = ::recv(s.fd(), in.data(), in.size(), 0);
       std::uint64_t seq = ~0ULL;
@@ -150,8 +152,8 @@ int RunUdpEcho(const PeerOptions& o, app::StopSignal& stop) {
     const ssize_t n =
         ::recvfrom(s.fd(), buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
     if (n < 0 || from.sin_addr.s_addr != htonl(INADDR_LOOPBACK)) continue;
-    ::sendto(s.fd(), buf.data(), static_cast<std::size_t>(n), 0,
-             reinterpret_cast<sockaddr*>(&from), len);
+    ::sendto(s.fd(), buf.data(), static_cast<std::size_t>(n), 0, reinterpret_cast<sockaddr*>(&from),
+             len);
     const std::int64_t now = dds::MonotonicNowNs();
     const CpuTimes cpu = ProcessCpu();
     if (echoed++ == 0) {

@@ -11,8 +11,8 @@
 #include "proc_stats.hpp"
 #include "stats.hpp"
 #include "subcommands.hpp"
-#include "wmr/loop/periodic_executor.hpp"
 #include "wmr/loop/pacer.hpp"
+#include "wmr/loop/periodic_executor.hpp"
 
 namespace wmr::latency {
 
@@ -52,12 +52,13 @@ int RunWakeup(const WakeupOptions& o) {
       {"machine", machine},
       {"loadavg_after", MachineJson()["loadavg"]},
   };
-  std::printf("wake-up lateness, %.3g ms period, %llu cycles, slack %s: p50 %.1f us, p90 %.1f us, "
-              "p99 %.1f us, max %.1f us; overruns %llu (%.3f %%), skipped slots %llu\n",
-              o.period_ms, static_cast<unsigned long long>(st.cycles),
-              j["timer_slack"].get<std::string>().c_str(), s.p50_us, s.p90_us, s.p99_us, s.max_us,
-              static_cast<unsigned long long>(st.overruns), j["overrun_pct"].get<double>(),
-              static_cast<unsigned long long>(st.skipped));
+  std::printf(
+      "wake-up lateness, %.3g ms period, %llu cycles, slack %s: p50 %.1f us, p90 %.1f us, "
+      "p99 %.1f us, max %.1f us; overruns %llu (%.3f %%), skipped slots %llu\n",
+      o.period_ms, static_cast<unsigned long long>(st.cycles),
+      j["timer_slack"].get<std::string>().c_str(), s.p50_us, s.p90_us, s.p99_us, s.max_us,
+      static_cast<unsigned long long>(st.overruns), j["overrun_pct"].get<double>(),
+      static_cast<unsigned long long>(st.skipped));
   if (!o.json.empty()) {
     std::ofstream out(o.json);
     out << j.dump(2) << '\n';

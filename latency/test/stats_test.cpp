@@ -14,7 +14,7 @@ namespace {
 TEST(StatsTest, NearestRankPicksMeasuredSamples) {
   const std::vector<double> v{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   EXPECT_EQ(NearestRank(v, 0.0), 1);
-  EXPECT_EQ(NearestRank(v, 0.5), 5);   // ceil(5) = 5th
+  EXPECT_EQ(NearestRank(v, 0.5), 5);  // ceil(5) = 5th
   EXPECT_EQ(NearestRank(v, 0.9), 9);
   EXPECT_EQ(NearestRank(v, 0.91), 10);  // ceil(9.1) = 10th
   EXPECT_EQ(NearestRank(v, 1.0), 10);

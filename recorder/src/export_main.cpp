@@ -20,7 +20,7 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitError = 1;
 constexpr int kExitBadInput = 2;
-constexpr int kExitDifferent = 1;   // --compare only
+constexpr int kExitDifferent = 1;     // --compare only
 constexpr int kExitCompareError = 3;  // --compare only
 
 // --compare: prints a table per topic, writes the JSON to `out` if given. 0 same, 1 different.
@@ -28,23 +28,21 @@ int Compare(const wmr::recorder::LoadedRecording& a, const wmr::recorder::Loaded
             const wmr::recorder::TopicFilter& filter, const std::string& out) {
   const wmr::recorder::RecordingComparison c =
       wmr::recorder::CompareRecordings(a.recording, b.recording, filter);
-  std::printf("compare %s (A) with %s (B): %s\n", a.file.string().c_str(),
-              b.file.string().c_str(), c.same() ? "SAME" : "DIFFERENT");
+  std::printf("compare %s (A) with %s (B): %s\n", a.file.string().c_str(), b.file.string().c_str(),
+              c.same() ? "SAME" : "DIFFERENT");
   std::printf("  %-22s %10s %10s %10s %10s %8s %8s %10s\n", "topic", "A", "B", "identical",
               "differing", "only A", "only B", "first seq");
   for (const auto& t : c.topics) {
     std::string name = t.topic;
     if (!t.in_a) name += " (not in A)";
     if (!t.in_b) name += " (not in B)";
-    std::printf("  %-22s %10llu %10llu %10llu %10llu %8llu %8llu %10s\n", name.c_str(),
-                static_cast<unsigned long long>(t.messages_a),
-                static_cast<unsigned long long>(t.messages_b),
-                static_cast<unsigned long long>(t.identical),
-                static_cast<unsigned long long>(t.differing),
-                static_cast<unsigned long long>(t.only_a),
-                static_cast<unsigned long long>(t.only_b),
-                t.first_divergent_sequence ? std::to_string(*t.first_divergent_sequence).c_str()
-                                           : "-");
+    std::printf(
+        "  %-22s %10llu %10llu %10llu %10llu %8llu %8llu %10s\n", name.c_str(),
+        static_cast<unsigned long long>(t.messages_a),
+        static_cast<unsigned long long>(t.messages_b), static_cast<unsigned long long>(t.identical),
+        static_cast<unsigned long long>(t.differing), static_cast<unsigned long long>(t.only_a),
+        static_cast<unsigned long long>(t.only_b),
+        t.first_divergent_sequence ? std::to_string(*t.first_divergent_sequence).c_str() : "-");
   }
   for (const auto& t : c.excluded) std::printf("  %-22s excluded\n", t.c_str());
   if (!out.empty()) {
@@ -86,8 +84,7 @@ int Main(int argc, char** argv) {
   compare_opt->excludes(topic_opt)->excludes(summary_opt);
   app.add_option("--topics", compare_topics, "--compare: topics to compare (patterns with *)")
       ->delimiter(',');
-  app.add_option("--exclude", compare_exclude, "--compare: topics not to compare")
-      ->delimiter(',');
+  app.add_option("--exclude", compare_exclude, "--compare: topics not to compare")->delimiter(',');
   app.add_option("--out", out,
                  "CSV file (--topic; default stdout), folder (--summary) or JSON report "
                  "(--compare)");

@@ -204,8 +204,8 @@ mcap::Recording TwoTopics(std::uint32_t n, mcap::Timestamp t0) {
   r.channels.push_back({2, 2, "wmr/health", "cdr", {}});
   for (std::uint32_t k = 0; k < n; ++k) {
     for (std::uint16_t c : {1, 2}) {
-      r.messages.push_back({c, k, t0 + k, t0 + k,
-                            {std::byte{0}, std::byte{1}, std::byte(k), std::byte(c)}});
+      r.messages.push_back(
+          {c, k, t0 + k, t0 + k, {std::byte{0}, std::byte{1}, std::byte(k), std::byte(c)}});
     }
   }
   return r;
