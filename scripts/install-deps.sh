@@ -20,8 +20,6 @@ packages=(
   procps iproute2 python3
   # libFuzzer for the board link decoder (serial_bridge/protocol/fuzz/run.sh, in scripts/test.sh)
   clang libclang-rt-dev
-  # independent MCAP reader for the recorder tests (npm packages pinned in tests/mcap-js)
-  nodejs npm
 )
 
 if [ "$(id -u)" -ne 0 ]; then
@@ -32,3 +30,11 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 apt-get update
 apt-get install -y --no-install-recommends "${packages[@]}"
+
+# Node.js and npm run the independent MCAP reader of the recorder tests (npm packages pinned in
+# tests/mcap-js). Debian's nodejs and npm are used when no Node.js is there; a machine that already
+# has one (e.g. NodeSource's nodejs, which bundles npm and conflicts with Debian's npm package)
+# keeps it.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  apt-get install -y --no-install-recommends nodejs npm
+fi
