@@ -13,6 +13,13 @@ if(WMR_SANITIZE)
   target_link_options(wmr_build_options INTERFACE -fsanitize=address,undefined)
 endif()
 
+# Every executable a `-L unit` test run needs. The sanitizer tree builds just this target
+# (`cmake --build build-asan --target wmr_unit_tests`): the processes and the benchmarks are
+# built and exercised by the release tree, and compiling them twice was a third of CI's time.
+if(NOT TARGET wmr_unit_tests)
+  add_custom_target(wmr_unit_tests)
+endif()
+
 # Register a GoogleTest executable with CTest. LABEL is unit (pure libraries, run under the
 # sanitizers too) or integration (starts processes, loopback DDS).
 function(wmr_add_gtest name)
@@ -24,4 +31,7 @@ function(wmr_add_gtest name)
   target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main
                                         wmr::build_options)
   gtest_discover_tests(${name} PROPERTIES LABELS ${arg_LABEL} DISCOVERY_TIMEOUT 60)
+  if(arg_LABEL STREQUAL "unit")
+    add_dependencies(wmr_unit_tests ${name})
+  endif()
 endfunction()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Builds everything and runs every test, then runs the unit tests again under AddressSanitizer
-# and UndefinedBehaviorSanitizer, then fuzzes the board link decoder with libFuzzer for 60 s.
+# Builds everything and runs every test, then builds the unit tests alone under AddressSanitizer
+# and UndefinedBehaviorSanitizer and runs them, then fuzzes the board link decoder for 60 s.
 # Run scripts/install-deps.sh first on a fresh machine (it installs clang and libclang-rt-dev).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +14,7 @@ ctest --test-dir build --output-on-failure --timeout 300 -LE unit --repeat until
 
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWMR_SANITIZE=ON \
   -DWMR_WERROR=ON -DWMR_BUILD_BENCHMARKS=OFF
-cmake --build build-asan -j2
+cmake --build build-asan -j2 --target wmr_unit_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure --timeout 600 -L unit
 

@@ -74,4 +74,5 @@ if(BUILD_TESTING)
   add_test(NAME serial_decoder_fuzz_corpus_replay
            COMMAND wmr_serial_decoder_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
   set_tests_properties(serial_decoder_fuzz_corpus_replay PROPERTIES LABELS unit TIMEOUT 60)
+  add_dependencies(wmr_unit_tests wmr_serial_decoder_fuzz_replay)
 endif()
