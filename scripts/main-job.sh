@@ -32,6 +32,29 @@ set +e
 verdict=$?
 set -e
 printf '\n## Multi-process session against the in-process runner\n\n%s\n' "$same" >> "$out/verdict.md"
+
+# Each recording must hold every cyclic sample the session published: one per plant cycle and
+# topic, no seq gap, nothing lost (the recorder's and the plant's counters).
+complete=yes
+{
+  printf '\n## Recordings\n\n| run | plant cycles | recorded sensor / command / ground truth / controller state | seq gaps | lost |\n|---|---|---|---|---|\n'
+  for stats in "$out"/*/recorder.stats.json; do
+    python3 - "$stats" <<'PY' || complete=no
+import json, sys
+import pathlib
+path = pathlib.Path(sys.argv[1])
+s = json.loads(path.read_text())
+cycles = json.loads((path.parent / "plant.stats.json").read_text())["cycles"]
+cyclic = ("wmr/sensor", "wmr/command", "wmr/ground_truth", "wmr/controller_state")
+got = {t: int(s.get(f"{t}.received", 0)) for t in cyclic}
+gaps = sum(int(s.get(f"{t}.seq_gaps", 0)) for t in cyclic)
+lost = sum(int(s.get(f"{t}.dds_samples_lost", 0)) for t in cyclic)
+print(f"| {path.parent.name} | {cycles} | {' / '.join(str(n) for n in got.values())} | {gaps} | {lost} |")
+sys.exit(1 if gaps or lost or any(n != cycles for n in got.values()) else 0)
+PY
+  done
+} >> "$out/verdict.md"
+echo "recordings complete: $complete"
 echo "$same"
 echo "main job: recordings (*.mcap), samples, summaries, figures and verdict.md are in $out/"
-[ "$verdict" -eq 0 ] && [[ "$same" == yes* ]]
+[ "$verdict" -eq 0 ] && [[ "$same" == yes* ]] && [ "$complete" = yes ]
