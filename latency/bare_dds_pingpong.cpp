@@ -6,6 +6,8 @@
 // listener dispatch. Started by `wmr-latency --baselines`:
 //   wmr-latency-bare-dds pong --profiles F --domain D --reliability R --payload P --out F ...
 //   wmr-latency-bare-dds ping --profiles F --domain D --reliability R --payload P --count N ...
+// With --plain-blobs 1 (the data-sharing configurations) a blob payload of 1k, 16k or 64k is the
+// fixed-size PlainPing/PlainEcho type of that size.
 // pong runs until SIGTERM/SIGINT (taken with sigtimedwait, no handler) or --max-seconds.
 
 #include <signal.h>
@@ -100,6 +102,38 @@ struct Blob {
     r.data() = p.data();
   }
 };
+
+// The fixed-size blobs of the data-sharing configurations (--plain-blobs 1): Fast DDS shares only
+// plain types, and BlobPing has a sequence.
+template <class PingT, class EchoT, class PingTypeT, class EchoTypeT, const char* kPing,
+          const char* kEcho>
+struct Plain {
+  using Ping = PingT;
+  using Reply = EchoT;
+  using PingType = PingTypeT;
+  using ReplyType = EchoTypeT;
+  static constexpr const char* kPingTopic = kPing;
+  static constexpr const char* kReplyTopic = kEcho;
+  static void Init(Ping& p, std::size_t) { p.data().fill(0x5a); }
+  static void Answer(const Ping& p, Reply& r) {
+    r.seq(p.seq());
+    r.stamp_ns(NowNs());
+    r.data() = p.data();
+  }
+};
+constexpr char kPing1k[] = "wmr/latency/plain1k/ping";
+constexpr char kEcho1k[] = "wmr/latency/plain1k/echo";
+constexpr char kPing16k[] = "wmr/latency/plain16k/ping";
+constexpr char kEcho16k[] = "wmr/latency/plain16k/echo";
+constexpr char kPing64k[] = "wmr/latency/plain64k/ping";
+constexpr char kEcho64k[] = "wmr/latency/plain64k/echo";
+namespace wl = wmr::latency;
+using Plain1k = Plain<wl::PlainPing1k, wl::PlainEcho1k, wl::PlainPing1kPubSubType,
+                      wl::PlainEcho1kPubSubType, kPing1k, kEcho1k>;
+using Plain16k = Plain<wl::PlainPing16k, wl::PlainEcho16k, wl::PlainPing16kPubSubType,
+                       wl::PlainEcho16kPubSubType, kPing16k, kEcho16k>;
+using Plain64k = Plain<wl::PlainPing64k, wl::PlainEcho64k, wl::PlainPing64kPubSubType,
+                       wl::PlainEcho64kPubSubType, kPing64k, kEcho64k>;
 
 std::size_t Bytes(const std::string& payload) {
   if (payload == "sensor") return 0;
@@ -342,7 +376,23 @@ int main(int argc, char** argv) {
   }
   Args a;
   for (int i = 2; i + 1 < argc; i += 2) a.kv[argv[i]] = argv[i + 1];
-  const bool sensor = a.Get("--payload", "sensor") == "sensor";
-  if (std::string(argv[1]) == "pong") return sensor ? RunPong<Sensor>(a) : RunPong<Blob>(a);
-  return sensor ? RunPing<Sensor>(a) : RunPing<Blob>(a);
+  const bool pong = std::string(argv[1]) == "pong";
+  auto run = [&](auto payload) {
+    using P = decltype(payload);
+    return pong ? RunPong<P>(a) : RunPing<P>(a);
+  };
+  const std::string payload = a.Get("--payload", "sensor");
+  if (payload == "sensor") return run(Sensor{});
+  if (a.Get("--plain-blobs", "0") != "1") return run(Blob{});
+  switch (Bytes(payload)) {
+    case 1024:
+      return run(Plain1k{});
+    case 16384:
+      return run(Plain16k{});
+    case 65536:
+      return run(Plain64k{});
+    default:
+      std::fprintf(stderr, "--plain-blobs: payload %s is not 1k, 16k or 64k\n", payload.c_str());
+      return 2;
+  }
 }

@@ -7,13 +7,19 @@
 #include <cstdint>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <fastdds/rtps/common/Guid.h>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <nlohmann/json.hpp>
 
 #include "proc_stats.hpp"
@@ -43,6 +49,27 @@ struct TopicTraits<latency::BlobEcho> {
   static constexpr bool kHasLockstepVariant = true;
 };
 
+// The fixed-size blobs of the data-sharing configurations: one topic pair per size.
+#define WMR_LATENCY_PLAIN_TRAITS(SIZE)                                            \
+  template <>                                                                     \
+  struct TopicTraits<latency::PlainPing##SIZE> {                                  \
+    using PubSubType = latency::PlainPing##SIZE##PubSubType;                      \
+    static constexpr std::string_view kTopic = "wmr/latency/plain" #SIZE "/ping"; \
+    static constexpr std::string_view kProfileStem = "wmr_sensor";                \
+    static constexpr bool kHasLockstepVariant = true;                             \
+  };                                                                              \
+  template <>                                                                     \
+  struct TopicTraits<latency::PlainEcho##SIZE> {                                  \
+    using PubSubType = latency::PlainEcho##SIZE##PubSubType;                      \
+    static constexpr std::string_view kTopic = "wmr/latency/plain" #SIZE "/echo"; \
+    static constexpr std::string_view kProfileStem = "wmr_command";               \
+    static constexpr bool kHasLockstepVariant = true;                             \
+  };
+WMR_LATENCY_PLAIN_TRAITS(1k)
+WMR_LATENCY_PLAIN_TRAITS(16k)
+WMR_LATENCY_PLAIN_TRAITS(64k)
+#undef WMR_LATENCY_PLAIN_TRAITS
+
 }  // namespace wmr::dds
 
 namespace wmr::latency {
@@ -51,10 +78,10 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
-std::uint64_t Seq(const msg::SensorSample& s) { return s.seq(); }
-std::uint64_t Seq(const msg::Command& c) { return c.seq(); }
-std::uint64_t Seq(const BlobPing& p) { return p.seq(); }
-std::uint64_t Seq(const BlobEcho& e) { return e.seq(); }
+template <class T>
+std::uint64_t Seq(const T& sample) {
+  return sample.seq();
+}
 
 struct SensorPayload {
   using Ping = msg::SensorSample;
@@ -86,6 +113,71 @@ struct BlobPayload {
   }
 };
 
+// A fixed-size blob (PlainPing1k/PlainEcho1k, ...): the whole array is the payload.
+template <class PingT, class EchoT>
+struct PlainPayload {
+  using Ping = PingT;
+  using Reply = EchoT;
+  static void Init(Ping& p, std::size_t /*bytes: the type's own*/) { p.data().fill(0x5a); }
+  static void Stamp(Ping& p, std::uint64_t seq, std::int64_t now_ns) {
+    p.seq(seq);
+    p.stamp_ns(now_ns);
+  }
+  static void Answer(const Ping& p, Reply& r, std::int64_t now_ns) {
+    r.seq(p.seq());
+    r.stamp_ns(now_ns);
+    r.data() = p.data();
+  }
+};
+
+// Calls f(Payload{}) with the payload type of o.payload on o.transport (CheckPayloadForTransport
+// has accepted it).
+template <class F>
+int WithPayload(const PeerOptions& o, F&& f) {
+  CheckPayloadForTransport(o.transport, o.payload);
+  if (o.payload == "sensor") return f(SensorPayload{});
+  if (!UsesPlainBlobs(o.transport)) return f(BlobPayload{});
+  switch (ParsePayloadBytes(o.payload)) {
+    case 1024:
+      return f(PlainPayload<PlainPing1k, PlainEcho1k>{});
+    case 16384:
+      return f(PlainPayload<PlainPing16k, PlainEcho16k>{});
+    default:
+      return f(PlainPayload<PlainPing64k, PlainEcho64k>{});
+  }
+}
+
+const char* KindName(fdds::DataSharingKind k) {
+  switch (k) {
+    case fdds::DataSharingKind::ON:
+      return "ON";
+    case fdds::DataSharingKind::OFF:
+      return "OFF";
+    default:
+      return "AUTOMATIC";
+  }
+}
+
+// The name Fast DDS 2.9 gives an endpoint's data-sharing segment in /dev/shm (its pool for a
+// writer, its notification segment for a reader): fast_datasharing_<GUID prefix>_<entity id>.
+std::string SegmentName(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  std::ostringstream ss;
+  ss << "fast_datasharing_" << guid.guidPrefix << "_" << guid.entityId;
+  return ss.str();
+}
+
+// What this side knows of data sharing: the QoS its endpoints were created with, their segment
+// names and the segments mapped in this process. Whether a direction was delivered by data
+// sharing is decided from both sides' reports (orchestrator.cpp): the reader's process has
+// mapped the writer's pool.
+nlohmann::json DataSharingJson(const fdds::DataWriter* writer, const fdds::DataReader* reader) {
+  return {{"writer_qos", KindName(writer->get_qos().data_sharing().kind())},
+          {"reader_qos", KindName(reader->get_qos().data_sharing().kind())},
+          {"writer_segment", SegmentName(writer->guid())},
+          {"reader_segment", SegmentName(reader->guid())},
+          {"mapped_segments", MappedDataSharingSegments()}};
+}
+
 template <class T>
 std::uint32_t SerializedBytes(T& sample) {
   typename dds::TopicTraits<T>::PubSubType type;
@@ -94,10 +186,9 @@ std::uint32_t SerializedBytes(T& sample) {
 
 dds::ParticipantFactory MakeFactory(const PeerOptions& o) {
   dds::ParticipantOptions po;
-  po.profiles_file =
-      o.profiles.empty()
-          ? dds::FindShippedProfilesFile(o.transport == "shm" ? "shm.xml" : "loopback.xml")
-          : std::filesystem::path(o.profiles);
+  po.profiles_file = o.profiles.empty()
+                         ? dds::FindShippedProfilesFile(ProfilesFileName(o.transport))
+                         : std::filesystem::path(o.profiles);
   po.domain_id = o.domain;
   return dds::ParticipantFactory(po, [](std::string_view line) {
     WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
@@ -183,7 +274,10 @@ class PingRun {
       WMR_LOG_ERROR("the echo did not answer within %.1f s", o_.startup_timeout_s);
       return 3;
     }
+    // Matched and answered: every data-sharing segment this side will use is mapped by now.
+    const nlohmann::json datasharing = DataSharingJson(writer_.get(), reader_.get());
     const std::uint64_t dl0 = DeadlineMisses();
+    const NetCounters net0 = ReadNetCounters();
     const CpuTimes cpu0 = ProcessCpu();
     const std::int64_t t0 = dds::MonotonicNowNs();
     loop::ExecutorStats loop_stats;
@@ -201,6 +295,7 @@ class PingRun {
     const std::int64_t t1 = o_.mode == "afap" ? dds::MonotonicNowNs() : rate_end_ns_;
     const CpuTimes cpu1 = o_.mode == "afap" ? ProcessCpu() : rate_end_cpu_;
     const std::uint64_t dl1 = o_.mode == "afap" ? DeadlineMisses() : rate_end_dl_;
+    const NetCounters net1 = ReadNetCounters();
     ready_ = false;
 
     std::vector<std::int64_t> measured;
@@ -221,6 +316,8 @@ class PingRun {
                      {"cpu", CpuJson(cpu0, cpu1, wall_s)},
                      {"deadline_misses", dl1 - dl0},
                      {"loop", {{"overruns", loop_stats.overruns}, {"skipped", loop_stats.skipped}}},
+                     {"datasharing", datasharing},
+                     {"net", NetJson(net0, net1)},
                      {"rtt_ns", measured}};
     WriteJson(o_.out, j);
     WMR_LOG_INFO("%zu of %llu round trips in %.2f s", measured.size(),
@@ -430,7 +527,8 @@ class EchoRun {
     WriteJson(o_.out, {{"echoed", echoed_},
                        {"wall_s", wall_s},
                        {"cpu", CpuJson(first_cpu_, last_cpu_, wall_s)},
-                       {"deadline_misses", last_dl_ - first_dl_}});
+                       {"deadline_misses", last_dl_ - first_dl_},
+                       {"datasharing", datasharing_}});
     return 0;
   }
 
@@ -441,7 +539,12 @@ class EchoRun {
     while (reader_.Take(ping_)) {
       Payload::Answer(ping_, reply_, dds::MonotonicNowNs());
       writer_.Write(reply_);
-      if (Seq(ping_) >= kHandshakeSeqBase) continue;
+      if (Seq(ping_) >= kHandshakeSeqBase) {
+        // Handshake pings are not measured: the place to look at /proc/self/maps (the ping is
+        // matched and sending, so this reader has mapped the ping's pool if it data-shares).
+        datasharing_ = DataSharingJson(writer_.get(), reader_.get());
+        continue;
+      }
       const std::int64_t now = dds::MonotonicNowNs();
       const CpuTimes cpu = ProcessCpu();
       const std::uint64_t dl =
@@ -470,6 +573,7 @@ class EchoRun {
   CpuTimes last_cpu_{};
   std::uint64_t first_dl_ = 0;
   std::uint64_t last_dl_ = 0;
+  nlohmann::json datasharing_;  // null until the first handshake ping
 };
 
 }  // namespace
@@ -486,13 +590,11 @@ std::size_t PingSerializedBytes(const std::string& payload) {
 }
 
 int RunDdsPing(const PeerOptions& o) {
-  if (o.payload == "sensor") return PingRun<SensorPayload>(o).Run();
-  return PingRun<BlobPayload>(o).Run();
+  return WithPayload(o, [&](auto payload) { return PingRun<decltype(payload)>(o).Run(); });
 }
 
 int RunDdsEcho(const PeerOptions& o, app::StopSignal& stop) {
-  if (o.payload == "sensor") return EchoRun<SensorPayload>(o).Run(stop);
-  return EchoRun<BlobPayload>(o).Run(stop);
+  return WithPayload(o, [&](auto payload) { return EchoRun<decltype(payload)>(o).Run(stop); });
 }
 
 }  // namespace wmr::latency

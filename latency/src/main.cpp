@@ -21,13 +21,14 @@ namespace {
 using wmr::latency::PeerOptions;
 using wmr::latency::RunOptions;
 
-const std::vector<std::string> kTransports{"udp", "shm", "custom"};
+const std::vector<std::string> kTransports{"udp", "shm", "datasharing", "custom"};
 const std::vector<std::string> kReliabilities{"best_effort", "reliable"};
 const std::vector<std::string> kDispatches{"listener", "waitset"};
 
 void AddPeerOptions(CLI::App& app, PeerOptions& o, bool dds) {
   if (dds) {
-    app.add_option("--transport", o.transport, "udp (config/dds/loopback.xml) or shm (shm.xml)")
+    app.add_option("--transport", o.transport,
+                   "udp (config/dds/loopback.xml), shm (shm.xml) or datasharing (datasharing.xml)")
         ->check(CLI::IsMember(kTransports));
     app.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (overrides --transport)");
     app.add_option("--reliability", o.reliability,
@@ -64,7 +65,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   RunOptions run;
   std::string log_level = "info";
-  app.add_option("--transport", run.transports, "udp,shm")
+  app.add_option("--transport", run.transports,
+                 "udp,shm,datasharing (datasharing: config/dds/datasharing.xml, UDPv4 on "
+                 "127.0.0.1 with data-sharing delivery; payloads 1k, 16k, 64k only)")
       ->delimiter(',')
       ->check(CLI::IsMember(kTransports));
   app.add_option("--reliability", run.reliabilities, "best_effort,reliable")
@@ -96,7 +99,8 @@ int main(int argc, char** argv) {
                "also measure raw UDP on 127.0.0.1, the bare Fast DDS ping-pong and ddsperf");
   app.add_flag("--quick", run.quick,
                "the default matrix in a few seconds: udp,shm x best_effort,reliable, listener, "
-               "sensor payload, 2000 round trips each, with --baselines");
+               "sensor payload, and datasharing x best_effort,reliable with the 1k plain payload, "
+               "2000 round trips each, with --baselines");
   app.add_flag("--external-echo", run.external_echo,
                "do not start the echo: it was started by hand with `wmr-latency echo` (one "
                "configuration, --domain is used as is)");

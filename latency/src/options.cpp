@@ -26,6 +26,32 @@ std::size_t ParsePayloadBytes(const std::string& payload) {
   return static_cast<std::size_t>(n);
 }
 
+std::string ProfilesFileName(const std::string& transport) {
+  if (transport == "shm") return "shm.xml";
+  if (transport == "datasharing") return "datasharing.xml";
+  return "loopback.xml";
+}
+
+bool UsesPlainBlobs(const std::string& transport) { return transport == "datasharing"; }
+
+void CheckPayloadForTransport(const std::string& transport, const std::string& payload) {
+  const std::size_t bytes = ParsePayloadBytes(payload);
+  if (!UsesPlainBlobs(transport)) return;
+  if (bytes == 0) {
+    throw std::invalid_argument(
+        "payload 'sensor' with --transport " + transport +
+        ": wmr::msg::SensorSample and Command are keyed (robot_id) and Fast DDS 2.9.1 refuses "
+        "data sharing for keyed types; the payloads data sharing supports are 1k, 16k and 64k "
+        "(the unkeyed fixed-size PlainPing/PlainEcho types)");
+  }
+  for (const std::size_t allowed : kPlainBlobSizes) {
+    if (bytes == allowed) return;
+  }
+  throw std::invalid_argument("payload '" + payload + "' with --transport " + transport +
+                              ": data sharing needs a plain (fixed-size) type; the payloads it "
+                              "supports are 1k, 16k and 64k");
+}
+
 std::string ProfileFor(const std::string& stem, const std::string& reliability, const char* role) {
   return stem + (reliability == "reliable" ? "_lockstep_" : "_") + role;
 }

@@ -3,14 +3,15 @@
 // What one side of a ping-pong needs to know. The orchestrator passes these to its children on
 // their command lines (wmr-latency ping|echo|udp-ping|udp-echo).
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
 namespace wmr::latency {
 
 struct PeerOptions {
-  std::string transport{"udp"};            // udp (config/dds/loopback.xml) or shm (shm.xml)
-  std::string profiles;                    // explicit Fast DDS XML file; overrides transport's file
+  std::string transport{"udp"};  // udp (config/dds/loopback.xml), shm (shm.xml), datasharing
+  std::string profiles;          // explicit Fast DDS XML file; overrides transport's file
   std::string reliability{"best_effort"};  // best_effort (default profiles) or reliable (_lockstep)
   std::string dispatch{"listener"};        // listener or waitset
   std::string payload{"sensor"};           // "sensor" (SensorSample / Command) or a size in bytes
@@ -30,6 +31,18 @@ struct PeerOptions {
 // Bytes of the blob payload ("sensor" is 0: the SensorSample payload). Accepts 1234, 4k, 64k
 // (k = 1024). Throws std::invalid_argument for anything else or a size above 65536.
 std::size_t ParsePayloadBytes(const std::string& payload);
+
+// The shipped profiles file of a transport: loopback.xml (udp, custom), shm.xml, datasharing.xml.
+std::string ProfilesFileName(const std::string& transport);
+
+// Data sharing needs plain (fixed-size) types without a key (Fast DDS 2.9.1): with transport
+// "datasharing" a blob payload is one of the fixed-size, unkeyed PlainPing/PlainEcho types of
+// latency/latency.idl, so only these sizes, and not "sensor" (SensorSample is keyed).
+inline constexpr std::size_t kPlainBlobSizes[] = {1024, 16384, 65536};
+bool UsesPlainBlobs(const std::string& transport);
+// Throws std::invalid_argument, naming the allowed payloads, for a payload the transport cannot
+// carry ("sensor" or a size other than kPlainBlobSizes with "datasharing"); checks the size.
+void CheckPayloadForTransport(const std::string& transport, const std::string& payload);
 
 // The reliability's endpoint profiles: wmr_<stem>_{writer,reader} or wmr_<stem>_lockstep_...
 std::string ProfileFor(const std::string& stem, const std::string& reliability, const char* role);

@@ -123,6 +123,33 @@ std::optional<fs::path> FindInPath(const std::string& name) {
   }
 }
 
+// Whether each direction was delivered by data sharing, from the two sides' reports (dds_peer.cpp):
+// a direction is data-shared when the reading process has mapped the writing endpoint's pool
+// (/dev/shm/fast_datasharing_<writer GUID>), which Fast DDS 2.9 does only for a data-sharing
+// writer matched with a data-sharing reader on the same host. null where a side did not report.
+json DataSharingUse(const json& ping, const json& echo) {
+  auto report = [](const json& side) -> const json* {
+    return side.is_object() && side.contains("datasharing") && side["datasharing"].is_object()
+               ? &side["datasharing"]
+               : nullptr;
+  };
+  const json* p = report(ping);
+  const json* e = report(echo);
+  auto mapped = [](const json* by, const json* writer) -> json {
+    if (by == nullptr || writer == nullptr) return nullptr;
+    const auto segments = (*by)["mapped_segments"].get<std::vector<std::string>>();
+    return std::find(segments.begin(), segments.end(), (*writer)["writer_segment"]) !=
+           segments.end();
+  };
+  auto qos = [](const json* side) -> json {
+    if (side == nullptr) return nullptr;
+    return {{"writer", (*side)["writer_qos"]}, {"reader", (*side)["reader_qos"]}};
+  };
+  return {{"ping_direction", mapped(e, p)},
+          {"reply_direction", mapped(p, e)},
+          {"qos", {{"ping", qos(p)}, {"echo", qos(e)}}}};
+}
+
 struct Config {
   std::string kind;  // wmr, raw_udp, bare_fastdds
   std::string transport;
@@ -156,7 +183,7 @@ class Runner {
 
   fs::path ProfilesFor(const std::string& transport) const {
     if (!o_.profiles.empty()) return fs::absolute(o_.profiles);
-    return dds::FindShippedProfilesFile(transport == "shm" ? "shm.xml" : "loopback.xml");
+    return dds::FindShippedProfilesFile(ProfilesFileName(transport));
   }
 
   std::vector<std::string> PeerArgs(const Config& c) const {
@@ -217,6 +244,7 @@ class Runner {
         common = {"--profiles",        c.profiles.string(),
                   "--reliability",     c.reliability,
                   "--payload",         c.payload,
+                  "--plain-blobs",     UsesPlainBlobs(c.transport) ? "1" : "0",
                   "--domain",          std::to_string(c.domain),
                   "--startup-timeout", Fmt(o_.startup_timeout_s),
                   "--reply-timeout",   Fmt(o_.reply_timeout_s)};
@@ -232,8 +260,10 @@ class Runner {
       if (!(c.kind == "wmr" && o_.external_echo)) echo = std::make_unique<Child>(echo_argv);
       ping = std::make_unique<Child>(ping_argv);
     }
+    const NetCounters net0 = ReadNetCounters();
     const auto rc = ping->Wait(std::chrono::milliseconds(static_cast<int>(MaxSeconds() * 1e3)));
     if (!rc) ping->Stop(std::chrono::seconds(2));
+    entry["net"] = NetJson(net0, ReadNetCounters());
     if (echo) echo->Stop(std::chrono::seconds(5));
     entry["ping"] = ReadJson(ping_out);
     entry["echo"] = echo ? ReadJson(echo_out) : json(nullptr);
@@ -285,7 +315,22 @@ class Runner {
     e["cpu"] = {{"ping", ping.is_object() ? ping.value("cpu", json(nullptr)) : json(nullptr)},
                 {"echo", echo.is_object() ? echo.value("cpu", json(nullptr)) : json(nullptr)}};
     e["wall_s"] = ping.is_object() ? ping.value("wall_s", 0.0) : 0.0;
-    if (run.contains("error")) e["error"] = run["error"];
+    // The namespace's counters over the ping's whole life (discovery included), and over its
+    // measurement window only (the DDS ping side reads them; null for raw UDP).
+    e["net"] = {
+        {"whole_run", run.value("net", json(nullptr))},
+        {"measurement", ping.is_object() ? ping.value("net", json(nullptr)) : json(nullptr)}};
+    e["datasharing"] = DataSharingUse(ping, echo);
+    if (run.contains("error")) {
+      e["error"] = run["error"];
+    } else if (c.kind == "wmr" && UsesPlainBlobs(c.transport) &&
+               !(e["datasharing"]["ping_direction"] == true &&
+                 e["datasharing"]["reply_direction"] == true)) {
+      // The configuration claims data sharing: measured over a transport instead, it is wrong.
+      e["error"] = "data sharing was not used in both directions (ping " +
+                   e["datasharing"]["ping_direction"].dump() + ", reply " +
+                   e["datasharing"]["reply_direction"].dump() + ")";
+    }
     rtts_[c.name()] = std::move(rtt);
     return e;
   }
@@ -433,6 +478,8 @@ void ApplyQuick(RunOptions& o) {
   o.reliabilities = {"best_effort", "reliable"};
   o.dispatches = {"listener"};
   o.payloads = {"sensor"};
+  o.extra = {{"datasharing", "best_effort", "listener", "1k"},
+             {"datasharing", "reliable", "listener", "1k"}};
   o.mode = "afap";
   o.count = 2000;
   o.warmup = 100;
@@ -440,9 +487,24 @@ void ApplyQuick(RunOptions& o) {
 }
 
 int RunMatrix(const RunOptions& o) {
-  for (const auto& p : o.payloads) ParsePayloadBytes(p);  // throws on a bad size, before any run
-  if (o.external_echo &&
-      o.transports.size() * o.reliabilities.size() * o.dispatches.size() * o.payloads.size() != 1) {
+  std::vector<Combo> combos;
+  for (const auto& t : o.transports) {
+    for (const auto& r : o.reliabilities) {
+      for (const auto& d : o.dispatches) {
+        for (const auto& p : o.payloads) combos.push_back({t, r, d, p});
+      }
+    }
+  }
+  combos.insert(combos.end(), o.extra.begin(), o.extra.end());
+  // Throws on a bad size, or a payload data sharing cannot carry, before any run.
+  std::vector<std::string> payloads;  // of the raw UDP baselines, in order of first use
+  for (const Combo& c : combos) {
+    CheckPayloadForTransport(c.transport, c.payload);
+    if (std::find(payloads.begin(), payloads.end(), c.payload) == payloads.end()) {
+      payloads.push_back(c.payload);
+    }
+  }
+  if (o.external_echo && combos.size() != 1) {
     throw std::invalid_argument("--external-echo runs exactly one configuration");
   }
   Runner runner(o);
@@ -465,31 +527,32 @@ int RunMatrix(const RunOptions& o) {
   };
   bool all_ok = true;
   if (o.baselines) {
-    for (const auto& p : o.payloads) {
+    for (const auto& p : payloads) {
       Config c{"raw_udp", "udp", "none", "poll", p, {}, 0};
       udp_by_payload[p] = entries.size();
       entries.push_back(runner.Complete(c, runner.RunOne(c)));
       all_ok = all_ok && !entries.back().contains("error");
     }
   }
-  for (const auto& t : o.transports) {
-    for (const auto& r : o.reliabilities) {
-      for (const auto& d : o.dispatches) {
-        for (const auto& p : o.payloads) {
-          const fs::path profiles = runner.ProfilesFor(t);
-          Config c{"wmr", t, r, d, p, profiles, o.external_echo ? o.domain : next_domain()};
-          json e = runner.Complete(c, runner.RunOne(c));
-          all_ok = all_ok && !e.contains("error") && e["samples"]["received"].get<int>() > 0;
-          const std::string key = t + "/" + r + "/" + p;
-          entries.push_back(std::move(e));
-          if (o.baselines && !bare_by_key.contains(key)) {
-            Config b{"bare_fastdds", t, r, "listener", p, profiles, next_domain()};
-            bare_by_key[key] = entries.size();
-            entries.push_back(runner.Complete(b, runner.RunOne(b)));
-            all_ok = all_ok && !entries.back().contains("error");
-          }
-        }
-      }
+  for (const Combo& k : combos) {
+    const fs::path profiles = runner.ProfilesFor(k.transport);
+    Config c{"wmr",
+             k.transport,
+             k.reliability,
+             k.dispatch,
+             k.payload,
+             profiles,
+             o.external_echo ? o.domain : next_domain()};
+    json e = runner.Complete(c, runner.RunOne(c));
+    all_ok = all_ok && !e.contains("error") && e["samples"]["received"].get<int>() > 0;
+    const std::string key = k.transport + "/" + k.reliability + "/" + k.payload;
+    entries.push_back(std::move(e));
+    if (o.baselines && !bare_by_key.contains(key)) {
+      Config b{"bare_fastdds", k.transport, k.reliability, "listener",
+               k.payload,      profiles,    next_domain()};
+      bare_by_key[key] = entries.size();
+      entries.push_back(runner.Complete(b, runner.RunOne(b)));
+      all_ok = all_ok && !entries.back().contains("error");
     }
   }
   for (json& e : entries) {

@@ -13,11 +13,21 @@
 
 namespace wmr::latency {
 
+// One configuration of the ping-pong (the matrix is the product of RunOptions' lists, plus
+// RunOptions::extra).
+struct Combo {
+  std::string transport;
+  std::string reliability;
+  std::string dispatch;
+  std::string payload;
+};
+
 struct RunOptions {
   std::vector<std::string> transports{"udp"};
   std::vector<std::string> reliabilities{"best_effort"};
   std::vector<std::string> dispatches{"listener"};
   std::vector<std::string> payloads{"sensor"};
+  std::vector<Combo> extra;  // run after the product (--quick: the data-sharing configurations)
   std::string mode{"afap"};
   double rate_hz{100.0};
   std::uint64_t count{2000};
@@ -35,7 +45,8 @@ struct RunOptions {
   std::string log_level{"info"};
 };
 
-// Sets the --quick matrix into `o`.
+// Sets the --quick matrix into `o`: udp,shm x best_effort,reliable x listener x sensor, and
+// datasharing x best_effort,reliable x listener x 1k (data sharing needs an unkeyed plain type).
 void ApplyQuick(RunOptions& o);
 
 // Returns the exit code: 0 when every configuration produced round trips.

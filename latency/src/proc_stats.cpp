@@ -4,7 +4,10 @@
 #include <sys/utsname.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace wmr::latency {
@@ -35,6 +38,70 @@ nlohmann::json CpuJson(const CpuTimes& begin, const CpuTimes& end, double wall_s
           {"total_s", user + sys},
           {"wall_s", wall_s},
           {"percent_of_one_core", wall_s > 0 ? 100.0 * (user + sys) / wall_s : 0.0}};
+}
+
+std::vector<std::string> MappedDataSharingSegments() {
+  static constexpr std::string_view kPrefix = "/dev/shm/fast_datasharing_";
+  std::vector<std::string> names;
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);) {
+    const auto at = line.find(kPrefix);
+    if (at == std::string::npos) continue;
+    std::string name = line.substr(at + 9);  // after "/dev/shm/"
+    if (const auto sp = name.find(' '); sp != std::string::npos) name.resize(sp);  // " (deleted)"
+    names.push_back(std::move(name));
+  }
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  return names;
+}
+
+NetCounters ReadNetCounters() {
+  NetCounters c;
+  std::ifstream snmp("/proc/net/snmp");
+  std::string header;
+  for (std::string line; std::getline(snmp, line);) {
+    if (line.rfind("Udp: ", 0) != 0) continue;
+    if (header.empty()) {
+      header = line;
+      continue;
+    }
+    std::istringstream names(header);
+    std::istringstream values(line);
+    for (std::string name, value; names >> name && values >> value;) {
+      if (name == "OutDatagrams") {
+        c.udp_out_datagrams = std::stoull(value);
+        c.readable = true;
+      }
+    }
+    break;
+  }
+  std::error_code ec;
+  for (const auto& dev : std::filesystem::directory_iterator("/sys/class/net", ec)) {
+    if (dev.path().filename() == "lo") {
+      std::ifstream bytes(dev.path() / "statistics" / "tx_bytes");
+      bytes >> c.loopback_tx_bytes;
+      continue;
+    }
+    std::ifstream in(dev.path() / "statistics" / "tx_packets");
+    std::uint64_t n = 0;
+    if (in >> n) c.non_loopback_tx_packets += n;
+  }
+  return c;
+}
+
+nlohmann::json NetJson(const NetCounters& begin, const NetCounters& end) {
+  const bool ok = begin.readable && end.readable;
+  return {{"udp_out_datagrams",
+           ok ? nlohmann::json(end.udp_out_datagrams - begin.udp_out_datagrams) : nullptr},
+          {"loopback_tx_bytes",
+           ok ? nlohmann::json(end.loopback_tx_bytes - begin.loopback_tx_bytes) : nullptr},
+          // null too if an interface went away meanwhile (the sum went down)
+          {"non_loopback_tx_packets",
+           ok && end.non_loopback_tx_packets >= begin.non_loopback_tx_packets
+               ? nlohmann::json(end.non_loopback_tx_packets - begin.non_loopback_tx_packets)
+               : nullptr},
+          {"scope", "this network namespace, every process in it, while the ping side ran"}};
 }
 
 nlohmann::json MachineJson() {

@@ -24,6 +24,7 @@ target_link_libraries(wmr_dds PUBLIC wmr::idl fastrtps PRIVATE wmr::build_option
 target_compile_definitions(wmr_dds PRIVATE
   WMR_DDS_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config/dds")
 install(FILES ${PROJECT_SOURCE_DIR}/config/dds/loopback.xml ${PROJECT_SOURCE_DIR}/config/dds/shm.xml
+              ${PROJECT_SOURCE_DIR}/config/dds/datasharing.xml
         DESTINATION share/wmr_hil/dds)
 
 if(BUILD_TESTING)

@@ -63,6 +63,39 @@ def teardown():
         ip("netns", "del", ns, check=False)  # deleting a namespace deletes its veth end
 
 
+def datasharing_isolated(tmp, domain):
+    """The data-sharing configuration with both processes inside namespace A, whose only
+    traffic is then theirs: /proc/net/snmp there counts the UDP datagrams of this run alone.
+    Data sharing carries the samples, so far fewer datagrams than the 2 per round trip UDP
+    needs, and fewer loopback bytes than one 1 KiB sample per round trip, must be counted."""
+    ip("-n", NS[0], "link", "set", "lo", "up")
+    out = os.path.join(tmp, "ds.json")
+    count = 1000
+    cmd = ["ip", "netns", "exec", NS[0], EXE, "--transport", "datasharing", "--payload", "1k",
+           "--reliability", "best_effort", "--count", str(count), "--warmup", "50",
+           "--domain", str(domain), "--json", out, "--log-level", "warn"]
+    print("$ " + " ".join(cmd), flush=True)
+    proc = subprocess.run(cmd, timeout=40, capture_output=True, text=True)
+    print(proc.stdout)
+    if proc.returncode != 0:
+        print(proc.stderr)
+        fail("datasharing run exited with %d" % proc.returncode)
+    with open(out) as f:
+        (e,) = json.load(f)["configurations"]
+    s, ds, net = e["samples"], e["datasharing"], e["net"]["measurement"]
+    if s["received"] != count:
+        fail("datasharing: %s" % s)
+    if ds["ping_direction"] is not True or ds["reply_direction"] is not True:
+        fail("datasharing: Fast DDS did not map the writers' pools: %s" % ds)
+    # Over the measured round trips UDP would need >= 2 datagrams and >= 2 KiB each; left are
+    # liveliness and discovery announcements.
+    if net["udp_out_datagrams"] >= count // 2 or net["loopback_tx_bytes"] >= count * 1024:
+        fail("datasharing: samples went over UDP: %s" % net)
+    print("PASSED: datasharing in %s: %d round trips, %d UDP datagrams and %d loopback bytes "
+          "while measuring"
+          % (NS[0], s["received"], net["udp_out_datagrams"], net["loopback_tx_bytes"]))
+
+
 def tx_packets(i):
     out = ip("-n", NS[i], "-s", "-j", "link", "show", VETH[i]).stdout
     return json.loads(out)[0]["stats64"]["tx"]["packets"]
@@ -122,6 +155,8 @@ def main():
                  (tx_after - tx_before, VETH[0]))
         print("PASSED: %d round trips across %s <-> %s, p50 %.1f us, %d packets on the veth"
               % (s["received"], ADDR[0], ADDR[1], r["p50"], tx_after - tx_before))
+        with tempfile.TemporaryDirectory(prefix="wmr-latency-netns.") as tmp:
+            datasharing_isolated(tmp, domain)
         return 0
     finally:
         if echo is not None and echo.poll() is None:

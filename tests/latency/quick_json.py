@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """wmr-latency --quick --json: every configuration and baseline is present, with every field and
 plausible values (round trips measured, none lost on RELIABLE, ordered percentiles). No maximum
-latency is asserted: the host is a noisy shared VM. Also checks --plot writes a PNG."""
+latency is asserted: the host is a noisy shared VM. Also checks --plot writes a PNG, and that the
+data-sharing configurations were really delivered by data sharing (each reading process had
+mapped the writer's Fast DDS pool, /dev/shm/fast_datasharing_<writer GUID>)."""
 
 import json
 import os
@@ -13,7 +15,7 @@ EXE = os.environ.get("WMR_LATENCY", "wmr-latency")
 RTT_KEYS = ["samples", "min", "p50", "p90", "p99", "p99_9", "max", "mean", "stddev"]
 ENTRY_KEYS = ["kind", "name", "transport", "reliability", "dispatch", "payload", "payload_bytes",
               "mode", "rate_hz", "profiles_file", "samples", "rtt_us", "one_way_us",
-              "deadline_misses", "loop", "cpu", "wall_s"]
+              "deadline_misses", "loop", "cpu", "wall_s", "net", "datasharing"]
 
 
 def fail(msg):
@@ -27,7 +29,8 @@ def check(cond, msg):
 
 
 def main():
-    domain = 140 + os.getpid() % 60  # 8 domains from here, <= 232
+    # 12 domains from here: 64..95, a range no other test uses (integration tests: 100-230).
+    domain = 64 + os.getpid() % 20
     with tempfile.TemporaryDirectory(prefix="wmr-latency-test.") as tmp:
         out = os.path.join(tmp, "quick.json")
         png = os.path.join(tmp, "quick.png")
@@ -52,12 +55,14 @@ def main():
 
     entries = report["configurations"]
     kinds = [e["kind"] for e in entries]
-    check(kinds.count("wmr") == 4, "want 4 wmr configurations, got %s" % kinds)
-    check(kinds.count("bare_fastdds") == 4, "want 4 bare Fast DDS baselines, got %s" % kinds)
-    check(kinds.count("raw_udp") == 1, "want 1 raw UDP baseline, got %s" % kinds)
-    combos = {(e["transport"], e["reliability"]) for e in entries if e["kind"] == "wmr"}
-    check(combos == {(t, r) for t in ("udp", "shm") for r in ("best_effort", "reliable")},
-          "matrix %s" % combos)
+    check(kinds.count("wmr") == 6, "want 6 wmr configurations, got %s" % kinds)
+    check(kinds.count("bare_fastdds") == 6, "want 6 bare Fast DDS baselines, got %s" % kinds)
+    check(kinds.count("raw_udp") == 2, "want 2 raw UDP baselines (sensor, 1k), got %s" % kinds)
+    combos = {(e["transport"], e["reliability"], e["payload"]) for e in entries
+              if e["kind"] == "wmr"}
+    want = {(t, r, "sensor") for t in ("udp", "shm") for r in ("best_effort", "reliable")}
+    want |= {("datasharing", r, "1k") for r in ("best_effort", "reliable")}
+    check(combos == want, "matrix %s" % combos)
 
     for e in entries:
         name = e["name"]

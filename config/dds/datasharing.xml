@@ -1,0 +1,259 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  wmr-hil DDS profiles, loopback only, with Fast DDS data-sharing delivery (issue 6).
+
+  The same file as config/dds/loopback.xml (UDPv4 on 127.0.0.1 only, unicast discovery to
+  127.0.0.1, no multicast locator, the same endpoint QoS) except for the data_sharing policy of
+  the endpoints, so a difference in a measurement is data sharing and nothing else. Used by
+  `wmr-latency --transport datasharing`; any process can load it with `profiles FILE`.
+
+  Fast DDS 2.9.1 facts this file relies on:
+  - Data sharing is a delivery mechanism between a writer and readers of the same host, apart
+    from the transports: the writer serializes into a pool in shared memory
+    (/dev/shm/fast_datasharing_<writer GUID>), each data-sharing reader maps that pool and is
+    woken through its own notification segment (/dev/shm/fast_datasharing_<reader GUID>).
+    Discovery, and every sample to a reader that cannot use data sharing, still goes through
+    the participant's one transport below (UDPv4 on 127.0.0.1), so nothing leaves the host.
+  - It needs a plain type (TopicDataType::is_plain(): fixed size, no sequence, no string) and,
+    in 2.9.1, a type WITHOUT a key: check_datasharing_compatible() refuses keyed types ("Data
+    sharing cannot be used with keyed data types"). Every topic type of idl/wmr.idl is keyed by
+    robot_id (and Command and Health are not plain either: an enum member makes fastddsgen
+    2.3.0 call Command unbounded, Health has strings), so the project's own topics cannot be
+    data-shared with this Fast DDS. kind AUTOMATIC is therefore set on every endpoint: data
+    sharing where the type allows it (the unkeyed fixed-size PlainPing/PlainEcho payloads of
+    latency/latency.idl), the UDPv4 transport otherwise. kind ON would make the creation of
+    every wmr::msg endpoint fail.
+  - Pools are sized from the history QoS: KEEP_LAST 1000 of a 64 KiB sample is ~64 MiB of
+    /dev/shm per writer. After a crash, remove stale segments with `fastdds shm clean`.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>wmr_udpv4_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="wmr_participant" is_default_profile="true">
+      <rtps>
+        <name>wmr_datasharing</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>wmr_udpv4_loopback</transport_id>
+        </userTransports>
+        <defaultUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </defaultUnicastLocatorList>
+        <builtin>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- wmr/sensor and wmr/command, free-running (wall-clock pacing): newest sample only. -->
+    <data_writer profile_name="wmr_sensor_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="wmr_sensor_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_writer profile_name="wmr_command_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="wmr_command_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- wmr/sensor and wmr/command in lockstep: every sample must arrive, no deadline.
+         TRANSIENT_LOCAL: a reader that matches after the plant wrote sample 0 (the plant cannot
+         tell the controller's sensor reader from a recorder's) still gets it, so there is no
+         start-up race. Depth 1000 keeps a lagging recorder from losing samples in a stall; it
+         never blocks the loop (KEEP_LAST). -->
+    <data_writer profile_name="wmr_sensor_lockstep_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+    </data_writer>
+    <data_reader profile_name="wmr_sensor_lockstep_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
+    </data_reader>
+    <data_writer profile_name="wmr_command_lockstep_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+    </data_writer>
+    <data_reader profile_name="wmr_command_lockstep_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
+    </data_reader>
+    <!-- wmr/ground_truth and wmr/controller_state: recorded, so reliable with 1 s of slack. -->
+    <data_writer profile_name="wmr_ground_truth_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="wmr_ground_truth_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_writer profile_name="wmr_controller_state_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="wmr_controller_state_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- wmr/ground_truth and wmr/controller_state in lockstep (no wall-clock deadline): every
+         sample must reach the session launcher and the recorder, so KEEP_ALL with flow control:
+         once 2000 samples of one robot are unacknowledged the plant's write blocks (up to 5 s) until the
+         slowest reader catches up, instead of overwriting what it has not read yet.
+         Lockstep writers send heartbeats every 50 ms (Fast DDS's default is 3 s), so a datagram
+         lost under load is repaired at once instead of stalling the loop or losing the tail. -->
+    <data_writer profile_name="wmr_ground_truth_lockstep_writer">
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+    </data_writer>
+    <data_reader profile_name="wmr_ground_truth_lockstep_reader">
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
+    </data_reader>
+    <data_writer profile_name="wmr_controller_state_lockstep_writer">
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+    </data_writer>
+    <data_reader profile_name="wmr_controller_state_lockstep_reader">
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
+    </data_reader>
+    <!-- wmr/health: about 1 Hz and on change; late joiners get the last state of each process. -->
+    <data_writer profile_name="wmr_health_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration><announcement_period><sec>1</sec><nanosec>0</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="wmr_health_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+  </profiles>
+</dds>
