@@ -30,6 +30,7 @@ constexpr int kHelloAttemptsBeforeReport = 20;
 constexpr std::int64_t kIdleHeartbeatNs = 100 * kMs;
 constexpr std::int64_t kRttProbeNs = 1000 * kMs;
 constexpr std::int64_t kSafeRepeatNs = 10 * kMs;
+constexpr std::int64_t kCyclePeriodNs = 10 * kMs;  // the bridge's own cycle clock (T = 10 ms)
 
 std::int64_t NowNs() { return dds::MonotonicNowNs(); }
 
@@ -79,8 +80,10 @@ class BridgeNode {
                  o_.port.c_str(), o_.baud_rate);
     PublishHealth(msg::RUNNING, "");
     std::array<std::uint8_t, 512> buf{};
+    next_cycle_ns_ = NowNs() + kCyclePeriodNs;
     while (!stop_.requested()) {
       const std::int64_t now = NowNs();
+      AdvanceCycleClock(now);
       if (link_.state() != LinkState::kOpen) {
         bool reopened = false;
         std::error_code ec;
@@ -94,7 +97,7 @@ class BridgeNode {
       }
       if (link_.state() == LinkState::kOpen) {
         std::error_code ec;
-        const std::size_t n = link_.Read(buf, milliseconds(5), ec);
+        const std::size_t n = link_.Read(buf, milliseconds(kReadTimeoutMs), ec);
         if (ec) {
           OnDisconnected(ec);
         } else if (n > 0) {
@@ -103,7 +106,7 @@ class BridgeNode {
           for (const Message& m : frames_) OnFrame(m);
         }
       } else {
-        stop_.WaitFor(milliseconds(5));
+        stop_.WaitFor(milliseconds(kReadTimeoutMs));
       }
       ServeDds();
       Periodic(NowNs());
@@ -121,6 +124,20 @@ class BridgeNode {
   }
 
  private:
+  // ---- the cycle clock -----------------------------------------------------------------------
+
+  // The bridge's 10 ms cycle clock on absolute deadlines: one cycle per period the loop actually
+  // lived through. Periods the process slept through (a host stall) are skipped and counted, so
+  // a watchdog lag counted in these cycles is what the bridge itself could have done, not how long
+  // the host was away. Checked every loop pass (at most kReadTimeoutMs apart).
+  void AdvanceCycleClock(std::int64_t now) {
+    if (now < next_cycle_ns_) return;
+    const std::int64_t late = (now - next_cycle_ns_) / kCyclePeriodNs;
+    ++cycle_;
+    skipped_cycles_ += static_cast<std::uint64_t>(late);
+    next_cycle_ns_ += (late + 1) * kCyclePeriodNs;
+  }
+
   // ---- set-up ----------------------------------------------------------------------------
 
   bool WaitForPeers() {
@@ -148,6 +165,7 @@ class BridgeNode {
   void OnOpened() {
     ++stats_.opens;
     if (stats_.opens > 1) ++stats_.reconnects;
+    AddLinkEvent("open");
     WMR_LOG_INFO("%s open (open #%llu): handshake", o_.port.c_str(),
                  static_cast<unsigned long long>(stats_.opens));
     last_open_error_ = {};
@@ -156,6 +174,7 @@ class BridgeNode {
 
   void OnDisconnected(const std::error_code& ec) {
     ++stats_.disconnects;
+    AddLinkEvent("disconnect");
     WMR_LOG_WARN("%s lost: %s; reconnecting", o_.port.c_str(), ec.message().c_str());
     in_session_ = false;
     backoff_.Reset(nanoseconds(NowNs()));
@@ -221,6 +240,7 @@ class BridgeNode {
   void OnFrame(const Message& m) {
     const std::int64_t now = NowNs();
     last_valid_ns_ = now;
+    last_valid_cycle_ = cycle_;
     ++stats_.frames_in;
     if (link_safe_) LeaveLinkSafe(now);
     if (const auto* ack = std::get_if<HelloAck>(&m.payload)) {
@@ -232,6 +252,7 @@ class BridgeNode {
         }
         in_session_ = true;
         ++stats_.handshakes;
+        AddLinkEvent("handshake");
         if (session_start_ns_ == 0) session_start_ns_ = now;
         WMR_LOG_INFO("session open: board %u, firmware %u, capabilities 0x%04x", ack->board_id,
                      ack->fw_version, ack->capabilities);
@@ -528,8 +549,16 @@ class BridgeNode {
                        {"stamp_ns", now},
                        {"last_valid_frame_ns", last_valid_ns_},
                        {"silence_ms", static_cast<double>(now - last_valid_ns_) / 1e6},
+                       {"cycle", cycle_},
+                       {"last_valid_frame_cycle", last_valid_cycle_},
                        {"sample", o_.role == Role::kRobot ? sample_seq_ : last_sample_seq_},
                        {"reason", why}});
+  }
+
+  // Opens, disconnects and handshakes (CLOCK_MONOTONIC), for the stats file; bounded.
+  void AddLinkEvent(const char* event) {
+    if (link_events_.size() < 1000)
+      link_events_.push_back({{"event", event}, {"stamp_ns", NowNs()}});
   }
 
   std::string LinkSummary() const {
@@ -573,6 +602,10 @@ class BridgeNode {
           {"process", "wmr-serial-bridge"},
           {"role", o_.role == Role::kRobot ? "robot" : "controller"},
           {"cycles", stats_.cycles},
+          {"clock_cycles", cycle_},
+          {"skipped_clock_cycles", skipped_cycles_},
+          {"link_timeout_cycles",
+           static_cast<int>(std::ceil(o_.link_timeout_s * 1e9 / kCyclePeriodNs - 1e-9))},
           {"frames_in", c.frames_ok},
           {"frames_out", stats_.frames_out},
           {"bytes_in", c.bytes},
@@ -606,6 +639,7 @@ class BridgeNode {
           {"link_safe_entries", stats_.link_safe_entries},
           {"command_safe_entries", stats_.command_safe_entries},
           {"safe_state_events", events_},
+          {"link_events", link_events_},
           {"rtt_us", Percentiles(rtt_ns_)},
           {o_.role == Role::kRobot ? "report_to_setpoint_us" : "sim_sensor_to_board_setpoint_us",
            Percentiles(latency_ns_)},
@@ -627,6 +661,7 @@ class BridgeNode {
   };
 
   static constexpr std::size_t kRing = 256;
+  static constexpr long kReadTimeoutMs = 5;
 
   const BridgeOptions& o_;
   app::StopSignal& stop_;
@@ -658,6 +693,10 @@ class BridgeNode {
   std::int64_t last_probe_ns_ = 0;
   std::int64_t last_rtt_ns_ = 0;
   std::int64_t link_safe_since_ = 0;
+  std::int64_t next_cycle_ns_ = 0;
+  std::uint64_t cycle_ = 0;             // the cycle clock: cycles lived through
+  std::uint64_t skipped_cycles_ = 0;    // periods slept through (host stalls)
+  std::uint64_t last_valid_cycle_ = 0;  // cycle_ when the last valid frame arrived
   bool link_safe_ = false;
   bool command_safe_ = false;
   bool warned_torque_ = false;
@@ -689,6 +728,7 @@ class BridgeNode {
   std::vector<std::int64_t> latency_ns_;
   Stats stats_;
   nlohmann::json events_ = nlohmann::json::array();
+  nlohmann::json link_events_ = nlohmann::json::array();
   std::string exit_reason_;
 };
 

@@ -29,6 +29,7 @@ namespace wmr::serial {
 namespace {
 
 constexpr std::int64_t kPeriodNs = 10'000'000;
+constexpr std::uint64_t kErrorWindowTicks = 50;  // robot role: error log windows of 0.5 s
 
 std::int64_t MonotonicNs() {
   timespec ts{};
@@ -271,6 +272,7 @@ class BoardSim {
       }
       final_truth_ = truth;
       final_e40_ = e40;
+      LogErrorWindow(truth, e40);
       // The servo boards apply the set-points the main board holds (one I2C cycle late: the
       // ones received during the last period), over the next 10 ms.
       model::Command cmd = model::SafeCommand();
@@ -307,6 +309,33 @@ class BoardSim {
       LogEvent("enter", "no valid input for " + std::to_string(o_.timeout_cycles) + " cycles");
     }
     if (send) Send(out);
+  }
+
+  // Robot role: for each 0.5 s of plant time, the largest reported (Eq. (40)) errors, the largest
+  // true |e2|, |e3|, the true e1 at its end (the along-track lag behind the reference, which
+  // Eq. (40) cannot see: it grows by nu_r per second while the robot stands) and the safe cycles;
+  // stamped (CLOCK_MONOTONIC) at both ends, so a test can score each phase of a run.
+  void LogErrorWindow(const plant::GroundTruth& truth, const model::TrackingErrors& e40) {
+    if (window_ticks_ == 0) window_start_ns_ = MonotonicNs();
+    window_e1_.Add(e40.e1_m);
+    window_e2_.Add(e40.e2_m);
+    window_e3_.Add(e40.e3_rad);
+    window_truth_e2_.Add(truth.errors.e2_m);
+    window_truth_e3_.Add(truth.errors.e3_rad);
+    if (board_.safe) ++window_safe_;
+    if (++window_ticks_ < kErrorWindowTicks) return;
+    error_windows_.push_back({{"t_s", truth.t_s},
+                              {"start_ns", window_start_ns_},
+                              {"end_ns", MonotonicNs()},
+                              {"e1_m", window_e1_.value},
+                              {"e2_m", window_e2_.value},
+                              {"e3_rad", window_e3_.value},
+                              {"truth_e1_m", truth.errors.e1_m},
+                              {"truth_e2_m", window_truth_e2_.value},
+                              {"truth_e3_rad", window_truth_e3_.value},
+                              {"safe_cycles", window_safe_}});
+    window_ticks_ = window_safe_ = 0;
+    window_e1_ = window_e2_ = window_e3_ = window_truth_e2_ = window_truth_e3_ = MaxAbs{};
   }
 
   void LogEvent(const char* event, const std::string& why) {
@@ -403,6 +432,7 @@ class BoardSim {
                           {"l_m", final_truth_.state.l_m}};
       j["final_reported"] = {
           {"e1_m", final_e40_.e1_m}, {"e2_m", final_e40_.e2_m}, {"e3_rad", final_e40_.e3_rad}};
+      j["reported_error_windows"] = error_windows_;
     } else {
       j["compared_samples"] = compared_;
       j["fixed_vs_float_max_abs"] = {{"wheel_speed_sp_rad_s", diff_wheel_.value},
@@ -445,6 +475,10 @@ class BoardSim {
   MaxAbs reported_e1_, reported_e2_, reported_e3_, truth_e2_, truth_e3_;
   MaxAbs diff_wheel_, diff_torch_, diff_s1_, diff_s2_, diff_e12_, diff_e3_, max_wheel_sp_;
   MaxAbs settled_e1_, settled_e2_, settled_e3_;
+  MaxAbs window_e1_, window_e2_, window_e3_, window_truth_e2_, window_truth_e3_;
+  std::uint64_t window_ticks_ = 0, window_safe_ = 0;
+  std::int64_t window_start_ns_ = 0;
+  nlohmann::json error_windows_ = nlohmann::json::array();
   plant::GroundTruth final_truth_;
   model::TrackingErrors final_e40_;
 };
