@@ -50,9 +50,11 @@ if(WMR_BUILD_DDS)
                                                   wmr::codec wmr::dds wmr::app
                                                   nlohmann_json::nlohmann_json wmr::build_options)
 
-  # A DDS observer for the tests: final and worst-after-settling errors of wmr/ground_truth.
+  # A DDS observer for the tests: final and worst-after-settling errors of wmr/ground_truth, and
+  # (--scenario) wmr/controller_state against the float law.
   add_executable(wmr-serial-truth-observer test/truth_observer.cpp)
-  target_link_libraries(wmr-serial-truth-observer PRIVATE wmr::dds wmr::app
+  target_link_libraries(wmr-serial-truth-observer PRIVATE wmr::dds wmr::app wmr::codec wmr::sim
+                                                          wmr::controller_core
                                                           nlohmann_json::nlohmann_json
                                                           wmr::build_options)
 endif()

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -64,6 +65,7 @@ class BridgeNode {
       command_reader_ = node_.CreateReader<msg::Command>(o.qos, {}, wake);
     } else {
       command_writer_ = node_.CreateWriter<msg::Command>(o.qos);
+      state_writer_ = node_.CreateWriter<msg::ControllerState>(o.qos);
       sensor_reader_ = node_.CreateReader<msg::SensorSample>(o.qos, {}, wake);
     }
     health_ = node_.CreateWriter<msg::Health>();
@@ -444,6 +446,7 @@ class BridgeNode {
     const std::uint8_t frame_seq = tx_seq_;
     if (Send(sim)) {
       sim_dds_seq_[frame_seq] = s.seq();
+      sim_t_s_[frame_seq] = s.t_s();
       sim_sent_ns_[frame_seq] = now;
       sim_valid_[frame_seq] = true;
     }
@@ -468,7 +471,28 @@ class BridgeNode {
     c.wheel_speed_sp_rad_s = {b.wheel_speed_right_rad_s, b.wheel_speed_left_rad_s};
     c.torch_rate_m_s = b.torch_rate_m_s;
     PublishCommand(c, seq);
+    PublishBoardState(b, seq, sim_t_s_[b.answers]);
     ++stats_.setpoints;
+  }
+
+  // The board's sliding variables (BOARD_SETPOINT s1, s2, Eq. (33), in wire resolution: 1e-4 m/s,
+  // 1e-3 rad/s) on wmr/controller_state, for the sample they answer. u1, u2 and the error rates
+  // are not on the wire: NaN.
+  void PublishBoardState(const BoardSetpoint& b, std::uint64_t seq, double t_s) {
+    constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+    msg::ControllerState st;
+    st.robot_id(o_.robot_id);
+    st.seq(seq);
+    st.t_s(t_s);
+    st.stamp_ns(NowNs());
+    st.s1(b.s1_m_s);
+    st.s2(b.s2_rad_s);
+    st.u1(kUnknown);
+    st.u2(kUnknown);
+    st.e1_dot(kUnknown);
+    st.e3_dot(kUnknown);
+    st.saturated(0);
+    if (state_writer_.Write(st)) ++stats_.controller_states;
   }
 
   void PublishCommand(const model::Command& c, std::uint64_t seq) {
@@ -628,6 +652,7 @@ class BridgeNode {
           {"hellos", stats_.hellos},
           {"handshakes", stats_.handshakes},
           {"setpoints", stats_.setpoints},
+          {"controller_states", stats_.controller_states},
           {"safe_setpoints", stats_.safe_setpoints},
           {"safe_commands", stats_.safe_commands},
           {"command_misses", stats_.command_misses},
@@ -657,7 +682,7 @@ class BridgeNode {
     std::uint64_t safe_setpoints = 0, safe_commands = 0, command_misses = 0;
     std::uint64_t board_deadline_misses = 0, stale_commands = 0, refused_commands = 0;
     std::uint64_t stale_board_setpoints = 0, board_safe_reports = 0, link_safe_entries = 0;
-    std::uint64_t command_safe_entries = 0, faults = 0, estops = 0;
+    std::uint64_t command_safe_entries = 0, faults = 0, estops = 0, controller_states = 0;
   };
 
   static constexpr std::size_t kRing = 256;
@@ -673,6 +698,7 @@ class BridgeNode {
   dds::Writer<msg::SensorSample> sensor_writer_;
   dds::Reader<msg::Command> command_reader_;
   dds::Writer<msg::Command> command_writer_;
+  dds::Writer<msg::ControllerState> state_writer_;
   dds::Reader<msg::SensorSample> sensor_reader_;
   dds::Writer<msg::Health> health_;
 
@@ -721,6 +747,7 @@ class BridgeNode {
   std::int64_t last_sample_rx_ns_ = 0;
   int board_miss_run_ = 0;
   std::array<std::uint64_t, 256> sim_dds_seq_{};
+  std::array<double, 256> sim_t_s_{};
   std::array<std::int64_t, 256> sim_sent_ns_{};
   std::array<bool, 256> sim_valid_{};
 

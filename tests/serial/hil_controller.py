@@ -3,7 +3,10 @@ controller + wmr-board-sim --role controller: the board's fixed-point controllab
 drives the simulated plant. The plant's ground truth converges in e2 and e3 as in the paper's
 controllable-torch case (e1 is not observable through Eq. (40) and stays near its initial value,
 as in the in-process run of the same scenario); the fixed-point law stays within a tenth of a
-wire LSB of the floating-point controller on the same input."""
+wire LSB of the floating-point controller on the same input. The bridge publishes the board's
+sliding variables s1, s2 (BOARD_SETPOINT) on wmr/controller_state; the observer runs the float law
+on each wmr/sensor sample and matches it by seq: s1 within 1.5e-4 m/s, s2 within 1.5e-3 rad/s
+(1.5 wire LSB: half an LSB of rounding plus the wire quantisation of the board's inputs)."""
 import subprocess
 import time
 
@@ -20,7 +23,8 @@ def test(tmp):
                               "--stats-file", str(tmp / "board.json")],
                              stdout=subprocess.DEVNULL, stderr=open(tmp / "board.log", "w"))
     observer = subprocess.Popen([binary("wmr-serial-truth-observer"), "--domain", DOMAIN,
-                                 "--settle", "5", "--out", str(tmp / "truth.json")])
+                                 "--settle", "5", "--scenario", POT_SCENARIO,
+                                 "--out", str(tmp / "truth.json")])
     bridge = None
     try:
         wait_for_link(port)
@@ -61,6 +65,18 @@ def test(tmp):
     check(d["wheel_speed_sp_rad_s"] < 1e-4 and d["torch_rate_m_s"] < 2e-7,
           f"fixed point too far from float: {d}")
     check(s["decoder"]["rejected_frames"] == 0, "frames rejected on a clean pty")
+    cs = truth["controller_state"]
+    print(f"wmr/controller_state from the board: {cs}; bridge published "
+          f"{s['controller_states']}")
+    # (The observer keeps only the last wmr/sensor sample, so a host stall can cost it a match.)
+    check(cs["matched"] >= 1200 and s["controller_states"] >= 1400,
+          f"too few controller states matched: {cs}")
+    check(cs["non_finite"] == 0, f"non-finite s1/s2 published: {cs}")
+    check(cs["s1_max_abs_diff_m_s"] < 1.5e-4 and cs["s2_max_abs_diff_rad_s"] < 1.5e-3,
+          f"the board's s1, s2 are not the float law's: {cs}")
+    # Not vacuous: the sliding variables move far beyond the tolerance during convergence.
+    check(cs["s1_max_abs_m_s"] > 1.5e-3 and cs["s2_max_abs_rad_s"] > 1.5e-2,
+          f"s1, s2 never left zero: {cs}")
 
 
 if __name__ == "__main__":
