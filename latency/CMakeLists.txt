@@ -59,6 +59,8 @@ add_executable(wmr-latency
   src/subcommands.hpp
   src/budget_main.cpp
   src/wakeup.cpp)
+# --echo controller's default scenario lives in the source tree.
+target_compile_definitions(wmr-latency PRIVATE WMR_LATENCY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(wmr-latency PRIVATE wmr_latency_report wmr::latency_idl wmr::dds wmr::idl
                       wmr::recorder_io wmr::app wmr::loop nlohmann_json::nlohmann_json
                       Threads::Threads wmr::build_options)
@@ -84,6 +86,13 @@ if(BUILD_TESTING)
     set_tests_properties(it_latency_${script} PROPERTIES LABELS integration TIMEOUT 90
                          ENVIRONMENT "WMR_LATENCY=$<TARGET_FILE:wmr-latency>")
   endforeach()
+  # Chains: the real wmr-controller as the echo, directly and through a relay (domains 108-117).
+  if(TARGET wmr-controller)
+    add_test(NAME it_latency_multihop
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/latency/multihop.py)
+    set_tests_properties(it_latency_multihop PROPERTIES LABELS integration TIMEOUT 60
+      ENVIRONMENT "WMR_LATENCY=$<TARGET_FILE:wmr-latency>;WMR_CONTROLLER=$<TARGET_FILE:wmr-controller>")
+  endif()
   # The loop budget of a 5 s real-time session recorded by wmr-hil (domain 190).
   add_test(NAME it_latency_budget
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/budget_session.py)

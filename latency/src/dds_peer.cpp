@@ -86,10 +86,25 @@ std::uint64_t Seq(const T& sample) {
 struct SensorPayload {
   using Ping = msg::SensorSample;
   using Reply = msg::Command;
-  static void Init(Ping& p, std::size_t /*bytes*/) { p.robot_id(1); }
+  // Plausible, finite readings (a robot 1 mm / 2 mm / 0.01 rad off its seam, wheels at 2 rad/s),
+  // so that a real wmr-controller answering (--echo controller) runs its law, not the
+  // invalid-measurement path. The size is fixed; the values cost nothing.
+  static void Init(Ping& p, std::size_t /*bytes*/) {
+    p.robot_id(1);
+    p.e1_m(0.001);
+    p.e2_m(0.002);
+    p.e3_rad(0.01);
+    p.pot_linear_raw(512);
+    p.pot_angle_raw(512);
+    p.w_rw_rad_s(2.0);
+    p.w_lw_rad_s(2.0);
+    p.l_m(0.05);
+    p.omega_r_rad_s(0.0);
+  }
   static void Stamp(Ping& p, std::uint64_t seq, std::int64_t now_ns) {
     p.seq(seq);
     p.stamp_ns(now_ns);
+    p.t_s(static_cast<double>(seq % kHandshakeSeqBase) * 0.01);  // one 10 ms period per seq
   }
   static void Answer(const Ping& p, Reply& r, std::int64_t now_ns) {
     r.robot_id(p.robot_id());
@@ -184,12 +199,12 @@ std::uint32_t SerializedBytes(T& sample) {
   return type.getSerializedSizeProvider(&sample)();
 }
 
-dds::ParticipantFactory MakeFactory(const PeerOptions& o) {
+dds::ParticipantFactory MakeFactory(const PeerOptions& o, std::uint32_t domain) {
   dds::ParticipantOptions po;
   po.profiles_file = o.profiles.empty()
                          ? dds::FindShippedProfilesFile(ProfilesFileName(o.transport))
                          : std::filesystem::path(o.profiles);
-  po.domain_id = o.domain;
+  po.domain_id = domain;
   return dds::ParticipantFactory(po, [](std::string_view line) {
     WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
   });
@@ -254,7 +269,7 @@ class PingRun {
   }
 
   int Run() {
-    dds::Node node(MakeFactory(o_));
+    dds::Node node(MakeFactory(o_, o_.domain));
     writer_ = node.CreateWriterWithProfile<P>(ProfileFor("wmr_sensor", o_.reliability, "writer"));
     const bool listener = o_.dispatch == "listener";
     reader_ = node.CreateReaderWithProfile<R>(ProfileFor("wmr_command", o_.reliability, "reader"),
@@ -501,7 +516,7 @@ class EchoRun {
 
   int Run(app::StopSignal& stop) {
     {
-      dds::Node node(MakeFactory(o_));
+      dds::Node node(MakeFactory(o_, o_.domain));
       writer_ =
           node.CreateWriterWithProfile<R>(ProfileFor("wmr_command", o_.reliability, "writer"));
       const bool listener = o_.dispatch == "listener";
@@ -576,6 +591,75 @@ class EchoRun {
   nlohmann::json datasharing_;  // null until the first handshake ping
 };
 
+// ---------------------------------------------------------------------------------------------
+// relay
+
+// One link of a chain: takes the pings on domain o.domain (the ping's side) and writes them on
+// o.to_domain (the echo's side), and the answers the other way, each from the listener of the
+// reader that took it (no thread hand-off), with the same endpoint profiles as ping and echo.
+template <class Payload>
+class RelayRun {
+ public:
+  using P = typename Payload::Ping;
+  using R = typename Payload::Reply;
+
+  explicit RelayRun(const PeerOptions& o) : o_(o) {}
+
+  int Run(app::StopSignal& stop) {
+    {
+      dds::Node up(MakeFactory(o_, o_.domain));
+      dds::Node down(MakeFactory(o_, o_.to_domain));
+      down_writer_ =
+          down.CreateWriterWithProfile<P>(ProfileFor("wmr_sensor", o_.reliability, "writer"));
+      up_writer_ =
+          up.CreateWriterWithProfile<R>(ProfileFor("wmr_command", o_.reliability, "writer"));
+      up_reader_ = up.CreateReaderWithProfile<P>(ProfileFor("wmr_sensor", o_.reliability, "reader"),
+                                                 {}, [this] {
+                                                   if (ready_.load()) ForwardPings();
+                                                 });
+      down_reader_ = down.CreateReaderWithProfile<R>(
+          ProfileFor("wmr_command", o_.reliability, "reader"), {}, [this] {
+            if (ready_.load()) ForwardReplies();
+          });
+      ready_ = true;
+      WMR_LOG_INFO("relay ready: domain %u <-> %u", o_.domain, o_.to_domain);
+      stop.WaitFor(Seconds(o_.max_seconds));
+      ready_ = false;
+    }
+    WriteJson(o_.out, {{"pings", pings_.load()}, {"replies", replies_.load()}});
+    return 0;
+  }
+
+ private:
+  void ForwardPings() {
+    std::lock_guard lock(ping_mutex_);
+    while (up_reader_.Take(ping_)) {
+      down_writer_.Write(ping_);
+      pings_.fetch_add(1);
+    }
+  }
+  void ForwardReplies() {
+    std::lock_guard lock(reply_mutex_);
+    while (down_reader_.Take(reply_)) {
+      up_writer_.Write(reply_);
+      replies_.fetch_add(1);
+    }
+  }
+
+  const PeerOptions& o_;
+  dds::Writer<P> down_writer_;
+  dds::Writer<R> up_writer_;
+  dds::Reader<P> up_reader_;
+  dds::Reader<R> down_reader_;
+  std::atomic<bool> ready_{false};
+  std::mutex ping_mutex_;  // a listener may run on more than one Fast DDS thread
+  std::mutex reply_mutex_;
+  P ping_{};   // guarded by ping_mutex_
+  R reply_{};  // guarded by reply_mutex_
+  std::atomic<std::uint64_t> pings_{0};
+  std::atomic<std::uint64_t> replies_{0};
+};
+
 }  // namespace
 
 std::size_t PingSerializedBytes(const std::string& payload) {
@@ -591,6 +675,10 @@ std::size_t PingSerializedBytes(const std::string& payload) {
 
 int RunDdsPing(const PeerOptions& o) {
   return WithPayload(o, [&](auto payload) { return PingRun<decltype(payload)>(o).Run(); });
+}
+
+int RunDdsRelay(const PeerOptions& o, app::StopSignal& stop) {
+  return WithPayload(o, [&](auto payload) { return RelayRun<decltype(payload)>(o).Run(stop); });
 }
 
 int RunDdsEcho(const PeerOptions& o, app::StopSignal& stop) {

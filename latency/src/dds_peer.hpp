@@ -9,6 +9,8 @@
 //   itself (no thread hand-off), with waitset dispatch the main thread waits on a WaitSet.
 //   rate: a PeriodicExecutor (absolute deadlines) writes at rate_hz; replies are taken by the
 //   listener or by a WaitSet thread. Writes a result JSON (o.out) with every measured RTT.
+// relay: one link of a chain (--relays N): forwards the pings from domain o.domain to
+//   o.to_domain and the answers back, each from the listener that took it.
 // echo: answers each ping at once, from the listener or from a WaitSet loop, until SIGTERM /
 //   SIGINT or max_seconds; writes its CPU time and deadline misses (o.out) at exit.
 //
@@ -39,5 +41,6 @@ std::size_t PingSerializedBytes(const std::string& payload);
 // Both return the process exit code; set-up errors throw.
 int RunDdsPing(const PeerOptions& o);
 int RunDdsEcho(const PeerOptions& o, app::StopSignal& stop);
+int RunDdsRelay(const PeerOptions& o, app::StopSignal& stop);
 
 }  // namespace wmr::latency

@@ -80,6 +80,22 @@ int main(int argc, char** argv) {
                  "sensor (wmr::msg::SensorSample, answered by a Command) and/or blob sizes in "
                  "bytes up to 64k, e.g. sensor,1k,16k,64k")
       ->delimiter(',');
+  app.add_option("--echo", run.echoes,
+                 "who answers: latency (wmr-latency echo) and/or controller (the real "
+                 "wmr-controller process: the ping plays the plant; payload sensor only)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"latency", "controller"}));
+  app.add_option("--relays", run.relays,
+                 "relay processes between ping and echo (a chain; each adds 2 DDS hops to the "
+                 "round trip and uses one more domain), e.g. 0,1,3")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 16));
+  app.add_option("--controller-exe", run.controller_exe,
+                 "wmr-controller for --echo controller (default: ../controller/wmr-controller "
+                 "next to this executable's folder)");
+  app.add_option("--controller-scenario", run.controller_scenario,
+                 "its --scenario (default: scenarios/paper-controllable-sat.yaml of the source "
+                 "tree)");
   app.add_option("--mode", run.mode,
                  "afap: one round trip in flight, back to back; rate: fixed rate")
       ->check(CLI::IsMember({"afap", "rate"}));
@@ -115,6 +131,11 @@ int main(int argc, char** argv) {
   PeerOptions peer;
   auto* ping = app.add_subcommand("ping", "the ping side of one configuration (one process)");
   auto* echo = app.add_subcommand("echo", "the echo side: answers every ping until SIGTERM");
+  auto* relay = app.add_subcommand(
+      "relay", "one link of a chain: pings from --domain to --to-domain, answers back");
+  AddPeerOptions(*relay, peer, true);
+  relay->add_option("--to-domain", peer.to_domain, "the echo's side")->check(CLI::Range(0, 232));
+  relay->add_option("--log-level", log_level, "debug, info, warn or error");
   auto* udp_ping = app.add_subcommand("udp-ping", "raw UDP ping to 127.0.0.1:--port");
   auto* udp_echo = app.add_subcommand("udp-echo", "raw UDP echo on 127.0.0.1");
   for (auto* sub : {ping, echo}) {
@@ -165,6 +186,7 @@ int main(int argc, char** argv) {
   try {
     const std::string process = ping->parsed()       ? "wmr-latency ping"
                                 : echo->parsed()     ? "wmr-latency echo"
+                                : relay->parsed()    ? "wmr-latency relay"
                                 : udp_ping->parsed() ? "wmr-latency udp-ping"
                                 : udp_echo->parsed() ? "wmr-latency udp-echo"
                                                      : "wmr-latency";
@@ -175,8 +197,9 @@ int main(int argc, char** argv) {
       // (its CDR size, encapsulation included).
       return wmr::latency::RunUdpPing(peer, wmr::latency::PingSerializedBytes(peer.payload));
     }
-    if (echo->parsed() || udp_echo->parsed()) {
+    if (echo->parsed() || relay->parsed() || udp_echo->parsed()) {
       wmr::app::StopSignal stop;  // before any DDS entity or socket thread
+      if (relay->parsed()) return wmr::latency::RunDdsRelay(peer, stop);
       return echo->parsed() ? wmr::latency::RunDdsEcho(peer, stop)
                             : wmr::latency::RunUdpEcho(peer, stop);
     }

@@ -16,7 +16,8 @@ struct PeerOptions {
   std::string dispatch{"listener"};        // listener or waitset
   std::string payload{"sensor"};           // "sensor" (SensorSample / Command) or a size in bytes
   std::uint32_t domain{100};
-  std::string mode{"afap"};  // afap (one in flight, back to back) or rate
+  std::uint32_t to_domain{101};  // relay: the echo's side (domain: the ping's side)
+  std::string mode{"afap"};      // afap (one in flight, back to back) or rate
   double rate_hz{100.0};
   std::uint64_t count{2000};       // measured round trips
   std::uint64_t warmup{100};       // round trips before them, not counted

@@ -12,8 +12,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -80,6 +82,7 @@ class Child {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }
+  pid_t pid() const { return pid_; }
   // SIGTERM, then SIGKILL after `grace`.
   int Stop(std::chrono::milliseconds grace) {
     if (reaped_) return 0;
@@ -157,13 +160,50 @@ struct Config {
   std::string dispatch;
   std::string payload;
   fs::path profiles;
-  std::uint32_t domain = 0;
+  std::uint32_t domain = 0;     // the ping's; relay k links domain + k - 1 and domain + k
+  std::string echo{"latency"};  // wmr only: latency or controller
+  int relays = 0;               // wmr only
   std::string name() const {
     if (kind == "raw_udp") return "raw_udp/" + payload;
     std::string n = kind == "bare_fastdds" ? "bare_fastdds/" : "";
-    return n + transport + "/" + reliability + "/" + dispatch + "/" + payload;
+    n += transport + "/" + reliability + "/" + dispatch + "/" + payload;
+    if (relays > 0) n += "/relays" + std::to_string(relays);
+    if (echo == "controller") n += "/controller";
+    return n;
   }
+  // DDS deliveries per round trip: ping -> (relays) -> echo -> (relays) -> ping.
+  int hops() const { return 2 * (relays + 1); }
+  std::uint32_t echo_domain() const { return domain + static_cast<std::uint32_t>(relays); }
 };
+
+// CPU seconds (user + system, all threads) another process has used so far, from
+// /proc/PID/stat; negative if unreadable.
+double ProcCpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto paren = stat.rfind(')');  // the command name may hold spaces
+  if (paren == std::string::npos) return -1;
+  std::istringstream fields(stat.substr(paren + 2));
+  std::string f;
+  double utime = 0;
+  double stime = 0;
+  for (int i = 3; fields >> f; ++i) {  // field 3 is the state; utime is 14, stime 15
+    if (i == 14) utime = std::stod(f);
+    if (i == 15) {
+      stime = std::stod(f);
+      return (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+    }
+  }
+  return -1;
+}
+
+json ChildCpuJson(double cpu0, double cpu1, double wall_s) {
+  if (cpu0 < 0 || cpu1 < 0) return nullptr;
+  return {{"total_s", cpu1 - cpu0},
+          {"wall_s", wall_s},
+          {"percent_of_one_core", wall_s > 0 ? 100.0 * (cpu1 - cpu0) / wall_s : 0.0},
+          {"window", "the ping process's whole life (start-up included), from /proc/PID/stat"}};
+}
 
 class Runner {
  public:
@@ -186,20 +226,28 @@ class Runner {
     return dds::FindShippedProfilesFile(ProfilesFileName(transport));
   }
 
-  std::vector<std::string> PeerArgs(const Config& c) const {
-    return {"--profiles",        c.profiles.string(),
-            "--transport",       c.transport,
-            "--reliability",     c.reliability,
-            "--payload",         c.payload,
-            "--domain",          std::to_string(c.domain),
-            "--startup-timeout", Fmt(o_.startup_timeout_s),
-            "--reply-timeout",   Fmt(o_.reply_timeout_s),
-            "--log-level",       o_.log_level};
+  std::vector<std::string> PeerArgs(const Config& c, std::uint32_t domain) const {
+    return {
+        "--profiles",      c.profiles.string(),     "--transport",       c.transport,
+        "--reliability",   c.reliability,           "--payload",         c.payload,
+        "--domain",        std::to_string(domain),  "--startup-timeout", Fmt(o_.startup_timeout_s),
+        "--reply-timeout", Fmt(o_.reply_timeout_s), "--log-level",       o_.log_level};
   }
 
   double MaxSeconds() const {
     const double per_sample = o_.mode == "rate" ? 1.0 / o_.rate_hz : 0.002;
     return o_.startup_timeout_s + 30.0 + static_cast<double>(o_.count + o_.warmup) * per_sample;
+  }
+
+  fs::path ControllerExe() const {
+    return o_.controller_exe.empty()
+               ? fs::weakly_canonical(self_.parent_path() / ".." / "controller" / "wmr-controller")
+               : fs::path(o_.controller_exe);
+  }
+  fs::path ControllerScenario() const {
+    return o_.controller_scenario.empty()
+               ? fs::path(WMR_LATENCY_SOURCE_DIR) / "scenarios" / "paper-controllable-sat.yaml"
+               : fs::path(o_.controller_scenario);
   }
 
   // Runs one ping-pong; returns the entry (without statistics, with ping/echo JSON).
@@ -214,6 +262,8 @@ class Runner {
     WMR_LOG_INFO("running %s", c.name().c_str());
     std::unique_ptr<Child> echo;
     std::unique_ptr<Child> ping;
+    std::vector<std::unique_ptr<Child>> relays;
+    std::vector<fs::path> relay_outs;
     if (c.kind == "raw_udp") {
       const fs::path port_file = tmp_ / ("port" + tag);
       echo = std::make_unique<Child>(std::vector<std::string>{
@@ -234,7 +284,7 @@ class Runner {
           "--warmup", warmup, "--reply-timeout", Fmt(o_.reply_timeout_s), "--out",
           ping_out.string(), "--log-level", o_.log_level});
     } else {
-      std::vector<std::string> common = PeerArgs(c);
+      std::vector<std::string> common = PeerArgs(c, c.domain);
       std::vector<std::string> echo_argv;
       std::vector<std::string> ping_argv;
       if (c.kind == "bare_fastdds") {
@@ -253,20 +303,73 @@ class Runner {
         ping_argv = {self_.string(), "ping",          "--dispatch", c.dispatch, "--mode",   o_.mode,
                      "--rate",       Fmt(o_.rate_hz), "--count",    count,      "--warmup", warmup};
       }
-      echo_argv.insert(echo_argv.end(), common.begin(), common.end());
+      const std::vector<std::string> echo_common =
+          c.kind == "wmr" ? PeerArgs(c, c.echo_domain()) : common;
+      echo_argv.insert(echo_argv.end(), echo_common.begin(), echo_common.end());
       ping_argv.insert(ping_argv.end(), common.begin(), common.end());
       echo_argv.insert(echo_argv.end(), {"--out", echo_out.string(), "--max-seconds", max_s});
       ping_argv.insert(ping_argv.end(), {"--out", ping_out.string(), "--max-seconds", max_s});
+      if (c.echo == "controller") {
+        // The project's real controller process: the ping plays the plant (SensorSample on
+        // wmr/sensor, Command taken on wmr/command); --pacing picks the same QoS profiles.
+        echo_argv = {ControllerExe().string(),
+                     "--scenario",
+                     ControllerScenario().string(),
+                     "--pacing",
+                     c.reliability == "reliable" ? "lockstep" : "realtime",
+                     "--robot-id",
+                     "1",
+                     "--domain",
+                     std::to_string(c.echo_domain()),
+                     "--profiles",
+                     c.profiles.string(),
+                     "--startup-timeout",
+                     Fmt(o_.startup_timeout_s),
+                     "--log-level",
+                     o_.log_level,
+                     "--stats-file",
+                     echo_out.string()};
+      }
+      for (int k = 1; k <= c.relays; ++k) {
+        relay_outs.push_back(tmp_ / ("relay" + tag + "_" + std::to_string(k) + ".json"));
+        std::vector<std::string> argv{self_.string(), "relay"};
+        const auto link = PeerArgs(c, c.domain + static_cast<std::uint32_t>(k) - 1);
+        argv.insert(argv.end(), link.begin(), link.end());
+        argv.insert(argv.end(), {"--to-domain", std::to_string(c.domain + k), "--out",
+                                 relay_outs.back().string(), "--max-seconds", max_s});
+        relays.push_back(std::make_unique<Child>(argv));
+      }
       if (!(c.kind == "wmr" && o_.external_echo)) echo = std::make_unique<Child>(echo_argv);
       ping = std::make_unique<Child>(ping_argv);
     }
     const NetCounters net0 = ReadNetCounters();
+    const auto t0 = Clock::now();
+    // Another process's CPU: the echo when it is not ours to instrument, and the relays.
+    const bool proc_cpu = c.echo == "controller" && echo;
+    const double echo_cpu0 = proc_cpu ? ProcCpuSeconds(echo->pid()) : -1;
+    std::vector<double> relay_cpu0;
+    for (const auto& r : relays) relay_cpu0.push_back(ProcCpuSeconds(r->pid()));
     const auto rc = ping->Wait(std::chrono::milliseconds(static_cast<int>(MaxSeconds() * 1e3)));
     if (!rc) ping->Stop(std::chrono::seconds(2));
     entry["net"] = NetJson(net0, ReadNetCounters());
+    const double wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double echo_cpu1 = proc_cpu ? ProcCpuSeconds(echo->pid()) : -1;
+    json relay_entries = json::array();
+    for (std::size_t k = 0; k < relays.size(); ++k) {
+      relay_entries.push_back(
+          {{"cpu", ChildCpuJson(relay_cpu0[k], ProcCpuSeconds(relays[k]->pid()), wall_s)}});
+    }
     if (echo) echo->Stop(std::chrono::seconds(5));
+    for (std::size_t k = 0; k < relays.size(); ++k) {
+      relays[k]->Stop(std::chrono::seconds(5));
+      relay_entries[k]["forwarded"] = ReadJson(relay_outs[k]);
+    }
+    entry["relays"] = relay_entries;
     entry["ping"] = ReadJson(ping_out);
     entry["echo"] = echo ? ReadJson(echo_out) : json(nullptr);
+    if (proc_cpu && entry["echo"].is_object()) {
+      entry["echo"]["cpu"] = ChildCpuJson(echo_cpu0, echo_cpu1, wall_s);
+    }
     if (!rc || *rc != 0 || entry["ping"].is_null()) {
       entry["error"] = "ping side failed (exit " + (rc ? std::to_string(*rc) : "timeout") + ")";
     }
@@ -284,7 +387,19 @@ class Runner {
            {"mode", c.kind == "wmr" ? o_.mode : "afap"},
            {"rate_hz", c.kind == "wmr" && o_.mode == "rate" ? json(o_.rate_hz) : json(nullptr)},
            {"profiles_file", c.kind == "raw_udp" ? json(nullptr) : json(c.profiles.string())},
-           {"domain", c.kind == "raw_udp" ? json(nullptr) : json(c.domain)}};
+           {"domain", c.kind == "raw_udp" ? json(nullptr) : json(c.domain)},
+           {"echo", c.kind == "wmr" ? (c.echo == "controller" ? "wmr-controller" : "wmr-latency")
+                                    : (c.kind == "raw_udp" ? "udp-echo" : "bare_fastdds")},
+           {"relays", c.relays},
+           {"hops", c.hops()}};
+    json chain =
+        json::array({c.echo == "controller" ? "ping (plays the plant: wmr/sensor)" : "ping"});
+    for (int k = 1; k <= c.relays; ++k) chain.push_back("relay " + std::to_string(k));
+    chain.push_back(c.echo == "controller" ? "wmr-controller (Update, wmr/controller_state, "
+                                             "wmr/command)"
+                                           : "echo");
+    e["chain"] = chain;
+    e["relay_processes"] = run.value("relays", json::array());
     const json& ping = run["ping"];
     const json& echo = run["echo"];
     std::vector<std::int64_t> rtt;
@@ -303,7 +418,10 @@ class Runner {
                                                                   : json(nullptr);
     };
     const json dl_ping = misses(ping);
-    const json dl_echo = misses(echo);
+    // wmr-controller counts over its whole life, the ping's pauses included (the 100 ms after
+    // the handshake: ~7 of its 15 ms deadlines), not over the measurement: kept apart.
+    const json dl_echo = c.echo == "controller" ? json(nullptr) : misses(echo);
+    if (c.echo == "controller") e["controller_stats"] = echo;
     e["deadline_misses"] = {
         {"ping", dl_ping},
         {"echo", dl_echo},
@@ -491,7 +609,11 @@ int RunMatrix(const RunOptions& o) {
   for (const auto& t : o.transports) {
     for (const auto& r : o.reliabilities) {
       for (const auto& d : o.dispatches) {
-        for (const auto& p : o.payloads) combos.push_back({t, r, d, p});
+        for (const auto& p : o.payloads) {
+          for (const auto& echo : o.echoes) {
+            for (const int n : o.relays) combos.push_back({t, r, d, p, echo, n});
+          }
+        }
       }
     }
   }
@@ -500,6 +622,13 @@ int RunMatrix(const RunOptions& o) {
   std::vector<std::string> payloads;  // of the raw UDP baselines, in order of first use
   for (const Combo& c : combos) {
     CheckPayloadForTransport(c.transport, c.payload);
+    if (c.echo == "controller" && c.payload != "sensor") {
+      throw std::invalid_argument("--echo controller answers wmr/sensor only: payload '" +
+                                  c.payload + "' needs --echo latency");
+    }
+    if (o.external_echo && (c.echo != "latency" || c.relays != 0)) {
+      throw std::invalid_argument("--external-echo runs no controller and no relays");
+    }
     if (std::find(payloads.begin(), payloads.end(), c.payload) == payloads.end()) {
       payloads.push_back(c.payload);
     }
@@ -528,7 +657,7 @@ int RunMatrix(const RunOptions& o) {
   bool all_ok = true;
   if (o.baselines) {
     for (const auto& p : payloads) {
-      Config c{"raw_udp", "udp", "none", "poll", p, {}, 0};
+      Config c{"raw_udp", "udp", "none", "poll", p, {}, 0, "latency", 0};
       udp_by_payload[p] = entries.size();
       entries.push_back(runner.Complete(c, runner.RunOne(c)));
       all_ok = all_ok && !entries.back().contains("error");
@@ -542,14 +671,17 @@ int RunMatrix(const RunOptions& o) {
              k.dispatch,
              k.payload,
              profiles,
-             o.external_echo ? o.domain : next_domain()};
+             o.external_echo ? o.domain : next_domain(),
+             k.echo,
+             k.relays};
+    for (int n = 0; n < k.relays; ++n) next_domain();  // the chain's further domains
     json e = runner.Complete(c, runner.RunOne(c));
     all_ok = all_ok && !e.contains("error") && e["samples"]["received"].get<int>() > 0;
     const std::string key = k.transport + "/" + k.reliability + "/" + k.payload;
     entries.push_back(std::move(e));
     if (o.baselines && !bare_by_key.contains(key)) {
-      Config b{"bare_fastdds", k.transport, k.reliability, "listener",
-               k.payload,      profiles,    next_domain()};
+      Config b{"bare_fastdds", k.transport,   k.reliability, "listener", k.payload,
+               profiles,       next_domain(), "latency",     0};
       bare_by_key[key] = entries.size();
       entries.push_back(runner.Complete(b, runner.RunOne(b)));
       all_ok = all_ok && !entries.back().contains("error");

@@ -20,6 +20,8 @@ struct Combo {
   std::string reliability;
   std::string dispatch;
   std::string payload;
+  std::string echo{"latency"};  // latency (wmr-latency echo) or controller (wmr-controller)
+  int relays{0};                // relay processes between ping and echo
 };
 
 struct RunOptions {
@@ -27,6 +29,10 @@ struct RunOptions {
   std::vector<std::string> reliabilities{"best_effort"};
   std::vector<std::string> dispatches{"listener"};
   std::vector<std::string> payloads{"sensor"};
+  std::vector<std::string> echoes{"latency"};
+  std::vector<int> relays{0};
+  std::string controller_exe;       // default: <this exe's dir>/../controller/wmr-controller
+  std::string controller_scenario;  // default: the source tree's paper-controllable-sat.yaml
   std::vector<Combo> extra;  // run after the product (--quick: the data-sharing configurations)
   std::string mode{"afap"};
   double rate_hz{100.0};
