@@ -249,6 +249,8 @@ uint8_t wmr_board_on_frame(wmr_board* b, const wmr_msg* in, wmr_msg* reply) {
       b->counters.hellos++;
       b->tx_seq = 0u; /* the board's counter restarts with HELLO_ACK */
       b->latched = 0u;
+      b->hw_faults = 0u; /* a hardware fault still present latches again at the next cycle */
+      b->fault_pending = 0u;
       b->role = result == WMR_HELLO_OK ? h->role : (uint8_t)WMR_ROLE_NONE;
       enter_safe(b);
       b->since_safe = 0u;
@@ -294,13 +296,53 @@ uint8_t wmr_board_on_frame(wmr_board* b, const wmr_msg* in, wmr_msg* reply) {
   }
 }
 
+static void raise_fault(wmr_board* b, uint8_t reason, uint8_t detail) {
+  b->fault_pending = 1u;
+  b->pending.reason = reason;
+  b->pending.detail = detail;
+  b->pending.cycle = b->cycle;
+}
+
+/* Hardware faults newly up in `hw`: the first one (in bit order) latched and reported. */
+static void check_hardware(wmr_board* b, uint8_t hw) {
+  const uint8_t fresh = (uint8_t)(hw & (uint8_t)~b->hw_faults &
+                                  (WMR_FAULT_I2C | WMR_FAULT_ADC | WMR_FAULT_SERVO_RIGHT |
+                                   WMR_FAULT_SERVO_LEFT | WMR_FAULT_SERVO_TORCH));
+  b->hw_faults = hw;
+  if (fresh == 0u) return;
+  b->latched = 1u;
+  enter_safe(b);
+  if (fresh & WMR_FAULT_I2C) {
+    raise_fault(b, WMR_REASON_I2C, 0u);
+  } else if (fresh & WMR_FAULT_ADC) {
+    raise_fault(b, WMR_REASON_ADC, 0u);
+  } else {
+    raise_fault(b, WMR_REASON_SERVO,
+                (fresh & WMR_FAULT_SERVO_RIGHT) ? 1u : ((fresh & WMR_FAULT_SERVO_LEFT) ? 2u : 3u));
+  }
+}
+
+uint8_t wmr_board_take_fault(wmr_board* b, wmr_msg* out) {
+  if (!b->fault_pending) return 0u;
+  b->fault_pending = 0u;
+  stamp(b, out, WMR_MSG_FAULT);
+  out->u.fault = b->pending;
+  b->counters.faults++;
+  return 1u;
+}
+
 uint8_t wmr_board_cycle(wmr_board* b, const wmr_board_inputs* in, wmr_msg* out) {
   b->cycle = (uint16_t)(b->cycle + 1u);
   if (b->idle_cycles < 255u) b->idle_cycles = (uint8_t)(b->idle_cycles + 1u);
   if (b->idle_cycles >= b->cfg.timeout_cycles) {
-    if (b->role == WMR_ROLE_ROBOT) enter_safe(b);
+    if (b->role == WMR_ROLE_ROBOT) {
+      /* The watchdog trips: once per silence, from driving (not while already safe). */
+      if (!b->safe) raise_fault(b, WMR_REASON_LINK_TIMEOUT, 0u);
+      enter_safe(b);
+    }
     if (b->role == WMR_ROLE_CONTROLLER) b->safe = 1u; /* the law stops */
   }
+  if (b->role == WMR_ROLE_ROBOT && in != NULL) check_hardware(b, in->faults);
   if (b->role == WMR_ROLE_ROBOT && in != NULL) {
     stamp(b, out, WMR_MSG_SENSOR_REPORT);
     out->u.sensor_report.adc_linear = in->adc_linear;

@@ -97,6 +97,7 @@ typedef struct {
   uint32_t safe_entries;
   uint32_t hellos;
   uint32_t estops;
+  uint32_t faults; /* FAULT frames produced (wmr_board_take_fault) */
 } wmr_board_counters;
 
 typedef struct {
@@ -110,7 +111,10 @@ typedef struct {
   uint8_t hb_divider;  /* cycles until the next idle HEARTBEAT */
   uint8_t rx_errors;   /* receive errors since the last report (set by the shell) */
   uint16_t cycle;
-  wmr_setpoint active; /* the set-points applied (robot role); zero in the safe state */
+  uint8_t fault_pending; /* 1: a FAULT is waiting for wmr_board_take_fault */
+  wmr_fault pending;     /* its payload */
+  uint8_t hw_faults;     /* the hardware fault bits already reported (robot role) */
+  wmr_setpoint active;   /* the set-points applied (robot role); zero in the safe state */
   wmr_law_output last_law;
   wmr_board_counters counters;
 } wmr_board;
@@ -125,6 +129,15 @@ uint8_t wmr_board_on_frame(wmr_board* b, const wmr_msg* in, wmr_msg* reply);
  * every 10 cycles. `in` may be NULL outside the robot role. Returns 1 and fills *out if a frame
  * is to be sent. */
 uint8_t wmr_board_cycle(wmr_board* b, const wmr_board_inputs* in, wmr_msg* out);
+
+/* A FAULT the last cycle produced, sent by the shell after that cycle's frame (PROTOCOL.md
+ * section 5 budgets one FAULT on top of a SENSOR_REPORT). Returns 1 and fills *out once per
+ * fault, else 0. Produced, robot role:
+ *  - reason 2 (link timeout) when the board's own watchdog puts it in the safe state; not
+ *    latched: the timeout rule of PROTOCOL.md section 3 governs leaving it;
+ *  - reason 4 (I2C), 5 (A/D) or 6 (servo; detail 1 right, 2 left, 3 torch) when a hardware fault
+ *    bit of wmr_board_inputs.faults comes up; latched (safe state until the next HELLO). */
+uint8_t wmr_board_take_fault(wmr_board* b, wmr_msg* out);
 
 /* The status byte as reported now. */
 uint8_t wmr_board_status(const wmr_board* b);

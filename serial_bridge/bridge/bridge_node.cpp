@@ -31,7 +31,10 @@ constexpr int kHelloAttemptsBeforeReport = 20;
 constexpr std::int64_t kIdleHeartbeatNs = 100 * kMs;
 constexpr std::int64_t kRttProbeNs = 1000 * kMs;
 constexpr std::int64_t kSafeRepeatNs = 10 * kMs;
-constexpr std::int64_t kCyclePeriodNs = 10 * kMs;  // the bridge's own cycle clock (T = 10 ms)
+constexpr std::int64_t kCyclePeriodNs = 10 * kMs;
+constexpr std::int64_t kEstopRepeatNs =
+    100 *
+    kMs;  // link bad: ESTOP again (it may be lost)  // the bridge's own cycle clock (T = 10 ms)
 
 std::int64_t NowNs() { return dds::MonotonicNowNs(); }
 
@@ -58,7 +61,8 @@ class BridgeNode {
                  [](std::string_view line) {
                    WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
                  }),
-        node_(factory_) {
+        node_(factory_),
+        quality_(o.link_quality) {
     auto wake = [this] { link_.Wake(); };
     if (o.role == Role::kRobot) {
       sensor_writer_ = node_.CreateWriter<msg::SensorSample>(o.qos);
@@ -105,6 +109,7 @@ class BridgeNode {
         } else if (n > 0) {
           frames_.clear();
           decoder_.Push(std::span<const std::uint8_t>(buf.data(), n), frames_);
+          CountQuality(NowNs());
           for (const Message& m : frames_) OnFrame(m);
         }
       } else {
@@ -271,8 +276,7 @@ class BridgeNode {
       return;
     }
     if (const auto* f = std::get_if<Fault>(&m.payload)) {
-      ++stats_.faults;
-      WMR_LOG_WARN("board FAULT reason %u detail %u", f->reason, f->detail);
+      OnBoardFault(*f, now);
       return;
     }
     if (const auto* f = std::get_if<Estop>(&m.payload)) {
@@ -377,7 +381,7 @@ class BridgeNode {
       AddEvent("resume", "wmr/command answers again", now);
       PublishHealth(msg::RUNNING, "commands resumed");
     }
-    if (link_safe_ || command_safe_) {
+    if (link_safe_ || command_safe_ || link_bad_) {
       SendSafeSetpoint();
       return;
     }
@@ -423,12 +427,12 @@ class BridgeNode {
     last_sample_rx_ns_ = now;
     last_sample_answered_ = false;
     last_sample_seq_ = s.seq();
-    if (!in_session_ || link_safe_ || board_miss_run_ >= 2) {
+    if (!in_session_ || link_safe_ || link_bad_ || board_miss_run_ >= 2) {
       // The simulated robot's safe state: wheels stopped, torch held. A board answer to this
-      // sample, if it comes, replaces it.
+      // sample, if it comes, replaces it (not while the link is bad: the board is stopped).
       PublishCommand(model::SafeCommand(), s.seq());
       ++stats_.safe_commands;
-      if (!in_session_) return;
+      if (!in_session_ || link_bad_) return;
     }
     if (s.pot_linear_raw() == 0 && s.pot_angle_raw() == 0 && !warned_raw_) {
       warned_raw_ = true;
@@ -463,7 +467,7 @@ class BridgeNode {
       latency_ns_.push_back(now - sim_sent_ns_[b.answers]);
     }
     if (seq == last_sample_seq_) last_sample_answered_ = true;
-    if (seq + 1 < last_sample_seq_) {
+    if (seq + 1 < last_sample_seq_ || link_bad_) {
       ++stats_.stale_board_setpoints;
       return;
     }
@@ -536,12 +540,122 @@ class BridgeNode {
         now - last_valid_ns_ > (cyclic ? timeout_ns : 300 * kMs)) {
       EnterLinkSafe(now);
     }
-    if (link_safe_ && o_.role == Role::kRobot && link_.state() == LinkState::kOpen &&
+    CheckQuality(now);
+    if ((link_safe_ || link_bad_) && o_.role == Role::kRobot && link_.state() == LinkState::kOpen &&
         now - last_safe_tx_ns_ >= kSafeRepeatNs) {
       SendSafeSetpoint();
     }
     if (now - last_health_ns_ >= 1000 * kMs) {
-      PublishHealth(link_safe_ || command_safe_ ? msg::SAFE_STATE : msg::RUNNING, LinkSummary());
+      PublishHealth(link_safe_ || command_safe_ || link_bad_ ? msg::SAFE_STATE : msg::RUNNING,
+                    LinkSummary());
+    }
+  }
+
+  // ---- link quality (PROTOCOL.md 3) ------------------------------------------------------
+
+  // The decoder's accepted and rejected frames since the last call into the window.
+  void CountQuality(std::int64_t now) {
+    const DecoderCounters& c = decoder_.counters();
+    quality_.Add(now, c.frames_ok - seen_ok_, c.rejected_frames() - seen_rejected_);
+    seen_ok_ = c.frames_ok;
+    seen_rejected_ = c.rejected_frames();
+  }
+
+  // Link bad: ESTOP reason 10 (repeated every 100 ms, frames get lost on a bad link) and the
+  // safe state. Left once a whole window since has not been bad: a new HELLO clears the board's
+  // latched ESTOP, and the board drives again on the next enabled set-point.
+  void CheckQuality(std::int64_t now) {
+    const LinkQuality q = quality_.Evaluate(now);
+    if (q.frames >= o_.link_quality.min_frames)
+      max_ratio_seen_ = std::max(max_ratio_seen_, q.ratio);
+    if (!link_bad_) {
+      if (in_session_ && q.bad) EnterLinkBad(now, q);
+      return;
+    }
+    if (link_.state() == LinkState::kOpen && now - last_estop_tx_ns_ >= kEstopRepeatNs) SendEstop();
+    if (now - link_bad_since_ >= o_.link_quality.window_ns && !q.bad) {
+      link_bad_ = false;
+      AddEvent("resume", "link quality back: " + QualityText(q) + "; new handshake", now);
+      WMR_LOG_INFO("link quality back after %.0f ms (%s): handshake again",
+                   static_cast<double>(now - link_bad_since_) / 1e6, QualityText(q).c_str());
+      PublishHealth(msg::RUNNING, "link quality back");
+      StartHandshake();
+    }
+  }
+
+  void EnterLinkBad(std::int64_t now, const LinkQuality& q) {
+    link_bad_ = true;
+    link_bad_since_ = now;
+    ++stats_.link_bad_entries;
+    const std::string why = "link bad: " + QualityText(q) + ": ESTOP";
+    AddEvent("enter", why, now);
+    WMR_LOG_WARN("%s (reason 10), safe state", why.c_str());
+    SendEstop();
+    if (o_.role == Role::kRobot) SendSafeSetpoint();
+    PublishHealth(msg::SAFE_STATE, why);
+  }
+
+  std::string QualityText(const LinkQuality& q) const {
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "%.1f %% of %llu frames rejected over %.0f ms", q.ratio * 100,
+                  static_cast<unsigned long long>(q.frames),
+                  static_cast<double>(o_.link_quality.window_ns) / 1e6);
+    return buf;
+  }
+
+  void SendEstop() {
+    Estop e;
+    e.reason = WMR_REASON_PROTOCOL;
+    e.cycle = static_cast<std::uint16_t>(cycle_);
+    if (Send(e)) ++stats_.estops_sent;
+    last_estop_tx_ns_ = NowNs();
+  }
+
+  // A FAULT from the board (its own watchdog, or a hardware fault): reported on wmr/health and
+  // in the stats; the board is in its safe state.
+  void OnBoardFault(const Fault& f, std::int64_t now) {
+    ++stats_.faults;
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "board FAULT reason %u (%s) detail %u at board cycle %u",
+                  f.reason, ReasonName(f.reason), f.detail, f.cycle);
+    WMR_LOG_WARN("%s", buf);
+    if (board_faults_.size() < 1000) {
+      board_faults_.push_back({{"reason", f.reason},
+                               {"name", ReasonName(f.reason)},
+                               {"detail", f.detail},
+                               {"board_cycle", f.cycle},
+                               {"stamp_ns", now},
+                               {"cycle", cycle_}});
+    }
+    PublishHealth(msg::SAFE_STATE, buf);
+  }
+
+  static const char* ReasonName(std::uint8_t reason) {
+    switch (reason) {
+      case WMR_REASON_OPERATOR:
+        return "operator";
+      case WMR_REASON_LINK_TIMEOUT:
+        return "link timeout";
+      case WMR_REASON_SETPOINT_INVALID:
+        return "invalid set-point";
+      case WMR_REASON_I2C:
+        return "I2C";
+      case WMR_REASON_ADC:
+        return "A/D";
+      case WMR_REASON_SERVO:
+        return "servo";
+      case WMR_REASON_TORCH_LIMIT:
+        return "torch limit";
+      case WMR_REASON_OVERRUN:
+        return "cycle overrun";
+      case WMR_REASON_TRACKING_LIMIT:
+        return "tracking limit";
+      case WMR_REASON_PROTOCOL:
+        return "protocol";
+      case WMR_REASON_SHUTDOWN:
+        return "shutdown";
+      default:
+        return "unknown";  // accepted all the same (PROTOCOL.md 2)
     }
   }
 
@@ -663,6 +777,15 @@ class BridgeNode {
           {"board_safe_reports", stats_.board_safe_reports},
           {"link_safe_entries", stats_.link_safe_entries},
           {"command_safe_entries", stats_.command_safe_entries},
+          {"link_bad_entries", stats_.link_bad_entries},
+          {"estops_sent", stats_.estops_sent},
+          {"link_quality",
+           {{"max_rejected_ratio", o_.link_quality.max_rejected_ratio},
+            {"window_ms", static_cast<double>(o_.link_quality.window_ns) / 1e6},
+            {"min_frames", o_.link_quality.min_frames},
+            {"max_ratio_seen", max_ratio_seen_}}},
+          {"board_faults_received", stats_.faults},
+          {"board_faults", board_faults_},
           {"safe_state_events", events_},
           {"link_events", link_events_},
           {"rtt_us", Percentiles(rtt_ns_)},
@@ -683,6 +806,7 @@ class BridgeNode {
     std::uint64_t board_deadline_misses = 0, stale_commands = 0, refused_commands = 0;
     std::uint64_t stale_board_setpoints = 0, board_safe_reports = 0, link_safe_entries = 0;
     std::uint64_t command_safe_entries = 0, faults = 0, estops = 0, controller_states = 0;
+    std::uint64_t link_bad_entries = 0, estops_sent = 0;
   };
 
   static constexpr std::size_t kRing = 256;
@@ -703,6 +827,13 @@ class BridgeNode {
   dds::Writer<msg::Health> health_;
 
   StreamDecoder decoder_;
+  LinkQualityWindow quality_;
+  std::uint64_t seen_ok_ = 0, seen_rejected_ = 0;  // decoder counters already in quality_
+  bool link_bad_ = false;
+  std::int64_t link_bad_since_ = 0;
+  std::int64_t last_estop_tx_ns_ = 0;
+  double max_ratio_seen_ = 0.0;  // over windows with at least min_frames
+  nlohmann::json board_faults_ = nlohmann::json::array();
   std::vector<Message> frames_;
   std::vector<std::uint8_t> tx_;
   std::uint8_t tx_seq_ = 0;

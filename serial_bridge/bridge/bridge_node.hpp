@@ -10,6 +10,7 @@
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/dds/topic_traits.hpp"
+#include "wmr/serial/link_quality.h"
 #include "wmr/serial/messages.h"
 #include "wmr/sim/scenario.hpp"
 
@@ -27,6 +28,9 @@ struct BridgeOptions {
   int command_timeout_cycles = 5;   // robot role: reports without an answering wmr/command
   double startup_timeout_s = 10.0;  // wait this long for the DDS peers
   double duration_s = 0.0;          // stop after this long in session (0: until a signal)
+  // PROTOCOL.md 3: more than max_rejected_ratio of the frames received over the window rejected:
+  // the link is bad (ESTOP reason 10 to the board, safe state). max_rejected_ratio 1: never.
+  LinkQualityParams link_quality;
   std::string stats_file;
 };
 

@@ -34,6 +34,19 @@ int main(int argc, char** argv) {
                   "robot role: consecutive reports without an answering wmr/command before "
                   "SETPOINT zero (default 5)")
       ->check(CLI::Range(1, 1000));
+  double quality_window_ms = 1000.0;
+  cli_app
+      .add_option("--max-rejected-ratio", options.link_quality.max_rejected_ratio,
+                  "more than this share of the frames received over --quality-window-ms "
+                  "rejected: link bad, ESTOP reason 10 and the safe state (default 0.01 = 1 %, "
+                  "PROTOCOL.md 3; 1 = never)")
+      ->check(CLI::Range(0.0, 1.0));
+  cli_app.add_option("--quality-window-ms", quality_window_ms, "the sliding window (default 1000)")
+      ->check(CLI::Range(100.0, 60000.0));
+  cli_app
+      .add_option("--quality-min-frames", options.link_quality.min_frames,
+                  "no verdict on fewer frames in the window (default 50)")
+      ->check(CLI::Range(1, 100000));
   cli_app.add_option("--duration", options.duration_s,
                      "stop after this many seconds in session (0: until a signal)");
   try {
@@ -50,6 +63,7 @@ int main(int argc, char** argv) {
   }
   options.role = role == "robot" ? serial::Role::kRobot : serial::Role::kController;
   options.link_timeout_s = link_timeout_ms * 1e-3;
+  options.link_quality.window_ns = static_cast<std::int64_t>(quality_window_ms * 1e6);
   options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
   options.robot_id = cli.robot_id;
   options.dds.profiles_file = cli.profiles;

@@ -203,7 +203,11 @@ class BoardSim {
       }
       if (was_safe && board_.safe == 0) LogEvent("resume", "enabled set-point");
     }
-    if (was_safe == false && board_.safe != 0) LogEvent("enter", "SETPOINT with ENABLE = 0");
+    if (was_safe == false && board_.safe != 0) {
+      LogEvent("enter", in.id == WMR_MSG_ESTOP
+                            ? "ESTOP reason " + std::to_string(in.u.fault.reason) + " (latched)"
+                            : std::string("SETPOINT with ENABLE = 0"));
+    }
     if (in.id == WMR_MSG_SIM_SENSOR && answer) CompareWithFloat(in.u.sim_sensor);
     if (answer) Send(reply);
   }
@@ -309,6 +313,18 @@ class BoardSim {
       LogEvent("enter", "no valid input for " + std::to_string(o_.timeout_cycles) + " cycles");
     }
     if (send) Send(out);
+    // A FAULT of this cycle (the board's own watchdog, a hardware fault), after the report.
+    wmr_msg fault{};
+    if (wmr_board_take_fault(&board_, &fault) != 0) {
+      Send(fault);
+      faults_.push_back({{"reason", fault.u.fault.reason},
+                         {"detail", fault.u.fault.detail},
+                         {"cycle", fault.u.fault.cycle},
+                         {"tick", ticks_},
+                         {"stamp_ns", MonotonicNs()}});
+      WMR_LOG_INFO("FAULT reason %u sent at tick %llu", fault.u.fault.reason,
+                   static_cast<unsigned long long>(ticks_));
+    }
   }
 
   // Robot role: for each 0.5 s of plant time, the largest reported (Eq. (40)) errors, the largest
@@ -413,6 +429,8 @@ class BoardSim {
         {"setpoints_refused", b.setpoints_refused},
         {"sim_sensors", b.sim_sensors},
         {"estops", b.estops},
+        {"faults_sent", b.faults},
+        {"faults", faults_},
         {"safe_entries", safe_entries_},
         {"safe_cycles", safe_cycles_},
         {"safe_state_events", events_},
@@ -472,6 +490,7 @@ class BoardSim {
   std::uint64_t encode_errors_ = 0, write_errors_ = 0, safe_cycles_ = 0, safe_entries_ = 0;
   std::uint64_t compared_ = 0;
   nlohmann::json events_ = nlohmann::json::array();
+  nlohmann::json faults_ = nlohmann::json::array();
   MaxAbs reported_e1_, reported_e2_, reported_e3_, truth_e2_, truth_e3_;
   MaxAbs diff_wheel_, diff_torch_, diff_s1_, diff_s2_, diff_e12_, diff_e3_, max_wheel_sp_;
   MaxAbs settled_e1_, settled_e2_, settled_e3_;

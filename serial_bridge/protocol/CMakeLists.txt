@@ -42,7 +42,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_C_COMPILER_ID MATCHES
 endif()
 
 # The host half: SI messages, fixed-point conversion, the stream decoder.
-add_library(wmr_serial_protocol STATIC src/codec.cpp src/stream_decoder.cpp)
+add_library(wmr_serial_protocol STATIC src/codec.cpp src/stream_decoder.cpp src/link_quality.cpp)
 add_library(wmr::serial_protocol ALIAS wmr_serial_protocol)
 target_include_directories(wmr_serial_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(wmr_serial_protocol PUBLIC cxx_std_20)
@@ -64,7 +64,7 @@ if(BUILD_TESTING)
     SOURCES test/crc_cobs_test.cpp test/link_c_test.cpp
     LIBS wmr::link_c)
   wmr_add_gtest(wmr_serial_protocol_test LABEL unit
-    SOURCES test/codec_test.cpp test/stream_decoder_test.cpp
+    SOURCES test/codec_test.cpp test/stream_decoder_test.cpp test/link_quality_test.cpp
     LIBS wmr::serial_protocol)
 
   # The fuzz entry point under a plain main(), built by any compiler: replays the corpus.

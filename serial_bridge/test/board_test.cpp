@@ -263,5 +263,65 @@ TEST(BoardSession, HeartbeatBeforeHelloAndAnswersHeartbeat) {
   EXPECT_EQ(out.id, WMR_MSG_HEARTBEAT);
 }
 
+TEST(BoardSession, WatchdogTripSendsOneUnlatchedFault) {
+  Session s;
+  std::uint8_t r = s.Report();
+  s.Feed(Setpoint(r, true));
+  wmr_msg fault{};
+  EXPECT_EQ(wmr_board_take_fault(&s.b, &fault), 0);  // driving: nothing to report
+  for (int i = 0; i < 4; ++i) {
+    s.Report();
+    EXPECT_EQ(wmr_board_take_fault(&s.b, &fault), 0);
+  }
+  r = s.Report();  // the 5th silent cycle: safe state, and a FAULT after the report
+  EXPECT_EQ(s.b.safe, 1);
+  ASSERT_EQ(wmr_board_take_fault(&s.b, &fault), 1);
+  EXPECT_EQ(fault.id, WMR_MSG_FAULT);
+  EXPECT_EQ(fault.u.fault.reason, WMR_REASON_LINK_TIMEOUT);
+  EXPECT_EQ(fault.u.fault.cycle, s.b.cycle);
+  EXPECT_EQ(fault.seq, static_cast<std::uint8_t>(r + 1));
+  EXPECT_EQ(wmr_board_take_fault(&s.b, &fault), 0);  // once
+  for (int i = 0; i < 20; ++i) {
+    s.Report();
+    EXPECT_EQ(wmr_board_take_fault(&s.b, &fault), 0);  // not again while the silence lasts
+  }
+  EXPECT_EQ(s.b.counters.faults, 1u);
+  // Not latched: a set-point answering a report sent in the safe state enables again.
+  r = s.Report();
+  s.Feed(Setpoint(r, true));
+  EXPECT_EQ(s.b.safe, 0);
+  EXPECT_EQ(s.b.latched, 0);
+}
+
+TEST(BoardSession, HardwareFaultIsLatchedAndReportedOnce) {
+  Session s;
+  std::uint8_t r = s.Report();
+  s.Feed(Setpoint(r, true));
+  s.in.faults = WMR_FAULT_SERVO_LEFT;
+  r = s.Report();
+  EXPECT_EQ(s.b.safe, 1);
+  EXPECT_TRUE(s.out.u.sensor_report.faults & WMR_FAULT_ESTOP);
+  wmr_msg fault{};
+  ASSERT_EQ(wmr_board_take_fault(&s.b, &fault), 1);
+  EXPECT_EQ(fault.u.fault.reason, WMR_REASON_SERVO);
+  EXPECT_EQ(fault.u.fault.detail, 2);
+  s.Feed(Setpoint(r, true));
+  EXPECT_EQ(s.b.safe, 1);  // latched
+  r = s.Report();
+  EXPECT_EQ(wmr_board_take_fault(&s.b, &fault), 0);  // still the same fault: not again
+  // A new HELLO unlatches; the fault, still present, latches again at the next cycle.
+  s.Feed(Hello(WMR_ROLE_ROBOT, 79));
+  r = s.Report();
+  ASSERT_EQ(wmr_board_take_fault(&s.b, &fault), 1);
+  EXPECT_EQ(s.b.latched, 1);
+  // Cleared: the next HELLO and an enabled set-point drive again.
+  s.in.faults = 0;
+  s.Feed(Hello(WMR_ROLE_ROBOT, 80));
+  r = s.Report();
+  EXPECT_EQ(wmr_board_take_fault(&s.b, &fault), 0);
+  s.Feed(Setpoint(r, true));
+  EXPECT_EQ(s.b.safe, 0);
+}
+
 }  // namespace
 }  // namespace wmr::serial

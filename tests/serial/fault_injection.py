@@ -1,10 +1,17 @@
-"""Fault injection, robot role, one real-time session (about 25 s): wmr-controller +
+"""Fault injection, robot role, one real-time session (about 30 s): wmr-controller +
 wmr-serial-bridge + a man-in-the-middle relay (mitm_relay.py, driven phase by phase on its stdin)
 + wmr-board-sim. The phases, in order:
 
   kill       the board emulator SIGKILLed, a new one started 0.5 s later on the same pty link
-  settle     5 s: the new emulated robot (plant time 0 again) converges
+  settle     4 s: the new emulated robot (plant time 0 again) converges
   ber-1e-5, ber-1e-4, ber-1e-3   2.5 s each: bits flipped at that rate, bytes dropped at 1e-4
+  mute       0.3 s: host -> board dead only: the board's own watchdog trips and it sends FAULT
+             reason 2 over the live direction (after-mute: 1.5 s)
+  trip       1.5 s at BER 1e-2: the bridge's link-quality rule (PROTOCOL.md 3) declares the link
+             bad: ESTOP reason 10, safe state; a clean window later a new handshake (after-trip:
+             2.5 s). The bridge runs with --max-rejected-ratio 0.5 instead of the default 1 %, so
+             that the sweep up to 1e-3 (about 18 % of the frames rejected) shows tracking holding
+             and only 1e-2 (about 80 %) trips it; the 1 % default is unit-tested (link_quality).
   pause      1 s: both directions dead, the pty stays open (after-pause: 2 s)
   close      the relay closes the bridge's pty and removes its link for 1 s, then a new pty
              (after-close: 3 s)
@@ -18,11 +25,14 @@ What must hold:
   slept through are not counted) between the last valid frame and the entry; then it resumes.
 - The bridge reconnects by itself: a new handshake with the new emulator after the kill, a reopen
   of the port (backoff 100 ms .. 1 s) and a new handshake after the close.
+- The board's FAULT (reason 2) reaches the bridge (its stats) during the mute; in the trip the
+  bridge enters its safe state for "link bad", sends ESTOP, the board counts it, and the bridge
+  handshakes again after the trip; no link-bad verdict in the BER sweep.
 - Tracking holds in each BER phase: in the emulator's 0.5 s windows the errors it reports
   (Eq. (40)) stay below 1 mm (e1, e2) and 0.01 rad (e3), the true e2 below 1 mm, and the true
   along-track error e1 (which Eq. (40) cannot see) within 2 mm of its value after settling, so
-  the robot never stood still for more than ~0.27 s in all. Tracking resumes after the pause and the
-  close: the same bounds in the last window, no safe cycle in it, and e1 moving less than
+  the robot never stood still for more than ~0.27 s in all. Tracking resumes after the mute, the
+  trip, the pause and the close: the same bounds in the last window, no safe cycle in it, and e1 moving less than
   0.5 mm in the last 0.5 s (the robot keeps pace with the reference again).
 No latency maximum is asserted (the VM has ~20 ms host stalls)."""
 import signal
@@ -35,7 +45,8 @@ from serialtest import (POT_SCENARIO, SOURCE, TestFailure, binary, check, main, 
 
 DOMAIN = "122"
 TIMEOUT_MS = 50   # the bridge's --link-timeout-ms: 5 cycles
-SETTLE_S = 5.0
+SETTLE_S = 4.0
+MAX_REJECTED_RATIO = "0.5"  # the link-quality rule, raised from 1 % for the sweep (see above)
 BERS = ("1e-5", "1e-4", "1e-3")
 E12_MAX_M, E3_MAX_RAD = 1e-3, 0.01
 E1_DRIFT_MAX_M = 2e-3  # nu_r = 7.5 mm/s: 0.27 s of standing still
@@ -80,6 +91,7 @@ def run_session(tmp, board_port, bridge_port):
         wait_for_link(bridge_port)
         bridge = subprocess.Popen([binary("wmr-serial-bridge"), "--port", bridge_port,
                                    "--role", "robot", "--link-timeout-ms", str(TIMEOUT_MS),
+                                   "--max-rejected-ratio", MAX_REJECTED_RATIO,
                                    "--stats-file", str(tmp / "bridge.json")] + common,
                                   stderr=open(tmp / "bridge.log", "w"))
         procs.append(bridge)
@@ -99,10 +111,18 @@ def run_session(tmp, board_port, bridge_port):
         for ber in BERS:
             ctl(f"ber {ber}", "drop 1e-4", f"phase ber-{ber}")
             time.sleep(2.5)
-        ctl("ber 0", "drop 0", "pause", "phase pause")
+        ctl("ber 0", "drop 0", "mute to_board", "phase mute")
+        time.sleep(0.3)
+        ctl("unmute to_board", "phase after-mute")
+        time.sleep(1.5)
+        ctl("ber 1e-2", "drop 1e-4", "phase trip")
+        time.sleep(1.5)
+        ctl("ber 0", "drop 0", "phase after-trip")
+        time.sleep(2.5)
+        ctl("pause", "phase pause")
         time.sleep(1.0)
         ctl("resume", "phase after-pause")
-        time.sleep(2.0)
+        time.sleep(1.5)
         ctl("close", "phase close")
         time.sleep(1.0)
         ctl("open", "phase after-close")
@@ -199,6 +219,31 @@ def test(tmp):
     check(s["handshakes"] >= 3, f"{s['handshakes']} handshakes: expected the first, after the "
                                 f"kill and after the close")
 
+    # The board's FAULT during the mute, received by the bridge.
+    mute, after_mute = phase(r, "mute"), phase(r, "after-mute")
+    sent = [f for f in b["faults"] if f["reason"] == 2 and inside(f["stamp_ns"], mute)]
+    got = [f for f in s["board_faults"] if f["reason"] == 2
+           and mute["start_ns"] <= f["stamp_ns"] <= after_mute["end_ns"]]
+    check(sent, f"mute: the board sent no FAULT reason 2: {b['faults']}")
+    check(got, f"mute: the bridge received no FAULT reason 2: {s['board_faults']}")
+    print(f"mute: board FAULT (link timeout) sent {(sent[0]['stamp_ns'] - mute['start_ns']) / 1e6:.0f}"
+          f" ms after the mute began, received by the bridge "
+          f"{(got[0]['stamp_ns'] - sent[0]['stamp_ns']) / 1e6:.1f} ms later; "
+          f"{b['faults_sent']} FAULTs sent, {s['board_faults_received']} received in the session")
+
+    # The link-quality trip: link bad -> ESTOP -> safe state -> a new handshake after it.
+    trip, after_trip = phase(r, "trip"), phase(r, "after-trip")
+    bad = [e for e in events if e["event"] == "enter" and "link bad" in e["reason"]]
+    check(bad and all(inside(e["stamp_ns"], trip) for e in bad),
+          f"link bad must be declared in the trip phase only: {bad}")
+    print(f"trip: {bad[0]['reason']}, {(bad[0]['stamp_ns'] - trip['start_ns']) / 1e6:.0f} ms "
+          f"into BER 1e-2; {s['estops_sent']} ESTOPs sent, {b['estops']} received by the board; "
+          f"max window ratio seen {s['link_quality']['max_ratio_seen']:.3f}")
+    check(s["estops_sent"] >= 1 and b["estops"] >= 1, "no ESTOP reached the board")
+    back = [e for e in events if e["event"] == "resume" and "link quality back" in e["reason"]]
+    check(back and back[0]["stamp_ns"] > bad[0]["stamp_ns"], f"link bad never left: {events}")
+    check(any(t > back[0]["stamp_ns"] for t in hs), "no handshake after the link-bad state")
+
     # The board's own timeout during the pause and the close, and its resumption.
     for name in ("pause", "close"):
         p = phase(r, name)
@@ -231,7 +276,7 @@ def test(tmp):
         check(all(ok(w) and w["truth_e2_m"] < E12_MAX_M for w in ws),
               f"{name}: tracking lost: {ws}")
         check(drift < E1_DRIFT_MAX_M, f"{name}: the robot fell {drift * 1e3:.2f} mm behind")
-    for name in ("after-pause", "after-close"):
+    for name in ("after-mute", "after-trip", "after-pause", "after-close"):
         ws = within(phase(r, name))
         check(len(ws) >= 2, f"{name}: only {len(ws)} error windows")
         last, prev = ws[-1], ws[-2]
