@@ -193,7 +193,7 @@ for c in confs:
     u = c.get("rtt_us", {})
     w(f"| {c['name']} | {c['kind']} | {fmt(u.get('p50'))} | {fmt(u.get('p90'))} | "
       f"{fmt(u.get('p99'))} | {fmt(u.get('p99_9'))} | {fmt(u.get('max'))} | "
-      f"{c.get('samples', {}).get('lost', '–')} | {fmt(vs.get('p50_over_raw_udp'), 2)} | "
+      f"{fmt(c.get('samples', {}).get('lost'))} | {fmt(vs.get('p50_over_raw_udp'), 2)} | "
       f"{fmt(vs.get('p50_over_bare_fastdds'), 2)} |")
 w("")
 

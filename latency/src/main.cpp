@@ -112,7 +112,10 @@ int main(int argc, char** argv) {
   app.add_option("--json", run.json, "write the results as JSON to FILE");
   app.add_option("--plot", run.plot, "write a percentile plot (gnuplot) to FILE.png");
   app.add_flag("--baselines", run.baselines,
-               "also measure raw UDP on 127.0.0.1, the bare Fast DDS ping-pong and ddsperf");
+               "also measure raw UDP on 127.0.0.1, the bare Fast DDS ping-pong and, if it is "
+               "installed, Cyclone DDS's ddsperf (one run per reliability)");
+  app.add_option("--ddsperf-seconds", run.ddsperf_seconds, "length of each ddsperf run")
+      ->check(CLI::Range(2.0, 600.0));
   app.add_flag("--quick", run.quick,
                "the default matrix in a few seconds: udp,shm x best_effort,reliable, listener, "
                "sensor payload, and datasharing x best_effort,reliable with the 1k plain payload, "

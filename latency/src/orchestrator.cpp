@@ -453,32 +453,114 @@ class Runner {
     return e;
   }
 
-  json Ddsperf() {
+  // Cyclone DDS's ddsperf (cyclonedds-tools) as a peer: `ddsperf pong` and `ddsperf ping size
+  // 104` (the SensorSample's CDR size) in two processes, reliable (ddsperf's default) or best
+  // effort (-u), listener dispatch, one ping in flight, on `domain`, for o_.ddsperf_seconds.
+  // Returns {"available", "note", "runs": [{reliability, exit_code, output, net}]} and appends
+  // one table entry per run to `entries` (its best 1 s window, see ParseDdsperfPing).
+  json Ddsperf(const std::vector<std::string>& reliabilities, std::uint32_t domain, json& entries) {
     const auto exe = FindInPath("ddsperf");
     if (!exe) {
       return {{"available", false},
               {"note", "ddsperf (cyclonedds-tools) is not installed: peer comparison skipped"}};
     }
-    // Cyclone DDS restricted to loopback: one interface, no multicast, unicast peer 127.0.0.1.
+    // Cyclone DDS restricted to loopback: one interface, no multicast, unicast peer 127.0.0.1
+    // (participant indices give the unicast ports), on a domain id of this run's own.
     const std::string uri =
         "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface "
         "address=\"127.0.0.1\"/></Interfaces><AllowMulticast>false</AllowMulticast></General>"
         "<Discovery><ParticipantIndex>auto</ParticipantIndex><Peers><Peer "
         "Address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
     ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
-    const fs::path out = tmp_ / "ddsperf_ping.txt";
-    Child pong({"/bin/sh", "-c", exe->string() + " -D 8 pong > /dev/null 2>&1"});
-    Child ping({"/bin/sh", "-c", exe->string() + " -D 5 ping > " + out.string() + " 2>&1"});
-    const auto rc = ping.Wait(std::chrono::seconds(20));
-    pong.Stop(std::chrono::seconds(2));
+    json runs = json::array();
+    for (const std::string& rel : reliabilities) {
+      const std::string opts =
+          " -i " + std::to_string(domain) + (rel == "best_effort" ? " -u" : "") + " -D ";
+      const fs::path out = tmp_ / ("ddsperf_" + rel + ".txt");
+      const std::string seconds = Fmt(o_.ddsperf_seconds);
+      Child pong({"/bin/sh", "-c",
+                  exe->string() + opts + Fmt(o_.ddsperf_seconds + 3) + " pong > /dev/null 2>&1"});
+      const NetCounters net0 = ReadNetCounters();
+      Child ping({"/bin/sh", "-c",
+                  exe->string() + opts + seconds + " ping size 104 > " + out.string() + " 2>&1"});
+      const auto rc =
+          ping.Wait(std::chrono::milliseconds(static_cast<int>((o_.ddsperf_seconds + 15) * 1e3)));
+      if (!rc) ping.Stop(std::chrono::seconds(2));
+      const json net = NetJson(net0, ReadNetCounters());
+      pong.Stop(std::chrono::seconds(2));
+      std::ifstream in(out);
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const auto windows = ParseDdsperfPing(text);
+      if (text.size() > 8000) text = text.substr(text.size() - 8000);
+      runs.push_back({{"reliability", rel},
+                      {"exit_code", rc ? json(*rc) : json(nullptr)},
+                      {"windows", windows.size()},
+                      {"net", net},
+                      {"output", text}});
+      if (windows.empty()) continue;
+      // The fullest 1 s window (the first one holds discovery and start-up).
+      const DdsperfWindow w = *std::max_element(
+          windows.begin(), windows.end(),
+          [](const DdsperfWindow& a, const DdsperfWindow& b) { return a.count < b.count; });
+      auto rtt = [](double one_way_us) { return 2.0 * one_way_us; };
+      json e{{"kind", "ddsperf"},
+             {"name",
+              "ddsperf/cyclone_udp_lo/" + rel + "/listener/" + std::to_string(w.size_bytes) + "B"},
+             {"transport", "cyclone_udp_loopback"},
+             {"reliability", rel},
+             {"dispatch", "listener"},
+             {"payload", std::to_string(w.size_bytes) + "B"},
+             {"payload_bytes", w.size_bytes},
+             {"mode", "afap"},
+             {"rate_hz", nullptr},
+             {"profiles_file", nullptr},
+             {"domain", domain},
+             {"echo", "ddsperf pong"},
+             {"relays", 0},
+             {"hops", 2},
+             {"chain", {"ddsperf ping", "ddsperf pong"}},
+             {"samples",
+              {{"sent", nullptr}, {"received", w.count}, {"lost", nullptr}, {"warmup", nullptr}}},
+             {"rtt_us",
+              {{"samples", w.count},
+               {"min", rtt(w.min_us)},
+               {"p50", rtt(w.p50_us)},
+               {"p90", rtt(w.p90_us)},
+               {"p99", rtt(w.p99_us)},
+               {"p99_9", nullptr},
+               {"max", rtt(w.max_us)},
+               {"mean", rtt(w.mean_us)},
+               {"stddev", nullptr}}},
+             {"one_way_us",
+              {{"samples", w.count},
+               {"min", w.min_us},
+               {"p50", w.p50_us},
+               {"p90", w.p90_us},
+               {"p99", w.p99_us},
+               {"p99_9", nullptr},
+               {"max", w.max_us},
+               {"mean", w.mean_us},
+               {"stddev", nullptr}}},
+             {"ddsperf_window",
+              {{"t_s", w.t_s},
+               {"seconds", 1},
+               {"of_windows", windows.size()},
+               {"note", "ddsperf prints (receive - send) / 2 per pong: rtt_us = 2 x its figures"}}},
+             {"deadline_misses", {{"ping", nullptr}, {"echo", nullptr}, {"total", nullptr}}},
+             {"loop", json::object()},
+             {"cpu", {{"ping", nullptr}, {"echo", nullptr}}},
+             {"wall_s", o_.ddsperf_seconds},
+             {"net", {{"whole_run", net}, {"measurement", nullptr}}},
+             {"datasharing", {{"ping_direction", nullptr}, {"reply_direction", nullptr}}}};
+      entries.push_back(std::move(e));
+    }
     ::unsetenv("CYCLONEDDS_URI");
-    std::ifstream in(out);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (text.size() > 8000) text = text.substr(text.size() - 8000);
     return {{"available", true},
-            {"exit_code", rc ? json(*rc) : json(nullptr)},
-            {"note", "ddsperf's own output (its RTT statistics, not parsed), loopback-only config"},
-            {"output", text}};
+            {"note",
+             "Cyclone DDS ddsperf ping/pong, loopback-only configuration (127.0.0.1, no "
+             "multicast); its best 1 s window per run is an entry of `configurations`"},
+            {"cyclonedds_uri", uri},
+            {"runs", runs}};
   }
 
   const std::map<std::string, std::vector<std::int64_t>>& rtts() const { return rtts_; }
@@ -602,6 +684,7 @@ void ApplyQuick(RunOptions& o) {
   o.count = 2000;
   o.warmup = 100;
   o.baselines = true;
+  o.ddsperf_reliabilities = {"reliable"};  // one ddsperf run of 3 s, if it is installed
 }
 
 int RunMatrix(const RunOptions& o) {
@@ -697,8 +780,17 @@ int RunMatrix(const RunOptions& o) {
     AddRatios(e, u == udp_by_payload.end() ? nullptr : &entries[u->second],
               b == bare_by_key.end() ? nullptr : &entries[b->second]);
   }
+  if (o.baselines) {
+    const std::size_t before = entries.size();
+    report["ddsperf"] =
+        runner.Ddsperf(o.ddsperf_reliabilities.empty() ? o.reliabilities : o.ddsperf_reliabilities,
+                       next_domain(), entries);
+    const auto u = udp_by_payload.find("sensor");  // the same size on the wire (104 B)
+    for (std::size_t i = before; i < entries.size(); ++i) {
+      AddRatios(entries[i], u == udp_by_payload.end() ? nullptr : &entries[u->second], nullptr);
+    }
+  }
   report["configurations"] = std::move(entries);
-  if (o.baselines) report["ddsperf"] = runner.Ddsperf();
   PrintTable(report);
   if (!o.plot.empty()) {
     const std::string note = Plot(report, runner.rtts(), runner.tmp(), o.plot);

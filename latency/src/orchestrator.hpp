@@ -33,7 +33,10 @@ struct RunOptions {
   std::vector<int> relays{0};
   std::string controller_exe;       // default: <this exe's dir>/../controller/wmr-controller
   std::string controller_scenario;  // default: the source tree's paper-controllable-sat.yaml
-  std::vector<Combo> extra;  // run after the product (--quick: the data-sharing configurations)
+  std::vector<Combo> extra;
+  // ddsperf (with --baselines): its runs' reliabilities (empty: the run's own) and length [s].
+  std::vector<std::string> ddsperf_reliabilities;
+  double ddsperf_seconds{3.0};  // run after the product (--quick: the data-sharing configurations)
   std::string mode{"afap"};
   double rate_hz{100.0};
   std::uint64_t count{2000};

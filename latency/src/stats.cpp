@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace wmr::latency {
 
@@ -54,6 +57,53 @@ nlohmann::json ToJson(const RttSummary& s) {
   return {{"samples", s.samples}, {"min", s.min_us},   {"p50", s.p50_us},
           {"p90", s.p90_us},      {"p99", s.p99_us},   {"p99_9", s.p999_us},
           {"max", s.max_us},      {"mean", s.mean_us}, {"stddev", s.stddev_us}};
+}
+
+}  // namespace wmr::latency
+
+namespace wmr::latency {
+
+std::vector<DdsperfWindow> ParseDdsperfPing(const std::string& text) {
+  std::vector<DdsperfWindow> out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    // "[31815] 2.000  vm:31814 size 12 mean 22.901us min 13.520us 50% 20.067us 90% 27.817us
+    //  99% 73.654us max 1381.298us cnt 21672"
+    DdsperfWindow w;
+    std::istringstream f(line);
+    std::string pid;
+    if (!(f >> pid >> w.t_s) || pid.empty() || pid.front() != '[') continue;
+    std::string key;
+    std::string value;
+    std::map<std::string, std::string> kv;
+    while (f >> key) {
+      if (key == "size" || key == "mean" || key == "min" || key == "50%" || key == "90%" ||
+          key == "99%" || key == "max" || key == "cnt") {
+        if (!(f >> value)) break;
+        kv[key] = value;
+      }
+    }
+    if (kv.size() != 8) continue;
+    try {
+      auto us = [&](const char* k) {
+        std::string v = kv[k];
+        if (v.size() < 3 || v.substr(v.size() - 2) != "us") throw std::invalid_argument(v);
+        return std::stod(v.substr(0, v.size() - 2));
+      };
+      w.size_bytes = static_cast<std::uint32_t>(std::stoul(kv["size"]));
+      w.mean_us = us("mean");
+      w.min_us = us("min");
+      w.p50_us = us("50%");
+      w.p90_us = us("90%");
+      w.p99_us = us("99%");
+      w.max_us = us("max");
+      w.count = std::stoull(kv["cnt"]);
+    } catch (const std::exception&) {
+      continue;
+    }
+    out.push_back(w);
+  }
+  return out;
 }
 
 }  // namespace wmr::latency

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -34,5 +35,23 @@ RttSummary Summarize(const std::vector<std::int64_t>& rtt_ns);
 RttSummary Halve(const RttSummary& rtt);
 
 nlohmann::json ToJson(const RttSummary& s);
+
+// One statistics line of Cyclone DDS's `ddsperf ping` (cyclonedds-tools 0.10): every second it
+// prints, per pong peer, "... size S mean M min A 50% B 90% C 99% D max E cnt N" in us over that
+// second's round trips. Each value is (receive time - the ping's source timestamp) / 2 (ddsperf's
+// process_pong), i.e. HALF the round trip; percentiles are ddsperf's own (sorted raw samples).
+struct DdsperfWindow {
+  double t_s = 0;  // seconds since ddsperf started, the line's "[pid] T" stamp
+  std::uint32_t size_bytes = 0;
+  double mean_us = 0;  // all as printed: one way = RTT / 2
+  double min_us = 0;
+  double p50_us = 0;
+  double p90_us = 0;
+  double p99_us = 0;
+  double max_us = 0;
+  std::uint64_t count = 0;
+};
+// Every such line of `text` (other lines ignored).
+std::vector<DdsperfWindow> ParseDdsperfPing(const std::string& text);
 
 }  // namespace wmr::latency

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numeric>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace wmr::latency {
@@ -59,6 +60,31 @@ TEST(StatsTest, OrderedAndEmpty) {
   EXPECT_EQ(e.samples, 0u);
   EXPECT_EQ(e.max_us, 0);
   EXPECT_EQ(ToJson(s).size(), 9u);
+}
+
+TEST(StatsTest, ParsesDdsperfPingLines) {
+  // Lines as cyclonedds-tools 0.10.2's `ddsperf ping` printed them on the development VM.
+  const std::string text =
+      "[31815] participant vm:31815: new (self)\n"
+      "[31815] 2.000  vm:31814 size 12 mean 22.901us min 13.520us 50% 20.067us 90% 27.817us "
+      "99% 73.654us max 1381.298us cnt 21672\n"
+      "[31815] 2.000  rss:7.7MB vcsw:20660 ivcsw:1122 recvUC:12%+37%\n"
+      "[31815] 3.000  vm:31814 size 12 mean 23.025us min 13.936us 50% 20.192us 90% 23.599us "
+      "99% 68.900us max 2387.370us cnt 21591\n"
+      "[31815] 4.000  vm:31814 size 12 mean 23.0us min 13.9us 50% 20.1us\n";  // cut off
+  const auto w = ParseDdsperfPing(text);
+  ASSERT_EQ(w.size(), 2U);
+  EXPECT_DOUBLE_EQ(w[0].t_s, 2.0);
+  EXPECT_EQ(w[0].size_bytes, 12U);
+  EXPECT_DOUBLE_EQ(w[0].mean_us, 22.901);
+  EXPECT_DOUBLE_EQ(w[0].min_us, 13.520);
+  EXPECT_DOUBLE_EQ(w[0].p50_us, 20.067);
+  EXPECT_DOUBLE_EQ(w[0].p90_us, 27.817);
+  EXPECT_DOUBLE_EQ(w[0].p99_us, 73.654);
+  EXPECT_DOUBLE_EQ(w[0].max_us, 1381.298);
+  EXPECT_EQ(w[0].count, 21672U);
+  EXPECT_EQ(w[1].count, 21591U);
+  EXPECT_TRUE(ParseDdsperfPing("no such lines\n[1] x\n").empty());
 }
 
 }  // namespace

@@ -52,8 +52,26 @@ def main():
         check(key in machine, "machine.%s missing" % key)
     check(machine["nproc"] >= 1, "nproc")
     check("available" in report["ddsperf"] and "note" in report["ddsperf"], "ddsperf entry")
+    peers = [e for e in report["configurations"] if e["kind"] == "ddsperf"]
+    if report["ddsperf"]["available"]:
+        # Cyclone DDS's ddsperf (cyclonedds-tools), when installed: one reliable run, parsed.
+        check(len(peers) == 1, "want 1 ddsperf entry, got %d: %s" % (len(peers), report["ddsperf"]))
+        (d,) = peers
+        r = d["rtt_us"]
+        check(d["samples"]["received"] > 0 and r["samples"] == d["samples"]["received"],
+              "ddsperf samples %s" % d["samples"])
+        check(0 < r["min"] <= r["p50"] <= r["p90"] <= r["p99"] <= r["max"],
+              "ddsperf percentiles out of order: %s" % r)
+        check(abs(d["one_way_us"]["p50"] * 2 - r["p50"]) < 1e-6, "ddsperf: RTT != 2 x one way")
+        # Its loopback-only configuration: nothing left through any other interface.
+        net = d["net"]["whole_run"]
+        check(net["non_loopback_tx_packets"] == 0, "ddsperf sent off loopback: %s" % net)
+        check(net["udp_out_datagrams"] >= d["samples"]["received"],
+              "ddsperf: fewer UDP datagrams than round trips: %s" % net)
+    else:
+        check(not peers, "ddsperf entries without ddsperf")
 
-    entries = report["configurations"]
+    entries = [e for e in report["configurations"] if e["kind"] != "ddsperf"]
     kinds = [e["kind"] for e in entries]
     check(kinds.count("wmr") == 6, "want 6 wmr configurations, got %s" % kinds)
     check(kinds.count("bare_fastdds") == 6, "want 6 bare Fast DDS baselines, got %s" % kinds)
