@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   cli_app
       .add_option("--max-rejected-ratio", options.link_quality.max_rejected_ratio,
                   "more than this share of the frames received over --quality-window-ms "
-                  "rejected: link bad, ESTOP reason 10 and the safe state (default 0.01 = 1 %, "
+                  "rejected: link bad, ESTOP reason 10 and the safe state (default 0.1 = 10 %, "
                   "PROTOCOL.md 3; 1 = never)")
       ->check(CLI::Range(0.0, 1.0));
   cli_app.add_option("--quality-window-ms", quality_window_ms, "the sliding window (default 1000)")

@@ -4,14 +4,14 @@ wmr-serial-bridge + a man-in-the-middle relay (mitm_relay.py, driven phase by ph
 
   kill       the board emulator SIGKILLed, a new one started 0.5 s later on the same pty link
   settle     4 s: the new emulated robot (plant time 0 again) converges
-  ber-1e-5, ber-1e-4, ber-1e-3   2.5 s each: bits flipped at that rate, bytes dropped at 1e-4
+  ber-1e-5, ber-1e-4   2.5 s each: bits flipped at that rate, bytes dropped at 1e-4 (about
+             0.2 % and 2 % of the frames rejected)
+  trip       2.5 s at BER 1e-3 (about 17 % rejected): the bridge's link-quality rule with its
+             shipped default (PROTOCOL.md 3: more than 10 % rejected over 1 s) declares the link
+             bad: ESTOP reason 10, safe state; a clean window after the phase a new handshake
+             (after-trip: 2.5 s)
   mute       0.3 s: host -> board dead only: the board's own watchdog trips and it sends FAULT
              reason 2 over the live direction (after-mute: 1.5 s)
-  trip       1.5 s at BER 1e-2: the bridge's link-quality rule (PROTOCOL.md 3) declares the link
-             bad: ESTOP reason 10, safe state; a clean window later a new handshake (after-trip:
-             2.5 s). The bridge runs with --max-rejected-ratio 0.5 instead of the default 1 %, so
-             that the sweep up to 1e-3 (about 18 % of the frames rejected) shows tracking holding
-             and only 1e-2 (about 80 %) trips it; the 1 % default is unit-tested (link_quality).
   pause      1 s: both directions dead, the pty stays open (after-pause: 2 s)
   close      the relay closes the bridge's pty and removes its link for 1 s, then a new pty
              (after-close: 3 s)
@@ -28,11 +28,11 @@ What must hold:
 - The board's FAULT (reason 2) reaches the bridge (its stats) during the mute; in the trip the
   bridge enters its safe state for "link bad", sends ESTOP, the board counts it, and the bridge
   handshakes again after the trip; no link-bad verdict in the BER sweep.
-- Tracking holds in each BER phase: in the emulator's 0.5 s windows the errors it reports
+- Tracking holds at BER 1e-5 and 1e-4 (no link-bad verdict there): in the emulator's 0.5 s windows the errors it reports
   (Eq. (40)) stay below 1 mm (e1, e2) and 0.01 rad (e3), the true e2 below 1 mm, and the true
   along-track error e1 (which Eq. (40) cannot see) within 2 mm of its value after settling, so
-  the robot never stood still for more than ~0.27 s in all. Tracking resumes after the mute, the
-  trip, the pause and the close: the same bounds in the last window, no safe cycle in it, and e1 moving less than
+  the robot never stood still for more than ~0.27 s in all. Tracking resumes after the trip, the
+  mute, the pause and the close: the same bounds in the last window, no safe cycle in it, and e1 moving less than
   0.5 mm in the last 0.5 s (the robot keeps pace with the reference again).
 No latency maximum is asserted (the VM has ~20 ms host stalls)."""
 import signal
@@ -46,8 +46,7 @@ from serialtest import (POT_SCENARIO, SOURCE, TestFailure, binary, check, main, 
 DOMAIN = "122"
 TIMEOUT_MS = 50   # the bridge's --link-timeout-ms: 5 cycles
 SETTLE_S = 4.0
-MAX_REJECTED_RATIO = "0.5"  # the link-quality rule, raised from 1 % for the sweep (see above)
-BERS = ("1e-5", "1e-4", "1e-3")
+BERS = ("1e-5", "1e-4")  # tracking must hold; BER 1e-3 is the trip phase
 E12_MAX_M, E3_MAX_RAD = 1e-3, 0.01
 E1_DRIFT_MAX_M = 2e-3  # nu_r = 7.5 mm/s: 0.27 s of standing still
 
@@ -91,7 +90,6 @@ def run_session(tmp, board_port, bridge_port):
         wait_for_link(bridge_port)
         bridge = subprocess.Popen([binary("wmr-serial-bridge"), "--port", bridge_port,
                                    "--role", "robot", "--link-timeout-ms", str(TIMEOUT_MS),
-                                   "--max-rejected-ratio", MAX_REJECTED_RATIO,
                                    "--stats-file", str(tmp / "bridge.json")] + common,
                                   stderr=open(tmp / "bridge.log", "w"))
         procs.append(bridge)
@@ -111,14 +109,14 @@ def run_session(tmp, board_port, bridge_port):
         for ber in BERS:
             ctl(f"ber {ber}", "drop 1e-4", f"phase ber-{ber}")
             time.sleep(2.5)
-        ctl("ber 0", "drop 0", "mute to_board", "phase mute")
+        ctl("ber 1e-3", "drop 1e-4", "phase trip")
+        time.sleep(2.5)
+        ctl("ber 0", "drop 0", "phase after-trip")
+        time.sleep(2.5)
+        ctl("mute to_board", "phase mute")
         time.sleep(0.3)
         ctl("unmute to_board", "phase after-mute")
         time.sleep(1.5)
-        ctl("ber 1e-2", "drop 1e-4", "phase trip")
-        time.sleep(1.5)
-        ctl("ber 0", "drop 0", "phase after-trip")
-        time.sleep(2.5)
         ctl("pause", "phase pause")
         time.sleep(1.0)
         ctl("resume", "phase after-pause")
@@ -176,7 +174,7 @@ def test(tmp):
         check(d["valid_delivered"] - slack <= accepted <= d["valid_delivered"],
               f"{name} accepted {accepted} frames, {d['valid_delivered']} were acceptable")
         check(d["overflow_bytes"] == 0, f"the relay could not deliver {d['overflow_bytes']} bytes")
-    worst = phase(r, "ber-1e-3")["to_host"]
+    worst = phase(r, "trip")["to_host"]
     check(worst["frames"] - worst["intact_frames"] >= 10, "too little corruption at BER 1e-3")
     check(dec["rejected_frames"] >= 10, "the bridge rejected too few frames")
 
@@ -234,10 +232,13 @@ def test(tmp):
     # The link-quality trip: link bad -> ESTOP -> safe state -> a new handshake after it.
     trip, after_trip = phase(r, "trip"), phase(r, "after-trip")
     bad = [e for e in events if e["event"] == "enter" and "link bad" in e["reason"]]
-    check(bad and all(inside(e["stamp_ns"], trip) for e in bad),
-          f"link bad must be declared in the trip phase only: {bad}")
+    # The window lags by up to its length (1 s): a verdict may come that late after the phase.
+    window_ns = int(s["link_quality"]["window_ms"] * 1e6)
+    check(bad and all(trip["start_ns"] <= e["stamp_ns"] <= trip["end_ns"] + window_ns
+                      for e in bad),
+          f"link bad must be declared in (or one window after) the trip phase only: {bad}")
     print(f"trip: {bad[0]['reason']}, {(bad[0]['stamp_ns'] - trip['start_ns']) / 1e6:.0f} ms "
-          f"into BER 1e-2; {s['estops_sent']} ESTOPs sent, {b['estops']} received by the board; "
+          f"into BER 1e-3; {s['estops_sent']} ESTOPs sent, {b['estops']} received by the board; "
           f"max window ratio seen {s['link_quality']['max_ratio_seen']:.3f}")
     check(s["estops_sent"] >= 1 and b["estops"] >= 1, "no ESTOP reached the board")
     back = [e for e in events if e["event"] == "resume" and "link quality back" in e["reason"]]
@@ -276,7 +277,7 @@ def test(tmp):
         check(all(ok(w) and w["truth_e2_m"] < E12_MAX_M for w in ws),
               f"{name}: tracking lost: {ws}")
         check(drift < E1_DRIFT_MAX_M, f"{name}: the robot fell {drift * 1e3:.2f} mm behind")
-    for name in ("after-mute", "after-trip", "after-pause", "after-close"):
+    for name in ("after-trip", "after-mute", "after-pause", "after-close"):
         ws = within(phase(r, name))
         check(len(ws) >= 2, f"{name}: only {len(ws)} error windows")
         last, prev = ws[-1], ws[-2]

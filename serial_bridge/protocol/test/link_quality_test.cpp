@@ -1,4 +1,4 @@
-// The link-quality window of PROTOCOL.md section 3: > 1 % of frames rejected over 1 s.
+// The link-quality window of PROTOCOL.md section 3: > 10 % of frames rejected over 1 s.
 #include "wmr/serial/link_quality.h"
 
 #include <gtest/gtest.h>
@@ -18,24 +18,35 @@ void Feed(LinkQualityWindow& w, std::int64_t t0, int frames, int rejected_every)
   }
 }
 
-TEST(LinkQuality, OnePercentIsNotBadTwoPercentIs) {
+TEST(LinkQuality, TenPercentIsNotBadElevenIs) {
   LinkQualityWindow w{LinkQualityParams{}};
-  Feed(w, 0, 100, 100);  // 1 of 100 rejected: exactly 1 %, not more
+  Feed(w, 0, 100, 10);  // 10 of 100 rejected: exactly 10 %, not more
   LinkQuality q = w.Evaluate(990 * kMs);
   EXPECT_EQ(q.frames, 100u);
-  EXPECT_EQ(q.rejected, 1u);
-  EXPECT_DOUBLE_EQ(q.ratio, 0.01);
+  EXPECT_EQ(q.rejected, 10u);
+  EXPECT_DOUBLE_EQ(q.ratio, 0.10);
   EXPECT_FALSE(q.bad);
   w.Reset();
-  Feed(w, 0, 100, 50);  // 2 of 100
+  Feed(w, 0, 100, 9);  // 11 of 100
   q = w.Evaluate(990 * kMs);
-  EXPECT_EQ(q.rejected, 2u);
+  EXPECT_EQ(q.rejected, 11u);
   EXPECT_TRUE(q.bad);
+}
+
+TEST(LinkQuality, TheThresholdIsAParameter) {
+  LinkQualityParams p;
+  p.max_rejected_ratio = 0.01;
+  LinkQualityWindow w{p};
+  Feed(w, 0, 100, 100);  // 1 of 100: exactly 1 %
+  EXPECT_FALSE(w.Evaluate(990 * kMs).bad);
+  w.Reset();
+  Feed(w, 0, 100, 50);  // 2 of 100
+  EXPECT_TRUE(w.Evaluate(990 * kMs).bad);
 }
 
 TEST(LinkQuality, OldFramesLeaveTheWindow) {
   LinkQualityWindow w{LinkQualityParams{}};
-  Feed(w, 0, 100, 10);  // 10 % in the first second
+  Feed(w, 0, 100, 4);  // 25 % in the first second
   EXPECT_TRUE(w.Evaluate(995 * kMs).bad);
   Feed(w, 1000 * kMs, 100, 0);  // a clean second
   const LinkQuality q = w.Evaluate(1995 * kMs);
@@ -44,11 +55,11 @@ TEST(LinkQuality, OldFramesLeaveTheWindow) {
   EXPECT_FALSE(q.bad);
   // Half-way: the bad frames of the last 0.5 s of the first second are still in the window.
   LinkQualityWindow h{LinkQualityParams{}};
-  Feed(h, 0, 100, 10);
+  Feed(h, 0, 100, 4);
   Feed(h, 1000 * kMs, 50, 0);
   const LinkQuality mid = h.Evaluate(1495 * kMs);
-  EXPECT_EQ(mid.frames, 100u);  // buckets 0.5 .. 1.4 s
-  EXPECT_EQ(mid.rejected, 5u);
+  EXPECT_EQ(mid.frames, 100u);   // buckets 0.5 .. 1.4 s
+  EXPECT_EQ(mid.rejected, 13u);  // frames 52, 56, .., 100 of the first second
   EXPECT_TRUE(mid.bad);
   // Silence empties it.
   EXPECT_EQ(h.Evaluate(5000 * kMs).frames, 0u);

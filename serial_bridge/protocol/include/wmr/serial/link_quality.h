@@ -1,4 +1,4 @@
-// The link-quality rule of PROTOCOL.md section 3: a host that sees more than 1 % of the frames it
+// The link-quality rule of PROTOCOL.md section 3: a host that sees more than 10 % of the frames it
 // receives rejected over one second declares the link bad (ESTOP reason 10). Pure: the caller
 // passes the monotonic time and the decoder's counter deltas; no clock, no I/O, no allocation
 // after construction; real-time safe.
@@ -10,7 +10,7 @@
 namespace wmr::serial {
 
 struct LinkQualityParams {
-  double max_rejected_ratio = 0.01;        // bad when rejected / frames exceeds this (1: never)
+  double max_rejected_ratio = 0.10;        // bad when rejected / frames exceeds this (1: never)
   std::int64_t window_ns = 1'000'000'000;  // the sliding window [ns]
   int buckets = 10;                        // the window's resolution: window_ns / buckets
   std::uint64_t min_frames = 50;           // fewer frames in the window: no verdict (not bad)
