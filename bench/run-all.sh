@@ -8,7 +8,7 @@
 # Needs in BUILD_DIR: bench/wmr_core_bench, bench/wmr_codec_bench, bench/wmr_dds_pingpong,
 # latency/wmr-latency, latency/wmr-latency-bare-dds, launcher/wmr-hil and what it starts
 # (wmr-plant, wmr-controller, wmr-record); recorder_bench.sh / serial_bench.sh run if present.
-# DDS domains: 61-63 (session_bench.sh), 100-111 (wmr-latency --quick), 191 (loop budget),
+# DDS domains: 61-63 (session_bench.sh), 100-112 (wmr-latency --quick, ddsperf included), 191 (loop budget),
 # 140-141 (serial_bench.sh), 195-196 (recorder_bench.sh). Loopback only (the shipped profiles).
 # Takes ~5 minutes. WMR_SERIAL_BENCH_SECONDS (default 10) bounds serial_bench.sh's two runs.
 set -uo pipefail

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <optional>
@@ -478,11 +479,14 @@ class Runner {
           " -i " + std::to_string(domain) + (rel == "best_effort" ? " -u" : "") + " -D ";
       const fs::path out = tmp_ / ("ddsperf_" + rel + ".txt");
       const std::string seconds = Fmt(o_.ddsperf_seconds);
+      // `exec`: the SIGTERM of Stop() must reach ddsperf itself, not only the shell.
       Child pong({"/bin/sh", "-c",
-                  exe->string() + opts + Fmt(o_.ddsperf_seconds + 3) + " pong > /dev/null 2>&1"});
+                  "exec " + exe->string() + opts + Fmt(o_.ddsperf_seconds + 3) +
+                      " pong > /dev/null 2>&1"});
       const NetCounters net0 = ReadNetCounters();
       Child ping({"/bin/sh", "-c",
-                  exe->string() + opts + seconds + " ping size 104 > " + out.string() + " 2>&1"});
+                  "exec " + exe->string() + opts + seconds + " ping size 104 > " + out.string() +
+                      " 2>&1"});
       const auto rc =
           ping.Wait(std::chrono::milliseconds(static_cast<int>((o_.ddsperf_seconds + 15) * 1e3)));
       if (!rc) ping.Stop(std::chrono::seconds(2));
