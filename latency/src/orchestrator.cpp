@@ -245,6 +245,17 @@ class Runner {
                ? fs::weakly_canonical(self_.parent_path() / ".." / "controller" / "wmr-controller")
                : fs::path(o_.controller_exe);
   }
+  // Throws std::invalid_argument, before any run, if --echo controller cannot start.
+  void CheckController() const {
+    if (::access(ControllerExe().c_str(), X_OK) != 0) {
+      throw std::invalid_argument("--echo controller: no executable " + ControllerExe().string() +
+                                  " (build wmr-controller or pass --controller-exe)");
+    }
+    if (!fs::is_regular_file(ControllerScenario())) {
+      throw std::invalid_argument("--echo controller: no scenario " +
+                                  ControllerScenario().string() + " (--controller-scenario)");
+    }
+  }
   fs::path ControllerScenario() const {
     return o_.controller_scenario.empty()
                ? fs::path(WMR_LATENCY_SOURCE_DIR) / "scenarios" / "paper-controllable-sat.yaml"
@@ -724,6 +735,10 @@ int RunMatrix(const RunOptions& o) {
     throw std::invalid_argument("--external-echo runs exactly one configuration");
   }
   Runner runner(o);
+  if (std::any_of(combos.begin(), combos.end(),
+                  [](const Combo& c) { return c.echo == "controller"; })) {
+    runner.CheckController();
+  }
   json report{{"tool", "wmr-latency"},
               {"schema", 1},
               {"machine", MachineJson()},
