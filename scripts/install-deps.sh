@@ -12,6 +12,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # DDS (Fast DDS 2.9, Fast-CDR, IDL compiler with its Java runtime)
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # peer comparison in wmr-latency --baselines: Cyclone DDS's ddsperf (loopback-only config)
+  cyclonedds-tools
   # serial link, recorder compression
   libboost-dev libboost-system-dev libzstd-dev liblz4-dev
   # figures
