@@ -19,12 +19,7 @@ int main(int argc, char** argv) {
   cli_app.add_option("--min-state-readers", options.min_state_readers,
                      "wait for this many wmr/controller_state readers before answering (the "
                      "session launcher asks for 1)");
-  try {
-    cli_app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli_app.exit(e) == 0 ? 0 : 2;
-  }
-  app::InitLog("wmr-controller", app::ParseLogLevel(cli.log_level));
+  if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-controller", 2)) return *code;
   try {
     options.scenario = sim::LoadScenario(cli.scenario, cli.overrides);
   } catch (const std::exception& e) {
@@ -32,15 +27,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
-  options.robot_id = cli.robot_id;
-  options.dds.profiles_file = cli.profiles;
-  options.dds.domain_id = cli.domain;
-  options.startup_timeout_s = cli.startup_timeout_s;
-  options.stats_file = cli.stats_file;
-  try {
-    return control::RunControllerNode(options, stop);
-  } catch (const std::exception& e) {
-    WMR_LOG_ERROR("%s", e.what());
-    return 1;
-  }
+  app::ApplyNodeCli(cli, options);
+  return app::RunNode([&] { return control::RunControllerNode(options, stop); }, 1);
 }

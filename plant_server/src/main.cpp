@@ -33,12 +33,8 @@ int main(int argc, char** argv) {
   cli_app.add_option("--min-truth-readers", options.min_truth_readers,
                      "wait for this many wmr/ground_truth readers before starting (the session "
                      "launcher asks for 1)");
-  try {
-    cli_app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli_app.exit(e) == 0 ? 0 : plant::kExitBadConfig;
-  }
-  app::InitLog("wmr-plant", app::ParseLogLevel(cli.log_level));
+  if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-plant", plant::kExitBadConfig))
+    return *code;
   try {
     std::vector<std::string> overrides = cli.overrides;
     if (duration_s > 0.0) overrides.push_back("duration_s=" + std::to_string(duration_s));
@@ -48,15 +44,6 @@ int main(int argc, char** argv) {
     return plant::kExitBadConfig;
   }
   options.pacing = cli.pacing == "lockstep" ? plant::Pacing::kLockstep : plant::Pacing::kRealTime;
-  options.robot_id = cli.robot_id;
-  options.dds.profiles_file = cli.profiles;
-  options.dds.domain_id = cli.domain;
-  options.startup_timeout_s = cli.startup_timeout_s;
-  options.stats_file = cli.stats_file;
-  try {
-    return plant::RunPlantNode(options, stop);
-  } catch (const std::exception& e) {
-    WMR_LOG_ERROR("%s", e.what());
-    return plant::kExitError;
-  }
+  app::ApplyNodeCli(cli, options);
+  return app::RunNode([&] { return plant::RunPlantNode(options, stop); }, plant::kExitError);
 }

@@ -49,12 +49,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   cli_app.add_option("--duration", options.duration_s,
                      "stop after this many seconds in session (0: until a signal)");
-  try {
-    cli_app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli_app.exit(e) == 0 ? 0 : serial::kBridgeExitBadConfig;
-  }
-  app::InitLog("wmr-serial-bridge", app::ParseLogLevel(cli.log_level));
+  if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-serial-bridge",
+                                    serial::kBridgeExitBadConfig))
+    return *code;
   try {
     options.scenario = sim::LoadScenario(cli.scenario, cli.overrides);
   } catch (const std::exception& e) {
@@ -65,15 +62,6 @@ int main(int argc, char** argv) {
   options.link_timeout_s = link_timeout_ms * 1e-3;
   options.link_quality.window_ns = static_cast<std::int64_t>(quality_window_ms * 1e6);
   options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
-  options.robot_id = cli.robot_id;
-  options.dds.profiles_file = cli.profiles;
-  options.dds.domain_id = cli.domain;
-  options.startup_timeout_s = cli.startup_timeout_s;
-  options.stats_file = cli.stats_file;
-  try {
-    return serial::RunBridge(options, stop);
-  } catch (const std::exception& e) {
-    WMR_LOG_ERROR("%s", e.what());
-    return serial::kBridgeExitError;
-  }
+  app::ApplyNodeCli(cli, options);
+  return app::RunNode([&] { return serial::RunBridge(options, stop); }, serial::kBridgeExitError);
 }

@@ -3,8 +3,11 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "wmr/app/log.hpp"
+#include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
 
 namespace wmr::app {
@@ -31,6 +34,61 @@ TEST(StopSignal, RequestWithoutSignal) {
 TEST(Log, ParsesLevels) {
   EXPECT_EQ(ParseLogLevel("warn"), LogLevel::kWarn);
   EXPECT_THROW(ParseLogLevel("loud"), std::invalid_argument);
+}
+
+// argv for CLI11 from strings (it wants char**).
+struct Argv {
+  explicit Argv(std::vector<std::string> a) : args(std::move(a)) {
+    for (auto& x : args) ptrs.push_back(x.data());
+  }
+  int argc() const { return static_cast<int>(ptrs.size()); }
+  char** argv() { return ptrs.data(); }
+  std::vector<std::string> args;
+  std::vector<char*> ptrs;
+};
+
+TEST(NodeCli, ParsesTheCommonOptionsIntoANodesOptions) {
+  CLI::App app{"test"};
+  NodeCli cli;
+  AddNodeOptions(app, cli);
+  Argv a({"node", "--scenario", "s.yaml", "--robot-id", "7", "--domain", "42", "--profiles",
+          "p.xml", "--stats-file", "out.json", "--startup-timeout", "2.5", "--log-level", "warn"});
+  EXPECT_FALSE(ParseNodeCli(app, cli, a.argc(), a.argv(), "test", 2).has_value());
+  struct {
+    std::uint16_t robot_id = 0;
+    struct {
+      std::string profiles_file;
+      std::uint32_t domain_id = 0;
+    } dds;
+    double startup_timeout_s = 0.0;
+    std::string stats_file;
+  } options;
+  ApplyNodeCli(cli, options);
+  EXPECT_EQ(options.robot_id, 7);
+  EXPECT_EQ(options.dds.domain_id, 42u);
+  EXPECT_EQ(options.dds.profiles_file, "p.xml");
+  EXPECT_EQ(options.startup_timeout_s, 2.5);
+  EXPECT_EQ(options.stats_file, "out.json");
+}
+
+TEST(NodeCli, ABadOptionEndsWithTheBadConfigCodeAndHelpWithZero) {
+  for (const auto& [args, code] : std::vector<std::pair<std::vector<std::string>, int>>{
+           {{"node", "--scenario", "s.yaml", "--domain", "300"}, 2},  // domain > 232
+           {{"node"}, 2},                                             // --scenario missing
+           {{"node", "--help"}, 0}}) {
+    CLI::App app{"test"};
+    NodeCli cli;
+    AddNodeOptions(app, cli);
+    Argv a(args);
+    const auto got = ParseNodeCli(app, cli, a.argc(), a.argv(), "test", 2);
+    ASSERT_TRUE(got.has_value()) << args.back();
+    EXPECT_EQ(*got, code) << args.back();
+  }
+}
+
+TEST(NodeCli, RunNodeTurnsAnExceptionIntoTheErrorCode) {
+  EXPECT_EQ(RunNode([] { return 0; }, 1), 0);
+  EXPECT_EQ(RunNode([]() -> int { throw std::runtime_error("no participant"); }, 1), 1);
 }
 
 }  // namespace

@@ -4,8 +4,12 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <exception>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "wmr/app/log.hpp"
 
 namespace wmr::app {
 
@@ -39,6 +43,43 @@ inline void AddNodeOptions(CLI::App& app, NodeCli& cli) {
   app.add_option("--startup-timeout", cli.startup_timeout_s,
                  "seconds to wait for the peers to appear")
       ->check(CLI::PositiveNumber);
+}
+
+// Parses the command line, then starts the log as `process` at --log-level. Returns the exit
+// code when the program ends here (0 after --help, bad_config_exit for a bad option, with
+// CLI11's message), nothing when it goes on.
+inline std::optional<int> ParseNodeCli(CLI::App& app, const NodeCli& cli, int argc, char** argv,
+                                       const char* process, int bad_config_exit) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : bad_config_exit;
+  }
+  InitLog(process, ParseLogLevel(cli.log_level));
+  return std::nullopt;
+}
+
+// Copies what every DDS node takes from NodeCli into its options: robot_id, dds.profiles_file,
+// dds.domain_id, startup_timeout_s, stats_file.
+template <class NodeOptions>
+void ApplyNodeCli(const NodeCli& cli, NodeOptions& options) {
+  options.robot_id = cli.robot_id;
+  options.dds.profiles_file = cli.profiles;
+  options.dds.domain_id = cli.domain;
+  options.startup_timeout_s = cli.startup_timeout_s;
+  options.stats_file = cli.stats_file;
+}
+
+// Runs a node: set-up code throws, main catches once, logs the reason in one line and exits
+// with error_exit.
+template <class Run>
+int RunNode(Run&& run, int error_exit) {
+  try {
+    return run();
+  } catch (const std::exception& e) {
+    WMR_LOG_ERROR("%s", e.what());
+    return error_exit;
+  }
 }
 
 }  // namespace wmr::app
