@@ -15,7 +15,7 @@
 # at memory speed (no baud timing), so the wire time at 115200 baud is computed, not measured:
 # (23 B SENSOR_REPORT + 17 B SETPOINT) x 86.806 us = 3.47 ms per cycle (PROTOCOL.md section 5).
 # CPU share: utime + stime of the bridge from /proc/<pid>/stat over the wall time between two
-# readings 10 s apart in the middle of the run.
+# readings 10 s apart (at most half the run) in the middle of the run.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "${here}/.." && pwd)"
@@ -52,9 +52,11 @@ fields = f[f.rindex(")") + 2:].split()
 print(int(fields[11]) + int(fields[12]), time.monotonic())
 PY
 }
-sleep "$(python3 -c "print(max(2.0, ${seconds} / 2 - 5))")"
+# The CPU window: 10 s (at most half the run) centred in the run, so both readings see the bridge.
+window="$(python3 -c "print(min(10.0, ${seconds} / 2))")"
+sleep "$(python3 -c "print(max(1.0, (${seconds} - ${window}) / 2))")"
 read -r t0 w0 < <(cpu "${pid}")
-sleep 10
+sleep "${window}"
 read -r t1 w1 < <(cpu "${pid}")
 wait "${launcher}" || { echo "serial_bench.sh: the HIL run failed" >&2; tail "${out}/hil.err" >&2; exit 1; }
 "${hil}" run "${out}/sil.yaml" --out "${out}/sil" --domain 141 --duration "${seconds}" --quiet
