@@ -68,11 +68,23 @@ w("## Machine and load")
 w("")
 w(f"- CPU: {cpu_model()}, {ncpu} cores (`nproc`); kernel {platform.release()}; "
   f"cpufreq governor: {read('/sys/devices/system/cpu/cpu0/cpufreq/scaling_governor') or 'not readable (VM)'}")
-w(f"- **Load average before: {before}; after: {after}** (1, 5, 15 min). The machine is shared: "
-  f"other engineers' builds and tests ran on these {ncpu} cores during the whole run, so every "
-  "figure below includes their CPU contention. Absolute microseconds are pessimistic and move "
-  "between runs; the baselines were measured in the same run, under the same load, and the ratios "
-  "against them are the figures to read.")
+try:
+    load1 = max(float(before.split()[0]), float(after.split()[0]))
+except (IndexError, ValueError):
+    load1 = None
+if load1 is not None and load1 < 1.0:
+    context = ("The machine was otherwise idle (1-minute load below 1 before and after). It is a "
+               "virtual machine: an idle vCPU halts and waking it costs tens of µs, so an idle run "
+               "is not the fastest one (the 10 ms timer's wake-up lateness was lower under "
+               "load in earlier runs); the baselines of the same run share that cost, and the "
+               "ratios against them are the figures to read.")
+else:
+    context = ("The machine is shared: other builds and tests ran on these "
+               f"{ncpu} cores during the run, so every figure below includes their CPU "
+               "contention. Absolute microseconds are pessimistic and move between runs; the "
+               "baselines were measured in the same run, under the same load, and the ratios "
+               "against them are the figures to read.")
+w(f"- **Load average before: {before}; after: {after}** (1, 5, 15 min). {context}")
 top = read("top_before")
 if top:
     w("- Busiest processes at the start (`ps -eo pcpu,comm`): " +
@@ -106,61 +118,120 @@ def baseline(c, kind):
     return by_name.get(name) if name else None
 
 
+# The matrix runs REPEATS times in a row (latency_quick.json, latency_quick_2.json, ...): on this
+# VM one run's p50 moves by tens of µs, so each target is judged on the median over the runs and
+# the range is shown next to it.
+runs = [r for r in [quick] + [load(f"latency_quick_{k}.json") for k in range(2, 10)] if r]
+
+
+def entries_of(run):
+    return {c["name"]: c for c in run["configurations"]}
+
+
+def wmr_in(run, transport, rel):
+    for c in run["configurations"]:
+        if (c.get("kind") == "wmr" and c.get("transport") == transport
+                and c.get("reliability") == rel and c.get("dispatch") == "listener"
+                and c.get("payload") == "sensor" and c.get("mode") == "afap"
+                and c.get("relays", 0) == 0 and c.get("echo", "wmr-latency") == "wmr-latency"
+                and "error" not in c):
+            return c
+    return None
+
+
+def base_in(run, c, kind):
+    name = (c or {}).get("vs_baselines", {}).get(kind)
+    b = entries_of(run).get(name) if name else None
+    return b if b and "error" not in b else None
+
+
+def median(xs):
+    xs = sorted(x for x in xs if x is not None)
+    if not xs:
+        return None
+    n = len(xs)
+    return xs[n // 2] if n % 2 else (xs[n // 2 - 1] + xs[n // 2]) / 2
+
+
+def spread(xs):
+    xs = [x for x in xs if x is not None]
+    if not xs:
+        return "–"
+    m = median(xs)
+    return f"{fmt(m)}" + (f" ({fmt(min(xs))}–{fmt(max(xs))})" if len(xs) > 1 else "")
+
+
+def across(transport, rel, fn):
+    """fn(run, wmr entry) for every run where the configuration ran without error."""
+    out = []
+    for run in runs:
+        c = wmr_in(run, transport, rel)
+        if c:
+            out.append(fn(run, c))
+    return out
+
+
 w("## The issue's targets")
 w("")
 w("RTT = two-process DDS round trip of a `SensorSample` answered by a `Command` "
   "(`wmr-latency --quick`, listener dispatch, afap, 2000 round trips after 100 warm-up). "
   "\"bare\" = `wmr-latency-bare-dds`: the same XML profiles, topics and listener dispatch with "
   "no wmr-hil code, measured in the same invocation right after. \"raw UDP\" = the floor: one "
-  "104-byte datagram each way between two processes on 127.0.0.1.")
+  "104-byte datagram each way between two processes on 127.0.0.1. "
+  f"The matrix ran {len(runs)} time(s) back to back; each figure is the median over the runs, "
+  "with the smallest and largest run in brackets, and the verdict is on the median.")
 w("")
-w("| target | transport | measured | baseline (same run) | verdict |")
-w("|---|---|---|---|---|")
-if not confs:
-    w(f"| RTT targets | – | wmr-latency --quick failed (exit {rc('latency_quick')}) | – | not measured |")
+w("| target | transport | measured | bare (same runs) | raw UDP (same runs) | verdict |")
+w("|---|---|---|---|---|---|")
+if not runs:
+    w(f"| RTT targets | – | wmr-latency --quick failed (exit {rc('latency_quick')}) | – | – | "
+      "not measured |")
 for transport in ["udp", "shm"]:
     for rel, p50_lim, p99_lim in [("best_effort", 40, 100), ("reliable", 80, 200)]:
-        c = wmr_entry(transport, rel)
-        if not c:
+        if not across(transport, rel, lambda run, c: c):
             continue
-        bare, udp = baseline(c, "bare_fastdds"), baseline(c, "raw_udp")
-        base = (f"bare p50 {fmt(rtt(bare, 'p50'))} / p99 {fmt(rtt(bare, 'p99'))}; raw UDP p50 "
-                f"{fmt(rtt(udp, 'p50'))} / p99 {fmt(rtt(udp, 'p99'))}")
         label = "BEST_EFFORT" if rel == "best_effort" else "RELIABLE"
-        w(f"| {label} listener RTT p50 ≤ {p50_lim} µs | {transport} | {fmt(rtt(c, 'p50'))} µs | "
-          f"{base} | {verdict(rtt(c, 'p50'), p50_lim)} |")
-        w(f"| {label} listener RTT p99 ≤ {p99_lim} µs | {transport} | {fmt(rtt(c, 'p99'))} µs | "
-          f"{base} | {verdict(rtt(c, 'p99'), p99_lim)} |")
+        for q, lim in (("p50", p50_lim), ("p99", p99_lim)):
+            mine = across(transport, rel, lambda run, c: rtt(c, q))
+            bare = across(transport, rel, lambda run, c: rtt(base_in(run, c, "bare_fastdds"), q))
+            udp = across(transport, rel, lambda run, c: rtt(base_in(run, c, "raw_udp"), q))
+            w(f"| {label} listener RTT {q} ≤ {lim} µs | {transport} | {spread(mine)} µs | "
+              f"{spread(bare)} | {spread(udp)} | {verdict(median(mine), lim)} |")
 for transport in ["udp", "shm"]:
     for rel in ["best_effort", "reliable"]:
-        c = wmr_entry(transport, rel)
-        bare = baseline(c, "bare_fastdds")
-        if not c or not bare:
-            continue
-        d50 = rtt(c, "p50") - rtt(bare, "p50")
-        d99 = rtt(c, "p99") - rtt(bare, "p99")
-        w(f"| framework overhead p50 ≤ 10 µs over bare ({rel}) | {transport} | "
-          f"{fmt(rtt(c, 'p50'))} − {fmt(rtt(bare, 'p50'))} = {fmt(d50)} µs | ratio "
-          f"{rtt(c, 'p50') / rtt(bare, 'p50'):.2f} | {verdict(d50, 10)} |")
-        w(f"| framework p99 within 30 µs of bare ({rel}) | {transport} | "
-          f"{fmt(rtt(c, 'p99'))} − {fmt(rtt(bare, 'p99'))} = {fmt(d99)} µs | ratio "
-          f"{rtt(c, 'p99') / rtt(bare, 'p99'):.2f} | {verdict(d99, 30)} |")
+        for q, lim, what in (("p50", 10, "framework overhead p50 ≤ 10 µs over bare"),
+                             ("p99", 30, "framework p99 within 30 µs of bare")):
+            def diff(run, c):
+                b = base_in(run, c, "bare_fastdds")
+                return rtt(c, q) - rtt(b, q) if b else None
+
+            def ratio(run, c):
+                b = base_in(run, c, "bare_fastdds")
+                return rtt(c, q) / rtt(b, q) if b else None
+
+            d = [x for x in across(transport, rel, diff) if x is not None]
+            if not d:
+                continue
+            r = [x for x in across(transport, rel, ratio) if x is not None]
+            w(f"| {what} ({rel}) | {transport} | {spread(d)} µs | ratio "
+              f"{median(r):.2f} ({min(r):.2f}–{max(r):.2f}) | – | {verdict(median(d), lim)} |")
 if wake:
     lat = wake["lateness_us"]
     w(f"| 10 ms wake-up lateness p50 ≤ 100 µs | – | {fmt(lat['p50'])} µs (p99 {fmt(lat['p99'])}, "
-      f"max {fmt(lat['max'])}) | – (no lower floor measured: this is the kernel's timer) | "
+      f"max {fmt(lat['max'])}) | – | – (no lower floor measured: this is the kernel's timer) | "
       f"{verdict(lat['p50'], 100)} |")
     ov = wake["overrun_pct"]
     w(f"| 10 ms loop overruns ≤ 1 % | – | {wake['overruns']} of {wake['cycles']} cycles "
-      f"({ov:.2f} %), {wake['skipped_slots']} slots skipped | – | "
+      f"({ov:.2f} %), {wake['skipped_slots']} slots skipped | – | – | "
       + ("**met**" if ov <= 1.0 else f"**missed** by {ov - 1.0:.2f} points") + " |")
 else:
-    w(f"| 10 ms wake-up | – | wmr-latency wakeup failed (exit {rc('wakeup')}) | – | not measured |")
+    w(f"| 10 ms wake-up | – | wmr-latency wakeup failed (exit {rc('wakeup')}) | – | – | "
+      "not measured |")
 w("")
-w("A negative overhead means wmr-hil's endpoint was faster than the bare one in this run: "
-  "at this load the two differ run to run by more than the 10/30 µs targets in either direction "
-  "(latency/RESULTS.md: 30–50 % between runs), so one met or missed overhead line is noise; the "
-  "p50 ratios over all four configurations are the reading.")
+w("A negative overhead means wmr-hil's endpoint was faster than the bare one: the two differ "
+  "run to run by more than the 10/30 µs targets in either direction (see the ranges), so a "
+  "single met or missed overhead line is noise; the medians and the ratio ranges over all four "
+  "configurations are the reading.")
 udp_floor = None
 for c in confs:
     if c.get("kind") == "raw_udp":
@@ -175,8 +246,10 @@ if udp_floor:
       f"(80 µs) {80 / udp_floor:.1f}×; the DDS round trips measured "
       f"{rtt(be, 'p50') / udp_floor:.1f}× (udp best_effort) and "
       f"{rtt(re_, 'p50') / udp_floor:.1f}× (udp reliable). The bare Fast DDS ping-pong, no "
-      "wmr-hil code, misses the same targets by as much: the gap is Fast DDS's two receive-thread "
-      "wake-ups per round trip on 2 loaded vCPUs, not this project's layer.")
+      "wmr-hil code, misses the same targets by as much, so the gap is not this project's layer. "
+      "Most of it is the endpoint QoS the issue asks for: the section \"What the endpoint QoS "
+      "costs\" below runs the same ping-pong without the 15 ms deadline and the liveliness "
+      "lease, on the same machine in the same suite.")
 w("")
 
 # ---- wmr-latency quick table --------------------------------------------------------------------
@@ -304,6 +377,16 @@ verbatim("session_bench", "Sessions (`bench/session_bench.sh`)",
          "The lockstep 140 s paper session over DDS against the bare ping-pong round trips it is "
          "made of (same QoS, same run), and a 20 s real-time session's loop figures from "
          "plant.stats.json.")
+if os.path.exists(os.path.join(OUT, "qos_ablation.rc")):
+    verbatim("qos_ablation", "What the endpoint QoS costs (`bench/qos_ablation.sh BUILD 3 3000`)",
+             "The BEST_EFFORT ping-pong on `config/dds/loopback.xml` as shipped and on variants "
+             "without its `<deadline>` (15 ms) and/or `<liveliness>` (AUTOMATIC, 100 ms lease) "
+             "policies, each with its bare Fast DDS baseline on the same file; 3 interleaved runs "
+             "per variant. Both policies are served by timers on the participant's event thread "
+             "(the deadline is re-armed for every sample; the writer's liveliness is asserted "
+             "and the reader's lease checked); the rows show removing either alone gains little "
+             "and removing both gains most, with less CPU per process. That mechanism is "
+             "inferred from these figures, not traced inside Fast DDS.")
 if os.path.exists(os.path.join(OUT, "recorder_bench.rc")):
     verbatim("recorder_bench", "Recorder (`bench/recorder_bench.sh`)",
              "Owned by the recorder's engineers; method in recorder/BENCHMARK.md.")

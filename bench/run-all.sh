@@ -8,7 +8,7 @@
 # Needs in BUILD_DIR: bench/wmr_core_bench, bench/wmr_codec_bench, bench/wmr_dds_pingpong,
 # latency/wmr-latency, latency/wmr-latency-bare-dds, launcher/wmr-hil and what it starts
 # (wmr-plant, wmr-controller, wmr-record); recorder_bench.sh / serial_bench.sh run if present.
-# DDS domains: 61-63 (session_bench.sh), 100-112 (wmr-latency --quick, ddsperf included), 191 (loop budget),
+# DDS domains: 61-63 (session_bench.sh), 150-151 (qos_ablation.sh), 100-112 (wmr-latency --quick, ddsperf included), 191 (loop budget),
 # 140-141 (serial_bench.sh), 195-196 (recorder_bench.sh). Loopback only (the shipped profiles).
 # Takes ~5 minutes. WMR_SERIAL_BENCH_SECONDS (default 10) bounds serial_bench.sh's two runs.
 set -uo pipefail
@@ -46,6 +46,14 @@ step codec_bench "$BUILD/bench/wmr_codec_bench" --benchmark_format=console \
 step wakeup "$BUILD/latency/wmr-latency" wakeup --seconds 10 --period-ms 10 --json "$OUT/wakeup.json"
 step latency_quick "$BUILD/latency/wmr-latency" --quick --baselines --json "$OUT/latency_quick.json" \
   --plot "$OUT/latency_quick.png" --domain 100 --log-level warn
+# Twice more, back to back: one run's p50 moves by tens of µs on this VM; RESULTS.md judges each
+# target on the median of the three runs and shows their range.
+for k in 2 3; do
+  step "latency_quick_$k" "$BUILD/latency/wmr-latency" --quick --baselines \
+    --json "$OUT/latency_quick_$k.json" --domain 100 --log-level warn
+done
+# What the shipped deadline and liveliness policies cost per round trip (3 runs per variant).
+step qos_ablation bash bench/qos_ablation.sh "$BUILD" 3 3000
 step session_bench bash bench/session_bench.sh "$BUILD"
 step budget_session "$BUILD/launcher/wmr-hil" run sessions/paper-controllable-sat-realtime.yaml \
   --out "$OUT/budget_session" --duration 10 --domain 191 --quiet
