@@ -361,7 +361,25 @@ class Runner {
     const double echo_cpu0 = proc_cpu ? ProcCpuSeconds(echo->pid()) : -1;
     std::vector<double> relay_cpu0;
     for (const auto& r : relays) relay_cpu0.push_back(ProcCpuSeconds(r->pid()));
-    const auto rc = ping->Wait(std::chrono::milliseconds(static_cast<int>(MaxSeconds() * 1e3)));
+    // The ping writes its results, then tears its DDS entities down. A teardown that hangs (seen
+    // once in ~20 runs of the bare RELIABLE baseline, Fast DDS 2.9.1) must neither throw away
+    // a complete measurement nor hold the run for MaxSeconds(): once the results file parses,
+    // the ping gets kExitGrace to exit, then it is stopped and the entry says so.
+    constexpr auto kExitGrace = std::chrono::seconds(5);
+    const auto deadline =
+        Clock::now() + std::chrono::milliseconds(static_cast<int>(MaxSeconds() * 1e3));
+    std::optional<int> rc;
+    std::optional<Clock::time_point> results_at;
+    bool hung_after_results = false;
+    while (!(rc = ping->Wait(std::chrono::milliseconds(100)))) {
+      const auto now = Clock::now();
+      if (!results_at && ReadJson(ping_out).is_object()) results_at = now;
+      if (results_at && now - *results_at > kExitGrace) {
+        hung_after_results = true;
+        break;
+      }
+      if (now >= deadline) break;
+    }
     if (!rc) ping->Stop(std::chrono::seconds(2));
     entry["net"] = NetJson(net0, ReadNetCounters());
     const double wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -382,7 +400,12 @@ class Runner {
     if (proc_cpu && entry["echo"].is_object()) {
       entry["echo"]["cpu"] = ChildCpuJson(echo_cpu0, echo_cpu1, wall_s);
     }
-    if (!rc || *rc != 0 || entry["ping"].is_null()) {
+    if (hung_after_results && entry["ping"].is_object()) {
+      entry["warning"] =
+          "the ping wrote its results but did not exit within 5 s (DDS teardown); "
+          "stopped";
+      WMR_LOG_WARN("%s: %s", c.name().c_str(), entry["warning"].get<std::string>().c_str());
+    } else if (!rc || *rc != 0 || entry["ping"].is_null()) {
       entry["error"] = "ping side failed (exit " + (rc ? std::to_string(*rc) : "timeout") + ")";
     }
     return entry;
@@ -451,6 +474,7 @@ class Runner {
         {"whole_run", run.value("net", json(nullptr))},
         {"measurement", ping.is_object() ? ping.value("net", json(nullptr)) : json(nullptr)}};
     e["datasharing"] = DataSharingUse(ping, echo);
+    if (run.contains("warning")) e["warning"] = run["warning"];
     if (run.contains("error")) {
       e["error"] = run["error"];
     } else if (c.kind == "wmr" && UsesPlainBlobs(c.transport) &&
@@ -634,6 +658,7 @@ void PrintTable(const json& report) {
         Cell(e["deadline_misses"]["total"], "%.0f").c_str(), pct(cpu["ping"]).c_str(),
         pct(cpu["echo"]).c_str());
     if (e.contains("error")) std::printf("  ! %s\n", e["error"].get<std::string>().c_str());
+    if (e.contains("warning")) std::printf("  ~ %s\n", e["warning"].get<std::string>().c_str());
   }
   const json& m = report["machine"];
   std::printf(
