@@ -3,8 +3,8 @@
   wmr-hil DDS profiles, loopback only, with Fast DDS data-sharing delivery (issue 6).
 
   The same file as config/dds/loopback.xml (UDPv4 on 127.0.0.1 only, unicast discovery to
-  127.0.0.1, no multicast locator, the same endpoint QoS) except for the data_sharing policy of
-  the endpoints, so a difference in a measurement is data sharing and nothing else. Used by
+  127.0.0.1, no multicast locator, the same endpoint QoS but for the history noted below)
+  except for the data_sharing policy of the endpoints, so a difference in a measurement is data sharing and nothing else. Used by
   `wmr-latency --transport datasharing`; any process can load it with `profiles FILE`.
 
   Fast DDS 2.9.1 facts this file relies on:
@@ -25,6 +25,10 @@
     every wmr::msg endpoint fail.
   - Pools are sized from the history QoS: KEEP_LAST 1000 of a 64 KiB sample is ~64 MiB of
     /dev/shm per writer. After a crash, remove stale segments with `fastdds shm clean`.
+  - One difference from loopback.xml besides data_sharing: its lockstep wmr/sensor and
+    wmr/command profiles are KEEP_ALL with max_samples 32000, which would size a 64 KiB pool at
+    2 GiB; here they stay RELIABLE KEEP_LAST 1000 (enough for a ping-pong with one sample in
+    flight, the only use of this file).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

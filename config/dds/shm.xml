@@ -82,12 +82,19 @@
     <!-- wmr/sensor and wmr/command in lockstep: every sample must arrive, no deadline.
          TRANSIENT_LOCAL: a reader that matches after the plant wrote sample 0 (the plant cannot
          tell the controller's sensor reader from a recorder's) still gets it, so there is no
-         start-up race. Depth 1000 keeps a lagging recorder from losing samples in a stall; it
-         never blocks the loop (KEEP_LAST). -->
+         start-up race. KEEP_ALL with flow control, like the ground truth below: up to 2000
+         unacknowledged samples per robot, then the writer blocks (up to 5 s). KEEP_LAST 1000 lost
+         short runs of samples (2-15 seqs at a time, 36-85 per 140 s session) for the recorder in
+         2 of 5 main-job sessions (inferred: a datagram lost at a busy reader could no longer be
+         repaired, the writer had dropped it; no SAMPLE_LOST was reported). With KEEP_ALL, and the plant
+         waiting for every wmr/sensor reader (a KEEP_ALL writer drops what the readers matched so
+         far acknowledged, so a late reader misses it), 15 of 15 sessions recorded every
+         sample. In lockstep the plant runs as fast as its slowest reader; blocking it is
+         correct there. -->
     <data_writer profile_name="wmr_sensor_lockstep_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
@@ -95,9 +102,9 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_sensor_lockstep_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
@@ -105,9 +112,9 @@
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
     <data_writer profile_name="wmr_command_lockstep_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
@@ -115,9 +122,9 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_command_lockstep_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>

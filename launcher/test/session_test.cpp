@@ -186,9 +186,11 @@ TEST_F(SessionTest, RecorderStartsFirstAndWritesTheSessionsMcap) {
   EXPECT_EQ(args[1], "/out/" + s.name + ".mcap");
   // With a recorder the plant and the controller wait for two readers of their outputs.
   const auto plant_args = FindKind("plant", "sim")->processes[0].make_args(ctx, s.plant);
-  const auto it = std::find(plant_args.begin(), plant_args.end(), "--min-truth-readers");
-  ASSERT_NE(it, plant_args.end());
-  EXPECT_EQ(*(it + 1), "2");
+  for (const char* option : {"--min-truth-readers", "--min-sensor-readers"}) {
+    const auto it = std::find(plant_args.begin(), plant_args.end(), option);
+    ASSERT_NE(it, plant_args.end()) << option;
+    EXPECT_EQ(*(it + 1), "2") << option;
+  }
 }
 
 TEST_F(SessionTest, KindTableBuildsTheContractsCommandLine) {
@@ -219,6 +221,8 @@ TEST_F(SessionTest, KindTableBuildsTheContractsCommandLine) {
                                           "--startup-timeout",
                                           "4",
                                           "--min-truth-readers",
+                                          "1",
+                                          "--min-sensor-readers",
                                           "1",
                                           "--command-timeout-cycles",
                                           "9",

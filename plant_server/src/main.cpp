@@ -30,6 +30,11 @@ int main(int argc, char** argv) {
       .add_option("--reply-timeout", options.reply_timeout_s,
                   "lockstep: seconds to wait for the command answering one sample")
       ->check(CLI::PositiveNumber);
+  cli_app
+      .add_option("--min-sensor-readers", options.min_sensor_readers,
+                  "wait for this many wmr/sensor readers before starting (default 1, the "
+                  "controller; the session launcher adds the recorder's)")
+      ->check(CLI::Range(1, 64));
   cli_app.add_option("--min-truth-readers", options.min_truth_readers,
                      "wait for this many wmr/ground_truth readers before starting (the session "
                      "launcher asks for 1)");

@@ -86,13 +86,13 @@ class PlantNode {
         std::chrono::steady_clock::now() +
         std::chrono::duration_cast<nanoseconds>(duration<double>(o_.startup_timeout_s));
     while (!stop_.requested()) {
-      const bool sensor_ok = sensor_.status().matched() >= 1;
+      const bool sensor_ok = sensor_.status().matched() >= o_.min_sensor_readers;
       const bool command_ok = command_.status().matched() >= 1;
       const bool truth_ok = truth_.status().matched() >= o_.min_truth_readers;
       if (sensor_ok && command_ok && truth_ok) return kExitOk;
       if (std::chrono::steady_clock::now() > deadline) {
         std::string missing;
-        if (!sensor_ok) missing += " wmr/sensor has no reader;";
+        if (!sensor_ok) missing += " wmr/sensor has too few readers;";
         if (!command_ok) missing += " wmr/command has no writer;";
         if (!truth_ok) missing += " wmr/ground_truth has too few readers;";
         WMR_LOG_ERROR(

@@ -23,6 +23,7 @@ struct PlantNodeOptions {
   double startup_timeout_s{10.0};  ///< how long to wait for the controller to appear
   double reply_timeout_s{5.0};     ///< lockstep: how long to wait for one command
   int min_truth_readers{0};        ///< wait for this many wmr/ground_truth readers first
+  int min_sensor_readers{1};       ///< and this many wmr/sensor readers (controller, recorder)
   std::string stats_file;          ///< JSON counters written at exit (empty: none)
 };
 

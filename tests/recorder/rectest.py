@@ -41,9 +41,11 @@ def start_controller(tmp, domain, pacing="lockstep", extra=(), name="controller"
 
 
 def run_plant(tmp, domain, duration, pacing="lockstep", timeout=50):
-    """Runs the plant to its end (it waits for the recorder's ground-truth reader)."""
+    """Runs the plant to its end (it waits for the recorder's ground-truth reader, and for the
+    controller's and the recorder's wmr/sensor readers)."""
     r = run([binary("wmr-plant"), "--scenario", SCENARIO, "--domain", str(domain), "--pacing",
              pacing, "--duration", str(duration), "--min-truth-readers", "1",
+             "--min-sensor-readers", "2",
              "--stats-file", str(tmp / "plant.json")], timeout=timeout)
     (tmp / "plant.log").write_text(r.stderr)
     check(r.returncode == 0, f"wmr-plant exit {r.returncode}: {r.stderr[-2000:]}")
