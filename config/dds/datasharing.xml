@@ -26,9 +26,9 @@
   - Pools are sized from the history QoS: KEEP_LAST 1000 of a 64 KiB sample is ~64 MiB of
     /dev/shm per writer. After a crash, remove stale segments with `fastdds shm clean`.
   - One difference from loopback.xml besides data_sharing: its lockstep wmr/sensor and
-    wmr/command profiles are KEEP_ALL with max_samples 32000, which would size a 64 KiB pool at
-    2 GiB; here they stay RELIABLE KEEP_LAST 1000 (enough for a ping-pong with one sample in
-    flight, the only use of this file).
+    wmr/command profiles are KEEP_LAST 5000, which would size a 64 KiB pool at over 300 MiB;
+    here they stay RELIABLE KEEP_LAST 1000 (enough for a ping-pong with one sample in flight,
+    the only use of this file).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

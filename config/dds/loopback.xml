@@ -103,19 +103,18 @@
     <!-- wmr/sensor and wmr/command in lockstep: every sample must arrive, no deadline.
          TRANSIENT_LOCAL: a reader that matches after the plant wrote sample 0 (the plant cannot
          tell the controller's sensor reader from a recorder's) still gets it, so there is no
-         start-up race. KEEP_ALL with flow control, like the ground truth below: up to 2000
-         unacknowledged samples per robot, then the writer blocks (up to 5 s). KEEP_LAST 1000 lost
-         short runs of samples (2-15 seqs at a time, 36-85 per 140 s session) for the recorder in
-         2 of 5 main-job sessions (inferred: a datagram lost at a busy reader could no longer be
-         repaired, the writer had dropped it; no SAMPLE_LOST was reported). With KEEP_ALL, and the plant
-         waiting for every wmr/sensor reader (a KEEP_ALL writer drops what the readers matched so
-         far acknowledged, so a late reader misses it), 15 of 15 sessions recorded every
-         sample. In lockstep the plant runs as fast as its slowest reader; blocking it is
-         correct there. -->
+         start-up race. KEEP_LAST 5000 with max_samples_per_instance 5000 set explicitly: the
+         earlier "depth 1000" left Fast DDS's default of 400 samples per instance in force, and
+         a recorder acknowledging only at 50 ms heartbeats, on a busy host, fell more than 400
+         samples behind: 2 of 5 main-job sessions lost short runs of samples (2-15 seqs, 36-85
+         per 140 s session; inferred: a datagram lost at the busy reader could no longer be
+         repaired). KEEP_ALL with flow control fixed that but stalled one lockstep session in
+         about 20 for the 5 s max_blocking_time (not understood), so the history stays KEEP_LAST
+         and never blocks the loop; the plant also waits for every wmr/sensor reader. -->
     <data_writer profile_name="wmr_sensor_lockstep_writer">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos><resourceLimitsQos><max_samples>80000</max_samples><max_instances>16</max_instances><max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
@@ -123,9 +122,9 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_sensor_lockstep_reader">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos><resourceLimitsQos><max_samples>80000</max_samples><max_instances>16</max_instances><max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
@@ -133,9 +132,9 @@
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
     <data_writer profile_name="wmr_command_lockstep_writer">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos><resourceLimitsQos><max_samples>80000</max_samples><max_instances>16</max_instances><max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
@@ -143,9 +142,9 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_command_lockstep_reader">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos><resourceLimitsQos><max_samples>80000</max_samples><max_instances>16</max_instances><max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>

@@ -45,9 +45,8 @@ std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpe
   std::vector<std::string> a = CommonArgs(c, spec);
   // --min-truth-readers 1: the plant starts only once the launcher's wmr/ground_truth reader has
   // matched, so no sample is written before anyone keeps it (the topic is VOLATILE).
-  // --min-sensor-readers: the controller's and the recorder's wmr/sensor readers too; a reader
-  // matched late would miss the first samples once the controller acknowledged them (KEEP_ALL
-  // history in lockstep drops what every matched reader acknowledged).
+  // --min-sensor-readers: the controller's and the recorder's wmr/sensor readers too, so that
+  // no reader depends on TRANSIENT_LOCAL history for the first samples.
   a.insert(a.end(), {"--duration", FormatDouble(c.duration_s), "--startup-timeout",
                      FormatDouble(c.session.startup_timeout_s), "--min-truth-readers",
                      std::to_string(1 + c.extra_readers), "--min-sensor-readers",

@@ -36,8 +36,8 @@ constexpr int kExitDivergent = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitError = 3;
 // --rate 0 with reliable writers: at most this many samples per writer in flight before waiting
-// for the readers' acknowledgments. Below the lockstep writers' limit of 2000 unacknowledged
-// samples (KEEP_ALL), where a write would block instead.
+// for the readers' acknowledgments. Well below the lockstep writers' KEEP_LAST 5000, which
+// would otherwise overwrite (lose) samples a reader has not acknowledged yet.
 constexpr std::uint64_t kAckWindow = 500;
 
 struct ReplayOptions {

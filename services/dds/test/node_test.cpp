@@ -189,8 +189,10 @@ TEST_F(NodeTest, EndpointQosIsTheTablesQos) {
   const fdds::DataReaderQos command =
       node.CreateReader<msg::Command>(QosVariant::kLockstep).get()->get_qos();
   EXPECT_EQ(command.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
-  EXPECT_EQ(command.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
-  EXPECT_EQ(command.resource_limits().max_samples_per_instance, 2000);
+  EXPECT_EQ(command.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+  EXPECT_EQ(command.history().depth, 5000);
+  // Set explicitly: Fast DDS's default of 400 per instance would cap the depth.
+  EXPECT_EQ(command.resource_limits().max_samples_per_instance, 5000);
   EXPECT_EQ(command.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
   EXPECT_EQ(command.deadline().period, eprosima::fastrtps::c_TimeInfinite);
   EXPECT_EQ(command.liveliness().lease_duration, k100ms);
