@@ -95,27 +95,10 @@ w("")
 quick = load("latency_quick.json")
 wake = load("wakeup.json")
 confs = quick["configurations"] if quick else []
-by_name = {c["name"]: c for c in confs}
 
 
 def rtt(c, k):
     return c.get("rtt_us", {}).get(k) if c else None
-
-
-def wmr_entry(transport, rel):
-    for c in confs:
-        if (c.get("kind") == "wmr" and c.get("transport") == transport
-                and c.get("reliability") == rel and c.get("dispatch") == "listener"
-                and c.get("payload") == "sensor" and c.get("mode") == "afap"):
-            return c
-    return None
-
-
-def baseline(c, kind):
-    if not c:
-        return None
-    name = c.get("vs_baselines", {}).get(kind)
-    return by_name.get(name) if name else None
 
 
 # The matrix runs REPEATS times in a row (latency_quick.json, latency_quick_2.json, ...): on this
@@ -137,6 +120,11 @@ def wmr_in(run, transport, rel):
                 and "error" not in c):
             return c
     return None
+
+
+def wmr_entry(transport, rel):
+    """The first run's entry of that configuration (None if it is missing or failed)."""
+    return wmr_in(quick, transport, rel) if quick else None
 
 
 def base_in(run, c, kind):

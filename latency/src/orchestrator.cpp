@@ -16,7 +16,6 @@
 #include <iterator>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -176,35 +175,6 @@ struct Config {
   int hops() const { return 2 * (relays + 1); }
   std::uint32_t echo_domain() const { return domain + static_cast<std::uint32_t>(relays); }
 };
-
-// CPU seconds (user + system, all threads) another process has used so far, from
-// /proc/PID/stat; negative if unreadable.
-double ProcCpuSeconds(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto paren = stat.rfind(')');  // the command name may hold spaces
-  if (paren == std::string::npos) return -1;
-  std::istringstream fields(stat.substr(paren + 2));
-  std::string f;
-  double utime = 0;
-  double stime = 0;
-  for (int i = 3; fields >> f; ++i) {  // field 3 is the state; utime is 14, stime 15
-    if (i == 14) utime = std::stod(f);
-    if (i == 15) {
-      stime = std::stod(f);
-      return (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
-    }
-  }
-  return -1;
-}
-
-json ChildCpuJson(double cpu0, double cpu1, double wall_s) {
-  if (cpu0 < 0 || cpu1 < 0) return nullptr;
-  return {{"total_s", cpu1 - cpu0},
-          {"wall_s", wall_s},
-          {"percent_of_one_core", wall_s > 0 ? 100.0 * (cpu1 - cpu0) / wall_s : 0.0},
-          {"window", "the ping process's whole life (start-up included), from /proc/PID/stat"}};
-}
 
 class Runner {
  public:

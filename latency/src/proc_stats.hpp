@@ -3,6 +3,8 @@
 // CPU time of this process and a description of the machine (set-up and report code, not the
 // measured path).
 
+#include <sys/types.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -18,6 +20,12 @@ struct CpuTimes {
 // getrusage(RUSAGE_SELF): all threads of this process.
 CpuTimes ProcessCpu() noexcept;
 nlohmann::json CpuJson(const CpuTimes& begin, const CpuTimes& end, double wall_s);
+// CPU seconds (user + system, all threads) another process has used so far, from
+// /proc/PID/stat; negative if unreadable.
+double ProcCpuSeconds(pid_t pid);
+// {"total_s", "wall_s", "percent_of_one_core", "window"} between two ProcCpuSeconds readings;
+// null if either was unreadable.
+nlohmann::json ChildCpuJson(double cpu0, double cpu1, double wall_s);
 
 // The Fast DDS data-sharing segments this process has mapped: the names (without /dev/shm/) of
 // /proc/self/maps entries under /dev/shm/fast_datasharing_*, sorted, each once. A data-sharing

@@ -31,10 +31,8 @@ constexpr int kHelloAttemptsBeforeReport = 20;
 constexpr std::int64_t kIdleHeartbeatNs = 100 * kMs;
 constexpr std::int64_t kRttProbeNs = 1000 * kMs;
 constexpr std::int64_t kSafeRepeatNs = 10 * kMs;
-constexpr std::int64_t kCyclePeriodNs = 10 * kMs;
-constexpr std::int64_t kEstopRepeatNs =
-    100 *
-    kMs;  // link bad: ESTOP again (it may be lost)  // the bridge's own cycle clock (T = 10 ms)
+constexpr std::int64_t kCyclePeriodNs = 10 * kMs;   // the bridge's own cycle clock (T = 10 ms)
+constexpr std::int64_t kEstopRepeatNs = 100 * kMs;  // link bad: ESTOP again (it may be lost)
 
 std::int64_t NowNs() { return dds::MonotonicNowNs(); }
 
