@@ -83,20 +83,21 @@ if(BUILD_TESTING)
   foreach(script quick_json netns_veth)
     add_test(NAME it_latency_${script}
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/latency/${script}.py)
-    set_tests_properties(it_latency_${script} PROPERTIES LABELS integration TIMEOUT 90
+    # Timed ping-pongs (scripts/test.sh may rerun each once, by name).
+    set_tests_properties(it_latency_${script} PROPERTIES LABELS "integration;realtime" TIMEOUT 90
                          ENVIRONMENT "WMR_LATENCY=$<TARGET_FILE:wmr-latency>")
   endforeach()
   # Chains: the real wmr-controller as the echo, directly and through a relay (domains 108-117).
   if(TARGET wmr-controller)
     add_test(NAME it_latency_multihop
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/latency/multihop.py)
-    set_tests_properties(it_latency_multihop PROPERTIES LABELS integration TIMEOUT 60
+    set_tests_properties(it_latency_multihop PROPERTIES LABELS "integration;realtime" TIMEOUT 60
       ENVIRONMENT "WMR_LATENCY=$<TARGET_FILE:wmr-latency>;WMR_CONTROLLER=$<TARGET_FILE:wmr-controller>")
   endif()
   # The loop budget of a 5 s real-time session recorded by wmr-hil (domain 190).
   add_test(NAME it_latency_budget
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/budget_session.py)
-  set_tests_properties(it_latency_budget PROPERTIES LABELS integration TIMEOUT 40
+  set_tests_properties(it_latency_budget PROPERTIES LABELS "integration;realtime" TIMEOUT 40
     ENVIRONMENT "WMR_LATENCY=$<TARGET_FILE:wmr-latency>;WMR_HIL=$<TARGET_FILE:wmr-hil>;\
 WMR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

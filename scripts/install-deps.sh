@@ -20,6 +20,8 @@ packages=(
   gnuplot-nox
   # process tools used by the integration tests
   procps iproute2 python3
+  # stacks of a process that outlives its work (bench/stress_sessions.py)
+  gdb
   # libFuzzer for the board link decoder (serial_bridge/protocol/fuzz/run.sh, in scripts/test.sh)
   clang libclang-rt-dev
 )

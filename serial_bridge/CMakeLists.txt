@@ -72,7 +72,8 @@ if(BUILD_TESTING)
     foreach(name hil_robot hil_controller fault_injection hil_session_robot hil_session_controller)
       add_test(NAME it_serial_${name}
                COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/serial/${name}.py)
-      set_tests_properties(it_serial_${name} PROPERTIES LABELS integration TIMEOUT 90
+      # Real time over a pty: a host stall can trip a threshold (scripts/test.sh may rerun once).
+      set_tests_properties(it_serial_${name} PROPERTIES LABELS "integration;realtime" TIMEOUT 90
                            ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
     endforeach()
   endif()

@@ -100,57 +100,6 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
-    <!-- wmr/sensor and wmr/command in lockstep: every sample must arrive, no deadline.
-         TRANSIENT_LOCAL: a reader that matches after the plant wrote sample 0 (the plant cannot
-         tell the controller's sensor reader from a recorder's) still gets it, so there is no
-         start-up race. KEEP_LAST 5000 with max_samples_per_instance 5000 set explicitly: the
-         earlier "depth 1000" left Fast DDS's default of 400 samples per instance in force, and
-         a recorder acknowledging only at 50 ms heartbeats, on a busy host, fell more than 400
-         samples behind: 2 of 5 main-job sessions lost short runs of samples (2-15 seqs, 36-85
-         per 140 s session; inferred: a datagram lost at the busy reader could no longer be
-         repaired). KEEP_ALL with flow control fixed that but stalled one lockstep session in
-         about 20 for the 5 s max_blocking_time (not understood), so the history stays KEEP_LAST
-         and never blocks the loop; the plant also waits for every wmr/sensor reader. -->
-    <data_writer profile_name="wmr_sensor_lockstep_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos><resourceLimitsQos><max_samples>80000</max_samples><max_instances>16</max_instances><max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
-    </data_writer>
-    <data_reader profile_name="wmr_sensor_lockstep_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos><resourceLimitsQos><max_samples>80000</max_samples><max_instances>16</max_instances><max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
-    </data_reader>
-    <data_writer profile_name="wmr_command_lockstep_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos><resourceLimitsQos><max_samples>80000</max_samples><max_instances>16</max_instances><max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
-    </data_writer>
-    <data_reader profile_name="wmr_command_lockstep_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos><resourceLimitsQos><max_samples>80000</max_samples><max_instances>16</max_instances><max_samples_per_instance>5000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
-    </data_reader>
     <!-- wmr/ground_truth and wmr/controller_state: recorded, so reliable with 1 s of slack. -->
     <data_writer profile_name="wmr_ground_truth_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
@@ -192,26 +141,75 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
-    <!-- wmr/ground_truth and wmr/controller_state in lockstep (no wall-clock deadline): every
-         sample must reach the session launcher and the recorder, so KEEP_ALL with flow control:
-         once 2000 samples of one robot are unacknowledged the plant's write blocks (up to 5 s) until the
-         slowest reader catches up, instead of overwriting what it has not read yet.
-         Lockstep writers send heartbeats every 50 ms (Fast DDS's default is 3 s), so a datagram
-         lost under load is repaired at once instead of stalling the loop or losing the tail. -->
-    <data_writer profile_name="wmr_ground_truth_lockstep_writer">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+    <!-- The four cyclic topics in lockstep (wmr/sensor, wmr/command, wmr/ground_truth,
+         wmr/controller_state): every sample must reach every reader, the controller and the
+         recorder alike, and nothing may wait on a wall-clock deadline. RELIABLE + KEEP_ALL with
+         a window of 512 samples per robot: once 512 samples are unacknowledged by the slowest
+         reader, the writer's write() blocks (at most max_blocking_time, 2 s, then it fails and
+         the process reports which topic) until that reader catches up: the session runs at the
+         pace of its slowest reader and loses nothing. Heartbeats every 20 ms, so a datagram lost
+         under load is repaired within one period and acknowledgments keep the window open.
+         This relies on two rules the processes keep (idl/README.md, "Lockstep"): no write to
+         these topics from a Fast DDS listener thread (a blocked write there would hold the very
+         thread that processes the ACKNACKs that unblock it), and writers quiesced (acknowledged,
+         history cleared) before they are deleted. The small window also keeps each writer's
+         history, which Fast DDS scans at every heartbeat and at deletion, short. sensor and
+         command are TRANSIENT_LOCAL: a reader matched after the plant wrote sample 0 still gets
+         it. -->
+    <data_writer profile_name="wmr_sensor_lockstep_writer">
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+    </data_writer>
+    <data_reader profile_name="wmr_sensor_lockstep_reader">
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
+    </data_reader>
+    <data_writer profile_name="wmr_command_lockstep_writer">
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+    </data_writer>
+    <data_reader profile_name="wmr_command_lockstep_reader">
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
+    </data_reader>
+    <data_writer profile_name="wmr_ground_truth_lockstep_writer">
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_ground_truth_lockstep_reader">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
@@ -219,19 +217,19 @@
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
     <data_writer profile_name="wmr_controller_state_lockstep_writer">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_controller_state_lockstep_reader">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>32000</max_samples><max_instances>16</max_instances><max_samples_per_instance>2000</max_samples_per_instance><allocated_samples>200</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>

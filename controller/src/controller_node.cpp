@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -67,6 +68,9 @@ class ControllerNode {
     command_ = node_.CreateWriter<msg::Command>(o_.qos);
     // Deadline misses count only while a plant is matched: once the plant has finished, the
     // reader's deadline keeps firing until this process is stopped, which is not a fault.
+    // The listener only wakes this thread: replies are written here, never on a Fast DDS thread
+    // (in lockstep a write may block for flow control, and the thread it would block is the one
+    // that processes the acknowledgments that unblock it; idl/README.md, "Lockstep").
     sensor_ = node_.CreateReader<msg::SensorSample>(
         o_.qos,
         [this](const dds::EndpointEvent& e) {
@@ -77,19 +81,42 @@ class ControllerNode {
             sensor_matched_ = e.total_count;
           }
         },
-        [this] { OnSensorData(); });
+        [this] { Wake(); });
+    stop_.OnStop([this] { Wake(); });
     WMR_LOG_INFO("%s (%s) ready for robot %u", LawName(o_.scenario.controller.law),
                  SwitchingName(o_.scenario.controller.switching), o_.robot_id);
     PublishHealth(msg::RUNNING, "");
-    while (!stop_.WaitFor(std::chrono::seconds(1))) PublishHealth(msg::RUNNING, "");
-    exit_reason_ = "stopped by signal";
-    return Finish(0);
+    auto next_health = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    while (!stop_.requested()) {
+      {
+        std::unique_lock lock(wake_mutex_);
+        wake_cv_.wait_until(lock, next_health, [this] { return woken_ || stop_.requested(); });
+        woken_ = false;
+      }
+      if (!ServeSamples()) break;
+      if (std::chrono::steady_clock::now() >= next_health) {
+        PublishHealth(msg::RUNNING, "");
+        next_health += std::chrono::seconds(1);
+      }
+    }
+    stop_.OnStop({});
+    if (exit_reason_.empty()) exit_reason_ = "stopped by signal";
+    return Finish(exit_reason_ == "stopped by signal" ? 0 : 1);
   }
 
  private:
-  // Runs on the Fast DDS listener thread: the reply goes out from here, with no thread hop.
-  void OnSensorData() {
-    std::lock_guard lock(mutex_);
+  // On a Fast DDS thread: only wakes the controller's own thread.
+  void Wake() {
+    {
+      std::lock_guard lock(wake_mutex_);
+      woken_ = true;
+    }
+    wake_cv_.notify_one();
+  }
+
+  // Answers every sample there is. False when a reply could not be written (lockstep: a reader
+  // of wmr/command or wmr/controller_state stopped acknowledging), which ends the process.
+  bool ServeSamples() {
     msg::SensorSample sample;
     while (sensor_.Take(sample)) {
       if (sample.robot_id() != o_.robot_id) continue;
@@ -104,10 +131,23 @@ class ControllerNode {
                        static_cast<unsigned long long>(m.seq));
         }
       }
-      state_.Write(ToStateMsg(out, m, o_.robot_id));
-      command_.Write(codec::ToCommandMsg(out.command, o_.robot_id, m.seq, dds::MonotonicNowNs()));
+      const bool state_ok = state_.Write(ToStateMsg(out, m, o_.robot_id));
+      const bool command_ok = command_.Write(
+          codec::ToCommandMsg(out.command, o_.robot_id, m.seq, dds::MonotonicNowNs()));
       cycles_.fetch_add(1);
+      if (!state_ok || !command_ok) {
+        write_failures_.fetch_add(1);
+        if (o_.qos == dds::QosVariant::kLockstep) {
+          exit_reason_ = std::string("a reader of ") +
+                         (command_ok ? "wmr/controller_state" : "wmr/command") +
+                         " stopped acknowledging (write refused at sample " +
+                         std::to_string(m.seq) + ")";
+          WMR_LOG_ERROR("lockstep: %s", exit_reason_.c_str());
+          return false;
+        }
+      }
     }
+    return true;
   }
 
   void PublishHealth(msg::ProcessState state, const std::string& message) {
@@ -136,6 +176,7 @@ class ControllerNode {
           {"law", LawName(o_.scenario.controller.law)},
           {"cycles", cycles_.load()},
           {"invalid_measurements", invalid_.load()},
+          {"write_failures", write_failures_.load()},
           {"deadline_misses", deadline_misses_.load()},
           {"liveliness_lost", have_sensor ? sensor_.status().counts().writers_lost : 0},
           {"exit_code", rc},
@@ -156,8 +197,11 @@ class ControllerNode {
   dds::Writer<msg::Health> health_;
   dds::Reader<msg::SensorSample> sensor_;
 
-  std::mutex mutex_;  // the listener may be called from more than one Fast DDS thread
-  ControllerMemory memory_;
+  std::mutex wake_mutex_;  // guards woken_; the listener may run on several Fast DDS threads
+  std::condition_variable wake_cv_;
+  bool woken_{false};
+  ControllerMemory memory_;  // this thread only
+  std::atomic<std::uint64_t> write_failures_{0};
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> invalid_{0};
   std::atomic<std::uint64_t> deadline_misses_{0};  // requested, on wmr/sensor, while matched

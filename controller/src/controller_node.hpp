@@ -1,6 +1,7 @@
 #pragma once
 // The wmr-controller process: answers every wmr/sensor sample with wmr/command (and
-// wmr/controller_state), from the DDS listener thread, with the controller of the scenario.
+// wmr/controller_state) with the controller of the scenario, on its own thread (the DDS listener
+// only wakes it).
 
 #include <cstdint>
 #include <string>

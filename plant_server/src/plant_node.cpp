@@ -34,6 +34,7 @@ struct PlantCounters {
   std::uint64_t safe_state_entries{0};
   std::uint64_t safe_state_cycles{0};
   std::uint64_t cycles_before_first_command{0};
+  std::uint64_t write_failures{0};  // samples Fast DDS refused (lockstep: a reader stopped acking)
   std::string exit_reason;
   nlohmann::json safe_state_events = nlohmann::json::array();  // entries and resumptions
 };
@@ -139,9 +140,15 @@ class PlantNode {
     return got;
   }
 
-  void PublishSensor() {
+  // False when Fast DDS refused the sample: in lockstep (KEEP_ALL, flow-controlled) that means a
+  // reader left max_blocking_time of samples unacknowledged, and the run cannot go on losslessly.
+  bool PublishSensor() {
     sensor_written_rt_ns_[sim_.seq() % kStampRing] = RealtimeNowNs();
-    sensor_.Write(codec::ToSensorSample(sim_.Measure(), o_.robot_id, dds::MonotonicNowNs()));
+    if (sensor_.Write(codec::ToSensorSample(sim_.Measure(), o_.robot_id, dds::MonotonicNowNs()))) {
+      return true;
+    }
+    ++counters_.write_failures;
+    return false;
   }
 
   // Fast DDS stamps a sample's reception with the realtime clock, so the loop latency
@@ -153,15 +160,17 @@ class PlantNode {
   }
 
   // Applies `cmd` over one period (or previews it on the last sample) and publishes the truth.
-  void StepAndPublish(const model::Command& cmd, std::uint64_t cmd_seq) {
+  bool StepAndPublish(const model::Command& cmd, std::uint64_t cmd_seq) {
     const GroundTruth truth = sim_.Truth();
     const bool last = truth.seq >= steps_;
     const StepReport report = last ? sim_.Preview(cmd, period_s_) : sim_.Advance(cmd, period_s_);
     if (report.command_rejected) ++counters_.rejected_commands;
     if (safe_) ++counters_.safe_state_cycles;
-    truth_.Write(
+    const bool written = truth_.Write(
         ToGroundTruthMsg(truth, report, o_.robot_id, dds::MonotonicNowNs(), safe_, cmd_seq));
+    if (!written) ++counters_.write_failures;
     ++counters_.cycles;
+    return written;
   }
 
   int RunLockstep() {
@@ -172,7 +181,7 @@ class PlantNode {
         counters_.exit_reason = "stopped by signal at sample " + std::to_string(k);
         return kExitOk;
       }
-      PublishSensor();
+      if (!PublishSensor()) return WriteFailed("wmr/sensor", k);
       const auto deadline = std::chrono::steady_clock::now() + reply_timeout;
       while (!(have_command_ && command_seq_ == k)) {
         const auto now = std::chrono::steady_clock::now();
@@ -190,11 +199,23 @@ class PlantNode {
                       counters_.exit_reason.c_str(), static_cast<unsigned long long>(k));
         return kExitPeerLost;
       }
-      StepAndPublish(command_value_, command_seq_);
+      if (!StepAndPublish(command_value_, command_seq_)) return WriteFailed("wmr/ground_truth", k);
       MaybePublishHealth(msg::RUNNING);
     }
     counters_.exit_reason = "done";
     return kExitOk;
+  }
+
+  // A lockstep write refused by Fast DDS: some reader (the controller, the recorder, the
+  // launcher) stopped acknowledging for the writer's max_blocking_time. Nothing is dropped
+  // silently: the run stops here, in the safe state, and says which topic.
+  int WriteFailed(const char* topic, std::uint64_t k) {
+    EnterSafeState(std::string(topic) + " write refused at sample " + std::to_string(k));
+    counters_.exit_reason = std::string("a reader of ") + topic +
+                            " stopped acknowledging (write refused after max_blocking_time)";
+    WMR_LOG_ERROR("lockstep: %s at sample %llu; the run cannot go on without losing samples",
+                  counters_.exit_reason.c_str(), static_cast<unsigned long long>(k));
+    return kExitPeerLost;
   }
 
   int RunRealTime() {
@@ -361,6 +382,7 @@ class PlantNode {
           {"late_commands", counters_.late_commands},
           {"stale_commands", counters_.stale_commands},
           {"rejected_commands", counters_.rejected_commands},
+          {"write_failures", counters_.write_failures},
           {"safe_state_entries", counters_.safe_state_entries},
           {"safe_state_cycles", counters_.safe_state_cycles},
           {"cycles_before_first_command", counters_.cycles_before_first_command},
@@ -377,9 +399,12 @@ class PlantNode {
           {"exit_reason", counters_.exit_reason}};
       std::ofstream(o_.stats_file) << j.dump(2) << "\n";
     }
-    // Let reliable samples (the last ground truth, the final health) reach their readers.
-    truth_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
-    health_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+    // Let reliable samples (the last ground truth, the final health) reach their readers, within
+    // a bound: a reader that died must not keep this process alive.
+    const dds::QuiesceReport q = node_.Quiesce(std::chrono::milliseconds(1000));
+    for (const std::string& topic : q.unacknowledged_writers) {
+      WMR_LOG_WARN("%s: not every reader acknowledged the last samples within 1 s", topic.c_str());
+    }
     return rc;
   }
 

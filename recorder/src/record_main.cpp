@@ -407,6 +407,7 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
       const auto interval =
           std::chrono::duration_cast<nanoseconds>(duration<double>(o.flush_interval_s));
       auto next_flush = Clock::now() + interval;
+      std::vector<Item> batch;
       while (true) {
         const auto now = Clock::now();
         if (now >= next_flush) {
@@ -415,11 +416,12 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
           if (next_flush < now) next_flush = now + interval;  // stalled: do not burst
           continue;
         }
-        std::optional<Item> item =
-            queue.Pop(std::min<nanoseconds>(next_flush - now, milliseconds(100)));
-        if (item) {
-          files->Write(*item);
-          written[item->channel].fetch_add(1, std::memory_order_relaxed);
+        // Wakes every 5 ms at most (or when a quarter of the queue is full): one batch a wake.
+        if (queue.PopBatch(batch, std::min<nanoseconds>(next_flush - now, milliseconds(5))) > 0) {
+          for (const Item& item : batch) {
+            files->Write(item);
+            written[item.channel].fetch_add(1, std::memory_order_relaxed);
+          }
         } else if (queue.closed_and_empty()) {
           break;
         }

@@ -62,6 +62,47 @@ TEST(BoundedQueue, FullQueueCountsOverflows) {
   EXPECT_THROW(BoundedQueue<int>(0), std::invalid_argument);
 }
 
+TEST(BoundedQueue, PopBatchTakesEverythingInOrder) {
+  BoundedQueue<int> q(64);
+  std::vector<int> out{99};
+  EXPECT_EQ(q.PopBatch(out, std::chrono::milliseconds(0)), 0u);
+  EXPECT_TRUE(out.empty());
+  for (int i = 1; i <= 20; ++i) EXPECT_TRUE(q.TryPush(i));
+  EXPECT_EQ(q.PopBatch(out, std::chrono::milliseconds(0)), 20u);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(out[static_cast<std::size_t>(i)], i + 1);
+  EXPECT_TRUE(q.TryPush(21));
+  q.Close();
+  EXPECT_EQ(q.PopBatch(out, std::chrono::hours(1)), 1u);  // Close wakes it: no hour-long wait
+  EXPECT_EQ(out.front(), 21);
+  EXPECT_TRUE(q.closed_and_empty());
+}
+
+TEST(BoundedQueue, BatchConsumerAccountsForEveryItem) {
+  BoundedQueue<int> q(64);
+  constexpr int kPerProducer = 20000;
+  std::vector<std::thread> producers;
+  for (int p = 0; p < 3; ++p) {
+    producers.emplace_back([&q] {
+      for (int i = 0; i < kPerProducer; ++i) q.TryPush(i);
+    });
+  }
+  std::uint64_t popped = 0;
+  std::thread consumer([&] {
+    std::vector<int> batch;
+    while (true) {
+      if (q.PopBatch(batch, std::chrono::milliseconds(1)) > 0) {
+        popped += batch.size();
+      } else if (q.closed_and_empty()) {
+        break;
+      }
+    }
+  });
+  for (auto& t : producers) t.join();
+  q.Close();
+  consumer.join();
+  EXPECT_EQ(popped + q.overflows(), 3u * kPerProducer);
+}
+
 TEST(BoundedQueue, ProducersAndConsumerAccountForEveryItem) {
   BoundedQueue<int> q(64);
   constexpr int kPerProducer = 20000;

@@ -10,6 +10,11 @@
 // data-section and summary CRCs are recomputed here; any other file with McapStreamReader, which
 // stops at the first incomplete record. Chunk CRCs are validated in both. Exit status 1 with a
 // message on stderr for any error.
+//
+// seq_per_topic: for each topic whose messages carry a CDR payload that starts with
+// `uint16 robot_id; uint64 seq` (every wmr.idl type but Health), the seq decoded from the payload
+// itself (not the MCAP record's sequence field, which the recorder fills): {messages, distinct,
+// min, max, duplicates}. A complete lockstep recording holds distinct == messages == max + 1.
 
 import { readFile } from "node:fs/promises";
 
@@ -30,16 +35,34 @@ function hex(n) {
   return "0x" + (n >>> 0).toString(16).padStart(8, "0");
 }
 
+// The seq of a wmr.idl sample: 4-byte encapsulation header, robot_id (uint16) at 0, seq (uint64)
+// aligned to 8 in the CDR body. Byte order from the encapsulation kind (0x0001 CDR_LE).
+function payloadSeq(data) {
+  if (data.length < 4 + 16) return undefined;
+  const view = new DataView(data.buffer, data.byteOffset, data.byteLength);
+  const littleEndian = (view.getUint16(0, false) & 0x0001) === 1;
+  return view.getBigUint64(4 + 8, littleEndian);
+}
+
 class Tally {
   constructor() {
     this.messages = 0;
+    this.seqs = new Map();  // topic -> Map(seq -> count)
     this.perTopic = new Map();
     this.first = undefined;
     this.last = undefined;
     this.metadataNames = [];
   }
-  message(topic, logTime) {
+  message(topic, logTime, data) {
     this.messages += 1;
+    if (topic !== "wmr/health" && data !== undefined) {
+      const seq = payloadSeq(data);
+      if (seq !== undefined) {
+        if (!this.seqs.has(topic)) this.seqs.set(topic, new Map());
+        const m = this.seqs.get(topic);
+        m.set(seq, (m.get(seq) ?? 0) + 1);
+      }
+    }
     this.perTopic.set(topic, (this.perTopic.get(topic) ?? 0) + 1);
     if (this.first === undefined || logTime < this.first) this.first = logTime;
     if (this.last === undefined || logTime > this.last) this.last = logTime;
@@ -47,7 +70,20 @@ class Tally {
   toJson(complete, schemas, channels) {
     const perTopic = {};
     for (const topic of [...this.perTopic.keys()].sort()) perTopic[topic] = this.perTopic.get(topic);
+    const seqPerTopic = {};
+    for (const topic of [...this.seqs.keys()].sort()) {
+      const m = this.seqs.get(topic);
+      let min, max, messages = 0, duplicates = 0;
+      for (const [seq, n] of m) {
+        messages += n;
+        duplicates += n - 1;
+        if (min === undefined || seq < min) min = seq;
+        if (max === undefined || seq > max) max = seq;
+      }
+      seqPerTopic[topic] = { messages, distinct: m.size, min: Number(min), max: Number(max), duplicates };
+    }
     return {
+      seq_per_topic: seqPerTopic,
       complete,
       schemas,
       channels,
@@ -90,7 +126,7 @@ async function readIndexed(bytes, decompressHandlers) {
   for await (const message of reader.readMessages({ validateCrcs: true })) {
     const channel = reader.channelsById.get(message.channelId);
     if (channel === undefined) throw new Error(`message on unknown channel ${message.channelId}`);
-    tally.message(channel.topic, message.logTime);
+    tally.message(channel.topic, message.logTime, message.data);
   }
   for await (const metadata of reader.readMetadata()) tally.metadataNames.push(metadata.name);
   if (reader.statistics !== undefined && Number(reader.statistics.messageCount) !== tally.messages) {
@@ -118,7 +154,7 @@ function readStream(bytes, decompressHandlers) {
       case "Message": {
         const channel = channels.get(record.channelId);
         if (channel === undefined) throw new Error(`message on unknown channel ${record.channelId}`);
-        tally.message(channel.topic, record.logTime);
+        tally.message(channel.topic, record.logTime, record.data);
         break;
       }
       case "Metadata":
@@ -132,7 +168,7 @@ function readStream(bytes, decompressHandlers) {
 }
 
 async function main() {
-  const [file] = process.argv.slice(2);
+  const file = process.argv.slice(2).filter((a) => a !== "--seq")[0];  // --seq: accepted, always on
   if (file === undefined) {
     process.stderr.write("usage: node verify.mjs FILE.mcap\n");
     process.exit(2);

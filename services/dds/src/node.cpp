@@ -1,5 +1,11 @@
 #include "wmr/dds/node.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -44,11 +50,73 @@ Node::Node(const ParticipantFactory& factory)
   }
 }
 
+// Ends the process with a clear message when Fast DDS does not return from deleting the
+// entities within `bound` (services/dds/README.md, "Teardown"): a process whose work is done must
+// not linger.
+class TeardownBound {
+ public:
+  explicit TeardownBound(std::chrono::milliseconds bound)
+      : thread_([this, bound] {
+          std::unique_lock lock(mutex_);
+          if (!cv_.wait_for(lock, bound, [this] { return done_; })) {
+            std::fprintf(stderr,
+                         "wmr::dds::Node: Fast DDS did not finish deleting this process's DDS "
+                         "entities within %lld ms; exiting with status %d instead of hanging\n",
+                         static_cast<long long>(bound.count()), kExitTeardownHung);
+            std::fflush(stderr);
+            _exit(kExitTeardownHung);
+          }
+        }) {}
+  ~TeardownBound() {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_one();
+    thread_.join();
+  }
+  TeardownBound(const TeardownBound&) = delete;
+  TeardownBound& operator=(const TeardownBound&) = delete;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread thread_;
+};
+
 Node::~Node() {
+  Quiesce(kQuiesceBudget);
   // Endpoints, then publisher/subscriber, then topics (delete_contained_entities does it in that
   // order), then the participant; the listeners (members) go last, after nothing can call them.
+  TeardownBound bound(kTeardownBound);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+QuiesceReport Node::Quiesce(std::chrono::milliseconds budget) noexcept {
+  QuiesceReport report;
+  std::vector<fdds::DataWriter*> writers;
+  if (publisher_ == nullptr || !publisher_->get_datawriters(writers)) return report;
+  const auto end = std::chrono::steady_clock::now() + budget;
+  for (fdds::DataWriter* w : writers) {
+    if (w->get_qos().reliability().kind != fdds::RELIABLE_RELIABILITY_QOS) continue;
+    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        end - std::chrono::steady_clock::now());
+    const auto ns = std::max<std::int64_t>(left.count(), 0);
+    if (w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+            static_cast<std::int32_t>(ns / 1'000'000'000),
+            static_cast<std::uint32_t>(ns % 1'000'000'000))) != ReturnCode_t::RETCODE_OK) {
+      report.unacknowledged_writers.push_back(w->get_topic()->get_name());
+    }
+  }
+  // An empty history before deletion: Fast DDS 2.9.1 releases a deleted writer's changes while
+  // its heartbeat event can still scan them, and the scan never ends (services/dds/README.md).
+  for (fdds::DataWriter* w : writers) {
+    std::size_t removed = 0;
+    if (w->clear_history(&removed) == ReturnCode_t::RETCODE_OK) report.samples_cleared += removed;
+  }
+  return report;
 }
 
 fdds::Topic* Node::GetOrCreateTopic(const std::string& name,

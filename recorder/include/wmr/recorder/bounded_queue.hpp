@@ -2,7 +2,14 @@
 // A bounded multi-producer queue between the DDS listener threads and the recorder's writer
 // thread. A push onto a full queue is refused and counted (never silent, never blocking the
 // listener); Close() lets the consumer drain what is left and then stop.
+//
+// Batching: a push wakes the consumer only when the queue reaches its wake threshold (a quarter
+// of the capacity) or is closed; a consumer that calls PopBatch with a short wait takes whatever
+// accumulated in one lock. At thousands of samples a second this turns one futex wake and one
+// context switch per sample into one per batch (recorder/README.md, "CPU").
+#include <vector>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
@@ -17,7 +24,8 @@ namespace wmr::recorder {
 template <class T>
 class BoundedQueue {
  public:
-  explicit BoundedQueue(std::size_t capacity) : capacity_(capacity) {
+  explicit BoundedQueue(std::size_t capacity)
+      : capacity_(capacity), wake_threshold_(std::max<std::size_t>(1, capacity / 4)) {
     if (capacity == 0) throw std::invalid_argument("BoundedQueue: capacity 0");
   }
   BoundedQueue(const BoundedQueue&) = delete;
@@ -33,9 +41,22 @@ class BoundedQueue {
       }
       items_.push_back(std::move(item));
       if (items_.size() > high_water_) high_water_ = items_.size();
+      if (items_.size() != wake_threshold_) return true;
     }
     cv_.notify_one();
     return true;
+  }
+
+  // Moves every queued item (oldest first) into `out` (cleared first), waiting up to `wait` for
+  // the wake threshold or Close(). Returns the number of items; 0 when none came.
+  std::size_t PopBatch(std::vector<T>& out, std::chrono::nanoseconds wait) {
+    out.clear();
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, wait, [this] { return closed_ || items_.size() >= wake_threshold_; });
+    out.reserve(items_.size());
+    for (T& item : items_) out.push_back(std::move(item));
+    items_.clear();
+    return out.size();
   }
 
   // The oldest item, waiting up to `timeout`; empty on timeout, or when closed and drained.
@@ -73,6 +94,7 @@ class BoundedQueue {
 
  private:
   const std::size_t capacity_;
+  const std::size_t wake_threshold_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<T> items_;

@@ -97,12 +97,28 @@ class Reader {
   const EndpointStatus* status_ = nullptr;
 };
 
+// What Node::Quiesce found: the reliable writers whose readers had not acknowledged everything
+// within the budget (by topic), and how many samples were removed from the writers' histories.
+struct QuiesceReport {
+  std::vector<std::string> unacknowledged_writers;
+  std::size_t samples_cleared = 0;
+};
+
+// The exit status of a process whose DDS teardown did not return within Node's bound.
+inline constexpr int kExitTeardownHung = 70;
+
 class Node {
  public:
+  // Quiesce's budget in the destructor, and the bound on deleting the entities after it.
+  static constexpr std::chrono::milliseconds kQuiesceBudget{500};
+  static constexpr std::chrono::milliseconds kTeardownBound{3000};
+
   // Creates the participant (factory.Create()), a publisher and a subscriber. Throws
   // std::runtime_error.
   explicit Node(const ParticipantFactory& factory);
-  // Deletes every contained entity, then the participant, then the listeners.
+  // Quiesce(kQuiesceBudget), then deletes every contained entity, then the participant, then the
+  // listeners. If Fast DDS does not return within kTeardownBound, the process says so on stderr
+  // and exits with kExitTeardownHung instead of hanging.
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -141,6 +157,11 @@ class Node {
   }
 
   eprosima::fastdds::dds::DomainParticipant& participant() const noexcept { return *participant_; }
+
+  // Quiets every writer before deletion: waits (within `budget`, shared by all) for each reliable
+  // writer's samples to be acknowledged by its readers, then empties every writer's history.
+  // After it, writes still work; the destructor calls it. Never throws.
+  QuiesceReport Quiesce(std::chrono::milliseconds budget) noexcept;
 
  private:
   template <class T>
