@@ -23,12 +23,10 @@
     sharing where the type allows it (the unkeyed fixed-size PlainPing/PlainEcho payloads of
     latency/latency.idl), the UDPv4 transport otherwise. kind ON would make the creation of
     every wmr::msg endpoint fail.
-  - Pools are sized from the history QoS: KEEP_LAST 1000 of a 64 KiB sample is ~64 MiB of
-    /dev/shm per writer. After a crash, remove stale segments with `fastdds shm clean`.
-  - One difference from loopback.xml besides data_sharing: its lockstep wmr/sensor and
-    wmr/command profiles are KEEP_LAST 5000, which would size a 64 KiB pool at over 300 MiB;
-    here they stay RELIABLE KEEP_LAST 1000 (enough for a ping-pong with one sample in flight,
-    the only use of this file).
+  - Pools are sized from the history QoS: the lockstep window of 512 samples of a 64 KiB
+    sample is ~32 MiB of /dev/shm per writer. After a crash, remove stale segments with
+    `fastdds shm clean`.
+  - The endpoint profiles are loopback.xml's, with data_sharing AUTOMATIC instead of OFF.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -115,6 +113,7 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_ground_truth_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
@@ -135,6 +134,7 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_controller_state_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
@@ -241,7 +241,10 @@
       </qos>
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
-    <!-- wmr/health: about 1 Hz and on change; late joiners get the last state of each process. -->
+    <!-- wmr/health: about 1 Hz and on change; late joiners get the last state of each process.
+         Heartbeats every 50 ms (Fast DDS's default is 3 s): a reader acknowledges only on a
+         heartbeat, so a process that waits for its last health sample to be acknowledged before
+         it exits (every process does, within a bound) would otherwise wait up to 3 s. -->
     <data_writer profile_name="wmr_health_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
@@ -251,6 +254,7 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration><announcement_period><sec>1</sec><nanosec>0</nanosec></announcement_period></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_health_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>

@@ -110,6 +110,7 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_ground_truth_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
@@ -130,6 +131,7 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_controller_state_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
@@ -236,7 +238,10 @@
       </qos>
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
-    <!-- wmr/health: about 1 Hz and on change; late joiners get the last state of each process. -->
+    <!-- wmr/health: about 1 Hz and on change; late joiners get the last state of each process.
+         Heartbeats every 50 ms (Fast DDS's default is 3 s): a reader acknowledges only on a
+         heartbeat, so a process that waits for its last health sample to be acknowledged before
+         it exits (every process does, within a bound) would otherwise wait up to 3 s. -->
     <data_writer profile_name="wmr_health_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
@@ -246,6 +251,7 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration><announcement_period><sec>1</sec><nanosec>0</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_health_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>

@@ -402,8 +402,14 @@ class PlantNode {
     // Let reliable samples (the last ground truth, the final health) reach their readers, within
     // a bound: a reader that died must not keep this process alive.
     const dds::QuiesceReport q = node_.Quiesce(std::chrono::milliseconds(1000));
-    for (const std::string& topic : q.unacknowledged_writers) {
-      WMR_LOG_WARN("%s: not every reader acknowledged the last samples within 1 s", topic.c_str());
+    for (const dds::QuiesceReport::Wait& w : q.waits) {
+      if (!w.acknowledged) {
+        WMR_LOG_WARN("%s: not every reader acknowledged the last samples (waited %.0f ms)",
+                     w.topic.c_str(), w.waited_ms);
+      } else {
+        WMR_LOG_DEBUG("%s: acknowledged by every reader after %.1f ms", w.topic.c_str(),
+                      w.waited_ms);
+      }
     }
     return rc;
   }

@@ -36,8 +36,8 @@ constexpr int kExitDivergent = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitError = 3;
 // --rate 0 with reliable writers: at most this many samples per writer in flight before waiting
-// for the readers' acknowledgments. Well below the lockstep writers' KEEP_LAST 5000, which
-// would otherwise overwrite (lose) samples a reader has not acknowledged yet.
+// for the readers' acknowledgments. Below the lockstep writers' KEEP_ALL window of 512, so the
+// replay waits here (5 s) rather than in a blocked write (2 s, then the sample is refused).
 constexpr std::uint64_t kAckWindow = 500;
 
 struct ReplayOptions {

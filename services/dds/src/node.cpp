@@ -104,11 +104,15 @@ QuiesceReport Node::Quiesce(std::chrono::milliseconds budget) noexcept {
     const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
         end - std::chrono::steady_clock::now());
     const auto ns = std::max<std::int64_t>(left.count(), 0);
-    if (w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-            static_cast<std::int32_t>(ns / 1'000'000'000),
-            static_cast<std::uint32_t>(ns % 1'000'000'000))) != ReturnCode_t::RETCODE_OK) {
-      report.unacknowledged_writers.push_back(w->get_topic()->get_name());
-    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool acked = w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+                           static_cast<std::int32_t>(ns / 1'000'000'000),
+                           static_cast<std::uint32_t>(ns % 1'000'000'000))) ==
+                       ReturnCode_t::RETCODE_OK;
+    const double waited_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    report.waits.push_back({w->get_topic()->get_name(), waited_ms, acked});
+    if (!acked) report.unacknowledged_writers.push_back(w->get_topic()->get_name());
   }
   // An empty history before deletion: Fast DDS 2.9.1 releases a deleted writer's changes while
   // its heartbeat event can still scan them, and the scan never ends (services/dds/README.md).

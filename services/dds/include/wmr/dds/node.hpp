@@ -100,6 +100,12 @@ class Reader {
 // What Node::Quiesce found: the reliable writers whose readers had not acknowledged everything
 // within the budget (by topic), and how many samples were removed from the writers' histories.
 struct QuiesceReport {
+  struct Wait {
+    std::string topic;
+    double waited_ms = 0.0;
+    bool acknowledged = false;
+  };
+  std::vector<Wait> waits;  // one per reliable writer, in the order waited for
   std::vector<std::string> unacknowledged_writers;
   std::size_t samples_cleared = 0;
 };
