@@ -150,6 +150,14 @@ int main(int argc, char** argv) {
       "\"rtt_us\": {\"min\": %.1f, \"p50\": %.1f, \"p90\": %.1f, \"p99\": %.1f, \"max\": %.1f, "
       "\"mean\": %.1f}}\n",
       variant.c_str(), rtt_us.size(), lost, wall_s, q(0), q(0.5), q(0.9), q(0.99), q(1.0), mean);
+  // Empty histories first (services/dds/README.md, "Teardown").
+  std::vector<DataWriter*> writers;
+  if (e.pub->get_datawriters(writers)) {
+    for (DataWriter* w : writers) {
+      std::size_t removed = 0;
+      w->clear_history(&removed);
+    }
+  }
   e.participant->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(e.participant);
   return lost == 0 ? 0 : 1;

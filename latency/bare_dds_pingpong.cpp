@@ -151,6 +151,15 @@ struct Entities {
   Topic* reply = nullptr;
   ~Entities() {
     if (participant != nullptr) {
+      // Empty histories first: Fast DDS 2.9.1 can spin for ever deleting a writer whose history
+      // is not empty (services/dds/README.md, "Teardown"); wmr::dds::Node does the same.
+      std::vector<DataWriter*> writers;
+      if (pub != nullptr && pub->get_datawriters(writers)) {
+        for (DataWriter* w : writers) {
+          std::size_t removed = 0;
+          w->clear_history(&removed);
+        }
+      }
       participant->delete_contained_entities();
       DomainParticipantFactory::get_instance()->delete_participant(participant);
     }

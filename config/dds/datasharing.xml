@@ -160,13 +160,15 @@
          history cleared) before they are deleted. The small window also keeps each writer's
          history, which Fast DDS scans at every heartbeat and at deletion, short. sensor and
          command are TRANSIENT_LOCAL: a reader matched after the plant wrote sample 0 still gets
-         it. -->
+         it. No liveliness QoS (Fast DDS's default, AUTOMATIC with an infinite lease): in
+         lockstep a dead peer is caught by the plant's reply timeout and by refused writes, and
+         the 100 ms lease cost each reader a timer restart per sample (measured: about 20 % of
+         the session's CPU time, idl/README.md). -->
     <data_writer profile_name="wmr_sensor_lockstep_writer">
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
@@ -176,7 +178,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
@@ -186,7 +187,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
@@ -196,7 +196,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
@@ -206,7 +205,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
@@ -216,7 +214,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
@@ -226,7 +223,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>40000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
@@ -236,7 +232,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>

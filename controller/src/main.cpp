@@ -3,6 +3,7 @@
 #include "controller_node.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
+#include "wmr/dds/participant_factory.hpp"
 #include "wmr/app/stop_signal.hpp"
 
 int main(int argc, char** argv) {
@@ -28,5 +29,5 @@ int main(int argc, char** argv) {
   }
   options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
   app::ApplyNodeCli(cli, options);
-  return app::RunNode([&] { return control::RunControllerNode(options, stop); }, 1);
+  dds::ExitProcess(app::RunNode([&] { return control::RunControllerNode(options, stop); }, 1));
 }

@@ -332,7 +332,8 @@ class Runner {
     std::vector<double> relay_cpu0;
     for (const auto& r : relays) relay_cpu0.push_back(ProcCpuSeconds(r->pid()));
     // The ping writes its results, then tears its DDS entities down. A teardown that hangs (seen
-    // once in ~20 runs of the bare RELIABLE baseline, Fast DDS 2.9.1) must neither throw away
+    // once in ~20 runs of the bare RELIABLE baseline, Fast DDS 2.9.1, before the pings emptied
+    // their writers' histories first: services/dds/README.md, "Teardown") must neither throw away
     // a complete measurement nor hold the run for MaxSeconds(): once the results file parses,
     // the ping gets kExitGrace to exit, then it is stopped and the entry says so.
     constexpr auto kExitGrace = std::chrono::seconds(5);

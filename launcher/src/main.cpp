@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "wmr/dds/participant_factory.hpp"
 #include "wmr/launcher/run.hpp"
 
 namespace {
@@ -68,10 +69,12 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  int rc = wmr::launcher::kExitFailed;
   try {
-    return Main(argc, argv);
+    rc = Main(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "wmr-hil: " << e.what() << "\n";
-    return wmr::launcher::kExitFailed;
   }
+  // RunSession's participant is gone by now; skip Fast DDS's 100 ms exit sleep.
+  wmr::dds::ExitProcess(rc);
 }

@@ -5,6 +5,7 @@
 #include "plant_node.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
+#include "wmr/dds/participant_factory.hpp"
 #include "wmr/app/stop_signal.hpp"
 
 int main(int argc, char** argv) {
@@ -50,5 +51,6 @@ int main(int argc, char** argv) {
   }
   options.pacing = cli.pacing == "lockstep" ? plant::Pacing::kLockstep : plant::Pacing::kRealTime;
   app::ApplyNodeCli(cli, options);
-  return app::RunNode([&] { return plant::RunPlantNode(options, stop); }, plant::kExitError);
+  dds::ExitProcess(
+      app::RunNode([&] { return plant::RunPlantNode(options, stop); }, plant::kExitError));
 }

@@ -193,7 +193,7 @@ class PlantNode {
         if (stop_.requested()) continue;  // reported at the top of the loop
         EnterSafeState("no command for sample " + std::to_string(k) + " within " +
                        std::to_string(o_.reply_timeout_s) + " s");
-        const bool gone = command_.status().matched() == 0 || !ControllerAlive();
+        const bool gone = command_.status().matched() == 0;  // lockstep has no liveliness QoS
         counters_.exit_reason = gone ? "controller lost" : "controller stopped answering";
         WMR_LOG_ERROR("lockstep: %s at sample %llu; the run cannot go on",
                       counters_.exit_reason.c_str(), static_cast<unsigned long long>(k));

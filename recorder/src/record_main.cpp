@@ -17,6 +17,7 @@
 
 #include "schema_idl.hpp"
 #include "wmr/app/log.hpp"
+#include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
@@ -547,10 +548,5 @@ int main(int argc, char** argv) {
     return cli.exit(e) == 0 ? 0 : recorder::kExitBadArgs;
   }
   app::InitLog("wmr-record", app::ParseLogLevel(log_level));
-  try {
-    return recorder::Record(o, stop);
-  } catch (const std::exception& e) {
-    WMR_LOG_ERROR("%s", e.what());
-    return recorder::kExitError;
-  }
+  wmr::dds::ExitProcess(app::RunNode([&] { return recorder::Record(o, stop); }, recorder::kExitError));
 }

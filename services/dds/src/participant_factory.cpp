@@ -1,5 +1,8 @@
 #include "wmr/dds/participant_factory.hpp"
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <iostream>
 #include <stdexcept>
 
@@ -73,6 +76,11 @@ DomainParticipant* ParticipantFactory::Create() const {
         profiles_.file.string() + "' (see Fast DDS's log above)");
   }
   return participant;
+}
+
+void ExitProcess(int code) {
+  std::fflush(nullptr);
+  _exit(code);
 }
 
 }  // namespace wmr::dds

@@ -242,5 +242,53 @@ TEST_F(NodeTest, UnknownParticipantProfileFallsBackToTheFilesDefault) {
   Node a(factory);
 }
 
+// Quiesce: every sample acknowledged by a live reader, then the writer histories emptied, and the
+// writer still usable. A KEEP_ALL lockstep writer holds what it wrote until Quiesce clears it.
+TEST_F(NodeTest, QuiesceWaitsForAcknowledgmentsThenEmptiesTheHistories) {
+  ParticipantFactory factory(testing::IsolatedOptions());
+  Node a(factory);
+  Node b(factory);
+  Writer<msg::SensorSample> writer = a.CreateWriter<msg::SensorSample>(QosVariant::kLockstep);
+  Reader<msg::SensorSample> reader = b.CreateReader<msg::SensorSample>(QosVariant::kLockstep);
+  ASSERT_TRUE(writer.WaitForMatched(1, kMatchTimeout));
+  ASSERT_TRUE(reader.WaitForMatched(1, kMatchTimeout));
+  constexpr int kSamples = 50;
+  for (int i = 0; i < kSamples; ++i) ASSERT_TRUE(writer.Write(mt::MakeSensorSample(1, i)));
+  int taken = 0;
+  const auto end = std::chrono::steady_clock::now() + 5s;
+  msg::SensorSample got;
+  while (taken < kSamples && std::chrono::steady_clock::now() < end) {
+    reader.WaitForData(20ms);
+    while (reader.Take(got)) ++taken;
+  }
+  ASSERT_EQ(taken, kSamples);
+
+  const QuiesceReport q = a.Quiesce(2s);
+  EXPECT_TRUE(q.unacknowledged_writers.empty());
+  ASSERT_EQ(q.waits.size(), 1U);  // the one reliable writer of node a
+  EXPECT_EQ(q.waits[0].topic, std::string{msg::kSensorTopic});
+  EXPECT_TRUE(q.waits[0].acknowledged);
+  EXPECT_EQ(q.samples_cleared, static_cast<std::size_t>(kSamples));
+  EXPECT_EQ(a.Quiesce(2s).samples_cleared, 0U);  // nothing left to clear
+  EXPECT_TRUE(writer.Write(mt::MakeSensorSample(1, kSamples)));  // still usable
+}
+
+// A writer whose reader went away (matched when it wrote, or not): Quiesce returns within its
+// budget either way (the test's own timeout is the bound) and still empties the history.
+TEST_F(NodeTest, QuiesceEmptiesTheHistoryWhenTheReaderIsGone) {
+  ParticipantFactory factory(testing::IsolatedOptions());
+  Node a(factory);
+  Writer<msg::SensorSample> writer = a.CreateWriter<msg::SensorSample>(QosVariant::kLockstep);
+  {
+    Node b(factory);
+    b.CreateReader<msg::SensorSample>(QosVariant::kLockstep);
+    ASSERT_TRUE(writer.WaitForMatched(1, kMatchTimeout));
+  }
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(writer.Write(mt::MakeSensorSample(1, i)));
+  const QuiesceReport q = a.Quiesce(300ms);
+  EXPECT_EQ(q.samples_cleared, 5U);
+  ASSERT_EQ(q.waits.size(), 1U);
+}
+
 }  // namespace
 }  // namespace wmr::dds

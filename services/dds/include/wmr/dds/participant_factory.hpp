@@ -48,4 +48,11 @@ class ParticipantFactory {
   std::string profile_in_use_;
 };
 
+// Ends a DDS process once every Node it made is destroyed: flushes stdio and calls _exit(code),
+// skipping static destructors. The one that matters is Fast DDS 2.9.1's
+// ~DomainParticipantFactory, which sleeps 100 ms unconditionally (DomainParticipantFactory.cpp);
+// in a lockstep session each process pays it on the critical path of the session's end.
+// Precondition: no participant is left (Node's destructor deletes its own).
+[[noreturn]] void ExitProcess(int code);
+
 }  // namespace wmr::dds
