@@ -74,7 +74,7 @@ def test(tmp):
     check((sim_dir / "samples.csv").read_bytes() == (dds_dir / "samples.csv").read_bytes(),
           "samples.csv differs from wmr-sim's")
     # The recording, read by @mcap/core (tests/mcap-js), holds each seq of every cyclic topic once.
-    v = run(["node", str(SOURCE / "tests/mcap-js/verify.mjs"),
+    v = run(["node", str(SOURCE / "tests/mcap-js/verify.mjs"), "--seq",
              str(dds_dir / "paper-controllable-sat-lockstep.mcap")], timeout=120)
     check(v.returncode == 0, f"verify.mjs failed: {v.stderr}")
     info = json.loads(v.stdout)

@@ -11,7 +11,7 @@
 // stops at the first incomplete record. Chunk CRCs are validated in both. Exit status 1 with a
 // message on stderr for any error.
 //
-// seq_per_topic: for each topic whose messages carry a CDR payload that starts with
+// With --seq, also seq_per_topic: for each topic whose messages carry a CDR payload that starts with
 // `uint16 robot_id; uint64 seq` (every wmr.idl type but Health), the seq decoded from the payload
 // itself (not the MCAP record's sequence field, which the recorder fills): {messages, distinct,
 // min, max, duplicates}. A complete lockstep recording holds distinct == messages == max + 1.
@@ -44,8 +44,11 @@ function payloadSeq(data) {
   return view.getBigUint64(4 + 8, littleEndian);
 }
 
+const WITH_SEQ = process.argv.includes("--seq");
+
 class Tally {
-  constructor() {
+  constructor(withSeq) {
+    this.withSeq = withSeq;
     this.messages = 0;
     this.seqs = new Map();  // topic -> Map(seq -> count)
     this.perTopic = new Map();
@@ -68,8 +71,11 @@ class Tally {
     if (this.last === undefined || logTime > this.last) this.last = logTime;
   }
   toJson(complete, schemas, channels) {
-    const perTopic = {};
-    for (const topic of [...this.perTopic.keys()].sort()) perTopic[topic] = this.perTopic.get(topic);
+    const out = this.baseJson(complete, schemas, channels);
+    if (this.withSeq) out.seq_per_topic = this.seqJson();
+    return out;
+  }
+  seqJson() {
     const seqPerTopic = {};
     for (const topic of [...this.seqs.keys()].sort()) {
       const m = this.seqs.get(topic);
@@ -82,8 +88,12 @@ class Tally {
       }
       seqPerTopic[topic] = { messages, distinct: m.size, min: Number(min), max: Number(max), duplicates };
     }
+    return seqPerTopic;
+  }
+  baseJson(complete, schemas, channels) {
+    const perTopic = {};
+    for (const topic of [...this.perTopic.keys()].sort()) perTopic[topic] = this.perTopic.get(topic);
     return {
-      seq_per_topic: seqPerTopic,
       complete,
       schemas,
       channels,
@@ -122,7 +132,7 @@ async function readIndexed(bytes, decompressHandlers) {
   }
   if (view.getUint8(footerStart) !== 0x02) throw new Error("no Footer record before the magic");
 
-  const tally = new Tally();
+  const tally = new Tally(WITH_SEQ);
   for await (const message of reader.readMessages({ validateCrcs: true })) {
     const channel = reader.channelsById.get(message.channelId);
     if (channel === undefined) throw new Error(`message on unknown channel ${message.channelId}`);
@@ -142,7 +152,7 @@ function readStream(bytes, decompressHandlers) {
   reader.append(bytes);
   const schemas = new Set();
   const channels = new Map();
-  const tally = new Tally();
+  const tally = new Tally(WITH_SEQ);
   for (let record; (record = reader.nextRecord()); ) {
     switch (record.type) {
       case "Schema":
@@ -168,7 +178,7 @@ function readStream(bytes, decompressHandlers) {
 }
 
 async function main() {
-  const file = process.argv.slice(2).filter((a) => a !== "--seq")[0];  // --seq: accepted, always on
+  const file = process.argv.slice(2).filter((a) => a !== "--seq")[0];
   if (file === undefined) {
     process.stderr.write("usage: node verify.mjs FILE.mcap\n");
     process.exit(2);

@@ -186,28 +186,36 @@ TEST_F(NodeTest, EndpointQosIsTheTablesQos) {
   EXPECT_EQ(sensor.liveliness().announcement_period, Duration_t(0, 40'000'000));
   EXPECT_EQ(sensor.data_sharing().kind(), fdds::OFF);
 
+  // Lockstep (idl/README.md, "Lockstep"): KEEP_ALL with a 512-sample window, a bounded blocking
+  // write, 20 ms heartbeats, no deadline, no liveliness QoS (Fast DDS's default: infinite lease).
   const fdds::DataReaderQos command =
       node.CreateReader<msg::Command>(QosVariant::kLockstep).get()->get_qos();
   EXPECT_EQ(command.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
-  EXPECT_EQ(command.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
-  EXPECT_EQ(command.history().depth, 5000);
-  // Set explicitly: Fast DDS's default of 400 per instance would cap the depth.
-  EXPECT_EQ(command.resource_limits().max_samples_per_instance, 5000);
+  EXPECT_EQ(command.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+  EXPECT_EQ(command.resource_limits().max_samples_per_instance, 512);
   EXPECT_EQ(command.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
   EXPECT_EQ(command.deadline().period, eprosima::fastrtps::c_TimeInfinite);
-  EXPECT_EQ(command.liveliness().lease_duration, k100ms);
+  EXPECT_EQ(command.liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite);
 
   const fdds::DataWriterQos truth = node.CreateWriter<msg::GroundTruth>().get()->get_qos();
   EXPECT_EQ(truth.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(truth.history().depth, 100);
   EXPECT_EQ(truth.deadline().period, k15ms);
+  EXPECT_EQ(truth.reliable_writer_qos().times.heartbeatPeriod, Duration_t(0, 50'000'000));
 
-  // In lockstep every ground-truth sample must arrive: KEEP_ALL with a blocking writer.
-  const fdds::DataWriterQos lockstep_truth =
-      node.CreateWriter<msg::GroundTruth>(QosVariant::kLockstep).get()->get_qos();
-  EXPECT_EQ(lockstep_truth.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
-  EXPECT_EQ(lockstep_truth.resource_limits().max_samples_per_instance, 2000);
-  EXPECT_EQ(lockstep_truth.reliability().max_blocking_time, Duration_t(5, 0));
+  for (const fdds::DataWriterQos& w :
+       {node.CreateWriter<msg::SensorSample>(QosVariant::kLockstep).get()->get_qos(),
+        node.CreateWriter<msg::Command>(QosVariant::kLockstep).get()->get_qos(),
+        node.CreateWriter<msg::GroundTruth>(QosVariant::kLockstep).get()->get_qos(),
+        node.CreateWriter<msg::ControllerState>(QosVariant::kLockstep).get()->get_qos()}) {
+    EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(w.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+    EXPECT_EQ(w.resource_limits().max_samples_per_instance, 512);
+    EXPECT_EQ(w.reliability().max_blocking_time, Duration_t(2, 0));
+    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, Duration_t(0, 20'000'000));
+    EXPECT_EQ(w.deadline().period, eprosima::fastrtps::c_TimeInfinite);
+    EXPECT_EQ(w.liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite);
+  }
 
   const fdds::DataReaderQos state = node.CreateReader<msg::ControllerState>().get()->get_qos();
   EXPECT_EQ(state.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
@@ -219,6 +227,7 @@ TEST_F(NodeTest, EndpointQosIsTheTablesQos) {
   EXPECT_EQ(health.history().depth, 1);
   EXPECT_EQ(health.deadline().period, Duration_t(2, 0));
   EXPECT_EQ(health.liveliness().lease_duration, Duration_t(3, 0));
+  EXPECT_EQ(health.reliable_writer_qos().times.heartbeatPeriod, Duration_t(0, 50'000'000));
 }
 
 TEST_F(NodeTest, MissingProfileThrowsWithItsName) {
