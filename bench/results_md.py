@@ -61,8 +61,11 @@ before, after = read("loadavg_before"), read("loadavg_after")
 ncpu = os.cpu_count()
 w("# Benchmark results (`bench/run-all.sh`)")
 w("")
-w(f"Written by `bench/run-all.sh` from one run, {read('started')} → {read('finished')} "
-  f"(commit {read('commit')} plus the working tree). Raw outputs were in `{OUT}`.")
+tree = read("tree") or "unknown"
+tree_text = {"clean": "a clean tree: the figures are the commit's",
+             "dirty": "a DIRTY tree: tracked files differed from the commit"}.get(tree, "tree state unknown")
+w(f"Written by `bench/run-all.sh` from one run, {read('started')} → {read('finished')}, at "
+  f"commit {read('commit')} ({tree_text}). Raw outputs were in `{OUT}`.")
 w("")
 w("## Machine and load")
 w("")
@@ -361,6 +364,12 @@ def verbatim(name, title, method):
     w("")
 
 
+if os.path.exists(os.path.join(OUT, "lockstep_speed.rc")):
+    verbatim("lockstep_speed", "The whole lockstep run (`bench/lockstep_speed.py BUILD --runs 3`)",
+             "The whole `wmr-hil run` of the 140 s lockstep paper session (start-up, discovery, "
+             "cycles, teardown and outputs), recorder on and off, against the bare Fast DDS "
+             "round trips of the same lockstep profiles, interleaved, 3 runs; CPU time from each "
+             "process's getrusage in its stats file.")
 verbatim("session_bench", "Sessions (`bench/session_bench.sh`)",
          "The lockstep 140 s paper session over DDS against the bare ping-pong round trips it is "
          "made of (same QoS, same run), and a 20 s real-time session's loop figures from "

@@ -36,6 +36,12 @@ step() {  # step NAME CMD...: runs CMD, its output to OUT/NAME.log, its exit cod
 cut -d' ' -f1-3 /proc/loadavg >"$OUT/loadavg_before"
 date -u +%Y-%m-%dT%H:%M:%SZ >"$OUT/started"
 git -C "$SRC" rev-parse --short HEAD >"$OUT/commit" 2>/dev/null || echo unknown >"$OUT/commit"
+# Whether the tree had changes the commit does not hold (the figures are then not the commit's).
+if [[ -n "$(git -C "$SRC" status --porcelain --untracked-files=no 2>/dev/null)" ]]; then
+  echo dirty >"$OUT/tree"
+else
+  echo clean >"$OUT/tree"
+fi
 uptime >"$OUT/uptime_before"
 ps -eo pcpu,comm --sort=-pcpu | head -8 >"$OUT/top_before"
 
@@ -55,6 +61,8 @@ done
 # What the shipped deadline and liveliness policies cost per round trip (3 runs per variant).
 step qos_ablation bash bench/qos_ablation.sh "$BUILD" 3 3000
 step session_bench bash bench/session_bench.sh "$BUILD"
+# The whole lockstep run with the recorder on and off against the bare round trips, 3 runs.
+step lockstep_speed python3 bench/lockstep_speed.py "$BUILD" --runs 3 --json "$OUT/lockstep_speed.json"
 step budget_session "$BUILD/launcher/wmr-hil" run sessions/paper-controllable-sat-realtime.yaml \
   --out "$OUT/budget_session" --duration 10 --domain 191 --quiet
 step budget "$BUILD/latency/wmr-latency" budget \

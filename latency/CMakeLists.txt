@@ -85,6 +85,7 @@ if(BUILD_TESTING)
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/latency/${script}.py)
     # Timed ping-pongs (scripts/test.sh may rerun each once, by name).
     set_tests_properties(it_latency_${script} PROPERTIES LABELS "integration;realtime" TIMEOUT 90
+                         SKIP_RETURN_CODE 77
                          ENVIRONMENT "WMR_LATENCY=$<TARGET_FILE:wmr-latency>")
   endforeach()
   # Chains: the real wmr-controller as the echo, directly and through a relay (domains 108-117).

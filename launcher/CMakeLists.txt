@@ -28,7 +28,7 @@ add_library(wmr::launcher ALIAS wmr_launcher)
 target_include_directories(wmr_launcher PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(wmr_launcher PUBLIC wmr::launcher_core wmr::dds wmr::sim
-                      PRIVATE nlohmann_json::nlohmann_json wmr::build_options)
+                      PRIVATE wmr::app nlohmann_json::nlohmann_json wmr::build_options)
 
 add_executable(wmr-hil src/main.cpp)
 target_link_libraries(wmr-hil PRIVATE wmr::launcher CLI11::CLI11 wmr::build_options)

@@ -74,7 +74,7 @@ if(BUILD_TESTING)
                          ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endforeach()
   set_tests_properties(it_recorder_record_sigkill it_recorder_record_lockstep
-                       PROPERTIES FIXTURES_REQUIRED mcap_js)
+                       it_recorder_replay_roundtrip PROPERTIES FIXTURES_REQUIRED mcap_js)
   # A real-time session killed mid-run (scripts/test.sh may rerun it once, by name).
   set_property(TEST it_recorder_record_sigkill APPEND PROPERTY LABELS realtime)
 endif()

@@ -34,23 +34,35 @@ set -e
 printf '\n## Multi-process session against the in-process runner\n\n%s\n' "$same" >> "$out/verdict.md"
 
 # Each recording must hold every cyclic sample the session published: one per plant cycle and
-# topic, no seq gap, nothing lost (the recorder's and the plant's counters).
+# topic, seq 0..N-1 once each, counted IN THE FILE by the independent MCAP reader
+# (tests/mcap-js/verify.mjs --seq, @mcap/core: no code shared with the recorder), and the
+# recorder must report no queue overflow and no DDS loss.
+bash tests/mcap-js/setup.sh >/dev/null
 complete=yes
 {
-  printf '\n## Recordings\n\n| run | plant cycles | recorded sensor / command / ground truth / controller state | seq gaps | lost |\n|---|---|---|---|---|\n'
+  printf '\n## Recordings (counted in the files by @mcap/core)\n\n| run | plant cycles | sensor / command / ground truth / controller state in the file | duplicates | recorder: queue overflows, DDS lost |\n|---|---|---|---|---|\n'
   for stats in "$out"/*/recorder.stats.json; do
-    python3 - "$stats" <<'PY' || complete=no
+    run_dir=$(dirname "$stats")
+    mcap=$(ls "$run_dir"/*.mcap | head -1)
+    node tests/mcap-js/verify.mjs --seq "$mcap" >"$run_dir/verify.json" || { complete=no; continue; }
+    python3 - "$stats" "$run_dir/verify.json" <<'PY' || complete=no
 import json, sys
 import pathlib
 path = pathlib.Path(sys.argv[1])
 s = json.loads(path.read_text())
+v = json.loads(pathlib.Path(sys.argv[2]).read_text())
 cycles = json.loads((path.parent / "plant.stats.json").read_text())["cycles"]
 cyclic = ("wmr/sensor", "wmr/command", "wmr/ground_truth", "wmr/controller_state")
-got = {t: int(s.get(f"{t}.received", 0)) for t in cyclic}
-gaps = sum(int(s.get(f"{t}.seq_gaps", 0)) for t in cyclic)
+seqs = {t: v["seq_per_topic"].get(t, {"messages": 0, "distinct": 0, "min": -1, "max": -1,
+                                        "duplicates": 0}) for t in cyclic}
+ok = v["complete"] and all(q["messages"] == cycles and q["distinct"] == cycles and q["min"] == 0
+                           and q["max"] == cycles - 1 for q in seqs.values())
+dups = sum(q["duplicates"] for q in seqs.values())
+overflows = int(s.get("total.queue_overflows", 0))
 lost = sum(int(s.get(f"{t}.dds_samples_lost", 0)) for t in cyclic)
-print(f"| {path.parent.name} | {cycles} | {' / '.join(str(n) for n in got.values())} | {gaps} | {lost} |")
-sys.exit(1 if gaps or lost or any(n != cycles for n in got.values()) else 0)
+print(f"| {path.parent.name} | {cycles} | {' / '.join(str(q['distinct']) for q in seqs.values())}"
+      f" | {dups} | {overflows}, {lost} |")
+sys.exit(0 if ok and not dups and not overflows and not lost else 1)
 PY
   done
 } >> "$out/verdict.md"

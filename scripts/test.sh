@@ -10,6 +10,8 @@
 # rerun is printed with its reason. A realtime test that fails twice fails CI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# install-deps.sh installs every tool the tests use: here a test that would skip fails instead.
+export WMR_NO_SKIP=1
 
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure --no-tests=error --timeout 300 -L unit

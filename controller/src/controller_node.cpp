@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wmr/app/log.hpp"
+#include "wmr/app/process_cpu.hpp"
 #include "wmr/codec/codec.hpp"
 #include "wmr/control/controller_config.hpp"
 #include "wmr/dds/node.hpp"
@@ -177,6 +178,7 @@ class ControllerNode {
           {"cycles", cycles_.load()},
           {"invalid_measurements", invalid_.load()},
           {"write_failures", write_failures_.load()},
+          {"cpu_s", app::ProcessCpuSeconds().total()},
           {"deadline_misses", deadline_misses_.load()},
           {"liveliness_lost", have_sensor ? sensor_.status().counts().writers_lost : 0},
           {"exit_code", rc},

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "wmr/app/process_cpu.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/launcher/collector.hpp"
 #include "wmr/launcher/process.hpp"
@@ -510,6 +511,7 @@ int RunSession(const RunOptions& o) {
   }
   j["runner"] = {{"kind", "dds-session"},
                  {"wall_time_s", wall_s},
+                 {"cpu_s", app::ProcessCpuSeconds().total()},
                  {"speed_vs_real_time", wall_s > 0 ? last_t / wall_s : 0.0},
                  {"end", std::string(ToString(end))}};
   nlohmann::json processes = nlohmann::json::object();

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "wmr/app/log.hpp"
+#include "wmr/app/process_cpu.hpp"
 #include "wmr/codec/codec.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
@@ -394,6 +395,7 @@ class PlantNode {
           {"jitter_max_us", static_cast<double>(st.lateness.max_total.count()) / 1e3},
           {"loop_latency_us", LatencyJson()},
           {"run_wall_s", run_wall_s_},
+          {"cpu_s", app::ProcessCpuSeconds().total()},
           {"safe_state_events", counters_.safe_state_events},
           {"exit_code", rc},
           {"exit_reason", counters_.exit_reason}};

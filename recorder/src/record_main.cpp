@@ -17,6 +17,7 @@
 
 #include "schema_idl.hpp"
 #include "wmr/app/log.hpp"
+#include "wmr/app/process_cpu.hpp"
 #include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/node.hpp"
@@ -494,6 +495,7 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
     nlohmann::json paths = nlohmann::json::array();
     for (const auto& p : files->paths()) paths.push_back(p.string());
     j["files"] = paths;
+    j["cpu_s"] = app::ProcessCpuSeconds().total();
     std::ofstream(o.stats_file) << j.dump(2) << "\n";
   }
   health.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));

@@ -1,6 +1,6 @@
 # What every process shell shares: logging and the stop signal. No DDS.
 find_package(Threads REQUIRED)
-add_library(wmr_app src/log.cpp src/stop_signal.cpp)
+add_library(wmr_app src/log.cpp src/process_cpu.cpp src/stop_signal.cpp)
 add_library(wmr::app ALIAS wmr_app)
 target_include_directories(wmr_app PUBLIC include)
 target_link_libraries(wmr_app PUBLIC Threads::Threads CLI11::CLI11 PRIVATE wmr::build_options)

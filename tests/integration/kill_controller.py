@@ -19,6 +19,7 @@ def test(tmp):
     plant = subprocess.Popen([binary("wmr-plant")] + common +
                              ["--duration", "8", "--command-timeout-cycles", str(THRESHOLD),
                               "--stats-file", str(tmp / "plant.json")], stderr=plant_log)
+    ctrl2 = None
     try:
         time.sleep(3.0)
         check(plant.poll() is None, "the plant ended before the controller was killed")
@@ -29,12 +30,15 @@ def test(tmp):
         ctrl2 = subprocess.Popen([binary("wmr-controller")] + common,
                                  stderr=open(tmp / "controller2.log", "w"))
         check(plant.wait(30) == 0, f"plant exit code {plant.returncode}")
+        ctrl2.send_signal(signal.SIGTERM)
+        check(ctrl2.wait(10) == 0, "the restarted controller did not stop cleanly on SIGTERM")
     finally:
-        for p in (plant, ctrl):
-            if p.poll() is None:
+        # Whatever failed above, no process of this test outlives it (a restarted controller
+        # left running would answer the next test's, or a retry's, sensor samples).
+        for p in (plant, ctrl, ctrl2):
+            if p is not None and p.poll() is None:
                 p.kill()
-    ctrl2.send_signal(signal.SIGTERM)
-    check(ctrl2.wait(10) == 0, "the restarted controller did not stop cleanly on SIGTERM")
+                p.wait()
 
     stats = read_json(tmp / "plant.json")
     events = stats["safe_state_events"]

@@ -3,7 +3,9 @@
 10.200.0.2/24, inside the namespaces only), with profiles derived from config/dds/loopback.xml
 and restricted to the veth addresses. The echo runs in one namespace (`wmr-latency echo`), the
 ping in the other (`--external-echo`). Everything is created here and torn down at the end. If
-`ip netns` is not permitted, prints SKIPPED with the reason and exits 0.
+`ip netns` is not permitted (or the fastdds CLI is missing), prints SKIPPED with the reason and
+exits 77, which ctest shows as a skip (SKIP_RETURN_CODE), never as a pass; with WMR_NO_SKIP=1 (set
+by scripts/test.sh, where install-deps.sh installed everything) a skip is a failure instead.
 
 Three runs: unicast discovery (initial peer = the other side's address); the same through a
 Fast DDS Discovery Server (`fastdds discovery -i 0 -l <B's address>`, started in namespace B,
@@ -193,8 +195,8 @@ def discovery_server_pair(tmp, domain):
     reason, if the fastdds CLI (Debian package fastdds-tools) is missing."""
     fastdds = shutil.which("fastdds")
     if fastdds is None:
-        print("SKIPPED (discovery server): `fastdds` not found (Debian package fastdds-tools)")
-        return
+        skip("`fastdds` not found (Debian package fastdds-tools): the discovery-server run "
+             "cannot be made")
     files = []
     for i in range(2):
         path = os.path.join(tmp, "client%d.xml" % i)
@@ -242,14 +244,25 @@ def stop_group(proc):
             proc.wait()
 
 
+SKIP = 77  # ctest SKIP_RETURN_CODE (latency/CMakeLists.txt)
+
+
+def skip(reason):
+    """A check that cannot run here: a skip for ctest, or a failure where nothing may skip."""
+    if os.environ.get("WMR_NO_SKIP") == "1":
+        print("FAILED (WMR_NO_SKIP=1, nothing may skip): " + reason)
+        sys.exit(1)
+    print("SKIPPED: " + reason)
+    sys.exit(SKIP)
+
+
 def main():
     try:
         setup()
     except (subprocess.CalledProcessError, FileNotFoundError, PermissionError) as e:
         reason = getattr(e, "stderr", "") or str(e)
         teardown()
-        print("SKIPPED: cannot create network namespaces / veth here: %s" % reason.strip())
-        return 0
+        skip("cannot create network namespaces / veth here: %s" % reason.strip())
     try:
         domain = 210 + PID % 20
         with tempfile.TemporaryDirectory(prefix="wmr-latency-netns.") as tmp:

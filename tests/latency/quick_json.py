@@ -53,6 +53,7 @@ def main():
     check(machine["nproc"] >= 1, "nproc")
     check("available" in report["ddsperf"] and "note" in report["ddsperf"], "ddsperf entry")
     peers = [e for e in report["configurations"] if e["kind"] == "ddsperf"]
+    skip_reason = None
     if report["ddsperf"]["available"]:
         # Cyclone DDS's ddsperf (cyclonedds-tools), when installed: one reliable run, parsed.
         check(len(peers) == 1, "want 1 ddsperf entry, got %d: %s" % (len(peers), report["ddsperf"]))
@@ -70,6 +71,13 @@ def main():
               "ddsperf: fewer UDP datagrams than round trips: %s" % net)
     else:
         check(not peers, "ddsperf entries without ddsperf")
+        # The peer comparison could not run: a skip, never a silent pass (SKIP_RETURN_CODE 77);
+        # where nothing may skip (WMR_NO_SKIP=1, scripts/test.sh) a failure.
+        if os.environ.get("WMR_NO_SKIP") == "1":
+            fail("ddsperf (cyclonedds-tools) not available and WMR_NO_SKIP=1: %s"
+                 % report["ddsperf"]["note"])
+        skip_reason = "ddsperf (cyclonedds-tools) not installed: the peer comparison was not run"
+
 
     entries = [e for e in report["configurations"] if e["kind"] != "ddsperf"]
     kinds = [e["kind"] for e in entries]
@@ -112,6 +120,10 @@ def main():
             for key in ["p50_over_raw_udp", "p99_over_raw_udp", "p50_over_bare_fastdds",
                         "p99_over_bare_fastdds"]:
                 check(isinstance(vs[key], float) and vs[key] > 0, "%s: %s" % (name, key))
+    if skip_reason is not None:
+        # Everything else was checked; the missing part is reported as a skip, not a pass.
+        print("SKIPPED: %s (the other %d entries passed)" % (skip_reason, len(entries)))
+        sys.exit(77)
     print("PASSED: %d entries, all fields present and plausible" % len(entries))
 
 

@@ -20,11 +20,12 @@ def test(tmp):
         "empty": (tmp / "empty.mcap", b"", "not a readable MCAP"),
         "text": (tmp / "text.mcap", b"hello, this is not MCAP\n" * 20, "not a readable MCAP"),
         "truncated": (tmp / "truncated.mcap", data[: len(data) * 2 // 3], "incomplete"),
-        "flipped": (tmp / "flipped.mcap", None, "not a readable MCAP"),
     }
     flipped = bytearray(data)
     flipped[len(data) // 3] ^= 0x10
-    cases["flipped"] = (tmp / "flipped.mcap", bytes(flipped), "")
+    # One bit flipped a third of the way in: inside a chunk or the data section, so a CRC
+    # (chunk or data section) no longer matches, and the message must say so.
+    cases["flipped"] = (tmp / "flipped.mcap", bytes(flipped), "CRC mismatch")
     for name, (path, content, message) in cases.items():
         if content is not None:
             path.write_bytes(content)

@@ -8,12 +8,11 @@ wmr/health is left out of the comparison: each file holds the health of the proc
 were running when it was written (the second recorder's own health among them), so it differs
 by design; the test checks that --compare does see that difference when health is included.
 
-The round trip is checked against what the session's recording holds. That recording is normally
-complete (1001 messages per cyclic topic), but in about one launcher run in five its recorder
-misses a run of ~16 wmr/command samples with no DDS loss status (seq_gaps > 0; see
-recorder/README.md, Known limits): then the second recording must hold the same messages, no
-fewer."""
+Both recordings must be complete: exactly 1001 messages per cyclic topic (seq 0..1000), no seq
+gap, none backwards, nothing lost, counted in the recorder's stats AND in the file by the
+independent reader (tests/mcap-js/verify.mjs --seq), as recorder/README.md claims."""
 import json
+import subprocess
 
 from rectest import SOURCE, binary, check, main, read_json, run, start_recorder, stop
 
@@ -22,6 +21,19 @@ DOMAIN_REPLAY = 177
 SESSION = "paper-controllable-sat-lockstep"
 CYCLIC = ("wmr/command", "wmr/controller_state", "wmr/ground_truth", "wmr/sensor")
 CYCLES = 1001  # seq 0..1000 for 10 s at 10 ms
+
+
+def expect_complete(mcap):
+    """Each cyclic topic holds seq 0..CYCLES-1 exactly once, decoded from the payloads by
+    @mcap/core (tests/mcap-js), which shares no code with the recorder."""
+    r = subprocess.run(["node", str(SOURCE / "tests/mcap-js/verify.mjs"), "--seq", str(mcap)],
+                       capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, f"verify.mjs {mcap.name}: {r.stderr}")
+    seqs = json.loads(r.stdout)["seq_per_topic"]
+    for topic in CYCLIC:
+        want = {"messages": CYCLES, "distinct": CYCLES, "min": 0, "max": CYCLES - 1,
+                "duplicates": 0}
+        check(seqs.get(topic) == want, f"{mcap.name}: {topic} holds {seqs.get(topic)}, want {want}")
 
 
 def test(tmp):
@@ -34,9 +46,9 @@ def test(tmp):
     stats_a = read_json(tmp / "A" / "recorder.stats.json")
     gaps_a = {t: int(stats_a.get(f"{t}.seq_gaps", "0")) for t in CYCLIC}
     written_a = {t: int(stats_a[f"{t}.written"]) for t in CYCLIC}
-    if any(gaps_a.values()) or any(n != CYCLES for n in written_a.values()):
-        print(f"note: the session's own recording is incomplete: written {written_a}, "
-              f"seq gaps {gaps_a} (known recorder issue; the round trip is checked against it)")
+    check(not any(gaps_a.values()) and all(n == CYCLES for n in written_a.values()),
+          f"the session's own recording is incomplete: written {written_a}, seq gaps {gaps_a}")
+    expect_complete(a)
 
     # 2. Replay it as fast as possible into a fresh recorder on another domain.
     b = tmp / "B.mcap"
@@ -58,10 +70,13 @@ def test(tmp):
         for name in ("dds_samples_lost", "dds_samples_rejected", "queue_overflows"):
             key = f"{topic}.{name}"
             check(stats.get(key, "0") == "0", f"second recording: {key} = {stats.get(key)}")
-    # seq_gaps/seq_backwards are printed, not checked: a sample that arrives out of order counts
-    # there without being lost; the comparison below is what says whether anything is missing.
-    print("second recorder, seq gaps/backwards:",
-          {t: (stats[f"{t}.seq_gaps"], stats[f"{t}.seq_backwards"]) for t in CYCLIC})
+    for topic in CYCLIC:
+        for name in ("seq_gaps", "seq_backwards"):
+            key = f"{topic}.{name}"
+            check(stats.get(key, "0") == "0", f"second recording: {key} = {stats.get(key)}")
+        check(stats[f"{topic}.written"] == str(CYCLES),
+              f"second recording: {topic}.written = {stats[f'{topic}.written']}, want {CYCLES}")
+    expect_complete(b)
 
     # 3. The same messages: topics, counts, payload bytes per (topic, seq).
     report = tmp / "compare.json"
@@ -74,8 +89,8 @@ def test(tmp):
     check(sorted(cmp["topics"]) == list(CYCLIC), f"topics compared: {sorted(cmp['topics'])}")
     for topic, t in cmp["topics"].items():
         n = written_a[topic]
-        check(n > CYCLES - 100 and t["messages_a"] == n and t["messages_b"] == n and
-              t["identical"] == n, f"{topic}: {t} (the session's recorder wrote {n})")
+        check(n == CYCLES and t["messages_a"] == n and t["messages_b"] == n and
+              t["identical"] == n, f"{topic}: {t} (want {CYCLES} identical)")
 
     # Independently of --compare: every field of every message, by CSV export, in seq order.
     for topic in CYCLIC:

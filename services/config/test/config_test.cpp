@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "wmr/config/model_config.hpp"
@@ -91,8 +93,56 @@ TEST(Overrides, SetNestedKeys) {
   EXPECT_THROW(ApplyOverride(root, "duration_s.x=1"), ConfigError);
 }
 
+// The message each bad file gets: thrown as ConfigError, naming the file and what is wrong.
+std::string LoadError(const std::string& path) {
+  try {
+    LoadYamlFile(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string BaseError(const std::string& path) {
+  try {
+    LoadYamlWithBase(path, {});
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(YamlFile, MissingAndMalformedFiles) {
-  EXPECT_THROW(LoadYamlFile("/nonexistent/file.yaml"), ConfigError);
+  const std::filesystem::path dir = ::testing::TempDir();
+  const auto write = [&](const std::string& name, const std::string& text) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << text;
+    return path;
+  };
+  struct Case {
+    std::string path, words;
+  };
+  const Case cases[] = {
+      {"/nonexistent/file.yaml", "cannot open the file"},
+      {write("not_yaml.yaml", "a: [1, 2\nb: {\n"), "not valid YAML"},
+      {write("a_list.yaml", "- 1\n- 2\n"), "the top level must be a map"},
+      {write("a_scalar.yaml", "42\n"), "the top level must be a map"},
+      {write("empty.yaml", ""), "the top level must be a map"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.path);
+    const std::string e = LoadError(c.path);
+    EXPECT_NE(e.find(c.words), std::string::npos) << e;
+    EXPECT_NE(e.find(c.path), std::string::npos) << e;  // names the file
+  }
+  // base: files that name each other.
+  const std::string a = write("cycle_a.yaml", "base: cycle_b.yaml\nx: 1\n");
+  write("cycle_b.yaml", "base: cycle_a.yaml\ny: 2\n");
+  EXPECT_NE(BaseError(a).find("base files form a cycle"), std::string::npos) << BaseError(a);
+  const std::string self = write("cycle_self.yaml", "base: cycle_self.yaml\n");
+  EXPECT_NE(BaseError(self).find("base files form a cycle"), std::string::npos);
+  const std::string bad_base = write("bad_base.yaml", "base: [a, b]\n");
+  EXPECT_NE(BaseError(bad_base).find("base: must be a file name"), std::string::npos);
 }
 
 }  // namespace
