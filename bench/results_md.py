@@ -78,9 +78,8 @@ except (IndexError, ValueError):
 if load1 is not None and load1 < 1.0:
     context = ("The machine was otherwise idle (1-minute load below 1 before and after). It is a "
                "virtual machine: an idle vCPU halts and waking it costs tens of µs, so an idle run "
-               "is not the fastest one (the 10 ms timer's wake-up lateness was lower under "
-               "load in earlier runs); the baselines of the same run share that cost, and the "
-               "ratios against them are the figures to read.")
+               "is not necessarily the fastest one; the baselines of the same run share that "
+               "cost, and the ratios against them are the figures to read.")
 else:
     context = ("The machine is shared: other builds and tests ran on these "
                f"{ncpu} cores during the run, so every figure below includes their CPU "
@@ -223,6 +222,28 @@ w("A negative overhead means wmr-hil's endpoint was faster than the bare one: th
   "run to run by more than the 10/30 µs targets in either direction (see the ranges), so a "
   "single met or missed overhead line is noise; the medians and the ratio ranges over all four "
   "configurations are the reading.")
+def bare_sentence():
+    """What this run says about the bare Fast DDS ping-pong against wmr-hil's, from the numbers."""
+    parts = []
+    for rel in ("best_effort", "reliable"):
+        c = wmr_entry("udp", rel)
+        b = base_in(quick, c, "bare_fastdds") if c else None
+        if c is None or b is None or not rtt(c, "p50") or not rtt(b, "p50"):
+            continue
+        parts.append((rel, rtt(c, "p50"), rtt(b, "p50")))
+    if not parts:
+        return "No bare Fast DDS baseline was measured in this run."
+    text = "The bare Fast DDS ping-pong (no wmr-hil code, same profiles) measured " + "; ".join(
+        f"p50 {fmt(bp)} µs against wmr-hil's {fmt(wp)} µs ({rel})" for rel, wp, bp in parts) + "."
+    if all(abs(wp - bp) <= 0.15 * bp for _, wp, bp in parts):
+        text += (" wmr-hil's layer is within 15 % of it on every line, so the distance to the "
+                 "targets is the middleware's and the QoS's, not this project's code.")
+    else:
+        text += (" On at least one line wmr-hil's layer differs from it by more than 15 %: that "
+                 "part of the distance is this project's.")
+    return text
+
+
 udp_floor = None
 for c in confs:
     if c.get("kind") == "raw_udp":
@@ -236,11 +257,9 @@ if udp_floor:
       f"the BEST_EFFORT p50 target (40 µs) is {40 / udp_floor:.1f}× the floor and the RELIABLE one "
       f"(80 µs) {80 / udp_floor:.1f}×; the DDS round trips measured "
       f"{rtt(be, 'p50') / udp_floor:.1f}× (udp best_effort) and "
-      f"{rtt(re_, 'p50') / udp_floor:.1f}× (udp reliable). The bare Fast DDS ping-pong, no "
-      "wmr-hil code, misses the same targets by as much, so the gap is not this project's layer. "
-      "Most of it is the endpoint QoS the issue asks for: the section \"What the endpoint QoS "
-      "costs\" below runs the same ping-pong without the 15 ms deadline and the liveliness "
-      "lease, on the same machine in the same suite.")
+      f"{rtt(re_, 'p50') / udp_floor:.1f}× (udp reliable). " + bare_sentence() + " The section "
+      "\"What the endpoint QoS costs\" below runs the same ping-pong without the 15 ms deadline "
+      "and the liveliness lease, on the same machine in the same suite.")
 w("")
 
 # ---- wmr-latency quick table --------------------------------------------------------------------
@@ -381,9 +400,8 @@ if os.path.exists(os.path.join(OUT, "qos_ablation.rc")):
              "policies, each with its bare Fast DDS baseline on the same file; 3 interleaved runs "
              "per variant. Both policies are served by timers on the participant's event thread "
              "(the deadline is re-armed for every sample; the writer's liveliness is asserted "
-             "and the reader's lease checked); the rows show removing either alone gains little "
-             "and removing both gains most, with less CPU per process. That mechanism is "
-             "inferred from these figures, not traced inside Fast DDS.")
+             "and the reader's lease checked): inferred from these figures, not traced inside "
+             "Fast DDS. What removing each policy gains in this run is in the rows themselves.")
 if os.path.exists(os.path.join(OUT, "recorder_bench.rc")):
     verbatim("recorder_bench", "Recorder (`bench/recorder_bench.sh`)",
              "Owned by the recorder's engineers; method in recorder/BENCHMARK.md.")

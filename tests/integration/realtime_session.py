@@ -1,5 +1,8 @@
-"""A 10 s real-time session: no safe-state entry, under 1 % of cycles late, and not one packet
-sent off loopback (compared with an idle window of the same length measured in the same run)."""
+"""A 10 s real-time session: no safe-state entry, under 1 % of cycles late, and the host's
+packets off loopback during it no more than 10 above an idle window of the same length measured
+in the same run. That counter is host-wide (other processes of this machine send through eth0 as
+well), so this bound is a smoke check only; the exact claim, 0 packets off loopback, is checked
+where nothing else can send: tests/integration/loopback_only_netns.py, in a namespace of its own."""
 import time
 
 from wmrtest import SOURCE, binary, check, main, non_loopback_tx_packets, read_json, run
