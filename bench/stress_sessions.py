@@ -219,7 +219,9 @@ def main() -> int:
                    help="run each session with its recorder on, off, or both (default: on)")
     p.add_argument("--bin", type=pathlib.Path, default=ROOT / "build")
     p.add_argument("--out", type=pathlib.Path, default=ROOT / "out/stress")
-    p.add_argument("--domain-base", type=int, default=150, help="first domain (then +1 mod 80)")
+    # Domains 30-59: none of the tests' (64-95, 100-232), so a stress run and the suite can share
+    # the machine.
+    p.add_argument("--domain-base", type=int, default=30, help="first domain (then +1 mod 30)")
     p.add_argument("--linger-s", type=float, default=1.0)
     p.add_argument("--launcher-linger-s", type=float, default=3.0)
     p.add_argument("--timeout-s", type=float, default=120.0)
@@ -237,7 +239,7 @@ def main() -> int:
     kinds: collections.Counter[str] = collections.Counter()
     with tempfile.TemporaryDirectory(prefix="wmr-stress-") as tmp:
         for i, (session, recorder) in enumerate(plan):
-            domain = a.domain_base + i % 80
+            domain = a.domain_base + i % 30
             r = run_one(i, session, recorder, domain, a.out, a, pathlib.Path(tmp))
             r["recorder"] = recorder
             results.append(r)
