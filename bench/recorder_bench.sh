@@ -61,6 +61,12 @@ g = lambda k: int(st.get(f"wmr/sensor.{k}", "0"))
 lost = {k: g(k) for k in ("dds_samples_lost", "dds_samples_rejected", "queue_overflows",
                           "seq_gaps", "seq_backwards")}
 written = g("written")
+# Samples the recorder's counters cannot see: published, never received, and not counted by DDS
+# as lost (sent before the reader matched, or still in flight when it stopped). Counted here, so
+# a shortfall is never reported as an empty loss.
+lost["never_seen"] = max(0, pub["published"] - g("received") - lost["dds_samples_lost"]
+                         - lost["dds_samples_rejected"])
+lost["received_not_written"] = max(0, g("received") - written)
 clean = written == pub["published"] and g("received") == pub["published"] and not any(lost.values())
 rate = pub["rate_msg_s"]
 mb_s = rate * pub["payload_bytes"] / 1e6
