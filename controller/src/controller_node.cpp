@@ -139,10 +139,9 @@ class ControllerNode {
       if (!state_ok || !command_ok) {
         write_failures_.fetch_add(1);
         if (o_.qos == dds::QosVariant::kLockstep) {
-          exit_reason_ = std::string("a reader of ") +
-                         (command_ok ? "wmr/controller_state" : "wmr/command") +
-                         " stopped acknowledging (write refused at sample " +
-                         std::to_string(m.seq) + ")";
+          exit_reason_ =
+              std::string("a reader of ") + (command_ok ? "wmr/controller_state" : "wmr/command") +
+              " stopped acknowledging (write refused at sample " + std::to_string(m.seq) + ")";
           WMR_LOG_ERROR("lockstep: %s", exit_reason_.c_str());
           return false;
         }

@@ -3,8 +3,8 @@
 #include "controller_node.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
-#include "wmr/dds/participant_factory.hpp"
 #include "wmr/app/stop_signal.hpp"
+#include "wmr/dds/participant_factory.hpp"
 
 int main(int argc, char** argv) {
   using namespace wmr;

@@ -17,8 +17,8 @@
 
 #include "schema_idl.hpp"
 #include "wmr/app/log.hpp"
-#include "wmr/app/process_cpu.hpp"
 #include "wmr/app/node_cli.hpp"
+#include "wmr/app/process_cpu.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
@@ -550,5 +550,6 @@ int main(int argc, char** argv) {
     return cli.exit(e) == 0 ? 0 : recorder::kExitBadArgs;
   }
   app::InitLog("wmr-record", app::ParseLogLevel(log_level));
-  wmr::dds::ExitProcess(app::RunNode([&] { return recorder::Record(o, stop); }, recorder::kExitError));
+  wmr::dds::ExitProcess(
+      app::RunNode([&] { return recorder::Record(o, stop); }, recorder::kExitError));
 }

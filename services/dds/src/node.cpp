@@ -105,10 +105,10 @@ QuiesceReport Node::Quiesce(std::chrono::milliseconds budget) noexcept {
         end - std::chrono::steady_clock::now());
     const auto ns = std::max<std::int64_t>(left.count(), 0);
     const auto t0 = std::chrono::steady_clock::now();
-    const bool acked = w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-                           static_cast<std::int32_t>(ns / 1'000'000'000),
-                           static_cast<std::uint32_t>(ns % 1'000'000'000))) ==
-                       ReturnCode_t::RETCODE_OK;
+    const bool acked =
+        w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+            static_cast<std::int32_t>(ns / 1'000'000'000),
+            static_cast<std::uint32_t>(ns % 1'000'000'000))) == ReturnCode_t::RETCODE_OK;
     const double waited_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     report.waits.push_back({w->get_topic()->get_name(), waited_ms, acked});

@@ -278,7 +278,7 @@ TEST_F(NodeTest, QuiesceWaitsForAcknowledgmentsThenEmptiesTheHistories) {
   EXPECT_EQ(q.waits[0].topic, std::string{msg::kSensorTopic});
   EXPECT_TRUE(q.waits[0].acknowledged);
   EXPECT_EQ(q.samples_cleared, static_cast<std::size_t>(kSamples));
-  EXPECT_EQ(a.Quiesce(2s).samples_cleared, 0U);  // nothing left to clear
+  EXPECT_EQ(a.Quiesce(2s).samples_cleared, 0U);                  // nothing left to clear
   EXPECT_TRUE(writer.Write(mt::MakeSensorSample(1, kSamples)));  // still usable
 }
 
