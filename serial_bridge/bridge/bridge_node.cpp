@@ -1,9 +1,14 @@
 #include "bridge_node.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -78,6 +83,16 @@ class BridgeNode {
   }
 
   int Run() {
+    if (!o_.wait_for_port) {
+      if (const std::string why = PortProblem(o_.port); !why.empty()) {
+        WMR_LOG_ERROR(
+            "serial port %s %s; connect the board, fix --port, or pass --wait-for-port "
+            "(session: args: [--wait-for-port]) to wait for it",
+            o_.port.c_str(), why.c_str());
+        exit_reason_ = "serial port " + o_.port + " " + why;
+        return Finish(kBridgeExitBadConfig);
+      }
+    }
     PublishHealth(msg::STARTING, "waiting for the DDS peers");
     if (!WaitForPeers()) return Finish(stop_.requested() ? kBridgeExitOk : kBridgeExitPeerMissing);
     WMR_LOG_INFO("%s role on %s at %u baud", o_.role == Role::kRobot ? "robot" : "controller",
@@ -166,6 +181,19 @@ class BridgeNode {
   }
 
   // ---- the link ----------------------------------------------------------------------------
+
+  // Why `port` cannot be opened now, or "" if it can (as far as existence and permissions go).
+  static std::string PortProblem(const std::string& port) {
+    struct stat st {};
+    if (::stat(port.c_str(), &st) != 0) {
+      return errno == ENOENT ? "does not exist"
+                             : std::string("cannot be read: ") + std::strerror(errno);
+    }
+    if (::access(port.c_str(), R_OK | W_OK) != 0) {
+      return std::string("cannot be opened for reading and writing: ") + std::strerror(errno);
+    }
+    return "";
+  }
 
   void OnOpened() {
     ++stats_.opens;

@@ -18,6 +18,10 @@ namespace wmr::serial {
 
 struct BridgeOptions {
   std::string port;
+  // false (the default): a port that does not exist, or that this process may not open for
+  // reading and writing, fails the start with a clear message (exit 2). true: wait for it (a
+  // board plugged in later, an emulator that creates its pty later), retrying with backoff.
+  bool wait_for_port = false;
   unsigned baud_rate = 115200;
   Role role = Role::kRobot;
   std::uint16_t robot_id = 1;

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   double link_timeout_ms = 50.0;
   cli_app.add_option("--port", options.port, "serial device (or a symlink to a pty)")->required();
   cli_app.add_option("--baud", options.baud_rate, "baud rate (8N1, raw)");
+  cli_app.add_flag("--wait-for-port", options.wait_for_port,
+                   "wait (retrying) for a --port that does not exist yet, instead of failing");
   cli_app.add_option("--role", role, "robot or controller")
       ->check(CLI::IsMember({"robot", "controller"}));
   cli_app

@@ -1,7 +1,7 @@
 """Bad input, one row per case: the scenario reader (through wmr-sim), the session reader and
 wmr-hil's own flags. Each row gives the input, the exit code the tool must return and the words
-its message must hold (the file or flag named, and what is wrong). Nothing starts a DDS
-participant except the row whose profiles file Fast DDS itself must reject.
+its message must hold (the file or flag named, and what is wrong). Only two rows start a DDS
+participant: the profiles file Fast DDS itself must reject, and the serial bridge (domain 218).
 """
 import subprocess
 
@@ -67,6 +67,12 @@ def test(tmp):
         path.write_text(f"base: {SESSION}\n" + text.replace("{bad_xml}", str(bad_xml)))
         args = [binary("wmr-hil"), "run", str(path), "--out", str(tmp / "hil"), "--quiet"] + flags
         failures += run_row("wmr-hil", name, args, code, words)
+    # A serial port that does not exist: the bridge fails at start-up instead of retrying until a
+    # watchdog ends the run (it waits only when asked: --wait-for-port). Domain 218.
+    failures += run_row("bridge", "serial port missing",
+                        [binary("wmr-serial-bridge"), "--port", str(tmp / "no-such-tty"),
+                         "--role", "robot", "--domain", "218", "--scenario", str(SCENARIO)],
+                        2, ["serial port", "no-such-tty", "does not exist", "--wait-for-port"])
     check(not failures, "\n".join(failures))
     print(f"{len(SCENARIO_ROWS) + len(SESSION_ROWS)} rows: exit codes and messages as expected")
 
