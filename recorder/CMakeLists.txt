@@ -67,14 +67,15 @@ if(BUILD_TESTING)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   set(wmr_recorder_it_dir ${PROJECT_SOURCE_DIR}/tests/recorder)
   foreach(script IN ITEMS record_sigkill bad_input record_lockstep export_matches_sim
-                         swap_controller replay_roundtrip)
+                         swap_controller replay_roundtrip options_exercised)
     add_test(NAME it_recorder_${script}
              COMMAND ${Python3_EXECUTABLE} ${wmr_recorder_it_dir}/${script}.py)
     set_tests_properties(it_recorder_${script} PROPERTIES LABELS integration TIMEOUT 90
                          ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endforeach()
   set_tests_properties(it_recorder_record_sigkill it_recorder_record_lockstep
-                       it_recorder_replay_roundtrip PROPERTIES FIXTURES_REQUIRED mcap_js)
+                       it_recorder_replay_roundtrip it_recorder_options_exercised
+                       PROPERTIES FIXTURES_REQUIRED mcap_js)
   # A real-time session killed mid-run (scripts/test.sh may rerun it once, by name).
   set_property(TEST it_recorder_record_sigkill APPEND PROPERTY LABELS realtime)
 endif()
