@@ -77,7 +77,11 @@ TEST(BoundedQueue, PopBatchTakesEverythingInOrder) {
   EXPECT_TRUE(q.closed_and_empty());
 }
 
-TEST(BoundedQueue, BatchConsumerAccountsForEveryItem) {
+// Three producers push 20000 items each into a queue of 64 while `pop` (one consumer step:
+// how many items it took, 0 for none) drains it; every item is either taken or counted as an
+// overflow, never lost or doubled.
+template <class PopStep>
+void ExpectEveryItemAccountedFor(PopStep pop) {
   BoundedQueue<int> q(64);
   constexpr int kPerProducer = 20000;
   std::vector<std::thread> producers;
@@ -88,10 +92,9 @@ TEST(BoundedQueue, BatchConsumerAccountsForEveryItem) {
   }
   std::uint64_t popped = 0;
   std::thread consumer([&] {
-    std::vector<int> batch;
     while (true) {
-      if (q.PopBatch(batch, std::chrono::milliseconds(1)) > 0) {
-        popped += batch.size();
+      if (const std::size_t n = pop(q); n > 0) {
+        popped += n;
       } else if (q.closed_and_empty()) {
         break;
       }
@@ -103,29 +106,16 @@ TEST(BoundedQueue, BatchConsumerAccountsForEveryItem) {
   EXPECT_EQ(popped + q.overflows(), 3u * kPerProducer);
 }
 
+TEST(BoundedQueue, BatchConsumerAccountsForEveryItem) {
+  std::vector<int> batch;
+  ExpectEveryItemAccountedFor(
+      [&batch](BoundedQueue<int>& q) { return q.PopBatch(batch, std::chrono::milliseconds(1)); });
+}
+
 TEST(BoundedQueue, ProducersAndConsumerAccountForEveryItem) {
-  BoundedQueue<int> q(64);
-  constexpr int kPerProducer = 20000;
-  std::vector<std::thread> producers;
-  for (int p = 0; p < 3; ++p) {
-    producers.emplace_back([&q] {
-      for (int i = 0; i < kPerProducer; ++i) q.TryPush(i);
-    });
-  }
-  std::uint64_t popped = 0;
-  std::thread consumer([&] {
-    while (true) {
-      if (q.Pop(std::chrono::milliseconds(10))) {
-        ++popped;
-      } else if (q.closed_and_empty()) {
-        break;
-      }
-    }
+  ExpectEveryItemAccountedFor([](BoundedQueue<int>& q) -> std::size_t {
+    return q.Pop(std::chrono::milliseconds(10)) ? 1 : 0;
   });
-  for (auto& t : producers) t.join();
-  q.Close();
-  consumer.join();
-  EXPECT_EQ(popped + q.overflows(), 3u * kPerProducer);
 }
 
 TEST(SeqTracker, GapsPerRobot) {
