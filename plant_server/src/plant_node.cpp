@@ -144,20 +144,13 @@ class PlantNode {
   // False when Fast DDS refused the sample: in lockstep (KEEP_ALL, flow-controlled) that means a
   // reader left max_blocking_time of samples unacknowledged, and the run cannot go on losslessly.
   bool PublishSensor() {
-    sensor_written_rt_ns_[sim_.seq() % kStampRing] = RealtimeNowNs();
+    // Fast DDS stamps the command's reception on CLOCK_REALTIME: the loop latency is taken on it.
+    sensor_written_rt_ns_[sim_.seq() % kStampRing] = dds::RealtimeNowNs();
     if (sensor_.Write(codec::ToSensorSample(sim_.Measure(), o_.robot_id, dds::MonotonicNowNs()))) {
       return true;
     }
     ++counters_.write_failures;
     return false;
-  }
-
-  // Fast DDS stamps a sample's reception with the realtime clock, so the loop latency
-  // (sensor written -> controller -> command received here) is measured on that clock.
-  static std::int64_t RealtimeNowNs() {
-    timespec ts{};
-    clock_gettime(CLOCK_REALTIME, &ts);
-    return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
   }
 
   // Applies `cmd` over one period (or previews it on the last sample) and publishes the truth.

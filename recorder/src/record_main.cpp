@@ -41,12 +41,6 @@ constexpr int kExitOk = 0;
 constexpr int kExitError = 1;
 constexpr int kExitBadArgs = 2;
 
-std::int64_t RealtimeNowNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 struct RecordOptions {
   std::filesystem::path out;
   std::uint32_t domain = 0;
@@ -154,7 +148,7 @@ class TypedSubscription final : public Subscription {
       Item item;
       item.channel = channel_;
       const std::int64_t rx = info.reception_timestamp.to_ns();
-      item.log_time = static_cast<mcap::Timestamp>(rx > 0 ? rx : RealtimeNowNs());
+      item.log_time = static_cast<mcap::Timestamp>(rx > 0 ? rx : dds::RealtimeNowNs());
       const std::int64_t src = info.source_timestamp.to_ns();
       item.publish_time = static_cast<mcap::Timestamp>(src > 0 ? src : 0);
       if constexpr (HasSeq<T>) {
@@ -394,7 +388,7 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
                                      {"profiles", factory.profiles().file.string()},
                                      {"topics", topic_list},
                                      {"compression", o.compression},
-                                     {"start_realtime_ns", std::to_string(RealtimeNowNs())},
+                                     {"start_realtime_ns", std::to_string(dds::RealtimeNowNs())},
                                      {"log_time", "reception time, CLOCK_REALTIME ns"},
                                      {"publish_time", "writer's source timestamp, ns"}};
   auto files = std::make_unique<OutputFiles>(o, channels, session, stats);

@@ -14,4 +14,13 @@ inline std::int64_t MonotonicNowNs() noexcept {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
+// CLOCK_REALTIME in nanoseconds: the clock Fast DDS stamps a sample's reception and source times
+// with (SampleInfo::reception_timestamp, source_timestamp), so latencies against those stamps are
+// taken on it. Jumps when the wall clock is set; never for control. Real-time safe.
+inline std::int64_t RealtimeNowNs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
 }  // namespace wmr::dds
