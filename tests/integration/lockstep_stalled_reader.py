@@ -80,8 +80,9 @@ def test(tmp):
     info = json.loads(v.stdout)
     for topic in ("wmr/sensor", "wmr/command", "wmr/ground_truth", "wmr/controller_state"):
         s = info["seq_per_topic"][topic]
-        check(s == {"messages": 14001, "distinct": 14001, "min": 0, "max": 14000, "duplicates": 0},
-              f"{topic} in the recording: {s}")
+        got = {k: s[k] for k in ("messages", "distinct", "min", "max", "duplicates")}
+        check(got == {"messages": 14001, "distinct": 14001, "min": 0, "max": 14000,
+                      "duplicates": 0}, f"{topic} in the recording: {s}")
     print(f"recorder frozen {FREEZE_S} s mid-run: session complete, recording complete, "
           f"plant loop {plant['run_wall_s']:.2f} s")
 

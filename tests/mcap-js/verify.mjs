@@ -14,7 +14,8 @@
 // With --seq, also seq_per_topic: for each topic whose messages carry a CDR payload that starts with
 // `uint16 robot_id; uint64 seq` (every wmr.idl type but Health), the seq decoded from the payload
 // itself (not the MCAP record's sequence field, which the recorder fills): {messages, distinct,
-// min, max, duplicates}. A complete lockstep recording holds distinct == messages == max + 1.
+// min, max, duplicates, first_log_time, last_log_time}. A complete lockstep recording holds
+// distinct == messages == max + 1.
 
 import { readFile } from "node:fs/promises";
 
@@ -51,6 +52,7 @@ class Tally {
     this.withSeq = withSeq;
     this.messages = 0;
     this.seqs = new Map();  // topic -> Map(seq -> count)
+    this.spans = new Map();  // topic -> {first, last} log time
     this.perTopic = new Map();
     this.first = undefined;
     this.last = undefined;
@@ -64,6 +66,10 @@ class Tally {
         if (!this.seqs.has(topic)) this.seqs.set(topic, new Map());
         const m = this.seqs.get(topic);
         m.set(seq, (m.get(seq) ?? 0) + 1);
+        const span = this.spans.get(topic) ?? { first: logTime, last: logTime };
+        if (logTime < span.first) span.first = logTime;
+        if (logTime > span.last) span.last = logTime;
+        this.spans.set(topic, span);
       }
     }
     this.perTopic.set(topic, (this.perTopic.get(topic) ?? 0) + 1);
@@ -86,7 +92,11 @@ class Tally {
         if (min === undefined || seq < min) min = seq;
         if (max === undefined || seq > max) max = seq;
       }
-      seqPerTopic[topic] = { messages, distinct: m.size, min: Number(min), max: Number(max), duplicates };
+      const span = this.spans.get(topic);
+      seqPerTopic[topic] = {
+        messages, distinct: m.size, min: Number(min), max: Number(max), duplicates,
+        first_log_time: String(span.first), last_log_time: String(span.last),
+      };
     }
     return seqPerTopic;
   }

@@ -4,8 +4,9 @@ the files by the independent reader (tests/mcap-js/verify.mjs --seq):
 - wmr-record --split-bytes: several files whose union holds every seq once, none lost or doubled
   at a split;
 - wmr-record --split-seconds: more than one file;
-- wmr-replay --start 0.1: the replay begins 0.1 s (of log time) into the recording: its first
-  sensor seq is above 0, and from there on every seq is there;
+- wmr-replay --start S, with S a third into the source's sensor samples (in log time, which in
+  lockstep is as fast as the machine ran): its first sensor seq is above 0, and from there on
+  every seq is there;
 - wmr-replay --loop: more than one pass (each seq several times) until stopped;
 - wmr-replay --paused: nothing published before SIGUSR1, everything after it.
 
@@ -69,9 +70,15 @@ def body(tmp):
              "--out", str(tmp / "A"), "--duration", "3", "--domain", "96", "--quiet"], 60)
     check(r.returncode == 0, f"wmr-hil: exit {r.returncode}: {r.stderr[-1500:]}")
     a = tmp / "A" / "paper-controllable-sat-lockstep.mcap"
-    src = seqs(a)["seq_per_topic"]
+    src_info = seqs(a)
+    src = src_info["seq_per_topic"]
     for t in CYCLIC:
         check(src[t]["distinct"] == N and src[t]["messages"] == N, f"source {t}: {src[t]}")
+    # Log times (ns): the lockstep run's cycles took as long as this machine needed for them.
+    file_first = int(src_info["first_log_time"])
+    sensor_first = int(src["wmr/sensor"]["first_log_time"])
+    sensor_span_s = (int(src["wmr/sensor"]["last_log_time"]) - sensor_first) / 1e9
+    check(sensor_span_s > 0, f"source sensor log times span {sensor_span_s} s")
 
     # --split-bytes: the union of the files holds each seq exactly once.
     rec = recorder(tmp, 97, tmp / "split.mcap", "--split-bytes", "60000", "--chunk-bytes", "16384")
@@ -93,24 +100,25 @@ def body(tmp):
               f"{t} over {len(parts)} split files: {per_topic[t]}")
     print(f"--split-bytes: {len(parts)} files, each cyclic topic's {N} seqs once across them")
 
-    # --split-seconds: the lockstep source took ~0.3 s of wall time; replayed at --rate 0.1 it
-    # takes ~3 s, so a 1 s split makes several files.
+    # --split-seconds: replayed at a rate that stretches the sensor samples over ~3 s, a 1 s split
+    # makes several files.
     rec = recorder(tmp, 98, tmp / "secs.mcap", "--split-seconds", "1")
-    replay(a, 98, rate="0.1")
+    replay(a, 98, rate=f"{sensor_span_s / 3.0:.6f}")
     check(stop(rec) == 0, "wmr-record --split-seconds did not stop cleanly")
     secs = sorted(tmp.glob("secs_*.mcap"))
     check(len(secs) >= 2, f"--split-seconds 1 over a 3 s replay wrote {len(secs)} file(s)")
     print(f"--split-seconds: {len(secs)} files")
 
-    # --start 0.1 (the lockstep source's log times span about 0.3 s of wall clock).
+    # --start: a third into the sensor samples (seconds from the file's first message).
+    start_s = (sensor_first - file_first) / 1e9 + sensor_span_s / 3.0
     rec = recorder(tmp, 99, tmp / "start.mcap")
-    replay(a, 99, "--start", "0.1")
+    replay(a, 99, "--start", f"{start_s:.6f}")
     check(stop(rec) == 0, "wmr-record (for --start) did not stop cleanly")
     s = seqs(tmp / "start.mcap")["seq_per_topic"]["wmr/sensor"]
     check(0 < s["min"] < N - 1 and s["max"] == N - 1 and s["distinct"] == s["max"] - s["min"] + 1
           and s["duplicates"] == 0,
-          f"--start 0.1: sensor seqs {s}, expected k..300 for some k > 0, without a gap")
-    print(f"--start 0.1: sensor seq {s['min']}..{s['max']}")
+          f"--start {start_s:.4f}: sensor seqs {s}, expected k..300 for some k > 0, no gap")
+    print(f"--start {start_s:.4f} s: sensor seq {s['min']}..{s['max']}")
 
     # --loop: several passes until stopped.
     rec = recorder(tmp, 97, tmp / "loop.mcap")

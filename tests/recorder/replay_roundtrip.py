@@ -33,7 +33,8 @@ def expect_complete(mcap):
     for topic in CYCLIC:
         want = {"messages": CYCLES, "distinct": CYCLES, "min": 0, "max": CYCLES - 1,
                 "duplicates": 0}
-        check(seqs.get(topic) == want, f"{mcap.name}: {topic} holds {seqs.get(topic)}, want {want}")
+        got = {k: seqs.get(topic, {}).get(k) for k in want}
+        check(got == want, f"{mcap.name}: {topic} holds {seqs.get(topic)}, want {want}")
 
 
 def test(tmp):
