@@ -23,6 +23,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -131,6 +132,12 @@ void Publish(const Options& o) {
   const auto n = static_cast<std::uint64_t>(std::llround(o.duration_s / 0.01));
   const auto publish_all = [&](auto writer, auto make) {
     if (!writer.WaitForMatched(1, 5s)) Log(o, "no reader matched within 5 s");
+    // Discovery is not symmetric: the writer has matched the reader, but the reader may not have
+    // matched the writer yet, and a VOLATILE reader never gets a sample written before its own
+    // side of the match (seen: 19 of 51 controller states lost in ~1 run in 10). The real
+    // processes write their first sample only after a round trip with their peer, long after
+    // discovery settled; this stand-in writes at once, so it waits for discovery to settle.
+    std::this_thread::sleep_for(250ms);
     for (std::uint64_t k = 0; k <= n && !g_stop.load(); ++k) {
       if (o.skip && *o.skip == k) continue;
       writer.Write(make(k));
@@ -140,8 +147,21 @@ void Publish(const Options& o) {
     Log(o, "published seq 0.." + std::to_string(n));
   };
   if (o.role == "plant") {
+    // Like the real plant, which steps only on the controller's answer, this one ends only once
+    // the controller's states 0..n are out (it reads them, as the launcher does): otherwise it
+    // could end, and the launcher stop the controller, before the states were written.
+    wmr::dds::Reader<wmr::msg::ControllerState> states =
+        node.CreateReader<wmr::msg::ControllerState>(variant);
     publish_all(node.CreateWriter<wmr::msg::GroundTruth>(variant),
                 [&](std::uint64_t k) { return MakeTruth(o.robot_id, k); });
+    std::set<std::uint64_t> seen;
+    wmr::msg::ControllerState c;
+    const auto end = std::chrono::steady_clock::now() + 5s;
+    while (seen.size() < n + 1 && std::chrono::steady_clock::now() < end && !g_stop.load()) {
+      states.WaitForData(10ms);
+      while (states.Take(c)) seen.insert(c.seq());
+    }
+    Log(o, "saw " + std::to_string(seen.size()) + " controller states");
   } else {
     publish_all(node.CreateWriter<wmr::msg::ControllerState>(variant), [&](std::uint64_t k) {
       wmr::msg::ControllerState c;
