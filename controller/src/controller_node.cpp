@@ -95,9 +95,10 @@ class ControllerNode {
         woken_ = false;
       }
       if (!ServeSamples()) break;
-      if (std::chrono::steady_clock::now() >= next_health) {
+      if (const auto now = std::chrono::steady_clock::now(); now >= next_health) {
         PublishHealth(msg::RUNNING, "");
-        next_health += std::chrono::seconds(1);
+        // From now, not from the missed slot: after a long blocked write, one health, no burst.
+        next_health = now + std::chrono::seconds(1);
       }
     }
     stop_.OnStop({});
