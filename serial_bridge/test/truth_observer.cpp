@@ -6,6 +6,12 @@
 // controllable-torch law of that scenario: each state is matched by seq to the wmr/sensor sample
 // it answers, the float law is run on that sample (errors from its raw potentiometer counts,
 // Eq. (40)), and the largest |s1 - s1_float|, |s2 - s2_float| are written ("controller_state").
+// wmr/command is checked the same way ("command"): the wheel-speed set-points and torch rate the
+// bridge published for the board against the float law's, so the fixed-point law is judged by an
+// observer outside the board and the bridge, on what actually reached the robot's topic.
+// And "sensor_errors": the errors Eq. (40) gives from each wmr/sensor sample's raw potentiometer
+// counts (largest after --settle), computed here rather than taken from the robot that sends them
+// (tests/serial/hil_robot.py scores the emulated robot on them).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -31,15 +37,50 @@ namespace {
 // Float law vs the published wmr/controller_state, matched by seq.
 class StateChecker {
  public:
-  explicit StateChecker(const wmr::sim::Scenario& s)
-      : pot_(s.plant.sensor.potentiometer), robot_(s.plant.plant.robot), law_(Params(s), robot_) {}
+  StateChecker(const wmr::sim::Scenario& s, double settle_s)
+      : pot_(s.plant.sensor.potentiometer),
+        robot_(s.plant.plant.robot),
+        law_(Params(s), robot_),
+        settle_s_(settle_s) {}
 
   void OnSensor(const wmr::msg::SensorSample& s) {
     wmr::model::Measurement m = wmr::codec::ToMeasurement(s);
     m.errors = wmr::model::ErrorsFromPotentiometers(m.raw, pot_);
+    ++sensors_;
+    if (s.t_s() >= settle_s_) {
+      ++sensors_after_settle_;
+      sensor_e_[0] = std::max(sensor_e_[0], AbsOrInf(m.errors.e1_m));
+      sensor_e_[1] = std::max(sensor_e_[1], AbsOrInf(m.errors.e2_m));
+      sensor_e_[2] = std::max(sensor_e_[2], AbsOrInf(m.errors.e3_rad));
+    }
+    last_t_s_ = s.t_s();
     const wmr::control::ControllerOutput out = law_.Update(m, memory_);
-    float_[s.seq()] = {out.s1, out.s2};
+    float_[s.seq()] = out;
     Match();
+    MatchCommands();
+  }
+  void OnCommand(const wmr::msg::Command& c) {
+    ++commands_;
+    pending_commands_.push_back(c);
+    MatchCommands();
+  }
+  nlohmann::json SensorJson() const {
+    return {{"samples", sensors_},
+            {"samples_after_settle", sensors_after_settle_},
+            {"last_t_s", last_t_s_},
+            {"max_abs_after_settle",
+             {{"e1_m", sensor_e_[0]}, {"e2_m", sensor_e_[1]}, {"e3_rad", sensor_e_[2]}}}};
+  }
+  nlohmann::json CommandJson() const {
+    return {{"commands", commands_},
+            {"matched", commands_matched_},
+            {"unmatched", pending_commands_.size()},
+            {"safe", commands_safe_},
+            {"wrong_mode", commands_wrong_mode_},
+            {"wheel_speed_sp_max_abs_diff_rad_s", d_wheel_},
+            {"torch_rate_max_abs_diff_m_s", d_torch_},
+            {"wheel_speed_sp_max_abs_rad_s", max_wheel_},
+            {"torch_rate_max_abs_m_s", max_torch_}};
   }
   void OnState(const wmr::msg::ControllerState& st) {
     ++states_;
@@ -74,12 +115,45 @@ class StateChecker {
         continue;
       }
       if (!std::isfinite(it->s1()) || !std::isfinite(it->s2())) ++non_finite_;
-      d_s1_ = std::max(d_s1_, std::abs(it->s1() - f->second.first));
-      d_s2_ = std::max(d_s2_, std::abs(it->s2() - f->second.second));
+      d_s1_ = std::max(d_s1_, std::abs(it->s1() - f->second.s1));
+      d_s2_ = std::max(d_s2_, std::abs(it->s2() - f->second.s2));
       max_s1_ = std::max(max_s1_, std::abs(it->s1()));
       max_s2_ = std::max(max_s2_, std::abs(it->s2()));
       ++matched_;
       it = pending_.erase(it);
+    }
+  }
+  // A command the bridge published as the safe state (wheels stopped, torch held) answers no law
+  // output; it is counted, not compared. NaN differences count as the largest (std::max would
+  // drop them), so a non-finite set-point fails the check.
+  static double AbsOrInf(double v) {
+    return std::isnan(v) ? std::numeric_limits<double>::infinity() : std::abs(v);
+  }
+  static double AbsDiff(double a, double b) { return AbsOrInf(a - b); }
+  void MatchCommands() {
+    for (auto it = pending_commands_.begin(); it != pending_commands_.end();) {
+      const auto f = float_.find(it->seq());
+      if (f == float_.end()) {
+        ++it;
+        continue;
+      }
+      const wmr::model::Command c = wmr::codec::ToCommand(*it);
+      const wmr::model::Command& want = f->second.command;
+      if (c.mode != wmr::model::CommandMode::kWheelSpeed) {
+        ++commands_wrong_mode_;
+      } else if (c.wheel_speed_sp_rad_s.isZero(0.0) && c.torch_rate_m_s == 0.0) {
+        ++commands_safe_;
+      } else {
+        for (int i = 0; i < 2; ++i) {
+          d_wheel_ =
+              std::max(d_wheel_, AbsDiff(c.wheel_speed_sp_rad_s(i), want.wheel_speed_sp_rad_s(i)));
+          max_wheel_ = std::max(max_wheel_, std::abs(c.wheel_speed_sp_rad_s(i)));
+        }
+        d_torch_ = std::max(d_torch_, AbsDiff(c.torch_rate_m_s, want.torch_rate_m_s));
+        max_torch_ = std::max(max_torch_, std::abs(c.torch_rate_m_s));
+        ++commands_matched_;
+      }
+      it = pending_commands_.erase(it);
     }
   }
 
@@ -87,8 +161,15 @@ class StateChecker {
   wmr::model::RobotModel robot_;
   wmr::control::SlidingModeController law_;
   wmr::control::ControllerMemory memory_;
-  std::unordered_map<std::uint64_t, std::pair<double, double>> float_;
+  std::unordered_map<std::uint64_t, wmr::control::ControllerOutput> float_;
   std::vector<wmr::msg::ControllerState> pending_;
+  std::vector<wmr::msg::Command> pending_commands_;
+  std::uint64_t commands_ = 0, commands_matched_ = 0, commands_safe_ = 0, commands_wrong_mode_ = 0;
+  double d_wheel_ = 0, d_torch_ = 0, max_wheel_ = 0, max_torch_ = 0;
+  double settle_s_;
+  std::uint64_t sensors_ = 0, sensors_after_settle_ = 0;
+  double sensor_e_[3] = {0, 0, 0};
+  double last_t_s_ = 0;
   std::uint64_t states_ = 0, matched_ = 0, non_finite_ = 0;
   double d_s1_ = 0, d_s2_ = 0, max_s1_ = 0, max_s2_ = 0;
 };
@@ -131,10 +212,12 @@ int main(int argc, char** argv) {
     std::optional<StateChecker> checker;
     wmr::dds::Reader<msg::SensorSample> sensor;
     wmr::dds::Reader<msg::ControllerState> state;
+    wmr::dds::Reader<msg::Command> command;
     if (!scenario.empty()) {
-      checker.emplace(wmr::sim::LoadScenario(scenario));
+      checker.emplace(wmr::sim::LoadScenario(scenario), settle_s);
       sensor = node.CreateReader<msg::SensorSample>(variant);
       state = node.CreateReader<msg::ControllerState>(variant);
+      command = node.CreateReader<msg::Command>(variant);
     }
     std::uint64_t samples = 0, safe = 0;
     double max_e1 = 0, max_e2 = 0, max_e3 = 0;
@@ -157,6 +240,8 @@ int main(int argc, char** argv) {
         while (sensor.Take(ss)) checker->OnSensor(ss);
         msg::ControllerState cs;
         while (state.Take(cs)) checker->OnState(cs);
+        msg::Command c;
+        while (command.Take(c)) checker->OnCommand(c);
       }
     }
     nlohmann::json j = {
@@ -169,7 +254,11 @@ int main(int argc, char** argv) {
           {"e3_rad", last.e3_rad()},
           {"l_m", last.l_m()}}},
         {"max_abs_after_settle", {{"e1_m", max_e1}, {"e2_m", max_e2}, {"e3_rad", max_e3}}}};
-    if (checker) j["controller_state"] = checker->Json();
+    if (checker) {
+      j["controller_state"] = checker->Json();
+      j["command"] = checker->CommandJson();
+      j["sensor_errors"] = checker->SensorJson();
+    }
     std::ofstream(out) << j.dump(2) << "\n";
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("%s", e.what());

@@ -2,8 +2,11 @@
 controller + wmr-board-sim --role controller: the board's fixed-point controllable-torch law
 drives the simulated plant. The plant's ground truth converges in e2 and e3 as in the paper's
 controllable-torch case (e1 is not observable through Eq. (40) and stays near its initial value,
-as in the in-process run of the same scenario); the fixed-point law stays within a tenth of a
-wire LSB of the floating-point controller on the same input. The bridge publishes the board's
+as in the in-process run of the same scenario). The board's fixed-point law is judged by the
+observer, not by the board: it runs the floating-point law on each wmr/sensor sample and matches
+the wmr/command the bridge published for it by seq; wheel-speed set-points within 1.5e-3 rad/s and
+the torch rate within 3e-6 m/s (1.5 wire LSB, as for s1, s2 below); the board's own comparison
+(`fixed_vs_float_max_abs`, before wire quantisation) is printed. The bridge publishes the board's
 sliding variables s1, s2 (BOARD_SETPOINT) on wmr/controller_state; the observer runs the float law
 on each wmr/sensor sample and matches it by seq: s1 within 1.5e-4 m/s, s2 within 1.5e-3 rad/s
 (1.5 wire LSB: half an LSB of rounding plus the wire quantisation of the board's inputs)."""
@@ -62,8 +65,16 @@ def test(tmp):
     check(truth["safe_state_samples"] == 0 and p["safe_state_entries"] == 0,
           "the plant entered its safe state")
     check(b["compared_samples"] >= 1400, f"too few board updates: {b['compared_samples']}")
-    check(d["wheel_speed_sp_rad_s"] < 1e-4 and d["torch_rate_m_s"] < 2e-7,
-          f"fixed point too far from float: {d}")
+    cmd = truth["command"]
+    print(f"wmr/command against the observer's float law: {cmd}")
+    check(cmd["matched"] >= 1200, f"too few commands matched: {cmd}")
+    check(cmd["wrong_mode"] == 0, f"commands not in wheel-speed mode: {cmd}")
+    check(cmd["wheel_speed_sp_max_abs_diff_rad_s"] < 1.5e-3
+          and cmd["torch_rate_max_abs_diff_m_s"] < 3e-6,
+          f"the board's set-points are not the float law's: {cmd}")
+    # Not vacuous: the set-points move far beyond the tolerance.
+    check(cmd["wheel_speed_sp_max_abs_rad_s"] > 0.1 and cmd["torch_rate_max_abs_m_s"] > 3e-5,
+          f"set-points never moved: {cmd}")
     check(s["decoder"]["rejected_frames"] == 0, "frames rejected on a clean pty")
     cs = truth["controller_state"]
     print(f"wmr/controller_state from the board: {cs}; bridge published "

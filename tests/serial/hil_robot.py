@@ -1,6 +1,8 @@
 """HIL, robot role: wmr-controller (wheel-speed output) + wmr-serial-bridge --role robot +
 wmr-board-sim --role robot over a pty, real time, 20 s. The emulated robot converges: the errors
-it reports (Eq. (40) from its 10-bit potentiometers) stay below 1 mm after 5 s."""
+its potentiometers give (Eq. (40) from the 10-bit counts it sends) stay below 1 mm after 5 s. They
+are computed by an observer on wmr/sensor (wmr-serial-truth-observer), not taken from the
+emulator's own report, which is printed beside them."""
 import subprocess
 import time
 
@@ -19,6 +21,9 @@ def test(tmp):
     ctrl = subprocess.Popen([binary("wmr-controller")] + common +
                             ["--set", "controller.output=wheel_speed"],
                             stderr=open(tmp / "controller.log", "w"))
+    observer = subprocess.Popen([binary("wmr-serial-truth-observer"), "--domain", DOMAIN,
+                                 "--settle", "5", "--scenario", POT_SCENARIO,
+                                 "--out", str(tmp / "observer.json")])
     try:
         wait_for_link(port)
         bridge = subprocess.Popen([binary("wmr-serial-bridge"), "--port", port, "--role", "robot",
@@ -27,10 +32,10 @@ def test(tmp):
         t0 = time.monotonic()
         check(board.wait(45) == 0, f"board emulator exit code {board.returncode}")
         print(f"run took {time.monotonic() - t0:.1f} s")
-        codes = stop(bridge, ctrl)
-        check(codes == [0, 0], f"bridge/controller exit codes {codes}")
+        codes = stop(bridge, ctrl, observer)
+        check(codes == [0, 0, 0], f"bridge/controller/observer exit codes {codes}")
     finally:
-        for p in (board, ctrl):
+        for p in (board, ctrl, observer):
             if p.poll() is None:
                 p.kill()
     b = read_json(tmp / "board.json")
@@ -44,9 +49,16 @@ def test(tmp):
           f"{s['decoder']['rejected_frames']}, rtt {s['rtt_us']}, report->setpoint "
           f"{s['report_to_setpoint_us']}; board report->setpoint {b['report_to_setpoint_us']}")
     check(b["t_s"] >= 19.9, f"the run ended early at t = {b['t_s']} s")
-    check(rep["e1_m"] < 1e-3 and rep["e2_m"] < 1e-3,
-          f"reported errors not below 1 mm after 5 s: {rep}")
-    check(rep["e3_rad"] < 0.01, f"heading error not converged: {rep}")
+    obs = read_json(tmp / "observer.json")["sensor_errors"]
+    m = obs["max_abs_after_settle"]
+    print(f"observer on wmr/sensor: {obs['samples']} samples ({obs['samples_after_settle']} after "
+          f"5 s, last t {obs['last_t_s']:.2f} s), max |e| after 5 s from the raw counts: "
+          f"e1 {m['e1_m'] * 1e3:.4f} mm, e2 {m['e2_m'] * 1e3:.4f} mm, e3 {m['e3_rad']:.5f} rad")
+    check(obs["samples_after_settle"] >= 1200 and obs["last_t_s"] >= 19.0,
+          f"the observer saw too little of the run: {obs}")
+    check(m["e1_m"] < 1e-3 and m["e2_m"] < 1e-3,
+          f"sensed errors not below 1 mm after 5 s: {m}")
+    check(m["e3_rad"] < 0.01, f"heading error not converged: {m}")
     check(s["decoder"]["rejected_frames"] == 0 and b["rx"]["crc_errors"] == 0,
           "frames rejected on a clean pty")
     check(s["frames_in"] >= 1900, f"too few frames from the board: {s['frames_in']}")

@@ -3,7 +3,8 @@ in real time + wmr-board-sim --role controller behind a pty + wmr-serial-bridge 
 controller), 15 s. The board's fixed-point law keeps the paper's convergence: in summary.json the
 observable errors e2, e3 converge in under 3 s (e1 is not observable through the potentiometers,
 Eq. (40), so convergence_time_s stays null, as in the SIL run of the same scenario), e2 and e3
-end converged, and the fixed-point law stays within a tenth of a wire LSB of the float law.
+end converged. The fixed-point law's agreement with the float law is checked by an independent
+observer in hil_controller.py; here the board's own comparison is only printed.
 Safe-state entries and late commands are printed, not checked: on a loaded VM a 50 ms host stall
 of the emulator is a link loss by design (and then e1, which nothing observes, drifts)."""
 import subprocess
@@ -41,8 +42,6 @@ def test(tmp):
     check(abs(s["final_error"]["e2_mm"]) < 0.5, f"final e2: {s['final_error']}")
     check(dds["ground_truth_received"] >= 1400, f"too few ground-truth samples: {dds}")
     check(abs(s["final_error"]["e3_deg"]) < 0.5, f"final e3: {s['final_error']}")
-    check(d["wheel_speed_sp_rad_s"] < 1e-4 and d["torch_rate_m_s"] < 2e-7,
-          f"fixed point too far from float: {d}")
 
 
 if __name__ == "__main__":
