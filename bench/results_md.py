@@ -389,6 +389,11 @@ if os.path.exists(os.path.join(OUT, "lockstep_speed.rc")):
              "cycles, teardown and outputs), recorder on and off, against the bare Fast DDS "
              "round trips of the same lockstep profiles, interleaved, 3 runs; CPU time from each "
              "process's getrusage in its stats file.")
+if os.path.exists(os.path.join(OUT, "sigkill_loss.rc")):
+    verbatim("sigkill_loss", "What a SIGKILL of the recorder loses (`bench/sigkill_loss.py 5`)",
+             "A 10 s real-time session recorded and the recorder SIGKILLed at a random time "
+             "between 2 and 7 s, 5 times: the time between the last message the independent "
+             "reader finds in the file and the kill (the recorder closes a chunk every 1 s).")
 verbatim("session_bench", "Sessions (`bench/session_bench.sh`)",
          "The lockstep 140 s paper session over DDS against the bare ping-pong round trips it is "
          "made of (same QoS, same run), and a 20 s real-time session's loop figures from "

@@ -30,7 +30,8 @@ function(wmr_add_gtest name)
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main
                                         wmr::build_options)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${arg_LABEL} DISCOVERY_TIMEOUT 60)
+  # TIMEOUT: a hang fails the test; no test asserts an upper bound on wall time itself.
+  gtest_discover_tests(${name} PROPERTIES LABELS ${arg_LABEL} TIMEOUT 300 DISCOVERY_TIMEOUT 60)
   if(arg_LABEL STREQUAL "unit")
     add_dependencies(wmr_unit_tests ${name})
   endif()

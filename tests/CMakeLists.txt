@@ -19,7 +19,8 @@ wmr_add_integration_test(it_lockstep_stalled_reader lockstep_stalled_reader.py)
 set_tests_properties(it_lockstep_stalled_reader PROPERTIES FIXTURES_REQUIRED mcap_js)
 wmr_add_integration_test(it_loopback_only_netns loopback_only_netns.py)
 wmr_add_integration_test(it_bad_input_table bad_input_table.py)
+wmr_add_integration_test(it_host_stall host_stall.py)
 set_tests_properties(it_loopback_only_netns PROPERTIES FIXTURES_REQUIRED mcap_js SKIP_RETURN_CODE 77)
 # Real-time (wall-clock paced) sessions: a host stall can trip their thresholds, so CI may rerun
 # each of them once, by name, and says so (scripts/test.sh). Every other test runs exactly once.
-set_property(TEST it_kill_controller it_realtime_session APPEND PROPERTY LABELS realtime)
+set_property(TEST it_kill_controller it_realtime_session it_host_stall APPEND PROPERTY LABELS realtime)

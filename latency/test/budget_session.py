@@ -60,10 +60,18 @@ def main():
         check(j["period_ms"] == 10, "period_ms is not 10")
         for key in CYCLE_KEYS:
             check(isinstance(j["cycles"].get(key), int), "cycles." + key + " missing")
-        # 5 s at 100 Hz: about 500 cycles; best effort may lose a few samples, a host stall may
-        # skip slots. Only plausibility.
-        check(j["cycles"]["with_sensor"] >= 250, "fewer than 250 sensor samples")
-        check(j["cycles"]["applied_own_command"] >= 100, "fewer than 100 cycles applied")
+        # Counted against the plant's own cycles, not the wall clock: the samples it published
+        # are its cycles minus the slots it slept through (a host stall); best effort may lose a
+        # few on the way to the recorder.
+        with open(os.path.join(out, "summary.json")) as f:
+            plant = json.load(f)["processes"]["plant"]["stats"]
+        published = plant["cycles"] - plant["slept_cycles"]
+        print(f"plant: {plant['cycles']} cycles, {plant['slept_cycles']} slept through; "
+              f"budget: {j['cycles']}")
+        check(j["cycles"]["with_sensor"] >= 0.9 * published,
+              f"{j['cycles']['with_sensor']} sensor samples joined of {published} published")
+        check(j["cycles"]["applied_own_command"] >= 0.5 * j["cycles"]["with_sensor"],
+              f"{j['cycles']['applied_own_command']} cycles applied their own command")
         for hop in HOPS:
             h = j["hops"].get(hop)
             check(h is not None, "missing hop " + hop)

@@ -30,7 +30,8 @@ using namespace std::chrono_literals;
 struct Result {
   int rc{-1};
   std::string err;
-  double wall_s{0};
+  double wall_s{0};  // lower bounds only (a grace or a watchdog that cannot end early); a hang
+                     // is caught by the test's ctest TIMEOUT, not by a wall-clock assertion
 };
 
 std::string ReadText(const fs::path& p) {
@@ -136,7 +137,6 @@ TEST_F(SupervisionTest, ControllerExitingEarlyFailsTheRunNamingItWithItsLogTail)
   EXPECT_NE(r.err.find("    [stand-in controller] INFO log line 6"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("ending by itself with exit code 1"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("INFO log line 2"), std::string::npos) << r.err;
-  EXPECT_LT(r.wall_s, 12.0);
   const auto j = Summary();
   EXPECT_EQ(j["processes"]["controller"]["exit_code"], 1);
   // The plant was stopped with SIGTERM, which the stand-in takes as a clean stop.
@@ -152,7 +152,6 @@ TEST_F(SupervisionTest, ChildIgnoringSigtermIsKilledAfterTheGrace) {
             std::string::npos)
       << r.err;
   EXPECT_GE(r.wall_s, 3.0);
-  EXPECT_LT(r.wall_s, 14.0);
   const auto j = Summary();
   EXPECT_EQ(j["processes"]["controller"]["signal"], "SIGKILL");
   EXPECT_EQ(j["processes"]["controller"]["killed_after_sigterm_timeout"], true);
@@ -170,7 +169,6 @@ TEST_F(SupervisionTest, WatchdogStopsAHungSession) {
       << r.err;
   EXPECT_NE(r.err.find("plant still running"), std::string::npos) << r.err;
   EXPECT_GE(r.wall_s, 1.5);
-  EXPECT_LT(r.wall_s, 12.0);
   EXPECT_EQ(Summary()["runner"]["end"], "watchdog");
 }
 

@@ -30,6 +30,10 @@ constexpr std::uint64_t kNoCommand = std::numeric_limits<std::uint64_t>::max();
 struct PlantCounters {
   std::uint64_t cycles{0};
   std::uint64_t late_commands{0};
+  // Real time: cycles integrated for slots this process slept through (a host stall): no sample
+  // of theirs was published, so no controller could answer them; the held command is applied and
+  // they count neither as late nor towards the command timeout.
+  std::uint64_t slept_cycles{0};
   std::uint64_t stale_commands{0};
   std::uint64_t rejected_commands{0};
   std::uint64_t safe_state_entries{0};
@@ -227,9 +231,12 @@ class PlantNode {
     PublishSensor();  // sample 0; the first cycle expects its answer
     executor.Run([this](const loop::CycleInfo& info) {
       // A host stall can skip slots: the robot's time goes on, so integrate the missed periods
-      // with the command held (the controller had no sample to answer).
+      // with the command held (the controller had no sample to answer). The command timeout
+      // counts only the cycles whose sample went out: lag in this process's own cycles.
       for (std::uint64_t j = 0; j <= info.skipped; ++j) {
-        if (RealTimeStep() == loop::CycleResult::kStop) return loop::CycleResult::kStop;
+        if (RealTimeStep(/*sample_published=*/j == 0) == loop::CycleResult::kStop) {
+          return loop::CycleResult::kStop;
+        }
       }
       PublishSensor();
       MaybePublishHealth(safe_ ? msg::SAFE_STATE : msg::RUNNING);
@@ -245,13 +252,16 @@ class PlantNode {
     return kExitOk;
   }
 
-  loop::CycleResult RealTimeStep() {
+  loop::CycleResult RealTimeStep(bool sample_published) {
     const std::uint64_t k = sim_.seq();
     DrainCommands();
     const bool on_time = have_command_ && command_seq_ == k;
-    if (on_time) {
+    if (!sample_published) {
+      ++counters_.slept_cycles;
+    } else if (on_time) {
       late_run_ = 0;
       last_fresh_ = k;
+      slept_at_last_fresh_ = counters_.slept_cycles;
     } else if (!have_command_) {
       // Start-up: the controller matched but its first answer is not here yet (discovery is
       // not symmetric, so the first samples may not reach it). The wheels are held stopped;
@@ -306,6 +316,9 @@ class PlantNode {
          {"t_s", sim_.time_s()},
          {"stamp_ns", dds::MonotonicNowNs()},
          {"last_fresh_command_sample", last_fresh_ ? nlohmann::json(*last_fresh_) : nullptr},
+         // Samples since then that were never published (slots slept through): the lag in the
+         // plant's own cycles is sample - last_fresh_command_sample - this.
+         {"slept_cycles_since_fresh_command", counters_.slept_cycles - slept_at_last_fresh_},
          {"reason", why}});
     WMR_LOG_WARN("safe state at sample %llu (t = %.2f s): %s; wheels stopped, torch held",
                  static_cast<unsigned long long>(sim_.seq()), sim_.time_s(), why.c_str());
@@ -374,6 +387,7 @@ class PlantNode {
           {"cycles", counters_.cycles},
           {"deadline_misses", cc.deadline_missed + sensor_.status().deadline_missed()},
           {"late_commands", counters_.late_commands},
+          {"slept_cycles", counters_.slept_cycles},
           {"stale_commands", counters_.stale_commands},
           {"rejected_commands", counters_.rejected_commands},
           {"write_failures", counters_.write_failures},
@@ -431,6 +445,7 @@ class PlantNode {
   int late_run_{0};
   double run_wall_s_{0.0};  // wall time of the cycles, start-up and discovery excluded
   std::optional<std::uint64_t> last_fresh_;  // the last sample whose command came on time
+  std::uint64_t slept_at_last_fresh_ = 0;    // counters_.slept_cycles at that sample
   bool safe_{false};
   PlantCounters counters_;
   loop::PeriodicExecutor* executor_{nullptr};

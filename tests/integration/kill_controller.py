@@ -47,9 +47,12 @@ def test(tmp):
     enters = [e for e in events if e["event"] == "enter" and e["stamp_ns"] >= kill_ns]
     check(len(enters) >= 1, f"no safe-state entry after the kill: {events}")
     first = enters[0]
-    lag = first["sample"] - first["last_fresh_command_sample"]
-    print(f"safe state at sample {first['sample']}, {lag} cycles after the last fresh command "
-          f"({first['reason']}); {len(events)} events in all")
+    # Lag in the plant's own cycles: samples it slept through (a host stall) published nothing
+    # for a controller to answer, so they are not the controller's lateness.
+    slept = first["slept_cycles_since_fresh_command"]
+    lag = first["sample"] - first["last_fresh_command_sample"] - slept
+    print(f"safe state at sample {first['sample']}, {lag} published cycles after the last fresh "
+          f"command ({slept} slept through; {first['reason']}); {len(events)} events in all")
     check(lag <= THRESHOLD + 2, f"safe state {lag} cycles after the controller stopped answering")
     resumes = [e for e in events if e["event"] == "resume" and e["sample"] > first["sample"]]
     check(len(resumes) >= 1, f"tracking did not resume: {events}")

@@ -2,7 +2,10 @@
 packets off loopback during it no more than 10 above an idle window of the same length measured
 in the same run. That counter is host-wide (other processes of this machine send through eth0 as
 well), so this bound is a smoke check only; the exact claim, 0 packets off loopback, is checked
-where nothing else can send: tests/integration/loopback_only_netns.py, in a namespace of its own."""
+where nothing else can send: tests/integration/loopback_only_netns.py, in a namespace of its own.
+Lateness is counted in the plant's own cycles: slots it slept through (a host stall) published
+no sample, so they are `slept_cycles`, neither late nor towards the command timeout
+(tests/integration/host_stall.py checks that rule)."""
 import time
 
 from wmrtest import SOURCE, binary, check, main, non_loopback_tx_packets, read_json, run
@@ -27,7 +30,8 @@ def test(tmp):
     plant = s["processes"]["plant"]["stats"]
     cycles = plant["cycles"]
     late = plant["late_commands"]
-    print(f"{cycles} cycles, {late} late commands, {plant['safe_state_entries']} safe-state entries, "
+    print(f"{cycles} cycles ({plant['slept_cycles']} slept through), {late} late commands, "
+          f"{plant['safe_state_entries']} safe-state entries, "
           f"loop latency {plant.get('loop_latency_us')}")
     check(cycles == 1001, f"{cycles} cycles, want 1001")
     check(plant["safe_state_entries"] == 0, f"safe state entered: {plant['safe_state_events']}")
