@@ -14,6 +14,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 include(CTest)
 include(cmake/BuildOptions.cmake)
+# Ask CMake for its code model (file API), so tools/check_layers.py can read the link graph.
+file(WRITE ${CMAKE_BINARY_DIR}/.cmake/api/v1/query/codemodel-v2 "")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -28,12 +30,19 @@ if(WMR_BUILD_BENCHMARKS)
 endif()
 
 # The tree is the dependency graph: services (model, config, metrics) <- plant_server, controller
-# <- sim; idl <- services/dds <- the DDS processes.
-set(WMR_COMPONENTS "services;plant_server;controller;sim;idl;serial_bridge;recorder;launcher;latency;tests"
+# cores <- scenario <- sim; idl <- services/dds <- the DDS processes (tools/check_layers.py).
+set(WMR_COMPONENTS "services;plant_server;controller;idl;scenario;sim;serial_bridge;recorder;launcher;latency;tests"
     CACHE STRING "Top-level components to build (a subset builds faster while working on one)")
 foreach(component IN LISTS WMR_COMPONENTS)
   add_subdirectory(${component})
 endforeach()
 if(WMR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(BUILD_TESTING)
+  # No library depends on one above it (README.md, "Layers").
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+                               ${PROJECT_BINARY_DIR})
+  set_tests_properties(layers PROPERTIES LABELS unit)
 endif()

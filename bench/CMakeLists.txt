@@ -1,6 +1,6 @@
 # Benchmarks print figures; they are not tests. Run: build/bench/wmr_core_bench
 add_executable(wmr_core_bench core_bench.cpp)
-target_link_libraries(wmr_core_bench PRIVATE wmr::sim benchmark::benchmark wmr::build_options)
+target_link_libraries(wmr_core_bench PRIVATE wmr::sim wmr::scenario benchmark::benchmark wmr::build_options)
 target_compile_definitions(wmr_core_bench PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(WMR_BUILD_DDS)

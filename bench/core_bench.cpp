@@ -3,7 +3,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "wmr/sim/scenario.hpp"
+#include "wmr/scenario/scenario.hpp"
+#include "wmr/scoring/rows.hpp"
+#include "wmr/sim/run.hpp"
 
 namespace {
 
@@ -11,7 +13,7 @@ const std::string kScenario =
     std::string(WMR_SOURCE_DIR) + "/scenarios/paper-controllable-sat.yaml";
 
 void BM_ControllerUpdate(benchmark::State& state) {
-  const wmr::sim::Scenario s = wmr::sim::LoadScenario(kScenario);
+  const wmr::scenario::Scenario s = wmr::scenario::LoadScenario(kScenario);
   const wmr::plant::PlantSimulator plant(s.plant);
   const wmr::control::SlidingModeController controller(s.controller, plant.model().robot());
   wmr::control::ControllerMemory memory;
@@ -24,7 +26,7 @@ void BM_ControllerUpdate(benchmark::State& state) {
 BENCHMARK(BM_ControllerUpdate);
 
 void BM_PlantStep10ms(benchmark::State& state) {
-  const wmr::sim::Scenario s = wmr::sim::LoadScenario(kScenario);
+  const wmr::scenario::Scenario s = wmr::scenario::LoadScenario(kScenario);
   const wmr::plant::PlantModel model(s.plant.plant);
   wmr::plant::PlantState x = wmr::plant::PlantSimulator(s.plant).state();
   wmr::plant::PlantCommand c;
@@ -37,7 +39,7 @@ void BM_PlantStep10ms(benchmark::State& state) {
 BENCHMARK(BM_PlantStep10ms);
 
 void BM_PaperScenario140s(benchmark::State& state) {
-  const wmr::sim::Scenario s = wmr::sim::LoadScenario(kScenario);
+  const wmr::scenario::Scenario s = wmr::scenario::LoadScenario(kScenario);
   for (auto _ : state) {
     benchmark::DoNotOptimize(wmr::sim::Run(s));
   }

@@ -7,10 +7,8 @@ endif()
 # Session files, the GT/CS join and child processes: no participant here.
 add_library(wmr_launcher_core
   include/wmr/launcher/process.hpp
-  include/wmr/launcher/sample_join.hpp
   include/wmr/launcher/session.hpp
   src/process.cpp
-  src/sample_join.cpp
   src/session.cpp)
 add_library(wmr::launcher_core ALIAS wmr_launcher_core)
 target_include_directories(wmr_launcher_core PUBLIC
@@ -27,7 +25,7 @@ add_library(wmr_launcher
 add_library(wmr::launcher ALIAS wmr_launcher)
 target_include_directories(wmr_launcher PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wmr_launcher PUBLIC wmr::launcher_core wmr::dds wmr::sim
+target_link_libraries(wmr_launcher PUBLIC wmr::launcher_core wmr::dds wmr::scenario wmr::sample_join
                       PRIVATE wmr::app nlohmann_json::nlohmann_json wmr::build_options)
 
 add_executable(wmr-hil src/main.cpp)
@@ -55,9 +53,6 @@ if(BUILD_TESTING)
     LIBS wmr::launcher_core)
   target_compile_definitions(wmr_launcher_session_test PRIVATE
     WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  wmr_add_gtest(wmr_launcher_join_test LABEL unit
-    SOURCES test/sample_join_test.cpp
-    LIBS wmr::launcher_core)
 
   # A stand-in for wmr-plant / wmr-controller (its role from its file name): sleeps, exits with
   # a given code, ignores SIGTERM, or publishes made-up ground truth / controller state.

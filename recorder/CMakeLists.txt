@@ -40,7 +40,7 @@ add_library(wmr::recorder_io ALIAS wmr_recorder_io)
 target_include_directories(wmr_recorder_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(wmr_recorder_io PUBLIC wmr::recorder_core wmr::mcap wmr::dds
-                      wmr::launcher_core nlohmann_json::nlohmann_json
+                      wmr::sample_join nlohmann_json::nlohmann_json
                       PRIVATE wmr::build_options)
 
 add_executable(wmr-record src/record_main.cpp)
@@ -48,7 +48,7 @@ target_include_directories(wmr-record PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/genera
 target_link_libraries(wmr-record PRIVATE wmr::recorder_io wmr::app wmr::build_options)
 
 add_executable(wmr-export src/export_main.cpp)
-target_link_libraries(wmr-export PRIVATE wmr::recorder_io wmr::sim CLI11::CLI11
+target_link_libraries(wmr-export PRIVATE wmr::recorder_io wmr::scenario wmr::scoring CLI11::CLI11
                       wmr::build_options)
 
 add_executable(wmr-plot src/plot_main.cpp)

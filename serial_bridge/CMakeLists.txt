@@ -39,21 +39,21 @@ if(WMR_BUILD_DDS)
                                emulator/pty.cpp)
   target_include_directories(wmr-board-sim PRIVATE emulator)
   # wmr::dds for --publish-truth only (the emulated robot's true state, for scoring).
-  target_link_libraries(wmr-board-sim PRIVATE wmr::board_c wmr::serial_protocol wmr::sim wmr::plant_codec wmr::app
+  target_link_libraries(wmr-board-sim PRIVATE wmr::board_c wmr::serial_protocol wmr::scenario wmr::plant_codec wmr::app
                                               wmr::dds nlohmann_json::nlohmann_json
                                               wmr::build_options)
 
   # The bridge: DDS on one side, the board's serial link on the other.
   add_executable(wmr-serial-bridge bridge/main.cpp bridge/bridge_node.cpp)
   target_include_directories(wmr-serial-bridge PRIVATE bridge)
-  target_link_libraries(wmr-serial-bridge PRIVATE wmr::serial_link wmr::serial_protocol wmr::sim
+  target_link_libraries(wmr-serial-bridge PRIVATE wmr::serial_link wmr::serial_protocol wmr::scenario
                                                   wmr::codec wmr::dds wmr::app
                                                   nlohmann_json::nlohmann_json wmr::build_options)
 
   # A DDS observer for the tests: final and worst-after-settling errors of wmr/ground_truth, and
   # (--scenario) wmr/controller_state against the float law.
   add_executable(wmr-serial-truth-observer test/truth_observer.cpp)
-  target_link_libraries(wmr-serial-truth-observer PRIVATE wmr::dds wmr::app wmr::codec wmr::sim
+  target_link_libraries(wmr-serial-truth-observer PRIVATE wmr::dds wmr::app wmr::codec wmr::scenario
                                                           wmr::controller_core
                                                           nlohmann_json::nlohmann_json
                                                           wmr::build_options)

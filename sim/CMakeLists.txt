@@ -1,8 +1,9 @@
-# Scenarios and the in-process runner wmr-sim (plant + controller with no DDS).
-add_library(wmr_sim src/scenario.cpp src/verdict.cpp)
+# The in-process runner wmr-sim (plant + controller with no DDS) and the paper's verdict. The
+# scenario it runs is scenario/'s.
+add_library(wmr_sim src/run.cpp src/verdict.cpp)
 add_library(wmr::sim ALIAS wmr_sim)
 target_include_directories(wmr_sim PUBLIC include)
-target_link_libraries(wmr_sim PUBLIC wmr::plant_config wmr::controller_config wmr::metrics
+target_link_libraries(wmr_sim PUBLIC wmr::scenario wmr::scoring wmr::metrics
                       PRIVATE wmr::build_options)
 
 add_executable(wmr-sim src/main.cpp)

@@ -40,7 +40,7 @@ class ControllerNode {
   ControllerNode(const ControllerNodeOptions& o, app::StopSignal& stop)
       : o_(o),
         stop_(stop),
-        robot_(o.scenario.plant.plant.robot),
+        robot_(scenario::ControllerSliceOf(o.scenario).nominal_robot),
         controller_(o.scenario.controller, robot_),
         factory_(o.dds,
                  [](std::string_view line) {

@@ -9,12 +9,12 @@
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/dds/topic_traits.hpp"
-#include "wmr/sim/scenario.hpp"
+#include "wmr/scenario/scenario.hpp"
 
 namespace wmr::control {
 
 struct ControllerNodeOptions {
-  sim::Scenario scenario;
+  scenario::Scenario scenario;
   dds::QosVariant qos{dds::QosVariant::kLockstep};
   std::uint16_t robot_id{1};
   dds::ParticipantOptions dds;

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
                      "session launcher asks for 1)");
   if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-controller", 2)) return *code;
   try {
-    options.scenario = sim::LoadScenario(cli.scenario, cli.overrides);
+    options.scenario = scenario::LoadScenario(cli.scenario, cli.overrides);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("bad scenario: %s", e.what());
     return 2;

@@ -19,11 +19,12 @@
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/launcher/collector.hpp"
 #include "wmr/launcher/process.hpp"
-#include "wmr/launcher/sample_join.hpp"
 #include "wmr/launcher/session.hpp"
 #include "wmr/metrics/samples.hpp"
 #include "wmr/metrics/summary.hpp"
-#include "wmr/sim/scenario.hpp"
+#include "wmr/scenario/scenario.hpp"
+#include "wmr/scoring/rows.hpp"
+#include "wmr/scoring/sample_join.hpp"
 
 namespace wmr::launcher {
 namespace fs = std::filesystem;
@@ -193,7 +194,7 @@ int RunSession(const RunOptions& o) {
   const auto t0 = Clock::now();
   // 1. The session and its scenario (the launcher needs the period, the duration and the path).
   Session session;
-  sim::Scenario scenario;
+  scenario::Scenario scenario;
   try {
     session = LoadSession(o.session_file);
     if (o.domain_id) {
@@ -213,7 +214,7 @@ int RunSession(const RunOptions& o) {
                                   o.set_controller.end());
     std::vector<std::string> overrides = session.plant.set;
     if (session.duration_s) overrides.push_back("duration_s=" + FormatDouble(*session.duration_s));
-    scenario = sim::LoadScenario(session.scenario.string(), overrides);
+    scenario = scenario::LoadScenario(session.scenario.string(), overrides);
   } catch (const std::exception& e) {
     Say("bad session: " + std::string(e.what()));
     return kExitBadInput;
@@ -456,8 +457,8 @@ int RunSession(const RunOptions& o) {
   const dds::EndpointCounts gt_counts = collector->ground_truth_counts();
   const dds::EndpointCounts cs_counts = collector->controller_state_counts();
   const std::map<std::string, HealthView> health = collector->health();
-  const JoinResult join =
-      JoinSamples(collector->TakeGroundTruth(), collector->TakeControllerState(), last_seq);
+  const scoring::JoinResult join = scoring::JoinSamples(collector->TakeGroundTruth(),
+                                                        collector->TakeControllerState(), last_seq);
   collector.reset();
 
   int rc = end == End::kInterrupted     ? kExitInterrupted
@@ -469,7 +470,7 @@ int RunSession(const RunOptions& o) {
   };
 
   nlohmann::json j;
-  const metrics::SummaryOptions summary_options = sim::SummaryOptionsFor(scenario.plant);
+  const metrics::SummaryOptions summary_options = scoring::SummaryOptionsFor(scenario.plant);
   if (!join.rows.empty()) {
     j = metrics::ToJson(metrics::Summarize(join.rows, summary_options), summary_options);
     if (scenario.plant.sensor.source == model::ErrorSource::kPotentiometer) {

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   try {
     std::vector<std::string> overrides = cli.overrides;
     if (duration_s > 0.0) overrides.push_back("duration_s=" + std::to_string(duration_s));
-    options.scenario = sim::LoadScenario(cli.scenario, overrides);
+    options.scenario = scenario::LoadScenario(cli.scenario, overrides);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("bad scenario: %s", e.what());
     return plant::kExitBadConfig;

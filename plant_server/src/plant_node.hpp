@@ -8,14 +8,14 @@
 
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
-#include "wmr/sim/scenario.hpp"
+#include "wmr/scenario/scenario.hpp"
 
 namespace wmr::plant {
 
 enum class Pacing { kLockstep, kRealTime };
 
 struct PlantNodeOptions {
-  sim::Scenario scenario;
+  scenario::Scenario scenario;
   Pacing pacing{Pacing::kLockstep};
   std::uint16_t robot_id{1};
   dds::ParticipantOptions dds;

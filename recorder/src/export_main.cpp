@@ -13,7 +13,8 @@
 #include "wmr/recorder/recording.hpp"
 #include "wmr/recorder/recording_compare.hpp"
 #include "wmr/recorder/topic_filter.hpp"
-#include "wmr/sim/scenario.hpp"
+#include "wmr/scenario/scenario.hpp"
+#include "wmr/scoring/rows.hpp"
 
 namespace {
 
@@ -152,11 +153,11 @@ int Main(int argc, char** argv) {
     wmr::metrics::SummaryOptions options;
     nlohmann::json scenario_json = nullptr;
     if (!scenario_path.empty()) {
-      const wmr::sim::Scenario s = wmr::sim::LoadScenario(scenario_path, overrides);
-      options = wmr::sim::SummaryOptionsFor(s.plant);
+      const wmr::scenario::Scenario s = wmr::scenario::LoadScenario(scenario_path, overrides);
+      options = wmr::scoring::SummaryOptionsFor(s.plant);
       scenario_json = {{"name", s.name}, {"file", scenario_path}, {"overrides", overrides}};
     }
-    const wmr::launcher::JoinResult join = wmr::recorder::JoinRecordedSamples(rec, robot_id);
+    const wmr::scoring::JoinResult join = wmr::recorder::JoinRecordedSamples(rec, robot_id);
     nlohmann::json j = wmr::metrics::ToJson(wmr::metrics::Summarize(join.rows, options), options);
     j["scenario"] = scenario_json;
     j["runner"] = {

@@ -158,8 +158,8 @@ std::size_t WriteTopicCsv(const LoadedRecording& r, std::string_view topic, std:
   return 0;
 }
 
-launcher::JoinResult JoinRecordedSamples(const LoadedRecording& r, std::uint16_t robot_id,
-                                         std::optional<std::uint64_t> last_seq) {
+scoring::JoinResult JoinRecordedSamples(const LoadedRecording& r, std::uint16_t robot_id,
+                                        std::optional<std::uint64_t> last_seq) {
   std::vector<msg::GroundTruth> truth;
   if (r.FindChannel(msg::kGroundTruthTopic) != nullptr) {
     truth = DecodeTopic<msg::GroundTruth>(r, msg::kGroundTruthTopic);
@@ -176,7 +176,7 @@ launcher::JoinResult JoinRecordedSamples(const LoadedRecording& r, std::uint16_t
   }
   std::uint64_t last = 0;
   for (const auto& g : truth) last = std::max<std::uint64_t>(last, g.seq());
-  return launcher::JoinSamples(truth, states, last_seq.value_or(last));
+  return scoring::JoinSamples(truth, states, last_seq.value_or(last));
 }
 
 }  // namespace wmr::recorder

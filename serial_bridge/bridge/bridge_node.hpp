@@ -10,9 +10,9 @@
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/dds/topic_traits.hpp"
+#include "wmr/scenario/scenario.hpp"
 #include "wmr/serial/link_quality.h"
 #include "wmr/serial/messages.h"
-#include "wmr/sim/scenario.hpp"
 
 namespace wmr::serial {
 
@@ -27,7 +27,7 @@ struct BridgeOptions {
   std::uint16_t robot_id = 1;
   dds::ParticipantOptions dds;
   dds::QosVariant qos = dds::QosVariant::kDefault;
-  sim::Scenario scenario;           // robot role: the potentiometers (40) and the seam (omega_r)
+  scenario::Scenario scenario;      // robot role: the potentiometers (40) and the seam (omega_r)
   double link_timeout_s = 0.05;     // no valid frame from the board for this long: safe state
   int command_timeout_cycles = 5;   // robot role: reports without an answering wmr/command
   double startup_timeout_s = 10.0;  // wait this long for the DDS peers

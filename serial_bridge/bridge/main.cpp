@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
                                     serial::kBridgeExitBadConfig))
     return *code;
   try {
-    options.scenario = sim::LoadScenario(cli.scenario, cli.overrides);
+    options.scenario = scenario::LoadScenario(cli.scenario, cli.overrides);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("bad scenario: %s", e.what());
     return serial::kBridgeExitBadConfig;

@@ -46,7 +46,7 @@ std::int16_t ClampI16(double x) {
 
 // The firmware's constant table, from the scenario: what a firmware build would bake in.
 wmr_board_config MakeBoardConfig(const BoardSimOptions& o) {
-  const sim::Scenario& s = o.scenario;
+  const scenario::Scenario& s = o.scenario;
   const control::Gains& g = s.controller.gains;
   const model::RobotParams& r = s.plant.plant.robot;
   const model::PotentiometerParams& pot = s.plant.sensor.potentiometer;
@@ -151,7 +151,7 @@ class BoardSim {
   }
 
  private:
-  static control::ControllerParams FloatLawParams(const sim::Scenario& s) {
+  static control::ControllerParams FloatLawParams(const scenario::Scenario& s) {
     control::ControllerParams p = s.controller;
     p.law = control::Law::kControllableTorch;
     p.output = model::CommandMode::kWheelSpeed;

@@ -9,7 +9,7 @@
 
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
-#include "wmr/sim/scenario.hpp"
+#include "wmr/scenario/scenario.hpp"
 
 namespace wmr::serial {
 
@@ -18,7 +18,7 @@ enum class BoardRole { kRobot, kController };
 struct BoardSimOptions {
   BoardRole role = BoardRole::kRobot;
   std::string pty_link;
-  sim::Scenario scenario;
+  scenario::Scenario scenario;
   int timeout_cycles = 5;   // no valid SETPOINT / SIM_SENSOR for this long: safe state
   double settle_s = 5.0;    // errors are scored from this time on
   double duration_s = 0.0;  // stop this long after the handshake (0: run until a signal)

@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   if (!profiles.empty()) options.dds.profiles_file = profiles;
   options.role = role == "robot" ? serial::BoardRole::kRobot : serial::BoardRole::kController;
   try {
-    options.scenario = sim::LoadScenario(scenario, overrides);
+    options.scenario = scenario::LoadScenario(scenario, overrides);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("bad scenario: %s", e.what());
     return 2;

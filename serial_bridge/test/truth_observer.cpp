@@ -30,16 +30,16 @@
 #include "wmr/control/sliding_mode.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/model/sensor.hpp"
-#include "wmr/sim/scenario.hpp"
+#include "wmr/scenario/scenario.hpp"
 
 namespace {
 
 // Float law vs the published wmr/controller_state, matched by seq.
 class StateChecker {
  public:
-  StateChecker(const wmr::sim::Scenario& s, double settle_s)
+  StateChecker(const wmr::scenario::Scenario& s, double settle_s)
       : pot_(s.plant.sensor.potentiometer),
-        robot_(s.plant.plant.robot),
+        robot_(wmr::scenario::ControllerSliceOf(s).nominal_robot),
         law_(Params(s), robot_),
         settle_s_(settle_s) {}
 
@@ -99,7 +99,7 @@ class StateChecker {
   }
 
  private:
-  static wmr::control::ControllerParams Params(const wmr::sim::Scenario& s) {
+  static wmr::control::ControllerParams Params(const wmr::scenario::Scenario& s) {
     wmr::control::ControllerParams p = s.controller;
     p.law = wmr::control::Law::kControllableTorch;
     p.output = wmr::model::CommandMode::kWheelSpeed;
@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
     wmr::dds::Reader<msg::ControllerState> state;
     wmr::dds::Reader<msg::Command> command;
     if (!scenario.empty()) {
-      checker.emplace(wmr::sim::LoadScenario(scenario), settle_s);
+      checker.emplace(wmr::scenario::LoadScenario(scenario), settle_s);
       sensor = node.CreateReader<msg::SensorSample>(variant);
       state = node.CreateReader<msg::ControllerState>(variant);
       command = node.CreateReader<msg::Command>(variant);

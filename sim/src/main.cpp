@@ -9,7 +9,9 @@
 #include <iostream>
 
 #include "wmr/control/controller_config.hpp"
-#include "wmr/sim/scenario.hpp"
+#include "wmr/scenario/scenario.hpp"
+#include "wmr/scoring/rows.hpp"
+#include "wmr/sim/run.hpp"
 
 namespace {
 
@@ -33,9 +35,9 @@ int Main(int argc, char** argv) {
     return app.exit(e);
   }
 
-  wmr::sim::Scenario scenario;
+  wmr::scenario::Scenario scenario;
   try {
-    scenario = wmr::sim::LoadScenario(scenario_path, overrides);
+    scenario = wmr::scenario::LoadScenario(scenario_path, overrides);
   } catch (const std::exception& e) {
     std::cerr << "wmr-sim: bad scenario: " << e.what() << "\n";
     return 2;
@@ -46,7 +48,7 @@ int Main(int argc, char** argv) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const wmr::metrics::SummaryOptions options = wmr::sim::SummaryOptionsFor(scenario.plant);
+  const wmr::metrics::SummaryOptions options = wmr::scoring::SummaryOptionsFor(scenario.plant);
   const wmr::metrics::Summary summary = wmr::metrics::Summarize(result.rows, options);
   nlohmann::json j = wmr::metrics::ToJson(summary, options);
   j["scenario"] = {

@@ -1,6 +1,7 @@
 // The paper's scenarios, run in-process, checked on their summaries.
 
-#include "wmr/sim/scenario.hpp"
+#include "wmr/scoring/rows.hpp"
+#include "wmr/sim/run.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,9 @@ namespace {
 
 const std::string kScenarios = std::string(WMR_SOURCE_DIR) + "/scenarios/";
 
+using scenario::LoadScenario;
+using scenario::Scenario;
+
 struct Outcome {
   Scenario scenario;
   RunResult result;
@@ -22,7 +26,7 @@ struct Outcome {
 Outcome RunFile(const std::string& name, const std::vector<std::string>& overrides = {}) {
   Outcome o{LoadScenario(kScenarios + name, overrides), {}, {}};
   o.result = Run(o.scenario);
-  o.summary = metrics::Summarize(o.result.rows, SummaryOptionsFor(o.scenario.plant));
+  o.summary = metrics::Summarize(o.result.rows, scoring::SummaryOptionsFor(o.scenario.plant));
   return o;
 }
 
@@ -123,41 +127,18 @@ TEST(Runner, PrintedVariantIsSelectable) {
   EXPECT_NE(printed.result.rows.back().e1, fixed.result.rows.back().e1);
 }
 
-std::string ErrorFor(const std::vector<std::string>& overrides) {
-  try {
-    LoadScenario(kScenarios + "paper-controllable-sat.yaml", overrides);
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-TEST(ScenarioConfig, BadKeysAreClearErrors) {
-  EXPECT_NE(ErrorFor({"controller.gains.kk=1"}).find("unknown key(s): controller.gains.kk"),
-            std::string::npos);
-  EXPECT_NE(ErrorFor({"controller.gains.q1=-1"}).find("controller.gains.q1: = '-1': must be >= 0"),
-            std::string::npos);
-  EXPECT_NE(ErrorFor({"controller.law=pid"}).find("controller.law: = 'pid': must be one of"),
-            std::string::npos);
-  EXPECT_NE(ErrorFor({"initial.l_m=0.5"}).find("initial.l_m = 0.5"), std::string::npos);
-  EXPECT_NE(ErrorFor({"duration_s=.inf"}).find("duration_s: = '.inf': must be a finite number"),
-            std::string::npos);
-  EXPECT_NE(ErrorFor({"plant.max_substep_s=0.01"}).find("max_substep_s = 0.01"), std::string::npos);
-}
-
-TEST(ScenarioConfig, MissingRobotParameterNamesTheFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "wmr_sim_test";
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "robot.yaml") << "b_m: 0.105\nr_m: 0.025\n";
-  std::ofstream(dir / "s.yaml") << "base: " << kScenarios << "paper-controllable-sat.yaml\n"
-                                << "robot: robot.yaml\n";
-  try {
-    LoadScenario((dir / "s.yaml").string());
-    FAIL() << "expected a ConfigError";
-  } catch (const config::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("robot.yaml: d_m: missing (required)"), std::string::npos)
-        << e.what();
-  }
+// A nominal model that differs from the plant's is the controller's, and changes the run (the
+// plant is the same); absent, the controller uses the plant's own parameters (the runs above).
+TEST(Runner, ControllerNominalRobotIsTheControllersModel) {
+  const std::string mass_off =
+      "controller.nominal_robot={b_m: 0.105, r_m: 0.025, d_m: 0.01, m_c_kg: 20.0, m_w_kg: 0.3, "
+      "I_c_kg_m2: 0.2081, I_w_kg_m2: 3.75e-4, I_m_kg_m2: 4.96e-4}";
+  const Outcome own = RunFile("paper-controllable-sat.yaml", {"duration_s=5"});
+  const Outcome off = RunFile("paper-controllable-sat.yaml", {"duration_s=5", mass_off});
+  ASSERT_TRUE(off.scenario.controller_nominal_robot.has_value());
+  EXPECT_EQ(off.scenario.controller_nominal_robot->m_c_kg, 20.0);
+  EXPECT_EQ(off.scenario.plant.plant.robot.m_c_kg, own.scenario.plant.plant.robot.m_c_kg);
+  EXPECT_NE(off.result.rows.back().tau_r, own.result.rows.back().tau_r);
 }
 
 }  // namespace

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "wmr/launcher/sample_join.hpp"
 #include "wmr/mcap/reader.h"
 #include "wmr/recorder/messages.hpp"
+#include "wmr/scoring/sample_join.hpp"
 
 namespace wmr::recorder {
 
@@ -52,9 +52,9 @@ std::vector<T> DecodeTopic(const LoadedRecording& r, std::string_view topic);
 std::size_t WriteTopicCsv(const LoadedRecording& r, std::string_view topic, std::ostream& out);
 
 // ground_truth joined with controller_state by seq, as the session launcher does
-// (launcher::JoinSamples); samples of other robots are left out. last_seq: the plant's last cycle,
+// (scoring::JoinSamples); samples of other robots are left out. last_seq: the plant's last cycle,
 // default the highest ground-truth seq recorded.
-launcher::JoinResult JoinRecordedSamples(const LoadedRecording& r, std::uint16_t robot_id,
-                                         std::optional<std::uint64_t> last_seq = {});
+scoring::JoinResult JoinRecordedSamples(const LoadedRecording& r, std::uint16_t robot_id,
+                                        std::optional<std::uint64_t> last_seq = {});
 
 }  // namespace wmr::recorder

@@ -1,13 +1,13 @@
 // The ground truth / controller state join: every SampleRow field from the IDL member it
 // must come from, rows in seq order, gaps and missing controller states counted.
 
-#include "wmr/launcher/sample_join.hpp"
+#include "wmr/scoring/sample_join.hpp"
 
 #include <gtest/gtest.h>
 
 #include <sstream>
 
-namespace wmr::launcher {
+namespace wmr::scoring {
 namespace {
 
 // Every member a different value, so a swapped field shows.
@@ -56,13 +56,13 @@ msg::ControllerState State(std::uint64_t k) {
 TEST(SampleJoinTest, EveryFieldComesFromItsMember) {
   const msg::GroundTruth g = Truth(2);
   const msg::ControllerState c = State(2);
-  const metrics::SampleRow r = MakeRow(g, &c);
+  const metrics::SampleRow r = RowFromMsg(g, &c);
   // In samples.csv column order; 200 + the column's number (t is 200.01).
   const double got[] = {r.x,  r.y,  r.phi, r.xw, r.yw, r.l,     r.v,     r.w,    r.w_rw,  r.w_lw,
                         r.e1, r.e2, r.e3,  r.s1, r.s2, r.tau_r, r.tau_l, r.ldot, r.v_weld};
   for (int i = 0; i < 19; ++i) EXPECT_EQ(got[i], 200.0 + (i + 1)) << "column " << i + 1;
   EXPECT_EQ(r.t, 200.01);
-  const metrics::SampleRow without = MakeRow(g, nullptr);
+  const metrics::SampleRow without = RowFromMsg(g, nullptr);
   EXPECT_EQ(without.s1, 0.0);
   EXPECT_EQ(without.s2, 0.0);
   EXPECT_EQ(without.x, r.x);
@@ -111,4 +111,4 @@ TEST(SampleJoinTest, RowsWriteAsWmrSimWritesThem) {
 }
 
 }  // namespace
-}  // namespace wmr::launcher
+}  // namespace wmr::scoring

@@ -1,33 +1,17 @@
-#include "wmr/launcher/sample_join.hpp"
+#include "wmr/scoring/sample_join.hpp"
 
 #include <algorithm>
 #include <unordered_map>
 
-namespace wmr::launcher {
+#include "wmr/plant/truth_codec.hpp"
+#include "wmr/scoring/rows.hpp"
 
-metrics::SampleRow MakeRow(const msg::GroundTruth& g, const msg::ControllerState* cs) {
-  metrics::SampleRow r;
-  r.t = g.t_s();
-  r.x = g.x_m();
-  r.y = g.y_m();
-  r.phi = g.phi_rad();
-  r.xw = g.xw_m();
-  r.yw = g.yw_m();
-  r.l = g.l_m();
-  r.v = g.v_m_s();
-  r.w = g.w_rad_s();
-  r.w_rw = g.w_rw_rad_s();
-  r.w_lw = g.w_lw_rad_s();
-  r.e1 = g.e1_m();
-  r.e2 = g.e2_m();
-  r.e3 = g.e3_rad();
-  r.s1 = cs != nullptr ? cs->s1() : 0.0;
-  r.s2 = cs != nullptr ? cs->s2() : 0.0;
-  r.tau_r = g.tau_rw_nm();
-  r.tau_l = g.tau_lw_nm();
-  r.ldot = g.ldot_m_s();
-  r.v_weld = g.v_weld_m_s();
-  return r;
+namespace wmr::scoring {
+
+metrics::SampleRow RowFromMsg(const msg::GroundTruth& g, const msg::ControllerState* cs) {
+  const plant::TruthSample t = plant::TruthFromMsg(g);
+  return MakeRow(t.truth, cs != nullptr ? cs->s1() : 0.0, cs != nullptr ? cs->s2() : 0.0,
+                 t.applied);
 }
 
 JoinResult JoinSamples(const std::vector<msg::GroundTruth>& truth,
@@ -62,7 +46,7 @@ JoinResult JoinSamples(const std::vector<msg::GroundTruth>& truth,
     const auto it = by_seq.find(g->seq());
     const msg::ControllerState* cs = it == by_seq.end() ? nullptr : it->second;
     if (cs == nullptr) ++out.controller_state_missing;
-    out.rows.push_back(MakeRow(*g, cs));
+    out.rows.push_back(RowFromMsg(*g, cs));
     if (g->seq() <= last_seq) ++out.ground_truth_received;
   }
   for (; expected <= last_seq; ++expected) {
@@ -72,4 +56,4 @@ JoinResult JoinSamples(const std::vector<msg::GroundTruth>& truth,
   return out;
 }
 
-}  // namespace wmr::launcher
+}  // namespace wmr::scoring

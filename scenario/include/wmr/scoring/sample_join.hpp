@@ -1,7 +1,9 @@
 #pragma once
 
 // Translation only (no participant): the ground truth and controller state a session received,
-// joined by seq into the rows of samples.csv, exactly as wmr-sim writes them (sim::MakeRow).
+// joined by seq into the rows of samples.csv, exactly as wmr-sim writes them: each sample goes
+// back to the plant's types (plant::TruthFromMsg) and through the one row builder,
+// scoring::MakeRow.
 
 #include <cstdint>
 #include <vector>
@@ -9,12 +11,12 @@
 #include "wmr/metrics/samples.hpp"
 #include "wmr/msg/wmr.h"
 
-namespace wmr::launcher {
+namespace wmr::scoring {
 
 // One row of samples.csv from the plant's ground truth of cycle k (state at t_k, the command
 // applied over [t_k, t_k + period)) and the controller's state computed from sensor sample k.
 // `state` null: s1 = s2 = 0.
-metrics::SampleRow MakeRow(const msg::GroundTruth& truth, const msg::ControllerState* state);
+metrics::SampleRow RowFromMsg(const msg::GroundTruth& truth, const msg::ControllerState* state);
 
 struct JoinResult {
   std::vector<metrics::SampleRow> rows;    // by ascending ground-truth seq, one per seq
@@ -30,4 +32,4 @@ struct JoinResult {
 JoinResult JoinSamples(const std::vector<msg::GroundTruth>& truth,
                        const std::vector<msg::ControllerState>& states, std::uint64_t last_seq);
 
-}  // namespace wmr::launcher
+}  // namespace wmr::scoring

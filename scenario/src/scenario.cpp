@@ -1,0 +1,51 @@
+#include "wmr/scenario/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "wmr/config/model_config.hpp"
+#include "wmr/control/controller_config.hpp"
+#include "wmr/plant/plant_config.hpp"
+
+namespace wmr::scenario {
+
+std::uint64_t Scenario::Steps() const {
+  return static_cast<std::uint64_t>(std::llround(duration_s / control_period_s));
+}
+
+Scenario ReadScenario(const YAML::Node& node, const std::string& file,
+                      const std::string& base_dir) {
+  config::MapReader root(node, file);
+  Scenario s;
+  s.name = root.String("name");
+  s.description = root.String("description", "");
+  s.duration_s = root.Positive("duration_s");
+  s.control_period_s = root.Positive("control_period_s", s.control_period_s);
+  if (s.duration_s / s.control_period_s > 1e8) {
+    root.Fail("duration_s", "more than 1e8 control periods");
+  }
+  s.plant = plant::ReadPlantSetup(root, base_dir);
+  config::MapReader controller = root.Map("controller");
+  // Before ReadControllerParams, which reports the controller map's unread keys.
+  if (controller.Has("nominal_robot")) {
+    config::MapReader nominal = controller.Map("nominal_robot");
+    s.controller_nominal_robot = config::ReadRobot(nominal);
+  }
+  s.controller = control::ReadControllerParams(controller, s.plant.nu_r_m_s, s.control_period_s);
+  root.Finish();
+  return s;
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root = config::LoadYamlWithBase(path, {"robot"});
+  for (const std::string& o : overrides) config::ApplyOverride(root, o);
+  // File keys are already relative to the file that named them (or absolute).
+  return ReadScenario(root, path, ".");
+}
+
+ControllerSlice ControllerSliceOf(const Scenario& s) {
+  return {s.controller,
+          model::RobotModel(s.controller_nominal_robot.value_or(s.plant.plant.robot))};
+}
+
+}  // namespace wmr::scenario
