@@ -10,6 +10,6 @@ if(WMR_BUILD_DDS)
                         wmr::build_options)
 
   add_executable(wmr_dds_pingpong dds_pingpong.cpp)
-  target_link_libraries(wmr_dds_pingpong PRIVATE wmr::idl wmr::build_options)
+  target_link_libraries(wmr_dds_pingpong PRIVATE wmr::idl wmr::metrics wmr::build_options)
 endif()
 add_subdirectory(recorder_bench)  # wmr_recorder_flood: bench/recorder_bench.sh

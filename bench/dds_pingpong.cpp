@@ -24,6 +24,8 @@
 #include <thread>
 #include <vector>
 
+#include "wmr/metrics/percentile.hpp"
+
 #include "wmr/msg/wmrPubSubTypes.h"
 
 using namespace eprosima::fastdds::dds;
@@ -139,9 +141,7 @@ int main(int argc, char** argv) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::sort(rtt_us.begin(), rtt_us.end());
-  auto q = [&](double p) {
-    return rtt_us.empty() ? 0.0 : rtt_us[static_cast<std::size_t>(p * (rtt_us.size() - 1))];
-  };
+  auto q = [&](double p) { return rtt_us.empty() ? 0.0 : wmr::metrics::NearestRank(rtt_us, p); };
   double mean = 0;
   for (double v : rtt_us) mean += v;
   mean = rtt_us.empty() ? 0 : mean / rtt_us.size();

@@ -42,7 +42,7 @@ add_library(wmr_latency_report
   src/budget.cpp)
 target_include_directories(wmr_latency_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wmr_latency_report PUBLIC nlohmann_json::nlohmann_json
-                      PRIVATE wmr::build_options)
+                      PRIVATE wmr::metrics wmr::build_options)
 
 add_executable(wmr-latency
   src/main.cpp

@@ -5,6 +5,6 @@ add_subdirectory(config)
 if(WMR_BUILD_DDS)
   add_subdirectory(codec)
   add_executable(wmr-plant src/main.cpp src/plant_node.cpp)
-  target_link_libraries(wmr-plant PRIVATE wmr::scenario wmr::codec wmr::plant_codec wmr::dds wmr::loop wmr::app
+  target_link_libraries(wmr-plant PRIVATE wmr::scenario wmr::metrics wmr::codec wmr::plant_codec wmr::dds wmr::loop wmr::app
                                           nlohmann_json::nlohmann_json wmr::build_options)
 endif()

@@ -21,9 +21,9 @@ LAYERS = [
     ("cmake", 0),
     ("services/model", 1),
     ("services/config", 1.5),  # YAML over the model's types
-    ("services/metrics", 1.5),
     ("services/app", 1),
-    ("services/loop", 1),
+    ("services/loop", 1.6),  # the executor's percentiles are metrics'
+    ("services/metrics", 1.5),
     ("serial_bridge/protocol", 1),
     ("plant_server/core", 2),
     ("controller/core", 2),
@@ -31,7 +31,7 @@ LAYERS = [
     ("plant_server/config", 3),
     ("controller/config", 3),
     ("idl", 3),
-    ("services/codec", 4),
+    ("services/codec", 3.5),
     ("services/dds", 4),
     ("plant_server/codec", 4),
     ("scenario", 5),

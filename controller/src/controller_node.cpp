@@ -12,6 +12,7 @@
 #include "wmr/app/process_cpu.hpp"
 #include "wmr/codec/codec.hpp"
 #include "wmr/control/controller_config.hpp"
+#include "wmr/dds/health_reporter.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
 
@@ -50,7 +51,7 @@ class ControllerNode {
     // The command writer comes later (Run): the plant starts a run once a command writer has
     // matched, so it must exist only when this controller is about to listen.
     state_ = node_.CreateWriter<msg::ControllerState>(o.qos);
-    health_ = node_.CreateWriter<msg::Health>();
+    health_ = dds::HealthReporter(node_, "wmr-controller", o.robot_id);
   }
 
   int Run() {
@@ -87,19 +88,15 @@ class ControllerNode {
     WMR_LOG_INFO("%s (%s) ready for robot %u", LawName(o_.scenario.controller.law),
                  SwitchingName(o_.scenario.controller.switching), o_.robot_id);
     PublishHealth(msg::RUNNING, "");
-    auto next_health = std::chrono::steady_clock::now() + std::chrono::seconds(1);
     while (!stop_.requested()) {
       {
         std::unique_lock lock(wake_mutex_);
-        wake_cv_.wait_until(lock, next_health, [this] { return woken_ || stop_.requested(); });
+        wake_cv_.wait_until(lock, health_.Next(), [this] { return woken_ || stop_.requested(); });
         woken_ = false;
       }
       if (!ServeSamples()) break;
-      if (const auto now = std::chrono::steady_clock::now(); now >= next_health) {
-        PublishHealth(msg::RUNNING, "");
-        // From now, not from the missed slot: after a long blocked write, one health, no burst.
-        next_health = now + std::chrono::seconds(1);
-      }
+      // A period after the last report: after a long blocked write, one health, no burst.
+      if (health_.Due()) PublishHealth(msg::RUNNING, "");
     }
     stop_.OnStop({});
     if (exit_reason_.empty()) exit_reason_ = "stopped by signal";
@@ -152,17 +149,11 @@ class ControllerNode {
   }
 
   void PublishHealth(msg::ProcessState state, const std::string& message) {
-    msg::Health h;
-    h.robot_id(o_.robot_id);
-    h.process("wmr-controller");
-    h.stamp_ns(dds::MonotonicNowNs());
-    h.state(state);
-    h.cycles(cycles_.load());
-    h.deadline_misses(deadline_misses_.load());
-    h.late_samples(0);
-    h.liveliness_lost(sensor_.get() != nullptr ? sensor_.status().counts().writers_lost : 0);
-    h.message(message.substr(0, 255));
-    health_.Write(h);
+    codec::HealthFigures f;
+    f.cycles = cycles_.load();
+    f.deadline_misses = deadline_misses_.load();
+    f.liveliness_lost = sensor_.get() != nullptr ? sensor_.status().counts().writers_lost : 0;
+    health_.Publish(state, f, message);
   }
 
   int Finish(int rc) {
@@ -196,7 +187,7 @@ class ControllerNode {
   dds::Node node_;
   dds::Writer<msg::Command> command_;
   dds::Writer<msg::ControllerState> state_;
-  dds::Writer<msg::Health> health_;
+  dds::HealthReporter health_;
   dds::Reader<msg::SensorSample> sensor_;
 
   std::mutex wake_mutex_;  // guards woken_; the listener may run on several Fast DDS threads

@@ -1,5 +1,7 @@
 #include "stats.hpp"
 
+#include "wmr/metrics/percentile.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -12,11 +14,7 @@ namespace wmr::latency {
 double NearestRank(const std::vector<double>& sorted, double p) {
   if (sorted.empty()) throw std::invalid_argument("NearestRank: no samples");
   if (!(p >= 0.0 && p <= 1.0)) throw std::invalid_argument("NearestRank: p outside [0, 1]");
-  const auto n = static_cast<double>(sorted.size());
-  // rank = ceil(p n), 1-based; p = 0 is the minimum.
-  auto rank = static_cast<std::size_t>(std::ceil(p * n - 1e-9));
-  rank = std::clamp<std::size_t>(rank, 1, sorted.size());
-  return sorted[rank - 1];
+  return metrics::NearestRank(sorted, p);  // the project's one definition
 }
 
 RttSummary Summarize(const std::vector<std::int64_t>& rtt_ns) {

@@ -12,9 +12,11 @@
 #include "wmr/app/log.hpp"
 #include "wmr/app/process_cpu.hpp"
 #include "wmr/codec/codec.hpp"
+#include "wmr/dds/health_reporter.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
 #include "wmr/loop/periodic_executor.hpp"
+#include "wmr/metrics/percentile.hpp"
 #include "wmr/plant/truth_codec.hpp"
 
 namespace wmr::plant {
@@ -68,7 +70,8 @@ class PlantNode {
     };
     sensor_ = node_.CreateWriter<msg::SensorSample>(v, on_event);
     truth_ = node_.CreateWriter<msg::GroundTruth>(v, on_event);
-    health_ = node_.CreateWriter<msg::Health>(dds::QosVariant::kDefault, on_event);
+    health_ = dds::HealthReporter(node_, "wmr-plant", o.robot_id, std::chrono::seconds(1),
+                                  dds::QosVariant::kDefault, on_event);
     command_ = node_.CreateReader<msg::Command>(v, on_event);
   }
 
@@ -334,43 +337,24 @@ class PlantNode {
   }
 
   void MaybePublishHealth(msg::ProcessState state) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_health_ < std::chrono::seconds(1)) return;
-    PublishHealth(state, "");
+    if (health_.Due()) PublishHealth(state, "");
   }
 
   void PublishHealth(msg::ProcessState state, const std::string& message) {
-    last_health_ = std::chrono::steady_clock::now();
-    msg::Health h;
-    h.robot_id(o_.robot_id);
-    h.process("wmr-plant");
-    h.stamp_ns(dds::MonotonicNowNs());
-    h.state(state);
-    h.cycles(counters_.cycles);
-    h.deadline_misses(command_.status().deadline_missed() + sensor_.status().deadline_missed());
-    h.late_samples(counters_.late_commands);
     const loop::ExecutorStats st = executor_ != nullptr ? executor_->stats() : executor_stats_;
-    h.overruns(st.overruns);
-    h.liveliness_lost(command_.status().counts().writers_lost);
-    h.jitter_p50_us(static_cast<double>(st.lateness.p50.count()) / 1e3);
-    h.jitter_max_us(static_cast<double>(st.lateness.max_total.count()) / 1e3);
-    h.message(message.substr(0, 255));
-    health_.Write(h);
+    codec::HealthFigures f;
+    f.cycles = counters_.cycles;
+    f.deadline_misses = command_.status().deadline_missed() + sensor_.status().deadline_missed();
+    f.late_samples = counters_.late_commands;
+    f.overruns = st.overruns;
+    f.liveliness_lost = command_.status().counts().writers_lost;
+    f.jitter_p50_us = static_cast<double>(st.lateness.p50.count()) / 1e3;
+    f.jitter_max_us = static_cast<double>(st.lateness.max_total.count()) / 1e3;
+    health_.Publish(state, f, message);
   }
 
   // Percentiles of sensor written -> command received, in microseconds.
-  nlohmann::json LatencyJson() {
-    if (loop_latency_ns_.empty()) return nullptr;
-    std::vector<std::int64_t> v = loop_latency_ns_;
-    std::sort(v.begin(), v.end());
-    auto at = [&v](double q) {
-      return static_cast<double>(
-                 v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]) /
-             1e3;
-    };
-    return {{"samples", v.size()}, {"p50", at(0.5)}, {"p90", at(0.9)},
-            {"p99", at(0.99)},     {"max", at(1.0)}, {"min", at(0.0)}};
-  }
+  nlohmann::json LatencyJson() const { return metrics::LatencyPercentilesUs(loop_latency_ns_); }
 
   int Finish(int rc) {
     PublishHealth(rc == kExitOk ? msg::STOPPING : msg::FAULT, counters_.exit_reason);
@@ -432,7 +416,7 @@ class PlantNode {
   dds::Node node_;
   dds::Writer<msg::SensorSample> sensor_;
   dds::Writer<msg::GroundTruth> truth_;
-  dds::Writer<msg::Health> health_;
+  dds::HealthReporter health_;
   dds::Reader<msg::Command> command_;
 
   bool have_command_{false};
@@ -450,7 +434,6 @@ class PlantNode {
   PlantCounters counters_;
   loop::PeriodicExecutor* executor_{nullptr};
   loop::ExecutorStats executor_stats_{};
-  std::chrono::steady_clock::time_point last_health_{};
   std::chrono::steady_clock::time_point last_warning_{};
 };
 

@@ -20,6 +20,7 @@
 #include "wmr/app/node_cli.hpp"
 #include "wmr/app/process_cpu.hpp"
 #include "wmr/app/stop_signal.hpp"
+#include "wmr/dds/health_reporter.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
 #include "wmr/mcap/file_io.h"
@@ -373,7 +374,7 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
     WMR_LOG_ERROR("--topics/--exclude leave no topic to record");
     return kExitBadArgs;
   }
-  dds::Writer<msg::Health> health = node.CreateWriter<msg::Health>();
+  dds::HealthReporter health(node, "wmr-record", o.robot_id);
 
   std::vector<std::atomic<std::uint64_t>> written(subs.size());
   const StatsSource stats{&subs, &queue, &written};
@@ -432,36 +433,27 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
 
   auto publish_health = [&](msg::ProcessState state, const std::string& text) {
     const StatsSource::Totals t = stats.totals();
-    msg::Health h;
-    h.robot_id(o.robot_id);
-    h.process("wmr-record");
-    h.stamp_ns(dds::MonotonicNowNs());
-    h.state(state);
-    h.cycles(t.written);
-    h.deadline_misses(t.deadline_missed);
-    h.late_samples(t.dds_lost + t.dds_rejected + t.queue_overflows + t.seq_gaps);
-    h.liveliness_lost(t.writers_lost);
+    codec::HealthFigures f;
+    f.cycles = t.written;
+    f.deadline_misses = t.deadline_missed;
+    f.late_samples = t.dds_lost + t.dds_rejected + t.queue_overflows + t.seq_gaps;
+    f.liveliness_lost = t.writers_lost;
     std::string m = text;
     if (m.empty()) {
       m = "written " + std::to_string(t.written) + "; lost: dds " + std::to_string(t.dds_lost) +
           ", rejected " + std::to_string(t.dds_rejected) + ", queue " +
           std::to_string(t.queue_overflows) + ", seq gaps " + std::to_string(t.seq_gaps);
     }
-    h.message(m.substr(0, 255));
-    health.Write(h);
+    health.Publish(state, f, m);
   };
 
   publish_health(msg::RUNNING, "");
   const auto start = Clock::now();
-  auto next_health = start + std::chrono::seconds(1);
   while (!stop.WaitFor(milliseconds(100))) {
     for (auto& s : subs) s->Drain();  // catches a notification missed during set-up
     const auto now = Clock::now();
     if (o.duration_s > 0 && now - start >= duration<double>(o.duration_s)) break;
-    if (now >= next_health) {
-      publish_health(msg::RUNNING, "");
-      next_health += std::chrono::seconds(1);
-    }
+    if (health.Due(now)) publish_health(msg::RUNNING, "");
   }
   for (auto& s : subs) {
     s->Drain();
@@ -492,7 +484,7 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
     j["cpu_s"] = app::ProcessCpuSeconds().total();
     std::ofstream(o.stats_file) << j.dump(2) << "\n";
   }
-  health.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  health.writer().get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
   return kExitOk;
 }
 

@@ -8,18 +8,20 @@ find_package(fastrtps 2.9 REQUIRED)
 
 add_library(wmr_dds
   include/wmr/dds/endpoint_status.hpp
+  include/wmr/dds/health_reporter.hpp
   include/wmr/dds/node.hpp
   include/wmr/dds/participant_factory.hpp
   include/wmr/dds/profiles.hpp
   include/wmr/dds/stamp.hpp
   include/wmr/dds/topic_traits.hpp
   src/endpoint_status.cpp
+  src/health_reporter.cpp
   src/node.cpp
   src/participant_factory.cpp
   src/profiles.cpp)
 add_library(wmr::dds ALIAS wmr_dds)
 target_include_directories(wmr_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wmr_dds PUBLIC wmr::idl fastrtps PRIVATE wmr::build_options)
+target_link_libraries(wmr_dds PUBLIC wmr::idl wmr::codec fastrtps PRIVATE wmr::build_options)
 # Fallback location of the shipped profiles for build-tree runs (see FindShippedProfilesFile).
 target_compile_definitions(wmr_dds PRIVATE
   WMR_DDS_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config/dds")
@@ -31,6 +33,9 @@ if(BUILD_TESTING)
   # Pure: the listeners' counting, no participant.
   wmr_add_gtest(wmr_dds_status_test LABEL unit
     SOURCES test/endpoint_status_test.cpp
+    LIBS wmr::dds)
+  wmr_add_gtest(wmr_dds_health_schedule_test LABEL unit
+    SOURCES test/health_schedule_test.cpp
     LIBS wmr::dds)
   # Two nodes in one process over the shipped loopback profile.
   wmr_add_gtest(wmr_dds_node_test LABEL integration

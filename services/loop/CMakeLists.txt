@@ -6,7 +6,7 @@ add_library(wmr_loop
   src/periodic_executor.cpp)
 add_library(wmr::loop ALIAS wmr_loop)
 target_include_directories(wmr_loop PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wmr_loop PRIVATE wmr::build_options)
+target_link_libraries(wmr_loop PRIVATE wmr::metrics wmr::build_options)
 target_compile_features(wmr_loop PUBLIC cxx_std_20)
 
 if(BUILD_TESTING)

@@ -1,4 +1,5 @@
 #include "wmr/codec/codec.hpp"
+#include "wmr/codec/health.hpp"
 
 #include <gtest/gtest.h>
 
@@ -86,6 +87,42 @@ TEST(Codec, UnknownModeGivesTheSafeCommand) {
   EXPECT_FALSE(valid);
   EXPECT_EQ(c.mode, model::CommandMode::kWheelSpeed);
   EXPECT_EQ(c.wheel_speed_sp_rad_s, model::Vec2::Zero());
+}
+
+TEST(HealthCodec, EveryFigureInItsField) {
+  HealthFigures f;
+  f.cycles = 1;
+  f.deadline_misses = 2;
+  f.late_samples = 3;
+  f.overruns = 4;
+  f.liveliness_lost = 5;
+  f.jitter_p50_us = 6.5;
+  f.jitter_max_us = 7.5;
+  const msg::Health h = ToHealthMsg("wmr-plant", 9, 123, msg::SAFE_STATE, f, "why");
+  EXPECT_EQ(h.process(), "wmr-plant");
+  EXPECT_EQ(h.robot_id(), 9);
+  EXPECT_EQ(h.stamp_ns(), 123);
+  EXPECT_EQ(h.state(), msg::SAFE_STATE);
+  EXPECT_EQ(h.cycles(), 1u);
+  EXPECT_EQ(h.deadline_misses(), 2u);
+  EXPECT_EQ(h.late_samples(), 3u);
+  EXPECT_EQ(h.overruns(), 4u);
+  EXPECT_EQ(h.liveliness_lost(), 5u);
+  EXPECT_EQ(h.jitter_p50_us(), 6.5);
+  EXPECT_EQ(h.jitter_max_us(), 7.5);
+  EXPECT_EQ(h.message(), "why");
+}
+
+// The message field holds 255 bytes: a longer message is cut, never inside a UTF-8 character,
+// and says it was cut; it still fits the bounded string (a longer one would fail to serialise).
+TEST(HealthCodec, LongMessageIsCutAtACharacterBoundary) {
+  std::string m(252, 'a');
+  m += "\xc2\xb0 and more";  // a degree sign straddling the cut
+  const msg::Health h = ToHealthMsg("p", 1, 0, msg::RUNNING, {}, m);
+  EXPECT_LE(h.message().size(), 255u);
+  EXPECT_EQ(h.message(), std::string(252, 'a') + "...");
+  const std::string exact(255, 'b');
+  EXPECT_EQ(ToHealthMsg("p", 1, 0, msg::RUNNING, {}, exact).message(), exact);
 }
 
 }  // namespace

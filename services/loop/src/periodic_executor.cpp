@@ -1,5 +1,7 @@
 #include "wmr/loop/periodic_executor.hpp"
 
+#include "wmr/metrics/percentile.hpp"
+
 #include <sys/prctl.h>
 
 #include <algorithm>
@@ -110,11 +112,9 @@ ExecutorStats PeriodicExecutor::stats() const {
   s.lateness.max_total = Nanoseconds{lateness_max_total_};
   if (window_size_ == 0) return s;
   scratch_.assign(window_.begin(), window_.begin() + static_cast<std::ptrdiff_t>(window_size_));
-  // Nearest-rank percentiles: the smallest sample with at least p of the samples <= it.
+  // Nearest-rank percentiles (metrics/percentile.hpp), by partial sort: no allocation.
   auto rank = [&](double p) {
-    const auto n = static_cast<double>(window_size_);
-    auto idx = static_cast<std::size_t>(p * n + 0.999999999);
-    idx = std::clamp<std::size_t>(idx, 1, window_size_) - 1;
+    const std::size_t idx = metrics::NearestRankIndex(window_size_, p);
     std::nth_element(scratch_.begin(), scratch_.begin() + static_cast<std::ptrdiff_t>(idx),
                      scratch_.end());
     return Nanoseconds{scratch_[idx]};

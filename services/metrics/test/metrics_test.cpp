@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "wmr/metrics/percentile.hpp"
 #include "wmr/metrics/samples.hpp"
 #include "wmr/metrics/summary.hpp"
 
@@ -81,6 +83,45 @@ TEST(Samples, MalformedCsvIsAClearError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace wmr::metrics
+
+namespace wmr::metrics {
+namespace {
+
+// Nearest rank by its definition: the smallest sample with at least p of the samples at or
+// below it, counted by brute force here.
+TEST(Percentile, NearestRankIsTheSmallestSampleCoveringP) {
+  std::vector<int> v(100);
+  for (int i = 0; i < 100; ++i) v[static_cast<std::size_t>(i)] = 10 * (i + 1);  // 10 .. 1000
+  for (const double p : {0.0, 0.01, 0.5, 0.9, 0.99, 0.999, 1.0}) {
+    int want = v.back();
+    for (const int x : v) {
+      const auto at_or_below = std::count_if(v.begin(), v.end(), [x](int y) { return y <= x; });
+      if (static_cast<double>(at_or_below) >= p * 100.0 - 1e-9) {
+        want = x;
+        break;
+      }
+    }
+    EXPECT_EQ(NearestRank(v, p), want) << "p = " << p;
+  }
+  EXPECT_EQ(NearestRank(v, 0.5), 500);   // 50 of 100 at or below 500
+  EXPECT_EQ(NearestRank(v, 0.99), 990);  // not 1000: 0.99 * 100 is 99 despite rounding
+  EXPECT_EQ(NearestRank(std::vector<int>{7}, 0.5), 7);
+  EXPECT_EQ(NearestRankIndex(3, -1.0), 0u);  // clamped
+  EXPECT_EQ(NearestRankIndex(3, 2.0), 2u);
+}
+
+TEST(Percentile, LatencyJsonInMicrosecondsFromUnsortedNanoseconds) {
+  EXPECT_TRUE(LatencyPercentilesUs({}).is_null());
+  const nlohmann::json j = LatencyPercentilesUs({4000, 1000, 3000, 2000});
+  EXPECT_EQ(j["samples"], 4);
+  EXPECT_EQ(j["min"], 1.0);
+  EXPECT_EQ(j["p50"], 2.0);  // 2 of 4 at or below 2 us
+  EXPECT_EQ(j["p90"], 4.0);
+  EXPECT_EQ(j["max"], 4.0);
 }
 
 }  // namespace
