@@ -33,6 +33,16 @@ target_compile_features(wmr_serial_link PUBLIC cxx_std_20)
 target_link_libraries(wmr_serial_link PUBLIC Boost::headers Threads::Threads
                                       PRIVATE wmr::build_options)
 
+# The host side of the board link as a pure library: the session state machine (handshake, RTT
+# probe, watchdog, link quality, FAULTs, statistics) and both role mappings to wmr::model types.
+# Bytes and time in, frames and events out: no clock, no DDS, no Asio, no threads.
+add_library(wmr_board_session STATIC session/src/board_session.cpp session/src/board_codec.cpp)
+add_library(wmr::board_session ALIAS wmr_board_session)
+target_include_directories(wmr_board_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/session/include)
+target_compile_features(wmr_board_session PUBLIC cxx_std_20)
+target_link_libraries(wmr_board_session PUBLIC wmr::serial_protocol wmr::model
+                                        PRIVATE wmr::build_options)
+
 if(WMR_BUILD_DDS)
   # The board emulator: the boards behind a pseudo-terminal.
   add_executable(wmr-board-sim emulator/board_sim_main.cpp emulator/board_sim.cpp
@@ -66,6 +76,11 @@ if(BUILD_TESTING)
   wmr_add_gtest(wmr_board_c_test LABEL unit
     SOURCES test/board_test.cpp
     LIBS wmr::board_c wmr::serial_protocol wmr::controller_core)
+  # The host session against the board firmware core, in-process over the fake link: no pty, no
+  # DDS.
+  wmr_add_gtest(wmr_board_session_test LABEL unit
+    SOURCES session/test/board_session_test.cpp
+    LIBS wmr::board_session wmr::board_c wmr::serial_link wmr::controller_core)
 
   if(WMR_BUILD_DDS)
     find_package(Python3 REQUIRED COMPONENTS Interpreter)
