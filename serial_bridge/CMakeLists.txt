@@ -56,7 +56,7 @@ if(WMR_BUILD_DDS)
   # The bridge: DDS on one side, the board's serial link on the other.
   add_executable(wmr-serial-bridge bridge/main.cpp bridge/bridge_node.cpp)
   target_include_directories(wmr-serial-bridge PRIVATE bridge)
-  target_link_libraries(wmr-serial-bridge PRIVATE wmr::serial_link wmr::serial_protocol wmr::sim
+  target_link_libraries(wmr-serial-bridge PRIVATE wmr::board_session wmr::serial_link wmr::sim
                                                   wmr::codec wmr::dds wmr::app
                                                   nlohmann_json::nlohmann_json wmr::build_options)
 

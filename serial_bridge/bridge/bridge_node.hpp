@@ -12,6 +12,7 @@
 #include "wmr/dds/topic_traits.hpp"
 #include "wmr/serial/link_quality.h"
 #include "wmr/serial/messages.h"
+#include "wmr/serial/serial_link.hpp"
 #include "wmr/sim/scenario.hpp"
 
 namespace wmr::serial {
@@ -43,6 +44,11 @@ inline constexpr int kBridgeExitError = 1;
 inline constexpr int kBridgeExitBadConfig = 2;
 inline constexpr int kBridgeExitPeerMissing = 3;
 
+// Runs the bridge on an Asio serial port (options.port at options.baud_rate).
 int RunBridge(const BridgeOptions& options, app::StopSignal& stop);
+// Runs the bridge on `link` (an AsioSerialLink, or a FakeSerialLink in a test). The scenario's
+// control_period_s must be one the board link can run at (CheckLinkPeriod, board_session.hpp):
+// the constructor throws std::invalid_argument otherwise.
+int RunBridge(const BridgeOptions& options, SerialLink& link, app::StopSignal& stop);
 
 }  // namespace wmr::serial
