@@ -4,6 +4,7 @@
 #include "bridge_node.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
+#include "wmr/serial/board_session.hpp"
 
 int main(int argc, char** argv) {
   using namespace wmr;
@@ -58,6 +59,13 @@ int main(int argc, char** argv) {
     options.scenario = sim::LoadScenario(cli.scenario, cli.overrides);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("bad scenario: %s", e.what());
+    return serial::kBridgeExitBadConfig;
+  }
+  try {
+    // The board's cycle is the protocol's: another control period cannot run on the link.
+    serial::CheckLinkPeriod(options.scenario.control_period_s);
+  } catch (const std::invalid_argument& e) {
+    WMR_LOG_ERROR("bad scenario for the board link: %s", e.what());
     return serial::kBridgeExitBadConfig;
   }
   options.role = role == "robot" ? serial::Role::kRobot : serial::Role::kController;

@@ -22,14 +22,14 @@
 #include "wmr/dds/stamp.hpp"
 #include "wmr/model/sensor.hpp"
 #include "wmr/plant/plant_simulator.hpp"
+#include "wmr/serial/board_session.hpp"
 #include "wmr/serial/codec.h"
 #include "wmr_board.h"
 
 namespace wmr::serial {
 namespace {
 
-constexpr std::int64_t kPeriodNs = 10'000'000;
-constexpr std::uint64_t kErrorWindowTicks = 50;  // robot role: error log windows of 0.5 s
+constexpr double kErrorWindowS = 0.5;  // robot role: error log windows of 0.5 s
 
 std::int64_t MonotonicNs() {
   timespec ts{};
@@ -111,6 +111,9 @@ class BoardSim {
  public:
   BoardSim(const BoardSimOptions& o, app::StopSignal& stop, TruthPublisher* truth)
       : o_(o),
+        period_ns_(CheckLinkPeriod(o.scenario.control_period_s)),
+        error_window_ticks_(
+            static_cast<std::uint64_t>(std::llround(kErrorWindowS / o.scenario.control_period_s))),
         stop_(stop),
         truth_pub_(truth),
         pty_(o.pty_link),
@@ -136,13 +139,13 @@ class BoardSim {
   int Run() {
     std::int64_t next = MonotonicNs();
     while (!stop_.requested() && !done_) {
-      next += kPeriodNs;
+      next += period_ns_;
       ReceiveUntil(next);
       // A host stall: run every missed tick (the robot's time goes on).
       while (!stop_.requested() && !done_ && MonotonicNs() >= next) {
         Tick();
-        if (MonotonicNs() < next + kPeriodNs) break;
-        next += kPeriodNs;
+        if (MonotonicNs() < next + period_ns_) break;
+        next += period_ns_;
         ++skipped_;
       }
     }
@@ -278,7 +281,7 @@ class BoardSim {
       final_e40_ = e40;
       LogErrorWindow(truth, e40);
       // The servo boards apply the set-points the main board holds (one I2C cycle late: the
-      // ones received during the last period), over the next 10 ms.
+      // ones received during the last period), over the next period.
       model::Command cmd = model::SafeCommand();
       cmd.wheel_speed_sp_rad_s = {board_.active.wheel_right_mrad_s * kWheelSpeedLsbRadS,
                                   board_.active.wheel_left_mrad_s * kWheelSpeedLsbRadS};
@@ -339,7 +342,7 @@ class BoardSim {
     window_truth_e2_.Add(truth.errors.e2_m);
     window_truth_e3_.Add(truth.errors.e3_rad);
     if (board_.safe) ++window_safe_;
-    if (++window_ticks_ < kErrorWindowTicks) return;
+    if (++window_ticks_ < error_window_ticks_) return;
     error_windows_.push_back({{"t_s", truth.t_s},
                               {"start_ns", window_start_ns_},
                               {"end_ns", MonotonicNs()},
@@ -472,6 +475,10 @@ class BoardSim {
   }
 
   const BoardSimOptions& o_;
+  // The board's clock: the scenario's control period, which must be the link protocol's (the
+  // board refuses other HELLO periods; CheckLinkPeriod throws at construction).
+  const std::int64_t period_ns_;
+  const std::uint64_t error_window_ticks_;  // kErrorWindowS in board cycles
   app::StopSignal& stop_;
   TruthPublisher* truth_pub_;  // null without --publish-truth
   Pty pty_;

@@ -5,6 +5,7 @@
 
 #include "board_sim.hpp"
 #include "wmr/app/log.hpp"
+#include "wmr/serial/board_session.hpp"
 
 int main(int argc, char** argv) {
   using namespace wmr;
@@ -69,6 +70,13 @@ int main(int argc, char** argv) {
     options.scenario = sim::LoadScenario(scenario, overrides);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("bad scenario: %s", e.what());
+    return 2;
+  }
+  try {
+    // The board's clock is the protocol's: another control period cannot run on the link.
+    serial::CheckLinkPeriod(options.scenario.control_period_s);
+  } catch (const std::invalid_argument& e) {
+    WMR_LOG_ERROR("bad scenario for the board link: %s", e.what());
     return 2;
   }
   try {
