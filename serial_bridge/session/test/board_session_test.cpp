@@ -61,8 +61,7 @@ wmr_board_config BoardConfig(const control::ControllerParams& law, const model::
 // wmr-board-sim drives it) on the two ends of a fake cable, on a clock stepped by 1 ms.
 class Rig {
  public:
-  explicit Rig(Role role, BoardSessionConfig cfg = {})
-      : cfg_(WithRole(cfg, role)), session_(cfg_), role_(role) {
+  explicit Rig(Role role, BoardSessionConfig cfg = {}) : cfg_(WithRole(cfg, role)), session_(cfg_) {
     law_params_.output = model::CommandMode::kWheelSpeed;
     law_params_.control_period_s = cfg_.period_s;
     board_cfg_ = BoardConfig(law_params_, robot_, cfg_.robot.potentiometer, cfg_.period_s);
@@ -238,7 +237,6 @@ class Rig {
 
   const BoardSessionConfig cfg_;
   BoardSession session_;
-  Role role_;
   model::RobotParams robot_;
   control::ControllerParams law_params_ =
       control::PaperParams(control::Law::kControllableTorch, control::Switching::kSaturation);
