@@ -307,10 +307,7 @@ class BridgeNode {
     health_.Write(h);
   }
 
-  nlohmann::json Stats(int rc) const {
-    const SessionCounters& n = session_.counters();
-    const DecoderCounters& c = session_.decoder_counters();
-    const LinkQualityParams& q = session_.config().link_quality;
+  nlohmann::json BoardFaultsJson() const {
     nlohmann::json faults = nlohmann::json::array();
     for (const BoardFaultRecord& f : session_.board_faults()) {
       faults.push_back({{"reason", f.fault.reason},
@@ -320,6 +317,10 @@ class BridgeNode {
                         {"stamp_ns", f.stamp_ns},
                         {"cycle", f.cycle}});
     }
+    return faults;
+  }
+
+  nlohmann::json SafeStateEventsJson() const {
     nlohmann::json events = nlohmann::json::array();
     for (const SafeStateEvent& e : session_.safe_state_events()) {
       events.push_back(
@@ -332,10 +333,22 @@ class BridgeNode {
            {"sample", e.sample},
            {"reason", e.reason}});
     }
+    return events;
+  }
+
+  nlohmann::json LinkEventsJson() const {
     nlohmann::json links = nlohmann::json::array();
     for (const LinkEvent& e : session_.link_events()) {
       links.push_back({{"event", e.event}, {"stamp_ns", e.stamp_ns}});
     }
+    return links;
+  }
+
+  // The stats file: the same fields as before the session moved out of the shell.
+  nlohmann::json Stats(int rc) const {
+    const SessionCounters& n = session_.counters();
+    const DecoderCounters& c = session_.decoder_counters();
+    const LinkQualityParams& q = session_.config().link_quality;
     return {{"process", "wmr-serial-bridge"},
             {"role", o_.role == Role::kRobot ? "robot" : "controller"},
             {"cycles", n.cycles},
@@ -383,9 +396,9 @@ class BridgeNode {
               {"min_frames", q.min_frames},
               {"max_ratio_seen", session_.max_ratio_seen()}}},
             {"board_faults_received", n.faults},
-            {"board_faults", faults},
-            {"safe_state_events", events},
-            {"link_events", links},
+            {"board_faults", BoardFaultsJson()},
+            {"safe_state_events", SafeStateEventsJson()},
+            {"link_events", LinkEventsJson()},
             {"rtt_us", Percentiles(session_.rtt_ns())},
             {o_.role == Role::kRobot ? "report_to_setpoint_us" : "sim_sensor_to_board_setpoint_us",
              Percentiles(session_.latency_ns())},
