@@ -52,7 +52,7 @@ target_link_libraries(wmr-export PRIVATE wmr::recorder_io wmr::sim CLI11::CLI11
                       wmr::build_options)
 
 add_executable(wmr-plot src/plot_main.cpp)
-target_link_libraries(wmr-plot PRIVATE wmr::recorder_io CLI11::CLI11 wmr::build_options)
+target_link_libraries(wmr-plot PRIVATE wmr::recorder_io wmr::app CLI11::CLI11 wmr::build_options)
 target_compile_definitions(wmr-plot PRIVATE
   WMR_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/plot_samples.gp")
 

@@ -6,10 +6,10 @@ target_link_libraries(wmr_sim PUBLIC wmr::plant_config wmr::controller_config wm
                       PRIVATE wmr::build_options)
 
 add_executable(wmr-sim src/main.cpp)
-target_link_libraries(wmr-sim PRIVATE wmr::sim CLI11::CLI11 wmr::build_options)
+target_link_libraries(wmr-sim PRIVATE wmr::sim wmr::app CLI11::CLI11 wmr::build_options)
 
 add_executable(wmr-verdict src/verdict_main.cpp)
-target_link_libraries(wmr-verdict PRIVATE wmr::sim CLI11::CLI11 wmr::build_options)
+target_link_libraries(wmr-verdict PRIVATE wmr::sim wmr::app CLI11::CLI11 wmr::build_options)
 
 if(BUILD_TESTING)
   wmr_add_gtest(wmr_sim_test SOURCES test/scenario_test.cpp LIBS wmr::sim)

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/process_cpu.hpp"
 #include "wmr/codec/codec.hpp"
@@ -64,7 +65,7 @@ class ControllerNode {
       WMR_LOG_ERROR("wmr/controller_state has fewer than %d readers after %.1f s",
                     o_.min_state_readers, o_.startup_timeout_s);
       exit_reason_ = "state readers missing";
-      return Finish(3);
+      return Finish(app::ToInt(app::ExitCode::kMissingPeer));
     }
     command_ = node_.CreateWriter<msg::Command>(o_.qos);
     // Deadline misses count only while a plant is matched: once the plant has finished, the
@@ -103,7 +104,8 @@ class ControllerNode {
     }
     stop_.OnStop({});
     if (exit_reason_.empty()) exit_reason_ = "stopped by signal";
-    return Finish(exit_reason_ == "stopped by signal" ? 0 : 1);
+    return Finish(exit_reason_ == "stopped by signal" ? app::ToInt(app::ExitCode::kOk)
+                                                      : app::ToInt(app::ExitCode::kError));
   }
 
  private:

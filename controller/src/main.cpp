@@ -1,6 +1,7 @@
 // wmr-controller: the paper's sliding-mode controllers as a DDS process. See controller/README.md.
 
 #include "controller_node.hpp"
+#include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
@@ -20,14 +21,17 @@ int main(int argc, char** argv) {
   cli_app.add_option("--min-state-readers", options.min_state_readers,
                      "wait for this many wmr/controller_state readers before answering (the "
                      "session launcher asks for 1)");
-  if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-controller", 2)) return *code;
+  if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-controller",
+                                    app::ToInt(app::ExitCode::kBadInput)))
+    return *code;
   try {
     options.scenario = sim::LoadScenario(cli.scenario, cli.overrides);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("bad scenario: %s", e.what());
-    return 2;
+    return app::ToInt(app::ExitCode::kBadInput);
   }
   options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
   app::ApplyNodeCli(cli, options);
-  dds::ExitProcess(app::RunNode([&] { return control::RunControllerNode(options, stop); }, 1));
+  dds::ExitProcess(app::RunNode([&] { return control::RunControllerNode(options, stop); },
+                                app::ToInt(app::ExitCode::kError)));
 }

@@ -17,6 +17,7 @@
 #include "budget.hpp"
 #include "proc_stats.hpp"
 #include "subcommands.hpp"
+#include "wmr/app/exit_code.hpp"
 #include "wmr/msg/topics.hpp"
 #include "wmr/recorder/recording.hpp"
 
@@ -165,7 +166,7 @@ int RunBudget(const BudgetOptions& o) {
                            });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wmr-latency budget: %s\n", e.what());
-    return 2;
+    return wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
   }
   std::vector<CycleStamps> cycles;
   cycles.reserve(by_seq.size());
@@ -187,10 +188,13 @@ int RunBudget(const BudgetOptions& o) {
     out << j.dump(2) << '\n';
     if (!out) {
       std::fprintf(stderr, "wmr-latency budget: cannot write %s\n", o.json.c_str());
-      return 2;
+      return wmr::app::ToInt(wmr::app::ExitCode::kError);
     }
   }
-  return j["hops"]["sensor_to_command"]["us"].value("samples", 0) > 0 ? 0 : 2;
+  // No cycle with both stamps: the recording cannot give a budget.
+  return j["hops"]["sensor_to_command"]["us"].value("samples", 0) > 0
+             ? wmr::app::ToInt(wmr::app::ExitCode::kOk)
+             : wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
 }
 
 }  // namespace wmr::latency

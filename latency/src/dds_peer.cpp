@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "proc_stats.hpp"
+#include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/node.hpp"
@@ -283,11 +284,11 @@ class PingRun {
     const auto startup = std::chrono::milliseconds(static_cast<int>(o_.startup_timeout_s * 1e3));
     if (!writer_.WaitForMatched(1, startup) || !reader_.WaitForMatched(1, startup)) {
       WMR_LOG_ERROR("no echo matched within %.1f s", o_.startup_timeout_s);
-      return 3;
+      return wmr::app::ToInt(wmr::app::ExitCode::kMissingPeer);
     }
     if (!Handshake(waitset.get())) {
       WMR_LOG_ERROR("the echo did not answer within %.1f s", o_.startup_timeout_s);
-      return 3;
+      return wmr::app::ToInt(wmr::app::ExitCode::kMissingPeer);
     }
     // Matched and answered: every data-sharing segment this side will use is mapped by now.
     const nlohmann::json datasharing = DataSharingJson(writer_.get(), reader_.get());

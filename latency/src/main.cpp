@@ -13,6 +13,7 @@
 #include "orchestrator.hpp"
 #include "subcommands.hpp"
 #include "udp_peer.hpp"
+#include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/stop_signal.hpp"
 
@@ -183,7 +184,7 @@ int main(int argc, char** argv) {
       return wmr::latency::RunWakeup(wakeup_opts);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "wmr-latency wakeup: %s\n", e.what());
-      return 2;
+      return wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
     }
   }
   try {
@@ -212,6 +213,6 @@ int main(int argc, char** argv) {
     return wmr::latency::RunMatrix(run);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wmr-latency: %s\n", e.what());
-    return 2;
+    return wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
   }
 }

@@ -1,8 +1,6 @@
 #include "orchestrator.hpp"
 
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,6 +23,7 @@
 
 #include "proc_stats.hpp"
 #include "stats.hpp"
+#include "wmr/app/child_process.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/dds/profiles.hpp"
 
@@ -41,60 +40,36 @@ std::string Fmt(double v) {
   return buf;
 }
 
-// A child process: fork + exec, with the signal mask cleared (a parent's blocked SIGTERM must not
-// outlive exec) and SIGTERM when this process dies, so no child outlives a killed run.
+// A child of the run (app::ChildProcess): stdout and stderr inherited, in this process's group (a
+// Ctrl-C reaches it too), SIGTERM when this process dies, so no child outlives a killed run, and
+// without FASTRTPS_DEFAULT_PROFILES_FILE: every child gets its profiles file explicitly.
 class Child {
  public:
-  explicit Child(const std::vector<std::string>& argv) {
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    pid_ = ::fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-    if (pid_ == 0) {
-      sigset_t none;
-      sigemptyset(&none);
-      sigprocmask(SIG_SETMASK, &none, nullptr);
-      prctl(PR_SET_PDEATHSIG, SIGTERM);
-      ::unsetenv(dds::kProfilesEnvVar);  // every child gets its profiles file explicitly
-      ::execv(args[0], args.data());
-      std::perror(args[0]);
-      ::_exit(127);
-    }
-  }
+  explicit Child(const std::vector<std::string>& argv) : process_(argv.at(0), argv, Options()) {}
   ~Child() {
-    if (pid_ > 0 && !reaped_) Stop(std::chrono::seconds(5));
+    if (process_.running()) process_.Stop(std::chrono::seconds(5));
   }
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
 
-  // The exit code, or nullopt if the child still runs after `timeout`.
+  // The shell's exit code (128 + signal), or nullopt if the child still runs after `timeout`.
   std::optional<int> Wait(std::chrono::milliseconds timeout) {
-    const auto end = Clock::now() + timeout;
-    for (;;) {
-      int status = 0;
-      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) {
-        reaped_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      if (Clock::now() >= end) return std::nullopt;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    const auto st = process_.Wait(timeout);
+    return st ? std::optional<int>(st->ShellCode()) : std::nullopt;
   }
-  pid_t pid() const { return pid_; }
+  pid_t pid() const { return process_.pid(); }
   // SIGTERM, then SIGKILL after `grace`.
-  int Stop(std::chrono::milliseconds grace) {
-    if (reaped_) return 0;
-    ::kill(pid_, SIGTERM);
-    if (auto rc = Wait(grace)) return *rc;
-    ::kill(pid_, SIGKILL);
-    return Wait(std::chrono::seconds(5)).value_or(-1);
-  }
+  int Stop(std::chrono::milliseconds grace) { return process_.Stop(grace).ShellCode(); }
 
  private:
-  pid_t pid_ = -1;
-  bool reaped_ = false;
+  static app::ChildOptions Options() {
+    app::ChildOptions o;
+    o.own_process_group = false;
+    o.die_with_parent = true;
+    o.unset_env = {dds::kProfilesEnvVar};
+    return o;
+  }
+  app::ChildProcess process_;
 };
 
 json ReadJson(const fs::path& p) {

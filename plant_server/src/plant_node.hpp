@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "wmr/app/exit_code.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/sim/scenario.hpp"
@@ -27,14 +28,12 @@ struct PlantNodeOptions {
   std::string stats_file;          ///< JSON counters written at exit (empty: none)
 };
 
-/// Exit codes shared by the process shells.
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitError = 1,
-  kExitBadConfig = 2,
-  kExitPeerMissing = 3,
-  kExitPeerLost = 4,
-};
+/// The plant's exit codes: the table every process shares (wmr/app/exit_code.hpp).
+inline constexpr int kExitOk = app::ToInt(app::ExitCode::kOk);
+inline constexpr int kExitError = app::ToInt(app::ExitCode::kError);
+inline constexpr int kExitBadConfig = app::ToInt(app::ExitCode::kBadInput);
+inline constexpr int kExitPeerMissing = app::ToInt(app::ExitCode::kMissingPeer);
+inline constexpr int kExitPeerLost = app::ToInt(app::ExitCode::kPeerLost);
 
 /// Runs the plant until the scenario's duration is done or a stop is requested. Returns the
 /// exit code; throws std::runtime_error if DDS set-up fails.

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "wmr/app/exit_code.hpp"
 #include "wmr/metrics/samples.hpp"
 #include "wmr/metrics/summary.hpp"
 #include "wmr/recorder/recording.hpp"
@@ -17,11 +18,12 @@
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitError = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitDifferent = 1;     // --compare only
-constexpr int kExitCompareError = 3;  // --compare only
+// The shared table (wmr/app/exit_code.hpp). --compare's "another error" was 3, which every other
+// process uses for "a peer never appeared": it is 1 now, as any other error.
+constexpr int kExitOk = wmr::app::ToInt(wmr::app::ExitCode::kOk);
+constexpr int kExitError = wmr::app::ToInt(wmr::app::ExitCode::kError);
+constexpr int kExitBadInput = wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
+constexpr int kExitDifferent = wmr::app::ToInt(wmr::app::ExitCode::kError);  // --compare only
 
 // --compare: prints a table per topic, writes the JSON to `out` if given. 0 same, 1 different.
 int Compare(const wmr::recorder::LoadedRecording& a, const wmr::recorder::LoadedRecording& b,
@@ -131,7 +133,7 @@ int Main(int argc, char** argv) {
       return kExitBadInput;
     } catch (const std::exception& e) {
       std::cerr << "wmr-export: " << e.what() << "\n";
-      return kExitCompareError;
+      return kExitError;
     }
   }
 

@@ -1,22 +1,23 @@
 // wmr-plot: the paper's figures (tools/plot/plot_samples.gp, gnuplot, PNG) from a recording or a
 // samples.csv. See recorder/README.md.
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
+#include "wmr/app/child_process.hpp"
+#include "wmr/app/exit_code.hpp"
 #include "wmr/metrics/samples.hpp"
 #include "wmr/recorder/recording.hpp"
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitError = 1;
-constexpr int kExitBadInput = 2;
+constexpr int kExitOk = wmr::app::ToInt(wmr::app::ExitCode::kOk);
+constexpr int kExitError = wmr::app::ToInt(wmr::app::ExitCode::kError);
+constexpr int kExitBadInput = wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
 
 // The script: next to the executable (installed or copied), else in the source tree this was
 // built from.
@@ -42,17 +43,15 @@ int RunGnuplot(const std::filesystem::path& script, const std::filesystem::path&
     }
   }
   const std::string expr = "dir='" + dir.string() + "'; title='" + title + "'";
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    execlp("gnuplot", "gnuplot", "-e", expr.c_str(), script.c_str(), static_cast<char*>(nullptr));
-    std::perror("wmr-plot: cannot run gnuplot");
-    _exit(127);
+  wmr::app::ChildOptions options;
+  options.search_path = true;
+  options.own_process_group = false;  // a Ctrl-C stops gnuplot with wmr-plot
+  wmr::app::ChildProcess gnuplot("gnuplot", {"gnuplot", "-e", expr, script.string()}, options);
+  // No timeout: gnuplot on a few figures takes seconds; the user can interrupt it.
+  std::optional<wmr::app::ExitStatus> status;
+  while (!(status = gnuplot.Wait(std::chrono::hours(1)))) {
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  return status->ShellCode();
 }
 
 int Main(int argc, char** argv) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "schema_idl.hpp"
+#include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
 #include "wmr/app/process_cpu.hpp"
@@ -37,9 +38,9 @@ using std::chrono::duration;
 using std::chrono::milliseconds;
 using std::chrono::nanoseconds;
 
-constexpr int kExitOk = 0;
-constexpr int kExitError = 1;
-constexpr int kExitBadArgs = 2;
+constexpr int kExitOk = app::ToInt(app::ExitCode::kOk);
+constexpr int kExitError = app::ToInt(app::ExitCode::kError);
+constexpr int kExitBadArgs = app::ToInt(app::ExitCode::kBadInput);
 
 struct RecordOptions {
   std::filesystem::path out;

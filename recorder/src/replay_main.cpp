@@ -16,6 +16,7 @@
 #include <memory>
 #include <thread>
 
+#include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/node.hpp"
@@ -31,10 +32,13 @@ using std::chrono::duration;
 using std::chrono::milliseconds;
 using std::chrono::nanoseconds;
 
-constexpr int kExitOk = 0;
-constexpr int kExitDivergent = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitError = 3;
+// The shared table (wmr/app/exit_code.hpp). Before it, wmr-replay's errors were 3, which every
+// other process uses for "a peer never appeared": they are 1 now, as a divergent replay.
+constexpr int kExitOk = app::ToInt(app::ExitCode::kOk);
+constexpr int kExitDivergent = app::ToInt(app::ExitCode::kError);
+constexpr int kExitBadInput = app::ToInt(app::ExitCode::kBadInput);
+constexpr int kExitError = app::ToInt(app::ExitCode::kError);
+constexpr int kExitNoController = app::ToInt(app::ExitCode::kMissingPeer);
 // --rate 0 with reliable writers: at most this many samples per writer in flight before waiting
 // for the readers' acknowledgments. Below the lockstep writers' KEEP_ALL window of 512, so the
 // replay waits here (5 s) rather than in a blocked write (2 s, then the sample is refused).
@@ -286,7 +290,7 @@ int SwapController(const ReplayOptions& o, const LoadedRecording& rec, app::Stop
     std::cerr << "wmr-replay: no controller on domain " << o.domain << " after "
               << o.startup_timeout_s << " s (wmr/sensor readers " << sensor.status().matched()
               << ", wmr/command writers " << command.status().matched() << ")\n";
-    return kExitError;
+    return kExitNoController;
   }
   if (o.paused) WaitWhilePaused(stop);
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "wmr/app/exit_code.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/dds/topic_traits.hpp"
@@ -38,10 +39,10 @@ struct BridgeOptions {
   std::string stats_file;
 };
 
-inline constexpr int kBridgeExitOk = 0;
-inline constexpr int kBridgeExitError = 1;
-inline constexpr int kBridgeExitBadConfig = 2;
-inline constexpr int kBridgeExitPeerMissing = 3;
+inline constexpr int kBridgeExitOk = app::ToInt(app::ExitCode::kOk);
+inline constexpr int kBridgeExitError = app::ToInt(app::ExitCode::kError);
+inline constexpr int kBridgeExitBadConfig = app::ToInt(app::ExitCode::kBadInput);
+inline constexpr int kBridgeExitPeerMissing = app::ToInt(app::ExitCode::kMissingPeer);
 
 int RunBridge(const BridgeOptions& options, app::StopSignal& stop);
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "wmr/app/exit_code.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/sim/scenario.hpp"
@@ -32,7 +33,8 @@ struct BoardSimOptions {
   double startup_timeout_s = 10.0;  // how long to wait for them
 };
 
-inline constexpr int kBoardSimExitPeerMissing = 3;  // the truth readers never appeared
+// The truth readers never appeared.
+inline constexpr int kBoardSimExitPeerMissing = app::ToInt(app::ExitCode::kMissingPeer);
 
 int RunBoardSim(const BoardSimOptions& options, app::StopSignal& stop);
 

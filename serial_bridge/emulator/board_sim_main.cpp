@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "board_sim.hpp"
+#include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 
 int main(int argc, char** argv) {
@@ -59,7 +60,7 @@ int main(int argc, char** argv) {
   try {
     cli_app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli_app.exit(e) == 0 ? 0 : 2;
+    return cli_app.exit(e) == 0 ? 0 : app::ToInt(app::ExitCode::kBadInput);
   }
   app::InitLog("wmr-board-sim", app::ParseLogLevel(log_level));
   options.dds.domain_id = domain;
@@ -69,12 +70,12 @@ int main(int argc, char** argv) {
     options.scenario = sim::LoadScenario(scenario, overrides);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("bad scenario: %s", e.what());
-    return 2;
+    return app::ToInt(app::ExitCode::kBadInput);
   }
   try {
     return serial::RunBoardSim(options, stop);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("%s", e.what());
-    return 1;
+    return app::ToInt(app::ExitCode::kError);
   }
 }

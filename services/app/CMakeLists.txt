@@ -1,10 +1,12 @@
-# What every process shell shares: logging and the stop signal. No DDS.
+# What every process shell shares: logging, the stop signal, the exit codes (exit_code.hpp) and
+# child processes (child_process.hpp). No DDS.
 find_package(Threads REQUIRED)
-add_library(wmr_app src/log.cpp src/process_cpu.cpp src/stop_signal.cpp)
+add_library(wmr_app src/child_process.cpp src/log.cpp src/process_cpu.cpp src/stop_signal.cpp)
 add_library(wmr::app ALIAS wmr_app)
 target_include_directories(wmr_app PUBLIC include)
 target_link_libraries(wmr_app PUBLIC Threads::Threads CLI11::CLI11 PRIVATE wmr::build_options)
 
 if(BUILD_TESTING)
   wmr_add_gtest(wmr_app_test SOURCES test/app_test.cpp LIBS wmr::app)
+  wmr_add_gtest(wmr_app_child_process_test SOURCES test/child_process_test.cpp LIBS wmr::app)
 endif()

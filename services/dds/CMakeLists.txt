@@ -19,7 +19,7 @@ add_library(wmr_dds
   src/profiles.cpp)
 add_library(wmr::dds ALIAS wmr_dds)
 target_include_directories(wmr_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wmr_dds PUBLIC wmr::idl fastrtps PRIVATE wmr::build_options)
+target_link_libraries(wmr_dds PUBLIC wmr::idl wmr::app fastrtps PRIVATE wmr::build_options)
 # Fallback location of the shipped profiles for build-tree runs (see FindShippedProfilesFile).
 target_compile_definitions(wmr_dds PRIVATE
   WMR_DDS_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config/dds")

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "wmr/app/exit_code.hpp"
 #include "wmr/control/controller_config.hpp"
 #include "wmr/sim/scenario.hpp"
 
@@ -30,7 +31,8 @@ int Main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? wmr::app::ToInt(wmr::app::ExitCode::kOk)
+                            : wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
   }
 
   wmr::sim::Scenario scenario;
@@ -38,7 +40,7 @@ int Main(int argc, char** argv) {
     scenario = wmr::sim::LoadScenario(scenario_path, overrides);
   } catch (const std::exception& e) {
     std::cerr << "wmr-sim: bad scenario: " << e.what() << "\n";
-    return 2;
+    return wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
   }
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -71,7 +73,7 @@ int Main(int argc, char** argv) {
   std::filesystem::create_directories(out_dir, ec);
   if (ec) {
     std::cerr << "wmr-sim: cannot create " << out_dir << ": " << ec.message() << "\n";
-    return 1;
+    return wmr::app::ToInt(wmr::app::ExitCode::kError);
   }
   const std::filesystem::path dir(out_dir);
   {
@@ -81,7 +83,7 @@ int Main(int argc, char** argv) {
     json << j.dump(2) << "\n";
     if (!csv || !json) {
       std::cerr << "wmr-sim: cannot write into " << out_dir << "\n";
-      return 1;
+      return wmr::app::ToInt(wmr::app::ExitCode::kError);
     }
   }
   if (!quiet) {
@@ -102,7 +104,7 @@ int Main(int argc, char** argv) {
     std::printf("  wrote %s and %s\n", (dir / "samples.csv").c_str(),
                 (dir / "summary.json").c_str());
   }
-  return 0;
+  return wmr::app::ToInt(wmr::app::ExitCode::kOk);
 }
 
 }  // namespace
@@ -112,6 +114,6 @@ int main(int argc, char** argv) {
     return Main(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "wmr-sim: " << e.what() << "\n";
-    return 1;
+    return wmr::app::ToInt(wmr::app::ExitCode::kError);
   }
 }

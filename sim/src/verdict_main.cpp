@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "wmr/app/exit_code.hpp"
 #include "wmr/sim/verdict.hpp"
 
 int main(int argc, char** argv) {
@@ -38,9 +39,10 @@ int main(int argc, char** argv) {
     std::ofstream(std::filesystem::path(out_dir) / "verdict.json")
         << nlohmann::json{{"pass", all}, {"checks", j}}.dump(2) << "\n";
     std::cout << md;
-    return all ? 0 : 1;
+    return all ? wmr::app::ToInt(wmr::app::ExitCode::kOk)
+               : wmr::app::ToInt(wmr::app::ExitCode::kError);
   } catch (const std::exception& e) {
     std::cerr << "wmr-verdict: " << e.what() << "\n";
-    return 2;
+    return wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
   }
 }

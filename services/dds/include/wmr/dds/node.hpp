@@ -19,6 +19,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "wmr/app/exit_code.hpp"
 #include "wmr/dds/endpoint_status.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/dds/topic_traits.hpp"
@@ -111,7 +112,7 @@ struct QuiesceReport {
 };
 
 // The exit status of a process whose DDS teardown did not return within Node's bound.
-inline constexpr int kExitTeardownHung = 70;
+inline constexpr int kExitTeardownHung = app::ToInt(app::ExitCode::kTeardownHung);
 
 class Node {
  public:

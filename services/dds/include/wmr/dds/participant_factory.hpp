@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "wmr/app/exit_code.hpp"
 #include "wmr/dds/profiles.hpp"
 #include "wmr/msg/topics.hpp"
 
@@ -54,5 +55,6 @@ class ParticipantFactory {
 // in a lockstep session each process pays it on the critical path of the session's end.
 // Precondition: no participant is left (Node's destructor deletes its own).
 [[noreturn]] void ExitProcess(int code);
+[[noreturn]] inline void ExitProcess(app::ExitCode code) { ExitProcess(app::ToInt(code)); }
 
 }  // namespace wmr::dds

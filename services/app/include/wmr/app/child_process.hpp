@@ -1,0 +1,94 @@
+#pragma once
+
+// A child process: started with fork + exec (an exec failure, e.g. a missing executable, is
+// reported by the constructor, not by a child exiting 127), optionally in its own process group
+// (a Ctrl-C at the terminal then reaches the parent only, and a signal to the group reaches
+// anything the child started), stdin from /dev/null, stdout and stderr to files or inherited,
+// with default signal dispositions and an empty signal mask whatever the parent set. Set-up code:
+// the constructor throws; Poll, Signal are cheap and never throw.
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace wmr::app {
+
+// How a child ended.
+struct ExitStatus {
+  bool signaled{false};
+  int code{0};  // exit code (signaled false) or signal number (signaled true)
+  bool ok() const noexcept { return !signaled && code == 0; }
+  // The shell's $?: the exit code, or 128 + the signal number.
+  int ShellCode() const noexcept { return signaled ? 128 + code : code; }
+  // "exit code 3 (a peer never appeared within the startup timeout)", "exit code 9",
+  // "signal SIGKILL"; with_meaning false: without the parenthesis.
+  std::string Describe(bool with_meaning = false) const;
+};
+// "SIGTERM" (or "signal 77" for a number without a name).
+std::string SignalName(int signal);
+
+struct ChildOptions {
+  // Where stdout and stderr go (truncated first); empty: inherited from the parent. The same
+  // path for both: one file, both streams interleaved.
+  std::filesystem::path stdout_file{};
+  std::filesystem::path stderr_file{};
+  bool own_process_group{true};  // Signal() then reaches the whole group
+  bool search_path{false};       // argv[0] without a '/' is looked up in PATH
+  bool die_with_parent{false};   // SIGTERM to the child when the parent dies (PR_SET_PDEATHSIG)
+  std::vector<std::string> unset_env{};                        // removed from the environment
+  std::vector<std::pair<std::string, std::string>> set_env{};  // set (after unset_env)
+};
+
+class ChildProcess {
+ public:
+  // Starts argv[0] with argv. Throws std::invalid_argument for an empty argv, std::runtime_error
+  // naming the program if a file cannot be opened or the program cannot be executed.
+  ChildProcess(std::string name, std::vector<std::string> argv, ChildOptions options = {});
+  // Kills (SIGKILL) and reaps a child still running: a ChildProcess never leaks one.
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  const std::string& name() const noexcept { return name_; }
+  const std::vector<std::string>& argv() const noexcept { return argv_; }
+  const ChildOptions& options() const noexcept { return options_; }
+  pid_t pid() const noexcept { return pid_; }
+
+  // Reaps the child if it has ended (non-blocking); the status once it has.
+  const std::optional<ExitStatus>& Poll();
+  bool running() { return !Poll().has_value(); }
+  const std::optional<ExitStatus>& status() const noexcept { return status_; }
+  // Polls until the child ends or `timeout` passes; the status if it ended.
+  std::optional<ExitStatus> Wait(std::chrono::milliseconds timeout);
+
+  // Sends `signal` to the child (its group when it has one); a no-op once reaped.
+  void Signal(int signal);
+  // SIGTERM, then SIGKILL if it is still running after `grace`; blocks until it is reaped.
+  ExitStatus Stop(std::chrono::milliseconds grace);
+  // Whether Stop or StopAll had to SIGKILL it.
+  bool killed_after_grace() const noexcept { return killed_; }
+
+ private:
+  friend void StopAll(std::span<ChildProcess* const> children, std::chrono::milliseconds grace);
+  std::string name_;
+  std::vector<std::string> argv_;
+  ChildOptions options_;
+  pid_t pid_{-1};
+  std::optional<ExitStatus> status_;
+  bool killed_{false};
+};
+
+// SIGTERM to every running child at once, then SIGKILL to those still running after `grace`.
+// Reaps them all.
+void StopAll(std::span<ChildProcess* const> children, std::chrono::milliseconds grace);
+
+// The last `n` lines of a text file (fewer if it is shorter; empty if it cannot be read).
+std::vector<std::string> TailLines(const std::filesystem::path& file, std::size_t n);
+
+}  // namespace wmr::app
