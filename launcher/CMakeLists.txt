@@ -4,31 +4,35 @@ if(NOT WMR_BUILD_DDS)
   return()
 endif()
 
-# Session files, the GT/CS join and child processes: no participant here.
+# Session files, the plan of a run, the supervisor and the GT/CS join: no participant here.
 add_library(wmr_launcher_core
-  include/wmr/launcher/process.hpp
+  include/wmr/launcher/plan.hpp
   include/wmr/launcher/sample_join.hpp
   include/wmr/launcher/session.hpp
-  src/process.cpp
+  include/wmr/launcher/supervisor.hpp
+  src/plan.cpp
   src/sample_join.cpp
-  src/session.cpp)
+  src/session.cpp
+  src/supervisor.cpp)
 add_library(wmr::launcher_core ALIAS wmr_launcher_core)
 target_include_directories(wmr_launcher_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wmr_launcher_core PUBLIC wmr::config wmr::metrics wmr::idl
+target_link_libraries(wmr_launcher_core PUBLIC wmr::config wmr::metrics wmr::idl wmr::app
                       PRIVATE wmr::build_options)
 
-# The run: the launcher's participant and the supervision loop.
+# The run: the launcher's participant, the report and RunSession, their composition.
 add_library(wmr_launcher
   include/wmr/launcher/collector.hpp
+  include/wmr/launcher/report.hpp
   include/wmr/launcher/run.hpp
   src/collector.cpp
+  src/report.cpp
   src/run.cpp)
 add_library(wmr::launcher ALIAS wmr_launcher)
 target_include_directories(wmr_launcher PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(wmr_launcher PUBLIC wmr::launcher_core wmr::dds wmr::sim
-                      PRIVATE wmr::app nlohmann_json::nlohmann_json wmr::build_options)
+                      nlohmann_json::nlohmann_json PRIVATE wmr::app wmr::build_options)
 
 add_executable(wmr-hil src/main.cpp)
 target_link_libraries(wmr-hil PRIVATE wmr::launcher CLI11::CLI11 wmr::build_options)
@@ -54,6 +58,23 @@ if(BUILD_TESTING)
     SOURCES test/session_test.cpp
     LIBS wmr::launcher_core)
   target_compile_definitions(wmr_launcher_session_test PRIVATE
+    WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The plan from the shipped sessions/*.yaml, the supervisor with a manual clock and fake
+  # children, the report from fixed inputs: no process is started, no participant created.
+  wmr_add_gtest(wmr_launcher_plan_test LABEL unit
+    SOURCES test/plan_test.cpp
+    LIBS wmr::launcher_core)
+  target_compile_definitions(wmr_launcher_plan_test PRIVATE
+    WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  wmr_add_gtest(wmr_launcher_supervisor_test LABEL unit
+    SOURCES test/supervisor_test.cpp
+    LIBS wmr::launcher_core)
+  target_compile_definitions(wmr_launcher_supervisor_test PRIVATE
+    WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  wmr_add_gtest(wmr_launcher_report_test LABEL unit
+    SOURCES test/report_test.cpp
+    LIBS wmr::launcher nlohmann_json::nlohmann_json)
+  target_compile_definitions(wmr_launcher_report_test PRIVATE
     WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   wmr_add_gtest(wmr_launcher_join_test LABEL unit
     SOURCES test/sample_join_test.cpp

@@ -31,8 +31,10 @@ int Main(int argc, char** argv) {
   auto* watchdog_opt = run->add_option(
       "--watchdog", watchdog, "wall-clock bound on the whole session [s] (overrides watchdog_s)");
   run->add_flag("-q,--quiet", o.quiet, "no progress lines; errors only");
-  run->add_option("--set-plant", o.set_plant, "extra --set key=value for the plant")->take_all();
-  run->add_option("--set-controller", o.set_controller, "extra --set key=value for the controller")
+  run->add_option("--set-plant", o.overrides.set_plant, "extra --set key=value for the plant")
+      ->take_all();
+  run->add_option("--set-controller", o.overrides.set_controller,
+                  "extra --set key=value for the controller")
       ->take_all();
   run->add_option("--bin-dir", bin_dir,
                   "folder holding wmr-plant, wmr-controller, ... (default: the build tree)");
@@ -40,14 +42,14 @@ int Main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : wmr::launcher::kExitBadInput;
+    return rc == 0 ? 0 : wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
   }
   o.session_file = session;
   o.out_dir = out;
   o.bin_dir = bin_dir;
-  if (*domain_opt) o.domain_id = domain;
-  if (*duration_opt) o.duration_s = duration;
-  if (*watchdog_opt) o.watchdog_s = watchdog;
+  if (*domain_opt) o.overrides.domain_id = domain;
+  if (*duration_opt) o.overrides.duration_s = duration;
+  if (*watchdog_opt) o.overrides.watchdog_s = watchdog;
 #ifdef WMR_LAUNCHER_PLANT_EXE
   o.compiled_executables["wmr-plant"] = WMR_LAUNCHER_PLANT_EXE;
 #endif
@@ -69,7 +71,7 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int rc = wmr::launcher::kExitFailed;
+  int rc = wmr::app::ToInt(wmr::app::ExitCode::kError);
   try {
     rc = Main(argc, argv);
   } catch (const std::exception& e) {

@@ -1,0 +1,90 @@
+#pragma once
+
+// The plan of a run: which processes start, in which order, with which command line, files and
+// role. A pure function of the loaded session, the scenario's duration, the command-line
+// overrides and where the executables are: nothing here starts a process or touches DDS. Every
+// flag a child gets is built here (through KindTable()'s argument builders, session.cpp).
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wmr/launcher/session.hpp"
+
+namespace wmr::launcher {
+
+// What the command line changes in a session (wmr-hil run --domain, --duration, ...).
+struct SessionOverrides {
+  std::optional<std::uint32_t> domain_id;
+  std::optional<double> duration_s;
+  std::optional<double> watchdog_s;
+  std::vector<std::string> set_plant;       // appended to the plant's set:
+  std::vector<std::string> set_controller;  // appended to the controller's set:
+};
+// The session with the overrides applied. Throws config::ConfigError naming the flag.
+Session ApplyOverrides(Session session, const SessionOverrides& overrides);
+// The scenario overrides the plant's scenario is loaded with: its set: and the session's
+// duration_s (what the launcher uses for the duration and the number of samples).
+std::vector<std::string> ScenarioOverrides(const Session& session);
+
+// One process of the run.
+struct PlannedProcess {
+  std::string name;       // "plant", or "plant.board" for a kind with several processes
+  std::string component;  // "plant", "controller", "recorder"
+  std::string kind;       // the component's kind ("sim", "serial-emulated", ...)
+  std::filesystem::path executable;
+  std::vector<std::string> argv;     // argv[0] is the executable
+  std::filesystem::path log;         // DIR/<name>.log: its stdout and stderr
+  std::filesystem::path stats_file;  // DIR/<name>.stats.json
+  std::filesystem::path port;        // serial kinds: the device or the emulator's pty link
+  bool makes_port{false};            // it creates `port`: the next process starts once that exists
+  bool ends_session{false};          // its exit ends the run (the process that owns robot time)
+};
+
+struct Plan {
+  Session session;  // as it runs: overrides applied
+  std::filesystem::path out_dir;
+  std::filesystem::path profiles_file;  // what every participant uses (--profiles)
+  double duration_s{0};                 // robot time, effective
+  std::uint64_t last_seq{0};            // the plant's last cycle: samples 0..last_seq expected
+  double watchdog_s{0};                 // WatchdogSeconds()
+  TruthSource truth{TruthSource::kSimulator};  // who publishes wmr/ground_truth
+  std::vector<PlannedProcess> processes;       // in start order: recorder, controller, plant
+  std::vector<std::string> notes;              // what the console says before the start
+  std::size_t ender{0};                        // index of the process that ends the run
+};
+
+// An error in the plan (a kind without a command, no executable, a session that never ends):
+// the launcher reports it and exits ExitCode::kBadInput before anything starts.
+class PlanError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Where an executable is, by file name ("wmr-plant"). Returns empty if it is nowhere, and puts
+// every place it looked into `looked_in`.
+using ExecutableLookup = std::function<std::filesystem::path(
+    std::string_view name, std::vector<std::filesystem::path>* looked_in)>;
+
+struct PlanInputs {
+  std::filesystem::path out_dir;
+  std::filesystem::path profiles_file;
+  double duration_s{0};       // the scenario's (with the session's duration_s applied)
+  std::uint64_t last_seq{0};  // scenario.Steps()
+  ExecutableLookup find_executable;
+};
+
+// The plan. Throws PlanError.
+Plan MakePlan(const Session& session, const PlanInputs& inputs);
+
+// FindExecutable with --bin-dir and the build-tree paths compiled into wmr-hil.
+ExecutableLookup DefaultExecutableLookup(std::filesystem::path bin_dir,
+                                         std::map<std::string, std::filesystem::path> compiled);
+
+}  // namespace wmr::launcher

@@ -1,0 +1,57 @@
+#pragma once
+
+// The report of a run: summary.json and the console lines after the processes have ended, a pure
+// function of the plan, how the run ended and what was collected (nothing here reads a file or
+// touches DDS; the caller reads the stats files and writes the outputs).
+
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "wmr/dds/endpoint_status.hpp"
+#include "wmr/launcher/collector.hpp"
+#include "wmr/launcher/plan.hpp"
+#include "wmr/launcher/sample_join.hpp"
+#include "wmr/launcher/supervisor.hpp"
+#include "wmr/metrics/summary.hpp"
+
+namespace wmr::launcher {
+
+struct ReportInputs {
+  const Plan& plan;
+  std::filesystem::path session_file;  // as given on the command line
+  std::string scenario_name;
+  metrics::SummaryOptions summary_options;
+  bool potentiometer_sensor{false};  // Eq. (40): e1 not observable
+  End end{End::kFailed};
+  const std::vector<ProcessOutcome>& outcomes;  // by Plan::processes index
+  const std::vector<nlohmann::json>& stats;     // each process's stats file (null if none)
+  const JoinResult& join;
+  const std::map<std::string, HealthView>& health;  // by the process's own name
+  dds::EndpointCounts ground_truth_counts;
+  dds::EndpointCounts controller_state_counts;
+  double wall_s{0};
+  double cpu_s{0};
+  bool quiet{false};
+};
+
+struct Report {
+  nlohmann::json summary;  // summary.json
+  int exit_code{0};        // app::ExitCode: kOk, kError, kInterrupted
+  // Console lines (without "wmr-hil: "), in order: notes (only when not quiet) and failures.
+  std::vector<std::string> lines;
+};
+
+Report MakeReport(const ReportInputs& inputs);
+
+// The last console line: "NAME: done: 14001 samples (140 s of robot time) in 3.1 s; wrote DIR".
+std::string FinalLine(const Plan& plan, const JoinResult& join, double wall_s, bool ok);
+
+// With the potentiometer sensor (40) the convergence of what the controller sees, e2 and e3
+// (summary.json convergence_observable).
+nlohmann::json ObservableConvergence(const std::vector<metrics::SampleRow>& rows,
+                                     const metrics::SummaryOptions& options);
+
+}  // namespace wmr::launcher

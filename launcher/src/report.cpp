@@ -1,0 +1,201 @@
+#include "wmr/launcher/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "wmr/app/exit_code.hpp"
+
+namespace wmr::launcher {
+
+namespace {
+
+// A counter summed over the processes' stats files (a missing key counts as absent).
+std::uint64_t SumStat(const nlohmann::json& processes, const std::string& key) {
+  std::uint64_t sum = 0;
+  for (const auto& [name, p] : processes.items()) {
+    if (!p.is_object() || !p.contains("stats")) continue;
+    const auto& stats = p["stats"];
+    if (stats.is_object() && stats.contains(key) && stats[key].is_number()) {
+      sum += stats[key].get<std::uint64_t>();
+    }
+  }
+  return sum;
+}
+
+}  // namespace
+
+// With the potentiometer sensor (40) the along-track error e1 is not observable (e1 = -r_s sin e3):
+// the summary's convergence (e1, e2, e3 within tolerance) never comes. This is the same rule on
+// what the controller can see, e2 and e3: the first time from which both stay within
+// tolerance up to the first joint of the path (metrics::Summarize's rule without e1).
+nlohmann::json ObservableConvergence(const std::vector<metrics::SampleRow>& rows,
+                                     const metrics::SummaryOptions& o) {
+  const auto within = [&o](const metrics::SampleRow& r) {
+    return std::abs(r.e2) < o.tolerance_e12_m && std::abs(r.e3) < o.tolerance_e3_rad;
+  };
+  const double first_joint =
+      o.joint_times_s.empty() ? std::numeric_limits<double>::infinity() : o.joint_times_s.front();
+  std::size_t horizon = 0;
+  while (horizon < rows.size() && rows[horizon].t < first_joint) ++horizon;
+  nlohmann::json time = nullptr;
+  if (horizon > 0 && within(rows[horizon - 1])) {
+    std::size_t i = horizon - 1;
+    while (i > 0 && within(rows[i - 1])) --i;
+    time = rows[i].t;
+  }
+  return {{"time_s", time},
+          {"errors", {"e2", "e3"}},
+          {"e2_mm", o.tolerance_e12_m * 1e3},
+          {"e3_deg", o.tolerance_e3_rad * 180.0 / 3.14159265358979323846},
+          {"held_until_s", std::min(first_joint, rows.empty() ? 0.0 : rows.back().t)},
+          {"note",
+           "potentiometer sensor (40): e1 is not observable, so convergence_time_s (e1, e2, e3) "
+           "stays null; this is the convergence of e2 and e3, what the controller sees"}};
+}
+
+Report MakeReport(const ReportInputs& in) {
+  const Plan& plan = in.plan;
+  const Session& session = plan.session;
+  const JoinResult& join = in.join;
+  Report r;
+  r.exit_code = in.end == End::kInterrupted     ? app::ToInt(app::ExitCode::kInterrupted)
+                : in.end == End::kPlantFinished ? app::ToInt(app::ExitCode::kOk)
+                                                : app::ToInt(app::ExitCode::kError);
+  const auto fail = [&r](const std::string& why) {
+    r.lines.push_back(why);
+    if (r.exit_code == app::ToInt(app::ExitCode::kOk)) {
+      r.exit_code = app::ToInt(app::ExitCode::kError);
+    }
+  };
+  const auto note = [&](const std::string& line) {
+    if (!in.quiet) r.lines.push_back(line);
+  };
+
+  nlohmann::json& j = r.summary;
+  if (!join.rows.empty()) {
+    j = metrics::ToJson(metrics::Summarize(join.rows, in.summary_options), in.summary_options);
+    if (in.potentiometer_sensor) {
+      j["convergence_observable"] = ObservableConvergence(join.rows, in.summary_options);
+    }
+  } else if (plan.truth == TruthSource::kNone) {
+    // A real robot: nothing measures its true state, so there is no table to score.
+    j = nlohmann::json::object();
+    note("note: plant kind " + session.plant.kind +
+         ": a real robot publishes no wmr/ground_truth; no samples.csv, and summary.json holds "
+         "the processes, their stats and health only");
+  } else {
+    j = nlohmann::json::object();
+    fail("no ground-truth sample of robot " + std::to_string(session.robot_id) +
+         " was received on wmr/ground_truth (domain " + std::to_string(session.domain_id) + ")");
+  }
+  j["session"] = {{"name", session.name},
+                  {"file", in.session_file.string()},
+                  {"scenario", session.scenario.string()},
+                  {"scenario_name", in.scenario_name},
+                  {"pacing", std::string(ToString(session.pacing))},
+                  {"domain", session.domain_id},
+                  {"robot_id", session.robot_id},
+                  {"profiles", plan.profiles_file.string()}};
+  const double last_t = join.rows.empty() ? 0.0 : join.rows.back().t;
+  if (session.recorder_enabled) {
+    j["recording"] = (plan.out_dir / (session.name + ".mcap")).string();
+  }
+  j["ground_truth_source"] = std::string{ToString(plan.truth)};
+  if (plan.truth == TruthSource::kEmulator) {
+    j["ground_truth_note"] =
+        "wmr/ground_truth is the emulated robot's true state, published by wmr-board-sim "
+        "--publish-truth for scoring only; a real robot has none. The controller saw only the "
+        "board's SENSOR_REPORT (Eq. (40) from 10-bit potentiometers) through the bridge.";
+  } else if (plan.truth == TruthSource::kNone) {
+    j["ground_truth_note"] = "a real robot: no wmr/ground_truth, so no samples.csv";
+  }
+  j["runner"] = {{"kind", "dds-session"},
+                 {"wall_time_s", in.wall_s},
+                 {"cpu_s", in.cpu_s},
+                 {"speed_vs_real_time", in.wall_s > 0 ? last_t / in.wall_s : 0.0},
+                 {"end", std::string(ToString(in.end))}};
+
+  nlohmann::json processes = nlohmann::json::object();
+  for (const auto& p : plan.processes) {
+    processes[p.name] = {
+        {"component", p.component}, {"kind", p.kind}, {"executable", p.executable.string()}};
+    if (!p.port.empty()) processes[p.name]["port"] = p.port.string();
+  }
+  if (session.controller.kind == "none") processes["controller"] = {{"kind", "none"}};
+  bool have_stats = false;
+  for (std::size_t i = 0; i < plan.processes.size(); ++i) {
+    const ProcessOutcome& o = in.outcomes.at(i);
+    if (!o.started) continue;
+    const PlannedProcess& pp = plan.processes[i];
+    nlohmann::json& p = processes[pp.name];
+    p["command"] = pp.argv;
+    p["log"] = pp.log.string();
+    const auto& st = o.status;
+    p["exit_code"] = st && !st->signaled ? nlohmann::json(st->code) : nlohmann::json(nullptr);
+    p["signal"] =
+        st && st->signaled ? nlohmann::json(app::SignalName(st->code)) : nlohmann::json(nullptr);
+    p["killed_after_sigterm_timeout"] = o.killed_after_grace;
+    p["stats"] = in.stats.at(i);
+    have_stats = have_stats || p["stats"].is_object();
+  }
+  nlohmann::json health_json = nlohmann::json::object();
+  std::uint64_t health_deadline = 0;
+  std::uint64_t health_late = 0;
+  for (const auto& [name, h] : in.health) {
+    // Health is keyed by the process's own name (e.g. plant_server), not the component's.
+    health_json[name] = {{"cycles", h.cycles},
+                         {"deadline_misses", h.deadline_misses},
+                         {"late_samples", h.late_samples},
+                         {"message", h.message}};
+    health_deadline += h.deadline_misses;
+    health_late += h.late_samples;
+  }
+  j["processes"] = processes;
+  j["health"] = health_json;
+  const dds::EndpointCounts& gt = in.ground_truth_counts;
+  const dds::EndpointCounts& cs = in.controller_state_counts;
+  j["dds"] = {
+      {"ground_truth_expected", plan.last_seq + 1},
+      {"ground_truth_received", join.ground_truth_received},
+      {"ground_truth_missing", join.ground_truth_missing},
+      {"ground_truth_duplicates", join.ground_truth_duplicates},
+      {"controller_state_received", join.rows.size() - join.controller_state_missing},
+      {"controller_state_missing", join.controller_state_missing},
+      {"deadline_misses", have_stats ? SumStat(processes, "deadline_misses") : health_deadline},
+      {"late_commands", have_stats ? SumStat(processes, "late_commands") : health_late},
+      {"safe_state_entries", SumStat(processes, "safe_state_entries")},
+      {"counters_from", have_stats ? "stats-files" : "health"},
+      {"launcher_readers",
+       {{"ground_truth_samples_lost", gt.samples_lost},
+        {"ground_truth_samples_rejected", gt.samples_rejected},
+        {"controller_state_samples_lost", cs.samples_lost},
+        {"incompatible_qos", gt.incompatible_qos + cs.incompatible_qos}}}};
+
+  if (in.end == End::kPlantFinished && plan.truth != TruthSource::kNone &&
+      join.ground_truth_missing > 0) {
+    std::string seqs;
+    for (auto s : join.missing_seqs) seqs += (seqs.empty() ? "" : ", ") + std::to_string(s);
+    const std::string what =
+        std::to_string(join.ground_truth_missing) + " of " + std::to_string(plan.last_seq + 1) +
+        " ground-truth samples missing (seq " + seqs +
+        (join.ground_truth_missing > join.missing_seqs.size() ? ", ..." : "") + ")";
+    if (session.pacing == Pacing::kLockstep) {
+      fail("lockstep run incomplete: " + what);
+    } else {
+      note("note: " + what + " (realtime: counted, not an error)");
+    }
+  }
+  return r;
+}
+
+std::string FinalLine(const Plan& plan, const JoinResult& join, double wall_s, bool ok) {
+  const double last_t = join.rows.empty() ? 0.0 : join.rows.back().t;
+  return plan.session.name + ": " + (ok ? "done" : "FAILED") + ": " +
+         std::to_string(join.rows.size()) + " samples (" + FormatDouble(last_t) +
+         " s of robot time) in " +
+         FormatDouble(static_cast<double>(static_cast<long long>(wall_s * 10)) / 10) +
+         " s; wrote " + plan.out_dir.string();
+}
+
+}  // namespace wmr::launcher

@@ -1,0 +1,276 @@
+// The plan of the shipped sessions (sessions/*.yaml): every child's command line, spelt out here
+// from the session files and the command lines in launcher/README.md ("What each process gets"),
+// not from the code under test. No process is started.
+
+#include "wmr/launcher/plan.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "wmr/config/yaml_reader.hpp"
+
+namespace wmr::launcher {
+namespace {
+
+namespace fs = std::filesystem;
+using Argv = std::vector<std::string>;
+
+const fs::path kSource = WMR_SOURCE_DIR;
+const std::string kOut = "/tmp/wmr-plan-out";
+const std::string kProfiles = "/etc/wmr/loopback.xml";
+
+std::string Scenario(const std::string& file) {
+  return (kSource / "scenarios" / file).lexically_normal().string();
+}
+
+// Every executable in /opt/wmr/bin; `missing` is nowhere.
+ExecutableLookup Lookup(std::string missing = "") {
+  return [missing](std::string_view name, std::vector<fs::path>* looked) {
+    if (looked != nullptr) looked->push_back("/opt/wmr/bin/" + std::string{name});
+    return name == missing ? fs::path{} : fs::path("/opt/wmr/bin") / name;
+  };
+}
+
+Plan PlanOf(const Session& session, double duration_s, std::uint64_t last_seq,
+            ExecutableLookup lookup = Lookup()) {
+  return MakePlan(session, {kOut, kProfiles, duration_s, last_seq, std::move(lookup)});
+}
+
+Session Load(const std::string& name) { return LoadSession(kSource / "sessions" / name); }
+
+std::vector<std::string> Names(const Plan& plan) {
+  std::vector<std::string> names;
+  for (const auto& p : plan.processes) names.push_back(p.name);
+  return names;
+}
+
+TEST(PlanTest, LockstepSil) {
+  // paper-controllable-sat-lockstep.yaml: plant and controller sim, recorder enabled, lockstep,
+  // domain 0, robot 1, startup 10 s; the scenario's 140 s (README: 14001 rows).
+  const Plan plan = PlanOf(Load("paper-controllable-sat-lockstep.yaml"), 140, 14000);
+  ASSERT_EQ(Names(plan), (std::vector<std::string>{"recorder", "controller", "plant"}));
+  const std::string scenario = Scenario("paper-controllable-sat.yaml");
+  EXPECT_EQ(
+      plan.processes[0].argv,
+      (Argv{"/opt/wmr/bin/wmr-record", "--out", kOut + "/paper-controllable-sat-lockstep.mcap",
+            "--domain", "0", "--pacing", "lockstep", "--profiles", kProfiles, "--stats-file",
+            kOut + "/recorder.stats.json"}));
+  // The recorder's readers count: --min-state-readers 2, --min-truth-readers 2, ...
+  EXPECT_EQ(plan.processes[1].argv,
+            (Argv{"/opt/wmr/bin/wmr-controller", "--scenario", scenario, "--pacing", "lockstep",
+                  "--robot-id", "1", "--domain", "0", "--profiles", kProfiles, "--stats-file",
+                  kOut + "/controller.stats.json", "--startup-timeout", "10", "--min-state-readers",
+                  "2"}));
+  EXPECT_EQ(plan.processes[2].argv, (Argv{"/opt/wmr/bin/wmr-plant",
+                                          "--scenario",
+                                          scenario,
+                                          "--pacing",
+                                          "lockstep",
+                                          "--robot-id",
+                                          "1",
+                                          "--domain",
+                                          "0",
+                                          "--profiles",
+                                          kProfiles,
+                                          "--stats-file",
+                                          kOut + "/plant.stats.json",
+                                          "--duration",
+                                          "140",
+                                          "--startup-timeout",
+                                          "10",
+                                          "--min-truth-readers",
+                                          "2",
+                                          "--min-sensor-readers",
+                                          "2"}));
+  EXPECT_EQ(plan.ender, 2u);
+  EXPECT_TRUE(plan.processes[2].ends_session);
+  EXPECT_FALSE(plan.processes[1].ends_session);
+  EXPECT_EQ(plan.processes[2].log, fs::path(kOut) / "plant.log");
+  EXPECT_EQ(plan.processes[1].log, fs::path(kOut) / "controller.log");
+  EXPECT_EQ(plan.truth, TruthSource::kSimulator);
+  EXPECT_EQ(plan.last_seq, 14000u);
+  // README: startup_timeout_s + duration_s x 2 (lockstep) + 30.
+  EXPECT_DOUBLE_EQ(plan.watchdog_s, 10 + 140 * 2 + 30);
+  EXPECT_TRUE(plan.notes.empty());
+}
+
+TEST(PlanTest, RealtimeWithCommandLineOverrides) {
+  // paper-fixed-sat-realtime.yaml with --domain 7 --duration 10 --set-plant k=v.
+  SessionOverrides o;
+  o.domain_id = 7;
+  o.duration_s = 10;
+  o.set_plant = {"disturbance.enabled=false"};
+  o.set_controller = {"controller.gains.k1=0.6"};
+  const Session session = ApplyOverrides(Load("paper-fixed-sat-realtime.yaml"), o);
+  EXPECT_EQ(ScenarioOverrides(session),
+            (std::vector<std::string>{"disturbance.enabled=false", "duration_s=10"}));
+  const Plan plan = PlanOf(session, 10, 1000);
+  ASSERT_EQ(Names(plan), (std::vector<std::string>{"recorder", "controller", "plant"}));
+  const std::string scenario = Scenario("paper-fixed-sat.yaml");
+  EXPECT_EQ(plan.processes[1].argv,
+            (Argv{"/opt/wmr/bin/wmr-controller", "--scenario", scenario, "--set",
+                  "controller.gains.k1=0.6", "--pacing", "realtime", "--robot-id", "1", "--domain",
+                  "7", "--profiles", kProfiles, "--stats-file", kOut + "/controller.stats.json",
+                  "--startup-timeout", "10", "--min-state-readers", "2"}));
+  // Realtime: --command-timeout-cycles from realtime.command_timeout_cycles (5).
+  EXPECT_EQ(plan.processes[2].argv, (Argv{"/opt/wmr/bin/wmr-plant",
+                                          "--scenario",
+                                          scenario,
+                                          "--set",
+                                          "disturbance.enabled=false",
+                                          "--pacing",
+                                          "realtime",
+                                          "--robot-id",
+                                          "1",
+                                          "--domain",
+                                          "7",
+                                          "--profiles",
+                                          kProfiles,
+                                          "--stats-file",
+                                          kOut + "/plant.stats.json",
+                                          "--duration",
+                                          "10",
+                                          "--startup-timeout",
+                                          "10",
+                                          "--min-truth-readers",
+                                          "2",
+                                          "--min-sensor-readers",
+                                          "2",
+                                          "--command-timeout-cycles",
+                                          "5"}));
+  EXPECT_DOUBLE_EQ(plan.watchdog_s, 10 + 10 * 1.5 + 30);
+}
+
+TEST(PlanTest, HilRobotSerialEmulated) {
+  // hil-robot-emulated.yaml: controller sim with controller.output=wheel_speed, plant
+  // serial-emulated (the emulator, then the bridge on DIR/plant.pty), duration 20, no recorder.
+  const Plan plan = PlanOf(Load("hil-robot-emulated.yaml"), 20, 2000);
+  ASSERT_EQ(Names(plan), (std::vector<std::string>{"controller", "plant.board", "plant.bridge"}));
+  const std::string scenario = Scenario("paper-controllable-sat-potentiometer.yaml");
+  const std::string pty = kOut + "/plant.pty";
+  EXPECT_EQ(
+      plan.processes[0].argv,
+      (Argv{"/opt/wmr/bin/wmr-controller", "--scenario", scenario, "--set",
+            "controller.output=wheel_speed", "--pacing", "realtime", "--robot-id", "1", "--domain",
+            "0", "--profiles", kProfiles, "--stats-file", kOut + "/controller.stats.json",
+            "--startup-timeout", "10", "--min-state-readers", "1"}));
+  EXPECT_EQ(plan.processes[1].argv, (Argv{"/opt/wmr/bin/wmr-board-sim",
+                                          "--role",
+                                          "robot",
+                                          "--pty-link",
+                                          pty,
+                                          "--scenario",
+                                          scenario,
+                                          "--stats-file",
+                                          kOut + "/plant.board.stats.json",
+                                          "--duration",
+                                          "20",
+                                          "--publish-truth",
+                                          "--robot-id",
+                                          "1",
+                                          "--domain",
+                                          "0",
+                                          "--profiles",
+                                          kProfiles,
+                                          "--min-truth-readers",
+                                          "1",
+                                          "--startup-timeout",
+                                          "10"}));
+  EXPECT_EQ(plan.processes[2].argv,
+            (Argv{"/opt/wmr/bin/wmr-serial-bridge", "--port", pty, "--role", "robot", "--scenario",
+                  scenario, "--pacing", "realtime", "--robot-id", "1", "--domain", "0",
+                  "--profiles", kProfiles, "--stats-file", kOut + "/plant.bridge.stats.json",
+                  "--startup-timeout", "10"}));
+  // The emulator owns robot time and makes the port the bridge opens.
+  EXPECT_EQ(plan.ender, 1u);
+  EXPECT_TRUE(plan.processes[1].makes_port);
+  EXPECT_FALSE(plan.processes[2].makes_port);
+  EXPECT_FALSE(plan.processes[2].ends_session);
+  EXPECT_EQ(plan.processes[1].port, fs::path(pty));
+  EXPECT_EQ(plan.processes[2].port, fs::path(pty));
+  EXPECT_EQ(plan.processes[1].log, fs::path(kOut) / "plant.board.log");
+  EXPECT_EQ(plan.truth, TruthSource::kEmulator);
+}
+
+TEST(PlanTest, HilRobotSerialEndsWithTheBridge) {
+  // hil-robot-serial.yaml: the real robot on its port; the bridge holds robot time (--duration).
+  const Plan plan = PlanOf(Load("hil-robot-serial.yaml"), 20, 2000);
+  ASSERT_EQ(Names(plan), (std::vector<std::string>{"controller", "plant.bridge"}));
+  const auto& bridge = plan.processes[1].argv;
+  ASSERT_GE(bridge.size(), 5u);
+  EXPECT_EQ(bridge[1], "--port");
+  EXPECT_EQ(bridge[2], "/dev/ttyUSB0");  // the session's port:
+  EXPECT_EQ(Argv(bridge.end() - 2, bridge.end()), (Argv{"--duration", "20"}));
+  EXPECT_EQ(plan.ender, 1u);
+  EXPECT_EQ(plan.truth, TruthSource::kNone);
+}
+
+TEST(PlanTest, ControllerNone) {
+  Session session = Load("paper-controllable-sat-lockstep.yaml");
+  session.controller.kind = "none";
+  session.recorder_enabled = false;
+  const Plan plan = PlanOf(session, 140, 14000);
+  ASSERT_EQ(Names(plan), (std::vector<std::string>{"plant"}));
+  EXPECT_EQ(plan.processes[0].argv, (Argv{"/opt/wmr/bin/wmr-plant",
+                                          "--scenario",
+                                          Scenario("paper-controllable-sat.yaml"),
+                                          "--pacing",
+                                          "lockstep",
+                                          "--robot-id",
+                                          "1",
+                                          "--domain",
+                                          "0",
+                                          "--profiles",
+                                          kProfiles,
+                                          "--stats-file",
+                                          kOut + "/plant.stats.json",
+                                          "--duration",
+                                          "140",
+                                          "--startup-timeout",
+                                          "10",
+                                          "--min-truth-readers",
+                                          "1",
+                                          "--min-sensor-readers",
+                                          "1"}));
+  ASSERT_EQ(plan.notes.size(), 1u);
+  EXPECT_NE(plan.notes[0].find("components.controller is kind: none: not started"),
+            std::string::npos)
+      << plan.notes[0];
+}
+
+TEST(PlanTest, ComponentArgsComeLast) {
+  Session session = Load("paper-controllable-sat-lockstep.yaml");
+  session.plant.args = {"--log-level", "debug"};
+  const Plan plan = PlanOf(session, 140, 14000);
+  const auto& argv = plan.processes.back().argv;
+  EXPECT_EQ(Argv(argv.end() - 2, argv.end()), (Argv{"--log-level", "debug"}));
+}
+
+TEST(PlanTest, Errors) {
+  Session session = Load("paper-controllable-sat-lockstep.yaml");
+  try {
+    PlanOf(session, 140, 14000, Lookup("wmr-controller"));
+    FAIL() << "no error for a missing executable";
+  } catch (const PlanError& e) {
+    EXPECT_STREQ(e.what(),
+                 "controller: no executable wmr-controller (build it, or pass --bin-dir); looked "
+                 "in:\n    /opt/wmr/bin/wmr-controller");
+  }
+  Session warp = session;
+  warp.plant.kind = "warp-drive";
+  EXPECT_THROW(PlanOf(warp, 140, 14000), PlanError);
+  SessionOverrides o;
+  o.domain_id = 300;
+  EXPECT_THROW(ApplyOverrides(session, o), config::ConfigError);
+  o = {};
+  o.duration_s = -1;
+  EXPECT_THROW(ApplyOverrides(session, o), config::ConfigError);
+  o = {};
+  o.watchdog_s = 0;
+  EXPECT_THROW(ApplyOverrides(session, o), config::ConfigError);
+}
+
+}  // namespace
+}  // namespace wmr::launcher

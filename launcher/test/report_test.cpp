@@ -1,0 +1,200 @@
+// The report from fixed inputs: summary.json's keys (launcher/README.md, "Outputs"), the exit
+// code and the console lines for each way a run ends. No process, no participant.
+
+#include "wmr/launcher/report.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <string>
+#include <vector>
+
+namespace wmr::launcher {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kOut = "/tmp/wmr-report-out";
+
+Plan SilPlan(Pacing pacing = Pacing::kLockstep) {
+  Session s =
+      LoadSession(fs::path(WMR_SOURCE_DIR) / "sessions/paper-controllable-sat-lockstep.yaml");
+  s.recorder_enabled = false;
+  s.pacing = pacing;
+  return MakePlan(s, {kOut, "/etc/wmr/loopback.xml", 0.02, 2,
+                      [](std::string_view name, std::vector<fs::path>*) {
+                        return fs::path("/opt/wmr/bin") / name;
+                      }});
+}
+
+// Ground truth seq 0..2 (last_seq 2), every controller state but the last.
+JoinResult Rows(std::size_t n) {
+  JoinResult j;
+  for (std::size_t k = 0; k < n; ++k) {
+    metrics::SampleRow r{};
+    r.t = 0.01 * static_cast<double>(k);
+    r.e2 = 0.001;
+    j.rows.push_back(r);
+  }
+  j.ground_truth_received = n;
+  j.ground_truth_missing = 3 - n;
+  if (n < 3) j.missing_seqs = {2};
+  j.controller_state_missing = n > 0 ? 1 : 0;
+  return j;
+}
+
+struct Fixture {
+  Plan plan = SilPlan();
+  std::vector<ProcessOutcome> outcomes{
+      {true, app::ExitStatus{true, SIGTERM}, false},  // controller: stopped by the launcher
+      {true, app::ExitStatus{false, 0}, false}};      // plant: finished
+  std::vector<nlohmann::json> stats{
+      {{"deadline_misses", 2}, {"late_commands", 0}},
+      {{"deadline_misses", 3}, {"late_commands", 7}, {"safe_state_entries", 1}}};
+  std::map<std::string, HealthView> health{
+      {"plant_server", {msg::STOPPING, 14001, 40, 50, "done"}}};
+  JoinResult join = Rows(3);
+
+  Report Make(End end, bool quiet = false) const {
+    dds::EndpointCounts gt;
+    gt.samples_lost = 4;
+    dds::EndpointCounts cs;
+    cs.incompatible_qos = 1;
+    return MakeReport({plan, "sessions/x.yaml", "paper-controllable-sat", metrics::SummaryOptions{},
+                       false, end, outcomes, stats, join, health, gt, cs, 2.0, 0.5, quiet});
+  }
+};
+
+TEST(ReportTest, PlantFinishedEverySample) {
+  const Fixture f;
+  const Report r = f.Make(End::kPlantFinished);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(r.lines.empty());
+  const auto& j = r.summary;
+  EXPECT_EQ(j["session"]["name"], "paper-controllable-sat-lockstep");
+  EXPECT_EQ(j["session"]["file"], "sessions/x.yaml");
+  EXPECT_EQ(j["session"]["scenario_name"], "paper-controllable-sat");
+  EXPECT_EQ(j["session"]["pacing"], "lockstep");
+  EXPECT_EQ(j["session"]["domain"], 0);
+  EXPECT_EQ(j["session"]["robot_id"], 1);
+  EXPECT_EQ(j["session"]["profiles"], "/etc/wmr/loopback.xml");
+  EXPECT_EQ(j["runner"]["kind"], "dds-session");
+  EXPECT_EQ(j["runner"]["end"], "plant-finished");
+  EXPECT_DOUBLE_EQ(j["runner"]["wall_time_s"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(j["runner"]["speed_vs_real_time"].get<double>(), 0.02 / 2.0);
+  EXPECT_EQ(j["ground_truth_source"], "simulator");
+  const auto& c = j["processes"]["controller"];
+  EXPECT_EQ(c["component"], "controller");
+  EXPECT_EQ(c["kind"], "sim");
+  EXPECT_EQ(c["executable"], "/opt/wmr/bin/wmr-controller");
+  EXPECT_EQ(c["log"], (kOut / "controller.log").string());
+  EXPECT_TRUE(c["exit_code"].is_null());
+  EXPECT_EQ(c["signal"], "SIGTERM");
+  EXPECT_EQ(c["killed_after_sigterm_timeout"], false);
+  EXPECT_EQ(c["command"][0], "/opt/wmr/bin/wmr-controller");
+  EXPECT_EQ(j["processes"]["plant"]["exit_code"], 0);
+  EXPECT_TRUE(j["processes"]["plant"]["signal"].is_null());
+  EXPECT_EQ(j["health"]["plant_server"]["cycles"], 14001);
+  const auto& d = j["dds"];
+  EXPECT_EQ(d["ground_truth_expected"], 3);
+  EXPECT_EQ(d["ground_truth_received"], 3);
+  EXPECT_EQ(d["ground_truth_missing"], 0);
+  EXPECT_EQ(d["controller_state_received"], 2);
+  EXPECT_EQ(d["controller_state_missing"], 1);
+  EXPECT_EQ(d["deadline_misses"], 2 + 3);  // summed over the stats files
+  EXPECT_EQ(d["late_commands"], 7);
+  EXPECT_EQ(d["safe_state_entries"], 1);
+  EXPECT_EQ(d["counters_from"], "stats-files");
+  EXPECT_EQ(d["launcher_readers"]["ground_truth_samples_lost"], 4);
+  EXPECT_EQ(d["launcher_readers"]["incompatible_qos"], 1);
+  EXPECT_TRUE(j.contains("convergence_time_s"));  // metrics::ToJson's keys are there
+  EXPECT_FALSE(j.contains("convergence_observable"));
+  EXPECT_EQ(FinalLine(f.plan, f.join, 3.14, true),
+            "paper-controllable-sat-lockstep: done: 3 samples (0.02 s of robot time) in 3.1 s; "
+            "wrote " +
+                kOut.string());
+}
+
+TEST(ReportTest, CountersFromHealthWithoutStatsFiles) {
+  Fixture f;
+  f.stats = {nullptr, nullptr};
+  const Report r = f.Make(End::kPlantFinished);
+  EXPECT_EQ(r.summary["dds"]["counters_from"], "health");
+  EXPECT_EQ(r.summary["dds"]["deadline_misses"], 40);
+  EXPECT_EQ(r.summary["dds"]["late_commands"], 50);
+  EXPECT_TRUE(r.summary["processes"]["plant"]["stats"].is_null());
+}
+
+TEST(ReportTest, LockstepMissingSampleFails) {
+  Fixture f;
+  f.join = Rows(2);
+  const Report r = f.Make(End::kPlantFinished);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.lines, (std::vector<std::string>{
+                         "lockstep run incomplete: 1 of 3 ground-truth samples missing (seq 2)"}));
+  EXPECT_FALSE(FinalLine(f.plan, f.join, 1, false).find("FAILED: 2 samples") == std::string::npos);
+}
+
+TEST(ReportTest, RealtimeMissingSampleIsCounted) {
+  Fixture f;
+  f.plan = SilPlan(Pacing::kRealtime);
+  f.join = Rows(2);
+  EXPECT_EQ(f.Make(End::kPlantFinished).exit_code, 0);
+  EXPECT_EQ(f.Make(End::kPlantFinished).lines,
+            (std::vector<std::string>{"note: 1 of 3 ground-truth samples missing (seq 2) "
+                                      "(realtime: counted, not an error)"}));
+  EXPECT_TRUE(f.Make(End::kPlantFinished, /*quiet=*/true).lines.empty());
+  EXPECT_EQ(f.Make(End::kPlantFinished).summary["session"]["pacing"], "realtime");
+}
+
+TEST(ReportTest, NoGroundTruthFails) {
+  Fixture f;
+  f.join = Rows(0);
+  const Report r = f.Make(End::kPlantFinished);
+  EXPECT_EQ(r.exit_code, 1);
+  ASSERT_FALSE(r.lines.empty());
+  EXPECT_EQ(r.lines[0],
+            "no ground-truth sample of robot 1 was received on wmr/ground_truth (domain 0)");
+  EXPECT_FALSE(r.summary.contains("convergence_time_s"));
+}
+
+TEST(ReportTest, HowTheRunEnded) {
+  const Fixture f;
+  EXPECT_EQ(f.Make(End::kFailed).exit_code, 1);
+  EXPECT_EQ(f.Make(End::kFailed).summary["runner"]["end"], "process-failed");
+  EXPECT_EQ(f.Make(End::kWatchdog).exit_code, 1);
+  EXPECT_EQ(f.Make(End::kWatchdog).summary["runner"]["end"], "watchdog");
+  EXPECT_EQ(f.Make(End::kInterrupted).exit_code, 130);
+  EXPECT_EQ(f.Make(End::kInterrupted).summary["runner"]["end"], "interrupted");
+}
+
+TEST(ReportTest, KilledAndNotStarted) {
+  Fixture f;
+  f.outcomes[0] = {true, app::ExitStatus{true, SIGKILL}, true};
+  f.outcomes[1] = {false, std::nullopt, false};  // the plant never started
+  const Report r = f.Make(End::kFailed);
+  EXPECT_EQ(r.summary["processes"]["controller"]["signal"], "SIGKILL");
+  EXPECT_EQ(r.summary["processes"]["controller"]["killed_after_sigterm_timeout"], true);
+  // Planned but not started: what it would have been, no command or exit.
+  EXPECT_EQ(r.summary["processes"]["plant"]["executable"], "/opt/wmr/bin/wmr-plant");
+  EXPECT_FALSE(r.summary["processes"]["plant"].contains("command"));
+}
+
+TEST(ReportTest, RealRobotHasNoGroundTruth) {
+  Fixture f;
+  Session s = LoadSession(fs::path(WMR_SOURCE_DIR) / "sessions/hil-robot-serial.yaml");
+  f.plan = MakePlan(s, {kOut, "/etc/wmr/loopback.xml", 20, 2000,
+                        [](std::string_view name, std::vector<fs::path>*) {
+                          return fs::path("/opt/wmr/bin") / name;
+                        }});
+  f.join = Rows(0);
+  const Report r = f.Make(End::kPlantFinished);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.summary["ground_truth_source"], "none");
+  EXPECT_EQ(r.summary["ground_truth_note"], "a real robot: no wmr/ground_truth, so no samples.csv");
+  EXPECT_EQ(r.summary["processes"]["plant.bridge"]["port"], "/dev/ttyUSB0");
+  ASSERT_EQ(r.lines.size(), 1u);
+  EXPECT_NE(r.lines[0].find("a real robot publishes no wmr/ground_truth"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wmr::launcher
