@@ -23,6 +23,78 @@ std::uint64_t SumStat(const nlohmann::json& processes, const std::string& key) {
   return sum;
 }
 
+// summary.json processes: every planned process; command, exit and stats for the started ones.
+nlohmann::json ProcessesJson(const ReportInputs& in) {
+  const Plan& plan = in.plan;
+  nlohmann::json processes = nlohmann::json::object();
+  for (const auto& p : plan.processes) {
+    processes[p.name] = {
+        {"component", p.component}, {"kind", p.kind}, {"executable", p.executable.string()}};
+    if (!p.port.empty()) processes[p.name]["port"] = p.port.string();
+  }
+  if (plan.session.controller.kind == "none") processes["controller"] = {{"kind", "none"}};
+  for (std::size_t i = 0; i < plan.processes.size(); ++i) {
+    const ProcessOutcome& o = in.outcomes.at(i);
+    if (!o.started) continue;
+    const PlannedProcess& pp = plan.processes[i];
+    nlohmann::json& p = processes[pp.name];
+    p["command"] = pp.argv;
+    p["log"] = pp.log.string();
+    const auto& st = o.status;
+    p["exit_code"] = st && !st->signaled ? nlohmann::json(st->code) : nlohmann::json(nullptr);
+    p["signal"] =
+        st && st->signaled ? nlohmann::json(app::SignalName(st->code)) : nlohmann::json(nullptr);
+    p["killed_after_sigterm_timeout"] = o.killed_after_grace;
+    p["stats"] = in.stats.at(i);
+  }
+  return processes;
+}
+
+// summary.json health: keyed by the process's own name (e.g. plant_server), not the component's.
+nlohmann::json HealthJson(const std::map<std::string, HealthView>& health) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, h] : health) {
+    j[name] = {{"cycles", h.cycles},
+               {"deadline_misses", h.deadline_misses},
+               {"late_samples", h.late_samples},
+               {"message", h.message}};
+  }
+  return j;
+}
+
+// summary.json dds: the samples' counts, and the counters summed over the stats files (over the
+// last health when no process wrote one).
+nlohmann::json DdsJson(const ReportInputs& in, const nlohmann::json& processes) {
+  const JoinResult& join = in.join;
+  bool have_stats = false;
+  for (const auto& [name, p] : processes.items()) {
+    have_stats = have_stats || (p.contains("stats") && p["stats"].is_object());
+  }
+  std::uint64_t health_deadline = 0;
+  std::uint64_t health_late = 0;
+  for (const auto& [name, h] : in.health) {
+    health_deadline += h.deadline_misses;
+    health_late += h.late_samples;
+  }
+  const dds::EndpointCounts& gt = in.ground_truth_counts;
+  const dds::EndpointCounts& cs = in.controller_state_counts;
+  return {{"ground_truth_expected", in.plan.last_seq + 1},
+          {"ground_truth_received", join.ground_truth_received},
+          {"ground_truth_missing", join.ground_truth_missing},
+          {"ground_truth_duplicates", join.ground_truth_duplicates},
+          {"controller_state_received", join.rows.size() - join.controller_state_missing},
+          {"controller_state_missing", join.controller_state_missing},
+          {"deadline_misses", have_stats ? SumStat(processes, "deadline_misses") : health_deadline},
+          {"late_commands", have_stats ? SumStat(processes, "late_commands") : health_late},
+          {"safe_state_entries", SumStat(processes, "safe_state_entries")},
+          {"counters_from", have_stats ? "stats-files" : "health"},
+          {"launcher_readers",
+           {{"ground_truth_samples_lost", gt.samples_lost},
+            {"ground_truth_samples_rejected", gt.samples_rejected},
+            {"controller_state_samples_lost", cs.samples_lost},
+            {"incompatible_qos", gt.incompatible_qos + cs.incompatible_qos}}}};
+}
+
 }  // namespace
 
 // With the potentiometer sensor (40) the along-track error e1 is not observable (e1 = -r_s sin e3):
@@ -116,61 +188,9 @@ Report MakeReport(const ReportInputs& in) {
                  {"speed_vs_real_time", in.wall_s > 0 ? last_t / in.wall_s : 0.0},
                  {"end", std::string(ToString(in.end))}};
 
-  nlohmann::json processes = nlohmann::json::object();
-  for (const auto& p : plan.processes) {
-    processes[p.name] = {
-        {"component", p.component}, {"kind", p.kind}, {"executable", p.executable.string()}};
-    if (!p.port.empty()) processes[p.name]["port"] = p.port.string();
-  }
-  if (session.controller.kind == "none") processes["controller"] = {{"kind", "none"}};
-  bool have_stats = false;
-  for (std::size_t i = 0; i < plan.processes.size(); ++i) {
-    const ProcessOutcome& o = in.outcomes.at(i);
-    if (!o.started) continue;
-    const PlannedProcess& pp = plan.processes[i];
-    nlohmann::json& p = processes[pp.name];
-    p["command"] = pp.argv;
-    p["log"] = pp.log.string();
-    const auto& st = o.status;
-    p["exit_code"] = st && !st->signaled ? nlohmann::json(st->code) : nlohmann::json(nullptr);
-    p["signal"] =
-        st && st->signaled ? nlohmann::json(app::SignalName(st->code)) : nlohmann::json(nullptr);
-    p["killed_after_sigterm_timeout"] = o.killed_after_grace;
-    p["stats"] = in.stats.at(i);
-    have_stats = have_stats || p["stats"].is_object();
-  }
-  nlohmann::json health_json = nlohmann::json::object();
-  std::uint64_t health_deadline = 0;
-  std::uint64_t health_late = 0;
-  for (const auto& [name, h] : in.health) {
-    // Health is keyed by the process's own name (e.g. plant_server), not the component's.
-    health_json[name] = {{"cycles", h.cycles},
-                         {"deadline_misses", h.deadline_misses},
-                         {"late_samples", h.late_samples},
-                         {"message", h.message}};
-    health_deadline += h.deadline_misses;
-    health_late += h.late_samples;
-  }
-  j["processes"] = processes;
-  j["health"] = health_json;
-  const dds::EndpointCounts& gt = in.ground_truth_counts;
-  const dds::EndpointCounts& cs = in.controller_state_counts;
-  j["dds"] = {
-      {"ground_truth_expected", plan.last_seq + 1},
-      {"ground_truth_received", join.ground_truth_received},
-      {"ground_truth_missing", join.ground_truth_missing},
-      {"ground_truth_duplicates", join.ground_truth_duplicates},
-      {"controller_state_received", join.rows.size() - join.controller_state_missing},
-      {"controller_state_missing", join.controller_state_missing},
-      {"deadline_misses", have_stats ? SumStat(processes, "deadline_misses") : health_deadline},
-      {"late_commands", have_stats ? SumStat(processes, "late_commands") : health_late},
-      {"safe_state_entries", SumStat(processes, "safe_state_entries")},
-      {"counters_from", have_stats ? "stats-files" : "health"},
-      {"launcher_readers",
-       {{"ground_truth_samples_lost", gt.samples_lost},
-        {"ground_truth_samples_rejected", gt.samples_rejected},
-        {"controller_state_samples_lost", cs.samples_lost},
-        {"incompatible_qos", gt.incompatible_qos + cs.incompatible_qos}}}};
+  j["processes"] = ProcessesJson(in);
+  j["health"] = HealthJson(in.health);
+  j["dds"] = DdsJson(in, j["processes"]);
 
   if (in.end == End::kPlantFinished && plan.truth != TruthSource::kNone &&
       join.ground_truth_missing > 0) {

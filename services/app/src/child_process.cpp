@@ -100,8 +100,8 @@ ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, Chil
   } fds{&out_fd, &err_fd};
   if (!options_.stdout_file.empty()) out_fd = OpenOutput(options_.stdout_file);
   if (!options_.stderr_file.empty()) {
-    err_fd = options_.stderr_file == options_.stdout_file ? out_fd
-                                                          : OpenOutput(options_.stderr_file);
+    err_fd =
+        options_.stderr_file == options_.stdout_file ? out_fd : OpenOutput(options_.stderr_file);
   }
   const std::vector<std::string> env = ChildEnvironment(options_);
   std::vector<char*> envp;
