@@ -42,7 +42,7 @@ int Main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
+    return wmr::app::ToInt(rc == 0 ? wmr::app::ExitCode::kOk : wmr::app::ExitCode::kBadInput);
   }
   o.session_file = session;
   o.out_dir = out;
