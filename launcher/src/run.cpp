@@ -139,59 +139,75 @@ int WriteOutputs(const Plan& plan, const Report& report, const JoinResult& join)
   return report.exit_code;
 }
 
-}  // namespace
-
-int RunSession(const RunOptions& o) {
-  const auto t0 = Clock::now();
-  // The session and its scenario (the launcher needs the period, the duration and the path),
-  // the profiles every participant uses, and the plan: all before anything starts.
-  Session session;
+// What a run needs before anything starts: the session and its scenario (the launcher needs the
+// period, the duration and the path), the profiles every participant uses, the plan, the output
+// folder. `exit_code` is not kOk when the run cannot start (the message is said).
+struct Prepared {
   sim::Scenario scenario;
+  std::unique_ptr<dds::ParticipantFactory> factory;
+  Plan plan;
+  int exit_code{app::ToInt(app::ExitCode::kOk)};
+};
+
+Prepared Prepare(const RunOptions& o) {
+  Prepared r;
+  const auto fail = [&r](app::ExitCode code, const std::string& why) {
+    Say(why);
+    r.exit_code = app::ToInt(code);
+    return std::move(r);
+  };
+  Session session;
   try {
     session = ApplyOverrides(LoadSession(o.session_file), o.overrides);
-    scenario = sim::LoadScenario(session.scenario.string(), ScenarioOverrides(session));
+    r.scenario = sim::LoadScenario(session.scenario.string(), ScenarioOverrides(session));
   } catch (const std::exception& e) {
-    Say("bad session: " + std::string(e.what()));
-    return app::ToInt(app::ExitCode::kBadInput);
+    return fail(app::ExitCode::kBadInput, "bad session: " + std::string(e.what()));
   }
-  std::unique_ptr<dds::ParticipantFactory> factory;
   try {
     dds::ParticipantOptions po;
     po.profiles_file = session.dds_profiles;
     po.domain_id = session.domain_id;
-    factory = std::make_unique<dds::ParticipantFactory>(po, [&](std::string_view line) {
+    r.factory = std::make_unique<dds::ParticipantFactory>(po, [&o](std::string_view line) {
       if (!o.quiet) Say(std::string(line));
     });
   } catch (const std::exception& e) {
-    Say("bad DDS profiles: " + std::string(e.what()));
-    return app::ToInt(app::ExitCode::kBadInput);
+    return fail(app::ExitCode::kBadInput, "bad DDS profiles: " + std::string(e.what()));
   }
-  Plan plan;
   try {
-    plan = MakePlan(session,
-                    {o.out_dir, factory->profiles().file, scenario.duration_s, scenario.Steps(),
-                     DefaultExecutableLookup(o.bin_dir, o.compiled_executables)});
+    r.plan = MakePlan(
+        session, {o.out_dir, r.factory->profiles().file, r.scenario.duration_s, r.scenario.Steps(),
+                  DefaultExecutableLookup(o.bin_dir, o.compiled_executables)});
   } catch (const PlanError& e) {
-    Say(e.what());
-    return app::ToInt(app::ExitCode::kBadInput);
+    return fail(app::ExitCode::kBadInput, e.what());
   }
-  for (const auto& line : plan.notes) Say(line);
-  if (plan.truth == TruthSource::kEmulator && !o.quiet) {
+  for (const auto& line : r.plan.notes) Say(line);
+  if (r.plan.truth == TruthSource::kEmulator && !o.quiet) {
     Say("note: plant kind " + session.plant.kind +
         ": wmr/ground_truth is the emulator's true state (wmr-board-sim --publish-truth), for "
         "scoring only; the controller sees only what the board reports");
   }
   try {
-    PrepareOutputs(plan, o.session_file);
+    PrepareOutputs(r.plan, o.session_file);
   } catch (const std::exception& e) {
-    Say("cannot write the output folder " + plan.out_dir.string() + ": " + e.what());
-    return app::ToInt(app::ExitCode::kError);
+    return fail(app::ExitCode::kError,
+                "cannot write the output folder " + r.plan.out_dir.string() + ": " + e.what());
   }
+  return r;
+}
+
+}  // namespace
+
+int RunSession(const RunOptions& o) {
+  const auto t0 = Clock::now();
+  Prepared run = Prepare(o);
+  if (run.exit_code != app::ToInt(app::ExitCode::kOk)) return run.exit_code;
+  const Plan& plan = run.plan;
+  const sim::Scenario& scenario = run.scenario;
 
   // The launcher's readers exist before any process starts, so no sample is written before.
   std::unique_ptr<Collector> collector;
   try {
-    collector = std::make_unique<Collector>(*factory,
+    collector = std::make_unique<Collector>(*run.factory,
                                             plan.session.pacing == Pacing::kLockstep
                                                 ? dds::QosVariant::kLockstep
                                                 : dds::QosVariant::kDefault,
