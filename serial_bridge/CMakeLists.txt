@@ -22,6 +22,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_C_COMPILER_ID MATCHES
   target_link_libraries(wmr_board_c_board_check PRIVATE wmr::build_options)
 endif()
 
+add_subdirectory(board)
+
 # The hardware boundary: SerialLink, its Boost.Asio implementation and the in-memory fake.
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
@@ -49,7 +51,7 @@ if(WMR_BUILD_DDS)
                                emulator/pty.cpp)
   target_include_directories(wmr-board-sim PRIVATE emulator)
   # wmr::dds for --publish-truth only (the emulated robot's true state, for scoring).
-  target_link_libraries(wmr-board-sim PRIVATE wmr::board_c wmr::board_session wmr::serial_protocol wmr::scenario wmr::metrics wmr::plant_codec wmr::app
+  target_link_libraries(wmr-board-sim PRIVATE wmr::board_c wmr::board_constants wmr::board_session wmr::serial_protocol wmr::scenario wmr::metrics wmr::plant_codec wmr::app
                                               wmr::dds nlohmann_json::nlohmann_json
                                               wmr::build_options)
 
@@ -75,12 +77,12 @@ if(BUILD_TESTING)
     LIBS wmr::serial_link wmr::serial_protocol)
   wmr_add_gtest(wmr_board_c_test LABEL unit
     SOURCES test/board_test.cpp
-    LIBS wmr::board_c wmr::serial_protocol wmr::controller_core)
+    LIBS wmr::board_c wmr::board_constants wmr::serial_protocol wmr::controller_core)
   # The host session against the board firmware core, in-process over the fake link: no pty, no
   # DDS.
   wmr_add_gtest(wmr_board_session_test LABEL unit
     SOURCES session/test/board_session_test.cpp
-    LIBS wmr::board_session wmr::board_c wmr::serial_link wmr::controller_core)
+    LIBS wmr::board_session wmr::board_c wmr::board_constants wmr::serial_link wmr::controller_core)
 
   if(WMR_BUILD_DDS)
     find_package(Python3 REQUIRED COMPONENTS Interpreter)

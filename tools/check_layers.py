@@ -28,6 +28,7 @@ LAYERS = [
     ("plant_server/core", 2),
     ("controller/core", 2),
     ("serial_bridge", 2),  # the board's C core and the serial link (the processes are below)
+    ("serial_bridge/board", 2.5),  # the board's constant table, from controller/core's params
     ("plant_server/config", 3),
     ("controller/config", 3),
     ("idl", 3),

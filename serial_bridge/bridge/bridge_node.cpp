@@ -26,6 +26,7 @@
 #include "wmr/metrics/percentile.hpp"
 #include "wmr/serial/asio_serial_link.hpp"
 #include "wmr/serial/board_session.hpp"
+#include "wmr/serial/counters_json.hpp"
 
 namespace wmr::serial {
 namespace {
@@ -326,6 +327,16 @@ class BridgeNode {
   }
 
   // The stats file: the same fields as before the session moved out of the shell.
+  static nlohmann::json DecoderJson(const DecoderCounters& c) {
+    nlohmann::json j = ReceiveErrorsJson(c);
+    j["rejected_frames"] = c.rejected_frames();
+    j["garbage_bytes"] = c.garbage_bytes;
+    j["resyncs"] = c.resyncs;
+    j["sequence_gaps"] = c.sequence_gaps;
+    j["frames_missed"] = c.frames_missed;
+    return j;
+  }
+
   nlohmann::json Stats(int rc) const {
     const SessionCounters& n = session_.counters();
     const DecoderCounters& c = session_.decoder_counters();
@@ -339,19 +350,7 @@ class BridgeNode {
             {"frames_in", c.frames_ok},
             {"frames_out", n.frames_out},
             {"bytes_in", c.bytes},
-            {"decoder",
-             {{"crc_errors", c.crc_errors},
-              {"length_errors", c.length_errors},
-              {"version_errors", c.version_errors},
-              {"unknown_id_errors", c.unknown_id_errors},
-              {"cobs_errors", c.cobs_errors},
-              {"overlong_errors", c.overlong_errors},
-              {"range_errors", c.range_errors},
-              {"rejected_frames", c.rejected_frames()},
-              {"garbage_bytes", c.garbage_bytes},
-              {"resyncs", c.resyncs},
-              {"sequence_gaps", c.sequence_gaps},
-              {"frames_missed", c.frames_missed}}},
+            {"decoder", DecoderJson(c)},
             {"opens", n.opens},
             {"reconnects", n.reconnects},
             {"disconnects", n.disconnects},

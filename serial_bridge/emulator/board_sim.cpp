@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "board_constants.hpp"
 #include "pty.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/control/sliding_mode.hpp"
@@ -25,6 +26,7 @@
 #include "wmr/plant/plant_simulator.hpp"
 #include "wmr/serial/board_session.hpp"
 #include "wmr/serial/codec.h"
+#include "wmr/serial/counters_json.hpp"
 #include "wmr_board.h"
 
 namespace wmr::serial {
@@ -38,9 +40,6 @@ std::int64_t MonotonicNs() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-wmr_q24 ToQ24(double x) { return static_cast<wmr_q24>(std::lround(x * WMR_Q24_ONE)); }
-double FromQ24(wmr_q24 x) { return static_cast<double>(x) / WMR_Q24_ONE; }
-
 std::int16_t ClampI16(double x) {
   return static_cast<std::int16_t>(std::clamp(std::lround(x), -32767L, 32767L));
 }
@@ -48,33 +47,14 @@ std::int16_t ClampI16(double x) {
 // The firmware's constant table, from the scenario: what a firmware build would bake in.
 wmr_board_config MakeBoardConfig(const BoardSimOptions& o) {
   const scenario::Scenario& s = o.scenario;
-  const control::Gains& g = s.controller.gains;
-  const model::RobotParams& r = s.plant.plant.robot;
-  const model::PotentiometerParams& pot = s.plant.sensor.potentiometer;
   wmr_board_config c{};
   c.roles = o.role == BoardRole::kRobot ? WMR_CAP_ROLE_ROBOT : WMR_CAP_ROLE_CONTROLLER;
   c.timeout_cycles = static_cast<std::uint8_t>(o.timeout_cycles);
   c.recent_frames = 8;
   c.fw_version = 1;
-  wmr_law_params& p = c.law;
-  p.k1 = ToQ24(g.k1);
-  p.k3 = ToQ24(g.k3);
-  p.k22 = ToQ24(g.k22);
-  p.p1 = ToQ24(g.p1);
-  p.p2 = ToQ24(g.p2);
-  p.q1 = ToQ24(g.q1);
-  p.q2 = ToQ24(g.q2);
-  p.inv_theta = ToQ24(1.0 / s.controller.boundary_layer);
-  p.use_sign = s.controller.switching == control::Switching::kSign ? 1 : 0;
-  p.nu_r = ToQ24(s.controller.nu_r_m_s);
-  p.r_half = ToQ24(r.r_m / 2.0);
-  p.r_half_b = ToQ24(r.r_m / (2.0 * r.b_m));
-  p.dt_over_r = ToQ24(s.control_period_s / r.r_m);
-  p.b_dt_over_r = ToQ24(r.b_m * s.control_period_s / r.r_m);
-  p.roller_radius = ToQ24(pot.roller_radius_m);
-  p.linear_half_span = ToQ24(pot.linear_full_scale_m / 2.0);
-  p.angle_half_span = ToQ24(pot.angle_full_scale_rad / 2.0);
-  p.adc_max = static_cast<std::uint16_t>((1u << pot.adc_bits) - 1u);
+  // The controller board's model of the robot is the controller's (its nominal parameters).
+  c.law = LawParamsFor(s.controller, scenario::ControllerSliceOf(s).nominal_robot.params(),
+                       s.plant.sensor.potentiometer);
   return c;
 }
 
@@ -119,7 +99,7 @@ class BoardSim {
         truth_pub_(truth),
         pty_(o.pty_link),
         plant_(o.scenario.plant),
-        robot_model_(o.scenario.plant.plant.robot),
+        robot_model_(scenario::ControllerSliceOf(o.scenario).nominal_robot),
         float_law_(FloatLawParams(o.scenario), robot_model_) {
     const wmr_board_config cfg = MakeBoardConfig(o);
     wmr_board_init(&board_, &cfg);
@@ -397,6 +377,12 @@ class BoardSim {
 
   nlohmann::json LatencyJson() const { return metrics::LatencyPercentilesUs(latency_ns_); }
 
+  static nlohmann::json RxJson(const wmr_link_counters& c) {
+    nlohmann::json j = ReceiveErrorsJson(c);
+    j["discarded_bytes"] = c.discarded_bytes;
+    return j;
+  }
+
   void WriteStats() {
     const wmr_link_counters& c = rx_.counters;
     const wmr_board_counters& b = board_.counters;
@@ -408,15 +394,7 @@ class BoardSim {
         {"bytes_in", bytes_in_},
         {"frames_in", c.frames_ok},
         {"frames_out", frames_out_},
-        {"rx",
-         {{"crc_errors", c.crc_errors},
-          {"length_errors", c.length_errors},
-          {"version_errors", c.version_errors},
-          {"unknown_id_errors", c.unknown_id_errors},
-          {"cobs_errors", c.cobs_errors},
-          {"overlong_errors", c.overlong_errors},
-          {"range_errors", c.range_errors},
-          {"discarded_bytes", c.discarded_bytes}}},
+        {"rx", RxJson(c)},
         {"hellos", b.hellos},
         {"setpoints_accepted", b.setpoints_accepted},
         {"setpoints_refused", b.setpoints_refused},

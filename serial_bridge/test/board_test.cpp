@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "board_constants.hpp"
 #include "wmr/control/sliding_mode.hpp"
 #include "wmr/model/sensor.hpp"
 #include "wmr/serial/codec.h"
@@ -12,9 +13,6 @@
 
 namespace wmr::serial {
 namespace {
-
-wmr_q24 Q(double x) { return static_cast<wmr_q24>(std::lround(x * WMR_Q24_ONE)); }
-double D(wmr_q24 x) { return static_cast<double>(x) / WMR_Q24_ONE; }
 
 struct Fixture {
   model::RobotParams robot;
@@ -25,28 +23,10 @@ struct Fixture {
 
   Fixture() {
     params.output = model::CommandMode::kWheelSpeed;
-    const control::Gains& g = params.gains;
     cfg.roles = WMR_CAP_ROLE_ROBOT | WMR_CAP_ROLE_CONTROLLER;
     cfg.timeout_cycles = 5;
     cfg.recent_frames = 8;
-    wmr_law_params& p = cfg.law;
-    p.k1 = Q(g.k1);
-    p.k3 = Q(g.k3);
-    p.k22 = Q(g.k22);
-    p.p1 = Q(g.p1);
-    p.p2 = Q(g.p2);
-    p.q1 = Q(g.q1);
-    p.q2 = Q(g.q2);
-    p.inv_theta = Q(1.0 / params.boundary_layer);
-    p.nu_r = Q(params.nu_r_m_s);
-    p.r_half = Q(robot.r_m / 2);
-    p.r_half_b = Q(robot.r_m / (2 * robot.b_m));
-    p.dt_over_r = Q(0.01 / robot.r_m);
-    p.b_dt_over_r = Q(robot.b_m * 0.01 / robot.r_m);
-    p.roller_radius = Q(pot.roller_radius_m);
-    p.linear_half_span = Q(pot.linear_full_scale_m / 2);
-    p.angle_half_span = Q(pot.angle_full_scale_rad / 2);
-    p.adc_max = 1023;
+    cfg.law = LawParamsFor(params, robot, pot);  // the emulator's constant table
   }
 };
 
@@ -55,8 +35,9 @@ TEST(FixedPoint, SinAndCosMatchTheLibrary) {
   // at +-0.8 rad the truncation (x^9 / 9!) shows.
   double worst_inner = 0, worst_outer = 0;
   for (double x = -0.8; x <= 0.8; x += 0.001) {
-    const double err = std::max(std::abs(D(wmr_q24_sin(Q(x))) - std::sin(x)),
-                                std::abs(D(wmr_q24_one_minus_cos(Q(x))) - (1 - std::cos(x))));
+    const double err =
+        std::max(std::abs(FromQ24(wmr_q24_sin(ToQ24(x))) - std::sin(x)),
+                 std::abs(FromQ24(wmr_q24_one_minus_cos(ToQ24(x))) - (1 - std::cos(x))));
     (std::abs(x) <= 0.53 ? worst_inner : worst_outer) =
         std::max(std::abs(x) <= 0.53 ? worst_inner : worst_outer, err);
   }
@@ -66,9 +47,9 @@ TEST(FixedPoint, SinAndCosMatchTheLibrary) {
 
 TEST(FixedPoint, ScaledConversionsRoundToNearest) {
   EXPECT_EQ(wmr_q24_to_scaled16(wmr_q24_from_scaled(-1234, 1000), 1000), -1234);
-  EXPECT_EQ(wmr_q24_to_scaled16(Q(0.0015), 1000), 2);  // ties away from zero
-  EXPECT_EQ(wmr_q24_to_scaled16(Q(-0.0015), 1000), -2);
-  EXPECT_EQ(wmr_q24_to_scaled16(Q(100.0), 1000), INT16_MAX);  // clamped
+  EXPECT_EQ(wmr_q24_to_scaled16(ToQ24(0.0015), 1000), 2);  // ties away from zero
+  EXPECT_EQ(wmr_q24_to_scaled16(ToQ24(-0.0015), 1000), -2);
+  EXPECT_EQ(wmr_q24_to_scaled16(ToQ24(100.0), 1000), INT16_MAX);  // clamped
 }
 
 // Seeded random inputs over the robot's range: the fixed-point law computes what the float
@@ -103,14 +84,15 @@ TEST(FixedPointLaw, MatchesTheFloatControllerOnTheSameInput) {
     m.l_m = q.torch_length_m;
     m.omega_r_rad_s = q.omega_ref_rad_s;
     const control::ControllerOutput ref = law.Update(m, mem);
-    d_wheel =
-        std::max({d_wheel, std::abs(D(out.wheel_right_sp) - ref.command.wheel_speed_sp_rad_s(0)),
-                  std::abs(D(out.wheel_left_sp) - ref.command.wheel_speed_sp_rad_s(1))});
-    d_torch = std::max(d_torch, std::abs(D(out.torch_rate) - ref.command.torch_rate_m_s));
-    d_s1 = std::max(d_s1, std::abs(D(out.s1) - ref.s1));
-    d_s2 = std::max(d_s2, std::abs(D(out.s2) - ref.s2));
-    d_e = std::max({d_e, std::abs(D(out.e1) - m.errors.e1_m), std::abs(D(out.e2) - m.errors.e2_m),
-                    std::abs(D(out.e3) - m.errors.e3_rad)});
+    d_wheel = std::max(
+        {d_wheel, std::abs(FromQ24(out.wheel_right_sp) - ref.command.wheel_speed_sp_rad_s(0)),
+         std::abs(FromQ24(out.wheel_left_sp) - ref.command.wheel_speed_sp_rad_s(1))});
+    d_torch = std::max(d_torch, std::abs(FromQ24(out.torch_rate) - ref.command.torch_rate_m_s));
+    d_s1 = std::max(d_s1, std::abs(FromQ24(out.s1) - ref.s1));
+    d_s2 = std::max(d_s2, std::abs(FromQ24(out.s2) - ref.s2));
+    d_e = std::max({d_e, std::abs(FromQ24(out.e1) - m.errors.e1_m),
+                    std::abs(FromQ24(out.e2) - m.errors.e2_m),
+                    std::abs(FromQ24(out.e3) - m.errors.e3_rad)});
   }
   std::printf(
       "largest |fixed - float|: wheel set-point %.3g rad/s, torch rate %.3g m/s, s1 %.3g "

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "board_constants.hpp"
 #include "wmr/control/sliding_mode.hpp"
 #include "wmr/model/robot.hpp"
 #include "wmr/model/sensor.hpp"
@@ -25,35 +26,17 @@ namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 
-wmr_q24 Q(double x) { return static_cast<wmr_q24>(std::lround(x * WMR_Q24_ONE)); }
-
-// The board's constant table, as wmr-board-sim builds it from a scenario.
-wmr_board_config BoardConfig(const control::ControllerParams& law, const model::RobotParams& r,
+// The board's constant table, as wmr-board-sim builds it from a scenario (LawParamsFor); the
+// law's period is the session's.
+wmr_board_config BoardConfig(control::ControllerParams law, const model::RobotParams& r,
                              const model::PotentiometerParams& pot, double period_s) {
   wmr_board_config c{};
   c.roles = WMR_CAP_ROLE_ROBOT | WMR_CAP_ROLE_CONTROLLER;
   c.timeout_cycles = 5;
   c.recent_frames = 8;
   c.fw_version = 3;
-  wmr_law_params& p = c.law;
-  const control::Gains& g = law.gains;
-  p.k1 = Q(g.k1);
-  p.k3 = Q(g.k3);
-  p.k22 = Q(g.k22);
-  p.p1 = Q(g.p1);
-  p.p2 = Q(g.p2);
-  p.q1 = Q(g.q1);
-  p.q2 = Q(g.q2);
-  p.inv_theta = Q(1.0 / law.boundary_layer);
-  p.nu_r = Q(law.nu_r_m_s);
-  p.r_half = Q(r.r_m / 2);
-  p.r_half_b = Q(r.r_m / (2 * r.b_m));
-  p.dt_over_r = Q(period_s / r.r_m);
-  p.b_dt_over_r = Q(r.b_m * period_s / r.r_m);
-  p.roller_radius = Q(pot.roller_radius_m);
-  p.linear_half_span = Q(pot.linear_full_scale_m / 2);
-  p.angle_half_span = Q(pot.angle_full_scale_rad / 2);
-  p.adc_max = 1023;
+  law.control_period_s = period_s;
+  c.law = LawParamsFor(law, r, pot);
   return c;
 }
 
