@@ -4,7 +4,7 @@ add_library(wmr_sim src/run.cpp src/verdict.cpp)
 add_library(wmr::sim ALIAS wmr_sim)
 target_include_directories(wmr_sim PUBLIC include)
 target_link_libraries(wmr_sim PUBLIC wmr::scenario wmr::scoring wmr::metrics
-                      PRIVATE wmr::build_options)
+                      PRIVATE wmr::loop wmr::build_options)
 
 add_executable(wmr-sim src/main.cpp)
 target_link_libraries(wmr-sim PRIVATE wmr::sim wmr::app CLI11::CLI11 wmr::build_options)

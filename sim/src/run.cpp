@@ -1,31 +1,85 @@
 #include "wmr/sim/run.hpp"
 
+#include <chrono>
+
+#include "wmr/loop/cycle.hpp"
+#include "wmr/loop/pacer.hpp"
+#include "wmr/loop/periodic_executor.hpp"
 #include "wmr/scoring/rows.hpp"
 
 namespace wmr::sim {
+namespace {
 
-RunResult Run(const scenario::Scenario& s) {
-  plant::PlantSimulator plant(s.plant);
-  const scenario::ControllerSlice slice = scenario::ControllerSliceOf(s);
-  const control::SlidingModeController controller(slice.params, slice.nominal_robot);
-  control::ControllerMemory memory;
-  RunResult result;
-  const std::uint64_t steps = s.Steps();
-  result.rows.reserve(steps + 1);
-  for (std::uint64_t k = 0; k <= steps; ++k) {
-    const plant::GroundTruth truth = plant.Truth();
-    const control::ControllerOutput out = controller.Update(plant.Measure(), memory);
+// One cycle k (t = k * control_period_s) of the in-process run, in the cycle vocabulary of
+// services/loop: Read the plant's truth and sensor sample, Update the controller, Write the
+// command into the plant (integrated over the period, or previewed on the last sample) and the
+// row. The same calls in the same order as a plain for-loop, so the rows are bit-exact.
+class SimCycle final : public loop::CycleComponent {
+ public:
+  SimCycle(const scenario::Scenario& s, RunResult& result)
+      : s_(s),
+        steps_(s.Steps()),
+        plant_(s.plant),
+        slice_(scenario::ControllerSliceOf(s)),
+        controller_(slice_.params, slice_.nominal_robot),
+        result_(result) {}
+
+  loop::CycleResult Read(const loop::CycleInfo&) override {
+    truth_ = plant_.Truth();
+    measurement_ = plant_.Measure();
+    return loop::CycleResult::kContinue;
+  }
+
+  loop::CycleResult Update(const loop::CycleInfo&) override {
+    out_ = controller_.Update(measurement_, memory_);
+    return loop::CycleResult::kContinue;
+  }
+
+  loop::CycleResult Write(const loop::CycleInfo& info) override {
+    const std::uint64_t k = info.cycle;
     plant::StepReport applied;
-    if (k < steps) {
-      applied = plant.Advance(out.command, s.control_period_s);
-      result.rejected_commands += applied.command_rejected ? 1 : 0;
+    if (k < steps_) {
+      applied = plant_.Advance(out_.command, s_.control_period_s);
+      result_.rejected_commands += applied.command_rejected ? 1 : 0;
     } else {
       // The last row reports what would be applied next, without integrating past the end.
-      applied = plant.Preview(out.command, s.control_period_s);
+      applied = plant_.Preview(out_.command, s_.control_period_s);
     }
-    result.rows.push_back(scoring::MakeRow(truth, out.s1, out.s2, applied));
+    result_.rows.push_back(scoring::MakeRow(truth_, out_.s1, out_.s2, applied));
+    return k < steps_ ? loop::CycleResult::kContinue : loop::CycleResult::kStop;
   }
-  result.invalid_measurements = memory.rejected;
+
+  std::uint64_t invalid_measurements() const { return memory_.rejected; }
+
+ private:
+  const scenario::Scenario& s_;
+  const std::uint64_t steps_;
+  plant::PlantSimulator plant_;
+  const scenario::ControllerSlice slice_;
+  const control::SlidingModeController controller_;
+  control::ControllerMemory memory_;
+  RunResult& result_;
+  plant::GroundTruth truth_;
+  model::Measurement measurement_;
+  control::ControllerOutput out_;
+};
+
+}  // namespace
+
+RunResult Run(const scenario::Scenario& s) {
+  RunResult result;
+  result.rows.reserve(s.Steps() + 1);
+  SimCycle cycle(s, result);
+  // As fast as possible: virtual time, one period per cycle, nothing skipped. The plant is
+  // integrated with control_period_s itself; the executor's period only labels the slots.
+  loop::AsFastAsPossiblePacer pacer;
+  loop::ExecutorOptions eo;
+  eo.period = std::chrono::duration_cast<loop::Nanoseconds>(
+      std::chrono::duration<double>(s.control_period_s));
+  eo.lateness_window = 1;  // always 0 here: no window worth keeping
+  loop::PeriodicExecutor executor(pacer, eo);
+  loop::RunCycles(executor, cycle);
+  result.invalid_measurements = cycle.invalid_measurements();
   return result;
 }
 
