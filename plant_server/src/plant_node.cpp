@@ -15,6 +15,9 @@
 #include "wmr/dds/health_reporter.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
+#include "wmr/loop/cycle.hpp"
+#include "wmr/loop/lockstep.hpp"
+#include "wmr/loop/pacer.hpp"
 #include "wmr/loop/periodic_executor.hpp"
 #include "wmr/metrics/percentile.hpp"
 #include "wmr/plant/truth_codec.hpp"
@@ -160,51 +163,123 @@ class PlantNode {
     return false;
   }
 
-  // Applies `cmd` over one period (or previews it on the last sample) and publishes the truth.
-  bool StepAndPublish(const model::Command& cmd, std::uint64_t cmd_seq) {
-    const GroundTruth truth = sim_.Truth();
-    const bool last = truth.seq >= steps_;
-    const StepReport report = last ? sim_.Preview(cmd, period_s_) : sim_.Advance(cmd, period_s_);
-    if (report.command_rejected) ++counters_.rejected_commands;
+  // Applies `cmd` over one period (or previews it on the last sample); PublishTruth then
+  // publishes the truth of the sample just stepped.
+  void StepPlant(const model::Command& cmd) {
+    step_truth_ = sim_.Truth();
+    const bool last = step_truth_.seq >= steps_;
+    step_report_ = last ? sim_.Preview(cmd, period_s_) : sim_.Advance(cmd, period_s_);
+    if (step_report_.command_rejected) ++counters_.rejected_commands;
     if (safe_) ++counters_.safe_state_cycles;
-    const bool written = truth_.Write(
-        ToGroundTruthMsg(truth, report, o_.robot_id, dds::MonotonicNowNs(), safe_, cmd_seq));
+  }
+
+  bool PublishTruth(std::uint64_t cmd_seq) {
+    const bool written = truth_.Write(ToGroundTruthMsg(step_truth_, step_report_, o_.robot_id,
+                                                       dds::MonotonicNowNs(), safe_, cmd_seq));
     if (!written) ++counters_.write_failures;
     ++counters_.cycles;
     return written;
   }
 
-  int RunLockstep() {
-    const auto reply_timeout =
-        std::chrono::duration_cast<nanoseconds>(duration<double>(o_.reply_timeout_s));
-    for (std::uint64_t k = 0; k <= steps_; ++k) {
-      if (stop_.requested()) {
-        counters_.exit_reason = "stopped by signal at sample " + std::to_string(k);
-        return kExitOk;
+  bool CommandAnswers(std::uint64_t k) const { return have_command_ && command_seq_ == k; }
+
+  // Lockstep, one cycle k in the skeleton's vocabulary (sample 0 is published before the loop):
+  // Read waits for the command answering sample k (LockstepWaiter, reply_timeout_s); Update
+  // integrates it over the period; Write publishes ground truth k, the health when due, and
+  // sample k + 1. The DDS calls are those of the plain loop: sensor k, wait, truth k, health.
+  class LockstepCycle final : public loop::CycleComponent {
+   public:
+    LockstepCycle(PlantNode& n, loop::LockstepWaiter& waiter) : n_(n), waiter_(waiter) {}
+
+    loop::CycleResult Read(const loop::CycleInfo& info) override {
+      const std::uint64_t k = info.cycle;
+      const loop::AnswerStatus status = waiter_.Await(k);
+      if (status == loop::AnswerStatus::kAnswered) return loop::CycleResult::kContinue;
+      if (status == loop::AnswerStatus::kStopped) {
+        // As the plain loop reported it: at the top of the next sample, or done after the last.
+        n_.counters_.exit_reason =
+            k < n_.steps_ ? "stopped by signal at sample " + std::to_string(k + 1) : "done";
+        return loop::CycleResult::kStop;
       }
-      if (!PublishSensor()) return WriteFailed("wmr/sensor", k);
-      const auto deadline = std::chrono::steady_clock::now() + reply_timeout;
-      while (!(have_command_ && command_seq_ == k)) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now > deadline || stop_.requested()) break;
-        command_.WaitForData(std::min<nanoseconds>(deadline - now, milliseconds(50)));
-        DrainCommands();
-      }
-      if (!(have_command_ && command_seq_ == k)) {
-        if (stop_.requested()) continue;  // reported at the top of the loop
-        EnterSafeState("no command for sample " + std::to_string(k) + " within " +
-                       std::to_string(o_.reply_timeout_s) + " s");
-        const bool gone = command_.status().matched() == 0;  // lockstep has no liveliness QoS
-        counters_.exit_reason = gone ? "controller lost" : "controller stopped answering";
-        WMR_LOG_ERROR("lockstep: %s at sample %llu; the run cannot go on",
-                      counters_.exit_reason.c_str(), static_cast<unsigned long long>(k));
-        return kExitPeerLost;
-      }
-      if (!StepAndPublish(command_value_, command_seq_)) return WriteFailed("wmr/ground_truth", k);
-      MaybePublishHealth(msg::RUNNING);
+      n_.EnterSafeState("no command for sample " + std::to_string(k) + " within " +
+                        std::to_string(n_.o_.reply_timeout_s) + " s");
+      const bool gone = n_.command_.status().matched() == 0;  // lockstep has no liveliness QoS
+      n_.counters_.exit_reason = gone ? "controller lost" : "controller stopped answering";
+      WMR_LOG_ERROR("lockstep: %s at sample %llu; the run cannot go on",
+                    n_.counters_.exit_reason.c_str(), static_cast<unsigned long long>(k));
+      rc = kExitPeerLost;
+      return loop::CycleResult::kStop;
     }
-    counters_.exit_reason = "done";
-    return kExitOk;
+
+    loop::CycleResult Update(const loop::CycleInfo&) override {
+      n_.StepPlant(n_.command_value_);
+      return loop::CycleResult::kContinue;
+    }
+
+    loop::CycleResult Write(const loop::CycleInfo& info) override {
+      const std::uint64_t k = info.cycle;
+      if (!n_.PublishTruth(n_.command_seq_)) {
+        rc = n_.WriteFailed("wmr/ground_truth", k);
+        return loop::CycleResult::kStop;
+      }
+      n_.MaybePublishHealth(msg::RUNNING);
+      if (k >= n_.steps_) {
+        n_.counters_.exit_reason = "done";
+        return loop::CycleResult::kStop;
+      }
+      return n_.StartSample(k + 1, &rc) ? loop::CycleResult::kContinue : loop::CycleResult::kStop;
+    }
+
+    int rc = kExitOk;
+
+   private:
+    PlantNode& n_;
+    loop::LockstepWaiter& waiter_;
+  };
+
+  // Lockstep: the stop check and sensor sample k that open cycle k. False (and *rc) when the
+  // run ends here.
+  bool StartSample(std::uint64_t k, int* rc) {
+    if (stop_.requested()) {
+      counters_.exit_reason = "stopped by signal at sample " + std::to_string(k);
+      *rc = kExitOk;
+      return false;
+    }
+    if (!PublishSensor()) {
+      *rc = WriteFailed("wmr/sensor", k);
+      return false;
+    }
+    return true;
+  }
+
+  int RunLockstep() {
+    // The executor's grid is virtual time (one period per cycle, nothing skipped: the robot's
+    // time is k * period however long the round trips take); the reply timeout is wall time.
+    loop::WallClockPacer wall;
+    loop::LockstepOptions lo;
+    lo.reply_timeout =
+        std::chrono::duration_cast<nanoseconds>(duration<double>(o_.reply_timeout_s));
+    lo.wait_slice = milliseconds(50);  // a stop request is seen within 50 ms
+    lo.stop_requested = [this] { return stop_.requested(); };
+    loop::LockstepWaiter waiter(
+        wall,
+        [this](std::uint64_t k, nanoseconds up_to) {
+          if (CommandAnswers(k)) return true;
+          command_.WaitForData(up_to);
+          DrainCommands();
+          return CommandAnswers(k);
+        },
+        std::move(lo));
+    loop::AsFastAsPossiblePacer virtual_time;
+    loop::ExecutorOptions eo;
+    eo.period = std::chrono::duration_cast<nanoseconds>(duration<double>(period_s_));
+    eo.lateness_window = 1;  // always 0 on virtual time
+    loop::PeriodicExecutor executor(virtual_time, eo);
+
+    LockstepCycle cycle(*this, waiter);
+    if (!StartSample(0, &cycle.rc)) return cycle.rc;
+    loop::RunCycles(executor, cycle);
+    return cycle.rc;
   }
 
   // A lockstep write refused by Fast DDS: some reader (the controller, the recorder, the
@@ -219,6 +294,40 @@ class PlantNode {
     return kExitPeerLost;
   }
 
+  // Real time, one cycle in the skeleton's vocabulary: Read takes the newest command and
+  // classifies it (on time, late, none yet) for the sample published last cycle; Update decides
+  // the safe state and integrates one period; Write publishes that ground truth, then catches up
+  // the slots a host stall skipped (each read, updated and written in turn: the robot's time goes
+  // on with the command held, but no sample of theirs went out, so they are slept_cycles and do
+  // not count towards the command timeout), then publishes the next sample and the health.
+  class RealTimeCycle final : public loop::CycleComponent {
+   public:
+    explicit RealTimeCycle(PlantNode& n) : n_(n) {}
+
+    loop::CycleResult Read(const loop::CycleInfo&) override {
+      n_.ReadSlot(/*sample_published=*/true);
+      return loop::CycleResult::kContinue;
+    }
+    loop::CycleResult Update(const loop::CycleInfo&) override {
+      n_.UpdateSlot();
+      return loop::CycleResult::kContinue;
+    }
+    loop::CycleResult Write(const loop::CycleInfo& info) override {
+      if (n_.WriteSlot() == loop::CycleResult::kStop) return loop::CycleResult::kStop;
+      for (std::uint64_t j = 0; j < info.skipped; ++j) {
+        n_.ReadSlot(/*sample_published=*/false);
+        n_.UpdateSlot();
+        if (n_.WriteSlot() == loop::CycleResult::kStop) return loop::CycleResult::kStop;
+      }
+      n_.PublishSensor();
+      n_.MaybePublishHealth(n_.safe_ ? msg::SAFE_STATE : msg::RUNNING);
+      return loop::CycleResult::kContinue;
+    }
+
+   private:
+    PlantNode& n_;
+  };
+
   int RunRealTime() {
     loop::WallClockPacer pacer;
     loop::ExecutorOptions eo;
@@ -232,19 +341,8 @@ class PlantNode {
     stop_.OnStop([&executor] { executor.RequestStop(); });
 
     PublishSensor();  // sample 0; the first cycle expects its answer
-    executor.Run([this](const loop::CycleInfo& info) {
-      // A host stall can skip slots: the robot's time goes on, so integrate the missed periods
-      // with the command held (the controller had no sample to answer). The command timeout
-      // counts only the cycles whose sample went out: lag in this process's own cycles.
-      for (std::uint64_t j = 0; j <= info.skipped; ++j) {
-        if (RealTimeStep(/*sample_published=*/j == 0) == loop::CycleResult::kStop) {
-          return loop::CycleResult::kStop;
-        }
-      }
-      PublishSensor();
-      MaybePublishHealth(safe_ ? msg::SAFE_STATE : msg::RUNNING);
-      return loop::CycleResult::kContinue;
-    });
+    RealTimeCycle cycle(*this);
+    loop::RunCycles(executor, cycle);
     stop_.OnStop({});
     const loop::ExecutorStats st = executor.stats();
     executor_stats_ = st;
@@ -255,10 +353,14 @@ class PlantNode {
     return kExitOk;
   }
 
-  loop::CycleResult RealTimeStep(bool sample_published) {
-    const std::uint64_t k = sim_.seq();
+  // One slot of the real-time loop. Read: the newest command, and whether it answers the sample
+  // of this slot (k = sim_.seq()).
+  void ReadSlot(bool sample_published) {
+    slot_k_ = sim_.seq();
+    const std::uint64_t k = slot_k_;
     DrainCommands();
-    const bool on_time = have_command_ && command_seq_ == k;
+    slot_on_time_ = have_command_ && command_seq_ == k;
+    const bool on_time = slot_on_time_;
     if (!sample_published) {
       ++counters_.slept_cycles;
     } else if (on_time) {
@@ -278,6 +380,13 @@ class PlantNode {
       ++counters_.late_commands;
       ++late_run_;
     }
+  }
+
+  // Update: the safe state (entered after command_timeout_cycles late cycles in a row or on lost
+  // liveliness, left on the first command on time) and one period of the plant.
+  void UpdateSlot() {
+    const std::uint64_t k = slot_k_;
+    const bool on_time = slot_on_time_;
     const bool alive = ControllerAlive();
     if (!safe_ && (late_run_ >= o_.command_timeout_cycles || (have_command_ && !alive))) {
       EnterSafeState(late_run_ >= o_.command_timeout_cycles
@@ -294,10 +403,14 @@ class PlantNode {
       PublishHealth(msg::RUNNING, "tracking resumed");
     }
     // Before the first command, and in the safe state: wheels stopped, torch held.
-    const bool use_command = have_command_ && !safe_;
-    StepAndPublish(use_command ? command_value_ : model::SafeCommand(),
-                   use_command ? command_seq_ : kNoCommand);
-    if (k >= steps_) {
+    slot_use_command_ = have_command_ && !safe_;
+    StepPlant(slot_use_command_ ? command_value_ : model::SafeCommand());
+  }
+
+  // Write: the ground truth of the slot; kStop after the last sample.
+  loop::CycleResult WriteSlot() {
+    PublishTruth(slot_use_command_ ? command_seq_ : kNoCommand);
+    if (slot_k_ >= steps_) {
       counters_.exit_reason = "done";
       return loop::CycleResult::kStop;
     }
@@ -432,6 +545,13 @@ class PlantNode {
   std::uint64_t slept_at_last_fresh_ = 0;    // counters_.slept_cycles at that sample
   bool safe_{false};
   PlantCounters counters_;
+  // The sample being stepped, between StepPlant and PublishTruth.
+  GroundTruth step_truth_{};
+  StepReport step_report_{};
+  // The real-time slot in progress, between ReadSlot, UpdateSlot and WriteSlot.
+  std::uint64_t slot_k_{0};
+  bool slot_on_time_{false};
+  bool slot_use_command_{false};
   loop::PeriodicExecutor* executor_{nullptr};
   loop::ExecutorStats executor_stats_{};
   std::chrono::steady_clock::time_point last_warning_{};
