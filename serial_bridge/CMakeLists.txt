@@ -49,7 +49,7 @@ if(WMR_BUILD_DDS)
                                emulator/pty.cpp)
   target_include_directories(wmr-board-sim PRIVATE emulator)
   # wmr::dds for --publish-truth only (the emulated robot's true state, for scoring).
-  target_link_libraries(wmr-board-sim PRIVATE wmr::board_c wmr::board_session wmr::serial_protocol wmr::scenario wmr::metrics wmr::plant_codec wmr::app
+  target_link_libraries(wmr-board-sim PRIVATE wmr::board_c wmr::board_session wmr::serial_protocol wmr::scenario wmr::metrics wmr::plant_codec wmr::app wmr::loop
                                               wmr::dds nlohmann_json::nlohmann_json
                                               wmr::build_options)
 

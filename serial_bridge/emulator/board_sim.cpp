@@ -20,6 +20,9 @@
 #include "wmr/control/sliding_mode.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
+#include "wmr/loop/cycle.hpp"
+#include "wmr/loop/pacer.hpp"
+#include "wmr/loop/periodic_executor.hpp"
 #include "wmr/metrics/percentile.hpp"
 #include "wmr/model/sensor.hpp"
 #include "wmr/plant/plant_simulator.hpp"
@@ -45,7 +48,8 @@ std::int16_t ClampI16(double x) {
   return static_cast<std::int16_t>(std::clamp(std::lround(x), -32767L, 32767L));
 }
 
-// The firmware's constant table, from the scenario: what a firmware build would bake in.
+// The firmware's constant table, from the scenario: what a firmware build would
+// bake in.
 wmr_board_config MakeBoardConfig(const BoardSimOptions& o) {
   const scenario::Scenario& s = o.scenario;
   const control::Gains& g = s.controller.gains;
@@ -78,7 +82,8 @@ wmr_board_config MakeBoardConfig(const BoardSimOptions& o) {
   return c;
 }
 
-// The DDS side of --publish-truth: one participant, one wmr/ground_truth writer.
+// The DDS side of --publish-truth: one participant, one wmr/ground_truth
+// writer.
 class TruthPublisher {
  public:
   explicit TruthPublisher(const BoardSimOptions& o)
@@ -108,7 +113,7 @@ struct MaxAbs {
   void Add(double x) { value = std::max(value, std::abs(x)); }
 };
 
-class BoardSim {
+class BoardSim final : public loop::CycleComponent {
  public:
   BoardSim(const BoardSimOptions& o, app::StopSignal& stop, TruthPublisher* truth)
       : o_(o),
@@ -128,7 +133,8 @@ class BoardSim {
     if (o.role == BoardRole::kController &&
         o.scenario.controller.law != control::Law::kControllableTorch) {
       WMR_LOG_WARN(
-          "the board implements the controllable-torch law only; the scenario's law "
+          "the board implements the controllable-torch law only; the "
+          "scenario's law "
           "is ignored");
     }
     std::printf("%s\n", pty_.slave_path().c_str());
@@ -137,22 +143,55 @@ class BoardSim {
                  pty_.slave_path().c_str(), o.pty_link.c_str());
   }
 
+  // The board's loop is services/loop's cycle skeleton on the board's clock
+  // (ReceivingPacer): between two ticks the pty is read and every frame handled
+  // as it arrives (the UART interrupt); each tick is Read (the robot's sensors
+  // into the board's inputs), Update (the board's cycle, the servo set-points,
+  // one period of the robot) and Write (the truth, the report, a FAULT). A host
+  // stall that skipped slots runs each missed tick in turn (the robot's time
+  // goes on), counted as skipped_ticks.
   int Run() {
-    std::int64_t next = MonotonicNs();
-    while (!stop_.requested() && !done_) {
-      next += period_ns_;
-      ReceiveUntil(next);
-      // A host stall: run every missed tick (the robot's time goes on).
-      while (!stop_.requested() && !done_ && MonotonicNs() >= next) {
-        Tick();
-        if (MonotonicNs() < next + period_ns_) break;
-        next += period_ns_;
-        ++skipped_;
-      }
-    }
+    ReceivingPacer pacer(*this);
+    loop::ExecutorOptions eo;
+    eo.period = loop::Nanoseconds{period_ns_};
+    loop::PeriodicExecutor executor(pacer, eo);
+    stop_.OnStop([&executor] { executor.RequestStop(); });
+    loop::RunCycles(executor, *this);
+    stop_.OnStop({});
     WriteStats();
     return 0;
   }
+
+  loop::CycleResult Read(const loop::CycleInfo&) override {
+    if (stop_.requested() || done_) return loop::CycleResult::kStop;
+    ReadTick();
+    return loop::CycleResult::kContinue;
+  }
+  loop::CycleResult Update(const loop::CycleInfo&) override {
+    UpdateTick();
+    return loop::CycleResult::kContinue;
+  }
+  loop::CycleResult Write(const loop::CycleInfo& info) override {
+    WriteTick();
+    for (std::uint64_t j = 0; j < info.skipped && !stop_.requested() && !done_; ++j) {
+      ++skipped_;
+      ReadTick();
+      UpdateTick();
+      WriteTick();
+    }
+    return stop_.requested() || done_ ? loop::CycleResult::kStop : loop::CycleResult::kContinue;
+  }
+
+  // The board's clock: waits for each deadline by receiving from the pty.
+  class ReceivingPacer final : public loop::Pacer {
+   public:
+    explicit ReceivingPacer(BoardSim& sim) : sim_(sim) {}
+    loop::Nanoseconds Now() override { return loop::Nanoseconds{MonotonicNs()}; }
+    void SleepUntil(loop::Nanoseconds deadline) override { sim_.ReceiveUntil(deadline.count()); }
+
+   private:
+    BoardSim& sim_;
+  };
 
  private:
   static control::ControllerParams FloatLawParams(const scenario::Scenario& s) {
@@ -250,74 +289,96 @@ class BoardSim {
     }
   }
 
-  void Tick() {
+  // One tick, in three parts. Read: the robot's sensors as the board's A/D and
+  // encoders see them.
+  void ReadTick() {
     ++ticks_;
-    const bool was_safe = board_.safe != 0;
-    wmr_msg out{};
-    bool send = false;
-    if (o_.role == BoardRole::kRobot && started_) {
-      const model::Measurement truth_m = plant_.Measure();
-      const plant::GroundTruth truth = plant_.Truth();
-      const model::PotentiometerParams& pot = o_.scenario.plant.sensor.potentiometer;
-      const model::PotentiometerReading raw = model::ReadPotentiometers(truth.errors, pot);
-      wmr_board_inputs in{};
-      in.adc_linear = raw.linear_raw;
-      in.adc_rotary = raw.angle_raw;
-      in.wheel_right_mrad_s = ClampI16(truth_m.w_rw_rad_s * 1e3);
-      in.wheel_left_mrad_s = ClampI16(truth_m.w_lw_rad_s * 1e3);
-      in.torch_length_10um =
-          static_cast<std::uint16_t>(std::clamp(std::lround(truth_m.l_m * 1e5), 0L, 65535L));
-      send = wmr_board_cycle(&board_, &in, &out) != 0;
-      if (send) report_sent_ns_[out.seq] = MonotonicNs();
-      // Score what the board reports (Eq. (40) from its A/D) and the truth.
-      const model::TrackingErrors e40 = model::ErrorsFromPotentiometers(raw, pot);
-      if (truth.t_s >= o_.settle_s) {
-        reported_e1_.Add(e40.e1_m);
-        reported_e2_.Add(e40.e2_m);
-        reported_e3_.Add(e40.e3_rad);
-        truth_e2_.Add(truth.errors.e2_m);
-        truth_e3_.Add(truth.errors.e3_rad);
-      }
-      final_truth_ = truth;
-      final_e40_ = e40;
-      LogErrorWindow(truth, e40);
-      // The servo boards apply the set-points the main board holds (one I2C cycle late: the
-      // ones received during the last period), over the next period.
-      model::Command cmd = model::SafeCommand();
-      cmd.wheel_speed_sp_rad_s = {board_.active.wheel_right_mrad_s * kWheelSpeedLsbRadS,
-                                  board_.active.wheel_left_mrad_s * kWheelSpeedLsbRadS};
-      cmd.torch_rate_m_s = board_.active.torch_rate_2um_s * kTorchRateLsbMS;
-      if (board_.safe) cmd = model::SafeCommand();
-      const plant::StepReport step = plant_.Advance(cmd, o_.scenario.control_period_s);
-      if (truth_pub_ != nullptr) {
-        // The emulated robot's truth, for scoring only; command_seq = the cycle (the bridge
-        // numbers its own samples).
-        truth_pub_->Write(plant::ToGroundTruthMsg(truth, step, o_.robot_id, dds::MonotonicNowNs(),
-                                                  board_.safe != 0, truth.seq));
-      }
-      if (board_.safe) ++safe_cycles_;
-      if (o_.duration_s > 0.0 && plant_.time_s() >= o_.duration_s) {
-        done_ = true;
-        // The last sample (t = duration), as wmr-plant's: its command is never integrated.
-        if (truth_pub_ != nullptr) {
-          const plant::GroundTruth last = plant_.Truth();
-          truth_pub_->Write(plant::ToGroundTruthMsg(
-              last, plant_.Preview(cmd, o_.scenario.control_period_s), o_.robot_id,
-              dds::MonotonicNowNs(), board_.safe != 0, last.seq));
-        }
-      }
-    } else {
-      send = wmr_board_cycle(&board_, nullptr, &out) != 0;
+    tick_was_safe_ = board_.safe != 0;
+    tick_out_ = wmr_msg{};
+    tick_send_ = false;
+    tick_robot_ = o_.role == BoardRole::kRobot && started_;
+    if (!tick_robot_) return;
+    const model::Measurement truth_m = plant_.Measure();
+    tick_truth_ = plant_.Truth();
+    const model::PotentiometerParams& pot = o_.scenario.plant.sensor.potentiometer;
+    tick_raw_ = model::ReadPotentiometers(tick_truth_.errors, pot);
+    tick_in_ = wmr_board_inputs{};
+    tick_in_.adc_linear = tick_raw_.linear_raw;
+    tick_in_.adc_rotary = tick_raw_.angle_raw;
+    tick_in_.wheel_right_mrad_s = ClampI16(truth_m.w_rw_rad_s * 1e3);
+    tick_in_.wheel_left_mrad_s = ClampI16(truth_m.w_lw_rad_s * 1e3);
+    tick_in_.torch_length_10um =
+        static_cast<std::uint16_t>(std::clamp(std::lround(truth_m.l_m * 1e5), 0L, 65535L));
+  }
+
+  // Update: the board's cycle (its report, its watchdog) and, in the robot
+  // role, the scoring and one period of the robot under the set-points the
+  // board holds.
+  void UpdateTick() {
+    if (!tick_robot_) {
+      tick_send_ = wmr_board_cycle(&board_, nullptr, &tick_out_) != 0;
       if (o_.role == BoardRole::kController && started_ && o_.duration_s > 0.0 &&
           static_cast<double>(MonotonicNs() - start_ns_) * 1e-9 >= o_.duration_s) {
         done_ = true;
       }
+      return;
     }
-    if (!was_safe && board_.safe != 0) {
+    const plant::GroundTruth& truth = tick_truth_;
+    tick_send_ = wmr_board_cycle(&board_, &tick_in_, &tick_out_) != 0;
+    if (tick_send_) report_sent_ns_[tick_out_.seq] = MonotonicNs();
+    // Score what the board reports (Eq. (40) from its A/D) and the truth.
+    const model::PotentiometerParams& pot = o_.scenario.plant.sensor.potentiometer;
+    const model::TrackingErrors e40 = model::ErrorsFromPotentiometers(tick_raw_, pot);
+    if (truth.t_s >= o_.settle_s) {
+      reported_e1_.Add(e40.e1_m);
+      reported_e2_.Add(e40.e2_m);
+      reported_e3_.Add(e40.e3_rad);
+      truth_e2_.Add(truth.errors.e2_m);
+      truth_e3_.Add(truth.errors.e3_rad);
+    }
+    final_truth_ = truth;
+    final_e40_ = e40;
+    LogErrorWindow(truth, e40);
+    // The servo boards apply the set-points the main board holds (one I2C cycle
+    // late: the ones received during the last period), over the next period.
+    tick_cmd_ = model::SafeCommand();
+    tick_cmd_.wheel_speed_sp_rad_s = {board_.active.wheel_right_mrad_s * kWheelSpeedLsbRadS,
+                                      board_.active.wheel_left_mrad_s * kWheelSpeedLsbRadS};
+    tick_cmd_.torch_rate_m_s = board_.active.torch_rate_2um_s * kTorchRateLsbMS;
+    if (board_.safe) tick_cmd_ = model::SafeCommand();
+    tick_step_ = plant_.Advance(tick_cmd_, o_.scenario.control_period_s);
+  }
+
+  // Write: the emulated robot's truth (for scoring), the board's report, a
+  // FAULT.
+  void WriteTick() {
+    if (tick_robot_) {
+      const plant::GroundTruth& truth = tick_truth_;
+      if (truth_pub_ != nullptr) {
+        // The emulated robot's truth, for scoring only; command_seq = the cycle
+        // (the bridge numbers its own samples).
+        truth_pub_->Write(plant::ToGroundTruthMsg(
+            truth, tick_step_, o_.robot_id, dds::MonotonicNowNs(), board_.safe != 0, truth.seq));
+      }
+      if (board_.safe) ++safe_cycles_;
+      if (o_.duration_s > 0.0 && plant_.time_s() >= o_.duration_s) {
+        done_ = true;
+        // The last sample (t = duration), as wmr-plant's: its command is never
+        // integrated.
+        if (truth_pub_ != nullptr) {
+          const plant::GroundTruth last = plant_.Truth();
+          truth_pub_->Write(plant::ToGroundTruthMsg(
+              last, plant_.Preview(tick_cmd_, o_.scenario.control_period_s), o_.robot_id,
+              dds::MonotonicNowNs(), board_.safe != 0, last.seq));
+        }
+      }
+    }
+    if (!tick_was_safe_ && board_.safe != 0) {
       LogEvent("enter", "no valid input for " + std::to_string(o_.timeout_cycles) + " cycles");
     }
-    if (send) Send(out);
-    // A FAULT of this cycle (the board's own watchdog, a hardware fault), after the report.
+    if (tick_send_) Send(tick_out_);
+    // A FAULT of this cycle (the board's own watchdog, a hardware fault), after
+    // the report.
     wmr_msg fault{};
     if (wmr_board_take_fault(&board_, &fault) != 0) {
       Send(fault);
@@ -331,10 +392,11 @@ class BoardSim {
     }
   }
 
-  // Robot role: for each 0.5 s of plant time, the largest reported (Eq. (40)) errors, the largest
-  // true |e2|, |e3|, the true e1 at its end (the along-track lag behind the reference, which
-  // Eq. (40) cannot see: it grows by nu_r per second while the robot stands) and the safe cycles;
-  // stamped (CLOCK_MONOTONIC) at both ends, so a test can score each phase of a run.
+  // Robot role: for each 0.5 s of plant time, the largest reported (Eq. (40))
+  // errors, the largest true |e2|, |e3|, the true e1 at its end (the
+  // along-track lag behind the reference, which Eq. (40) cannot see: it grows
+  // by nu_r per second while the robot stands) and the safe cycles; stamped
+  // (CLOCK_MONOTONIC) at both ends, so a test can score each phase of a run.
   void LogErrorWindow(const plant::GroundTruth& truth, const model::TrackingErrors& e40) {
     if (window_ticks_ == 0) window_start_ns_ = MonotonicNs();
     window_e1_.Add(e40.e1_m);
@@ -456,7 +518,8 @@ class BoardSim {
       j["board_errors_max_abs_after_settle"] = {
           {"e1_m", settled_e1_.value}, {"e2_m", settled_e2_.value}, {"e3_rad", settled_e3_.value}};
       WMR_LOG_INFO(
-          "fixed point vs float over %llu samples: wheel set-points %.3g rad/s, torch "
+          "fixed point vs float over %llu samples: wheel set-points %.3g "
+          "rad/s, torch "
           "rate %.3g m/s, s1 %.3g m/s, s2 %.3g rad/s (largest differences)",
           static_cast<unsigned long long>(compared_), diff_wheel_.value, diff_torch_.value,
           diff_s1_.value, diff_s2_.value);
@@ -465,8 +528,9 @@ class BoardSim {
   }
 
   const BoardSimOptions& o_;
-  // The board's clock: the scenario's control period, which must be the link protocol's (the
-  // board refuses other HELLO periods; CheckLinkPeriod throws at construction).
+  // The board's clock: the scenario's control period, which must be the link
+  // protocol's (the board refuses other HELLO periods; CheckLinkPeriod throws
+  // at construction).
   const std::int64_t period_ns_;
   const std::uint64_t error_window_ticks_;  // kErrorWindowS in board cycles
   app::StopSignal& stop_;
@@ -497,6 +561,16 @@ class BoardSim {
   nlohmann::json error_windows_ = nlohmann::json::array();
   plant::GroundTruth final_truth_;
   model::TrackingErrors final_e40_;
+  // The tick in progress, between ReadTick, UpdateTick and WriteTick.
+  bool tick_robot_ = false;
+  bool tick_was_safe_ = false;
+  bool tick_send_ = false;
+  wmr_msg tick_out_{};
+  wmr_board_inputs tick_in_{};
+  plant::GroundTruth tick_truth_;
+  model::PotentiometerReading tick_raw_{};
+  model::Command tick_cmd_;
+  plant::StepReport tick_step_{};
 };
 
 }  // namespace
@@ -505,8 +579,9 @@ int RunBoardSim(const BoardSimOptions& options, app::StopSignal& stop) {
   std::unique_ptr<TruthPublisher> truth;
   if (options.publish_truth && options.role == BoardRole::kRobot) {
     truth = std::make_unique<TruthPublisher>(options);
-    // Before the pty exists: whoever waits for the pty link (wmr-hil) then knows that no
-    // ground-truth sample can be written before its reader has matched.
+    // Before the pty exists: whoever waits for the pty link (wmr-hil) then
+    // knows that no ground-truth sample can be written before its reader has
+    // matched.
     if (options.min_truth_readers > 0 &&
         !truth->WaitForReaders(options.min_truth_readers, options.startup_timeout_s)) {
       WMR_LOG_ERROR("wmr/ground_truth: fewer than %d reader(s) within %.1f s",
@@ -514,7 +589,8 @@ int RunBoardSim(const BoardSimOptions& options, app::StopSignal& stop) {
       return kBoardSimExitPeerMissing;
     }
     WMR_LOG_INFO(
-        "publishing the emulated robot's true state on wmr/ground_truth (domain %u, robot %u): "
+        "publishing the emulated robot's true state on "
+        "wmr/ground_truth (domain %u, robot %u): "
         "emulator truth, for scoring only",
         static_cast<unsigned>(options.dds.domain_id.value_or(0)),
         static_cast<unsigned>(options.robot_id));

@@ -1,7 +1,8 @@
 // wmr-board-sim: the robot's main board (and, in the robot role, the robot behind it) on a
 // pseudo-terminal, speaking the board link protocol. The board's message handling and its
 // control law are the plain-C firmware core (board/wmr_board.h); this shell adds the pty, the
-// 10 ms clock, the simulated robot (plant core) and the statistics.
+// board clock (the scenario's control period, on services/loop's cycle skeleton), the simulated
+// robot (plant core) and the statistics.
 #pragma once
 
 #include <cstdint>
