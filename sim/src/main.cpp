@@ -16,30 +16,93 @@
 
 namespace {
 
+struct SimOptions {
+  std::string scenario_path;
+  std::string out_dir;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+void AddOptions(CLI::App& app, SimOptions& o) {
+  app.add_option("SCENARIO", o.scenario_path, "scenario YAML file")->required();
+  app.add_option("--out", o.out_dir, "output folder (created if missing)")->required();
+  app.add_option("--set", o.overrides,
+                 "override a scenario key, e.g. --set controller.gains.k1=0.6")
+      ->take_all();
+  app.add_flag("-q,--quiet", o.quiet, "print nothing but errors");
+}
+
+// summary.json's "scenario" object: what ran.
+nlohmann::json ScenarioJson(const wmr::scenario::Scenario& scenario, const SimOptions& o) {
+  return {{"name", scenario.name},
+          {"file", o.scenario_path},
+          {"overrides", o.overrides},
+          {"law", wmr::control::LawName(scenario.controller.law)},
+          {"switching", wmr::control::SwitchingName(scenario.controller.switching)},
+          {"printed_variant", scenario.controller.printed_variant},
+          {"disturbance_enabled", scenario.plant.disturbance.enabled},
+          {"seed", scenario.plant.disturbance.seed},
+          {"errors_from", scenario.plant.sensor.source == wmr::model::ErrorSource::kGeometric
+                              ? "geometric"
+                              : "potentiometer"}};
+}
+
+// DIR/samples.csv and DIR/summary.json; false (the reason on stderr) when they cannot be written.
+bool WriteOutputs(const std::string& out_dir, const wmr::sim::RunResult& result,
+                  const nlohmann::json& summary_json) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    std::cerr << "wmr-sim: cannot create " << out_dir << ": " << ec.message() << "\n";
+    return false;
+  }
+  const std::filesystem::path dir(out_dir);
+  std::ofstream csv(dir / "samples.csv");
+  wmr::metrics::WriteCsv(csv, result.rows);
+  std::ofstream json(dir / "summary.json");
+  json << summary_json.dump(2) << "\n";
+  if (!csv || !json) {
+    std::cerr << "wmr-sim: cannot write into " << out_dir << "\n";
+    return false;
+  }
+  return true;
+}
+
+void PrintReport(const wmr::scenario::Scenario& scenario, const wmr::metrics::Summary& summary,
+                 double wall_s, const std::filesystem::path& dir) {
+  std::printf("wmr-sim: %s: %.0f s of robot time in %.1f ms (%.0fx real time)\n",
+              scenario.name.c_str(), scenario.duration_s, wall_s * 1e3,
+              scenario.duration_s / wall_s);
+  if (summary.convergence_time_s) {
+    std::printf("  converged at %.2f s; max after: e1 %.3f mm, e2 %.3f mm, e3 %.3f deg\n",
+                *summary.convergence_time_s, summary.max_abs_error_after_convergence->e1_mm,
+                summary.max_abs_error_after_convergence->e2_mm,
+                summary.max_abs_error_after_convergence->e3_deg);
+  } else {
+    std::printf("  did not converge (final e1 %.3f mm, e2 %.3f mm, e3 %.3f deg)\n",
+                summary.final_error.e1_mm, summary.final_error.e2_mm, summary.final_error.e3_deg);
+  }
+  std::printf("  wheel sign changes in the first 5 s: right %d, left %d\n",
+              summary.sign_changes_right_first, summary.sign_changes_left_first);
+  std::printf("  wrote %s and %s\n", (dir / "samples.csv").c_str(), (dir / "summary.json").c_str());
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{
       "wmr-sim: run a wmr-hil scenario in-process (plant + controller, no DDS) and write\n"
       "DIR/samples.csv (10 ms samples) and DIR/summary.json (convergence, errors, chattering).\n"
       "Scenario keys: sim/README.md."};
-  std::string scenario_path;
-  std::string out_dir;
-  std::vector<std::string> overrides;
-  bool quiet = false;
-  app.add_option("SCENARIO", scenario_path, "scenario YAML file")->required();
-  app.add_option("--out", out_dir, "output folder (created if missing)")->required();
-  app.add_option("--set", overrides, "override a scenario key, e.g. --set controller.gains.k1=0.6")
-      ->take_all();
-  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  SimOptions o;
+  AddOptions(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? wmr::app::ToInt(wmr::app::ExitCode::kOk)
                             : wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
   }
-
   wmr::scenario::Scenario scenario;
   try {
-    scenario = wmr::scenario::LoadScenario(scenario_path, overrides);
+    scenario = wmr::scenario::LoadScenario(o.scenario_path, o.overrides);
   } catch (const std::exception& e) {
     std::cerr << "wmr-sim: bad scenario: " << e.what() << "\n";
     return wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
@@ -53,59 +116,14 @@ int Main(int argc, char** argv) {
   const wmr::metrics::SummaryOptions options = wmr::scoring::SummaryOptionsFor(scenario.plant);
   const wmr::metrics::Summary summary = wmr::metrics::Summarize(result.rows, options);
   nlohmann::json j = wmr::metrics::ToJson(summary, options);
-  j["scenario"] = {
-      {"name", scenario.name},
-      {"file", scenario_path},
-      {"overrides", overrides},
-      {"law", wmr::control::LawName(scenario.controller.law)},
-      {"switching", wmr::control::SwitchingName(scenario.controller.switching)},
-      {"printed_variant", scenario.controller.printed_variant},
-      {"disturbance_enabled", scenario.plant.disturbance.enabled},
-      {"seed", scenario.plant.disturbance.seed},
-      {"errors_from", scenario.plant.sensor.source == wmr::model::ErrorSource::kGeometric
-                          ? "geometric"
-                          : "potentiometer"}};
+  j["scenario"] = ScenarioJson(scenario, o);
   j["runner"] = {{"kind", "in-process"},
                  {"wall_time_s", wall_s},
                  {"speed_vs_real_time", scenario.duration_s / wall_s},
                  {"rejected_commands", result.rejected_commands},
                  {"invalid_measurements", result.invalid_measurements}};
-
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) {
-    std::cerr << "wmr-sim: cannot create " << out_dir << ": " << ec.message() << "\n";
-    return wmr::app::ToInt(wmr::app::ExitCode::kError);
-  }
-  const std::filesystem::path dir(out_dir);
-  {
-    std::ofstream csv(dir / "samples.csv");
-    wmr::metrics::WriteCsv(csv, result.rows);
-    std::ofstream json(dir / "summary.json");
-    json << j.dump(2) << "\n";
-    if (!csv || !json) {
-      std::cerr << "wmr-sim: cannot write into " << out_dir << "\n";
-      return wmr::app::ToInt(wmr::app::ExitCode::kError);
-    }
-  }
-  if (!quiet) {
-    std::printf("wmr-sim: %s: %.0f s of robot time in %.1f ms (%.0fx real time)\n",
-                scenario.name.c_str(), scenario.duration_s, wall_s * 1e3,
-                scenario.duration_s / wall_s);
-    if (summary.convergence_time_s) {
-      std::printf("  converged at %.2f s; max after: e1 %.3f mm, e2 %.3f mm, e3 %.3f deg\n",
-                  *summary.convergence_time_s, summary.max_abs_error_after_convergence->e1_mm,
-                  summary.max_abs_error_after_convergence->e2_mm,
-                  summary.max_abs_error_after_convergence->e3_deg);
-    } else {
-      std::printf("  did not converge (final e1 %.3f mm, e2 %.3f mm, e3 %.3f deg)\n",
-                  summary.final_error.e1_mm, summary.final_error.e2_mm, summary.final_error.e3_deg);
-    }
-    std::printf("  wheel sign changes in the first 5 s: right %d, left %d\n",
-                summary.sign_changes_right_first, summary.sign_changes_left_first);
-    std::printf("  wrote %s and %s\n", (dir / "samples.csv").c_str(),
-                (dir / "summary.json").c_str());
-  }
+  if (!WriteOutputs(o.out_dir, result, j)) return wmr::app::ToInt(wmr::app::ExitCode::kError);
+  if (!o.quiet) PrintReport(scenario, summary, wall_s, o.out_dir);
   return wmr::app::ToInt(wmr::app::ExitCode::kOk);
 }
 
