@@ -46,6 +46,8 @@ target_link_libraries(wmr_latency_report PUBLIC nlohmann_json::nlohmann_json
 
 add_executable(wmr-latency
   src/main.cpp
+  src/command_line.hpp
+  src/command_line.cpp
   src/options.hpp
   src/options.cpp
   src/dds_peer.hpp
