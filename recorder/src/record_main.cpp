@@ -352,25 +352,138 @@ void MaybeSubscribe(const TopicFilter& filter, dds::Node& node, dds::QosVariant 
   subs.push_back(std::make_unique<TypedSubscription<T>>(node, v, subs.size(), queue));
 }
 
-int Record(const RecordOptions& o, app::StopSignal& stop) {
+std::vector<std::unique_ptr<Subscription>> Subscribe(const RecordOptions& o, dds::Node& node,
+                                                     BoundedQueue<Item>& queue) {
   const TopicFilter filter(o.topics, o.exclude);
-  dds::ParticipantOptions po;
-  po.profiles_file = o.profiles;
-  po.domain_id = o.domain;
-  dds::ParticipantFactory factory(po, [](std::string_view line) {
-    WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
-  });
-  dds::Node node(factory);
   const dds::QosVariant variant =
       o.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
-
-  BoundedQueue<Item> queue(o.queue_capacity);
   std::vector<std::unique_ptr<Subscription>> subs;
   MaybeSubscribe<msg::SensorSample>(filter, node, variant, queue, subs);
   MaybeSubscribe<msg::Command>(filter, node, variant, queue, subs);
   MaybeSubscribe<msg::GroundTruth>(filter, node, variant, queue, subs);
   MaybeSubscribe<msg::ControllerState>(filter, node, variant, queue, subs);
   MaybeSubscribe<msg::Health>(filter, node, variant, queue, subs);
+  return subs;
+}
+
+// The "wmr.recorder.session" metadata of every file.
+mcap::KeyValueMap SessionMetadata(const RecordOptions& o, const std::string& profiles_file,
+                                  const std::string& topic_list) {
+  return {{"domain", std::to_string(o.domain)},
+          {"pacing", o.pacing},
+          {"profiles", profiles_file},
+          {"topics", topic_list},
+          {"compression", o.compression},
+          {"start_realtime_ns", std::to_string(dds::RealtimeNowNs())},
+          {"log_time", "reception time, CLOCK_REALTIME ns"},
+          {"publish_time", "writer's source timestamp, ns"}};
+}
+
+// The writer thread's body, the only user of the MCAP writer: writes the queue's batches and
+// closes a chunk every flush interval until the queue is closed and empty, then finishes the last
+// file. Throws on a write error.
+void WriteQueue(OutputFiles& files, BoundedQueue<Item>& queue,
+                std::vector<std::atomic<std::uint64_t>>& written, double flush_interval_s) {
+  const auto interval = std::chrono::duration_cast<nanoseconds>(duration<double>(flush_interval_s));
+  auto next_flush = Clock::now() + interval;
+  std::vector<Item> batch;
+  while (true) {
+    const auto now = Clock::now();
+    if (now >= next_flush) {
+      files.CloseChunk();  // the wall-clock bound on what a SIGKILL loses
+      next_flush += interval;
+      if (next_flush < now) next_flush = now + interval;  // stalled: do not burst
+      continue;
+    }
+    // Wakes every 5 ms at most (or when a quarter of the queue is full): one batch a wake.
+    if (queue.PopBatch(batch, std::min<nanoseconds>(next_flush - now, milliseconds(5))) > 0) {
+      for (const Item& item : batch) {
+        files.Write(item);
+        written[item.channel].fetch_add(1, std::memory_order_relaxed);
+      }
+    } else if (queue.closed_and_empty()) {
+      break;
+    }
+  }
+  files.Finish(true);
+}
+
+void PublishHealth(dds::HealthReporter& health, const StatsSource& stats, msg::ProcessState state) {
+  const StatsSource::Totals t = stats.totals();
+  codec::HealthFigures f;
+  f.cycles = t.written;
+  f.deadline_misses = t.deadline_missed;
+  f.late_samples = t.dds_lost + t.dds_rejected + t.queue_overflows + t.seq_gaps;
+  f.liveliness_lost = t.writers_lost;
+  const std::string m =
+      "written " + std::to_string(t.written) + "; lost: dds " + std::to_string(t.dds_lost) +
+      ", rejected " + std::to_string(t.dds_rejected) + ", queue " +
+      std::to_string(t.queue_overflows) + ", seq gaps " + std::to_string(t.seq_gaps);
+  health.Publish(state, f, m);
+}
+
+// The main thread while recording: drains the readers every 100 ms and publishes health, until
+// the stop signal or --duration.
+void RecordUntilStopped(const RecordOptions& o, std::vector<std::unique_ptr<Subscription>>& subs,
+                        dds::HealthReporter& health, const StatsSource& stats,
+                        app::StopSignal& stop) {
+  const auto start = Clock::now();
+  while (!stop.WaitFor(milliseconds(100))) {
+    for (auto& s : subs) s->Drain();  // catches a notification missed during set-up
+    const auto now = Clock::now();
+    if (o.duration_s > 0 && now - start >= duration<double>(o.duration_s)) break;
+    if (health.Due(now)) PublishHealth(health, stats, msg::RUNNING);
+  }
+}
+
+void LogTotals(const StatsSource::Totals& t, std::size_t files) {
+  WMR_LOG_INFO(
+      "closed %zu file(s), %llu messages; not kept: %llu DDS lost, %llu DDS rejected, %llu queue "
+      "overflows, %llu seq gaps",
+      files, static_cast<unsigned long long>(t.written),
+      static_cast<unsigned long long>(t.dds_lost), static_cast<unsigned long long>(t.dds_rejected),
+      static_cast<unsigned long long>(t.queue_overflows),
+      static_cast<unsigned long long>(t.seq_gaps));
+}
+
+void WriteStatsFile(const std::string& file, const StatsSource& stats,
+                    const std::vector<std::filesystem::path>& files) {
+  nlohmann::json j;
+  for (const auto& [k, v] : stats.Map()) j[k] = v;
+  nlohmann::json paths = nlohmann::json::array();
+  for (const auto& p : files) paths.push_back(p.string());
+  j["files"] = paths;
+  j["cpu_s"] = app::ProcessCpuSeconds().total();
+  std::ofstream(file) << j.dump(2) << "\n";
+}
+
+std::vector<ChannelSpec> ChannelsOf(const std::vector<std::unique_ptr<Subscription>>& subs) {
+  std::vector<ChannelSpec> channels;
+  for (const auto& s : subs) channels.push_back({s->topic, s->type_name, s->profile});
+  return channels;
+}
+
+// "wmr/sensor,wmr/command,...": the topics recorded, in channel order.
+std::string TopicList(const std::vector<ChannelSpec>& channels) {
+  std::string topic_list;
+  for (const ChannelSpec& c : channels) topic_list += (topic_list.empty() ? "" : ",") + c.topic;
+  return topic_list;
+}
+
+dds::ParticipantOptions ParticipantOptionsOf(const RecordOptions& o) {
+  dds::ParticipantOptions po;
+  po.profiles_file = o.profiles;
+  po.domain_id = o.domain;
+  return po;
+}
+
+int Record(const RecordOptions& o, app::StopSignal& stop) {
+  dds::ParticipantFactory factory(ParticipantOptionsOf(o), [](std::string_view line) {
+    WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
+  });
+  dds::Node node(factory);
+  BoundedQueue<Item> queue(o.queue_capacity);
+  std::vector<std::unique_ptr<Subscription>> subs = Subscribe(o, node, queue);
   if (subs.empty()) {
     WMR_LOG_ERROR("--topics/--exclude leave no topic to record");
     return kExitBadArgs;
@@ -379,83 +492,26 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
 
   std::vector<std::atomic<std::uint64_t>> written(subs.size());
   const StatsSource stats{&subs, &queue, &written};
-  std::vector<ChannelSpec> channels;
-  std::string topic_list;
-  for (const auto& s : subs) {
-    channels.push_back({s->topic, s->type_name, s->profile});
-    topic_list += (topic_list.empty() ? "" : ",") + s->topic;
-  }
-  const mcap::KeyValueMap session = {{"domain", std::to_string(o.domain)},
-                                     {"pacing", o.pacing},
-                                     {"profiles", factory.profiles().file.string()},
-                                     {"topics", topic_list},
-                                     {"compression", o.compression},
-                                     {"start_realtime_ns", std::to_string(dds::RealtimeNowNs())},
-                                     {"log_time", "reception time, CLOCK_REALTIME ns"},
-                                     {"publish_time", "writer's source timestamp, ns"}};
-  auto files = std::make_unique<OutputFiles>(o, channels, session, stats);
+  const std::vector<ChannelSpec> channels = ChannelsOf(subs);
+  const std::string topic_list = TopicList(channels);
+  auto files = std::make_unique<OutputFiles>(
+      o, channels, SessionMetadata(o, factory.profiles().file.string(), topic_list), stats);
   WMR_LOG_INFO("recording %s on domain %u (%s QoS) into %s", topic_list.c_str(), o.domain,
                o.pacing.c_str(), files->paths().front().c_str());
 
-  // The writer thread: the only user of the MCAP writer.
   std::atomic<bool> writer_failed{false};
   std::string writer_error;
   std::thread writer_thread([&] {
     try {
-      const auto interval =
-          std::chrono::duration_cast<nanoseconds>(duration<double>(o.flush_interval_s));
-      auto next_flush = Clock::now() + interval;
-      std::vector<Item> batch;
-      while (true) {
-        const auto now = Clock::now();
-        if (now >= next_flush) {
-          files->CloseChunk();  // the wall-clock bound on what a SIGKILL loses
-          next_flush += interval;
-          if (next_flush < now) next_flush = now + interval;  // stalled: do not burst
-          continue;
-        }
-        // Wakes every 5 ms at most (or when a quarter of the queue is full): one batch a wake.
-        if (queue.PopBatch(batch, std::min<nanoseconds>(next_flush - now, milliseconds(5))) > 0) {
-          for (const Item& item : batch) {
-            files->Write(item);
-            written[item.channel].fetch_add(1, std::memory_order_relaxed);
-          }
-        } else if (queue.closed_and_empty()) {
-          break;
-        }
-      }
-      files->Finish(true);
+      WriteQueue(*files, queue, written, o.flush_interval_s);
     } catch (const std::exception& e) {
       writer_error = e.what();
       writer_failed.store(true);
       stop.Request();
     }
   });
-
-  auto publish_health = [&](msg::ProcessState state, const std::string& text) {
-    const StatsSource::Totals t = stats.totals();
-    codec::HealthFigures f;
-    f.cycles = t.written;
-    f.deadline_misses = t.deadline_missed;
-    f.late_samples = t.dds_lost + t.dds_rejected + t.queue_overflows + t.seq_gaps;
-    f.liveliness_lost = t.writers_lost;
-    std::string m = text;
-    if (m.empty()) {
-      m = "written " + std::to_string(t.written) + "; lost: dds " + std::to_string(t.dds_lost) +
-          ", rejected " + std::to_string(t.dds_rejected) + ", queue " +
-          std::to_string(t.queue_overflows) + ", seq gaps " + std::to_string(t.seq_gaps);
-    }
-    health.Publish(state, f, m);
-  };
-
-  publish_health(msg::RUNNING, "");
-  const auto start = Clock::now();
-  while (!stop.WaitFor(milliseconds(100))) {
-    for (auto& s : subs) s->Drain();  // catches a notification missed during set-up
-    const auto now = Clock::now();
-    if (o.duration_s > 0 && now - start >= duration<double>(o.duration_s)) break;
-    if (health.Due(now)) publish_health(msg::RUNNING, "");
-  }
+  PublishHealth(health, stats, msg::RUNNING);
+  RecordUntilStopped(o, subs, health, stats, stop);
   for (auto& s : subs) {
     s->Drain();
     s->Stop();
@@ -466,41 +522,14 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
     WMR_LOG_ERROR("writing %s failed: %s", o.out.c_str(), writer_error.c_str());
     return kExitError;
   }
-
-  const StatsSource::Totals t = stats.totals();
-  WMR_LOG_INFO(
-      "closed %zu file(s), %llu messages; not kept: %llu DDS lost, %llu DDS rejected, %llu queue "
-      "overflows, %llu seq gaps",
-      files->files(), static_cast<unsigned long long>(t.written),
-      static_cast<unsigned long long>(t.dds_lost), static_cast<unsigned long long>(t.dds_rejected),
-      static_cast<unsigned long long>(t.queue_overflows),
-      static_cast<unsigned long long>(t.seq_gaps));
-  publish_health(msg::STOPPING, "");
-  if (!o.stats_file.empty()) {
-    nlohmann::json j;
-    for (const auto& [k, v] : stats.Map()) j[k] = v;
-    nlohmann::json paths = nlohmann::json::array();
-    for (const auto& p : files->paths()) paths.push_back(p.string());
-    j["files"] = paths;
-    j["cpu_s"] = app::ProcessCpuSeconds().total();
-    std::ofstream(o.stats_file) << j.dump(2) << "\n";
-  }
+  LogTotals(stats.totals(), files->files());
+  PublishHealth(health, stats, msg::STOPPING);
+  if (!o.stats_file.empty()) WriteStatsFile(o.stats_file, stats, files->paths());
   health.writer().get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
   return kExitOk;
 }
 
-}  // namespace
-}  // namespace wmr::recorder
-
-int main(int argc, char** argv) {
-  using namespace wmr;
-  app::StopSignal stop;  // first: blocks SIGINT/SIGTERM before any DDS thread exists
-  CLI::App cli{
-      "wmr-record: record the wmr-hil DDS topics of one domain into an MCAP file.\n"
-      "SIGINT/SIGTERM (or --duration) closes the file cleanly; a SIGKILL loses at most the last\n"
-      "--flush-interval of messages. Exit codes: 0 done, 1 error, 2 bad arguments."};
-  recorder::RecordOptions o;
-  std::string log_level = "info";
+void AddOptions(CLI::App& cli, RecordOptions& o, std::string& log_level) {
   cli.add_option("--out", o.out, "the MCAP file to write (FILE_000.mcap, ... when splitting)")
       ->required();
   cli.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -531,6 +560,21 @@ int main(int argc, char** argv) {
   cli.add_option("--stats-file", o.stats_file, "write the counters here as JSON at exit");
   cli.add_option("--log-level", log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
+}
+
+}  // namespace
+}  // namespace wmr::recorder
+
+int main(int argc, char** argv) {
+  using namespace wmr;
+  app::StopSignal stop;  // first: blocks SIGINT/SIGTERM before any DDS thread exists
+  CLI::App cli{
+      "wmr-record: record the wmr-hil DDS topics of one domain into an MCAP file.\n"
+      "SIGINT/SIGTERM (or --duration) closes the file cleanly; a SIGKILL loses at most the last\n"
+      "--flush-interval of messages. Exit codes: 0 done, 1 error, 2 bad arguments."};
+  recorder::RecordOptions o;
+  std::string log_level = "info";
+  recorder::AddOptions(cli, o, log_level);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
