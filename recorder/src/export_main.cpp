@@ -56,15 +56,16 @@ int Compare(const wmr::recorder::LoadedRecording& a, const wmr::recorder::Loaded
   return c.same() ? kExitOk : kExitDifferent;
 }
 
-int Main(int argc, char** argv) {
-  CLI::App app{
-      "wmr-export: read a wmr-record MCAP file back.\n"
-      "  wmr-export FILE.mcap --topic wmr/ground_truth --out FILE.csv   one topic as CSV\n"
-      "  wmr-export FILE.mcap --summary --out DIR [--scenario S]       samples.csv, summary.json\n"
-      "  wmr-export A.mcap --compare B.mcap [--exclude wmr/health] [--out R.json]\n"
-      "                                              same messages (topic, count, seq -> bytes)?\n"
-      "Exit codes: 0 done, 1 error, 2 unreadable, truncated or corrupted input (or bad "
-      "arguments). --compare: 0 same, 1 different, 2 unreadable input, 3 error."};
+const char kDescription[] =
+    "wmr-export: read a wmr-record MCAP file back.\n"
+    "  wmr-export FILE.mcap --topic wmr/ground_truth --out FILE.csv   one topic as CSV\n"
+    "  wmr-export FILE.mcap --summary --out DIR [--scenario S]       samples.csv, summary.json\n"
+    "  wmr-export A.mcap --compare B.mcap [--exclude wmr/health] [--out R.json]\n"
+    "                                              same messages (topic, count, seq -> bytes)?\n"
+    "Exit codes: 0 done, 1 error, 2 unreadable, truncated or corrupted input (or bad "
+    "arguments). --compare: 0 same, 1 different, 2 unreadable input, 3 error.";
+
+struct ExportOptions {
   std::string file;
   std::string topic;
   std::string out;
@@ -76,113 +77,133 @@ int Main(int argc, char** argv) {
   bool summary = false;
   bool allow_incomplete = false;
   std::uint16_t robot_id = 1;
-  app.add_option("FILE", file, "the MCAP recording")->required();
-  auto* topic_opt = app.add_option("--topic", topic, "export this topic as CSV");
+};
+
+void AddOptions(CLI::App& app, ExportOptions& o) {
+  app.add_option("FILE", o.file, "the MCAP recording")->required();
+  auto* topic_opt = app.add_option("--topic", o.topic, "export this topic as CSV");
   auto* summary_opt =
-      app.add_flag("--summary", summary, "write DIR/samples.csv and DIR/summary.json");
+      app.add_flag("--summary", o.summary, "write DIR/samples.csv and DIR/summary.json");
   auto* compare_opt = app.add_option(
-      "--compare", compare_file,
+      "--compare", o.compare_file,
       "compare with this recording: per topic the message count and the payload bytes per seq");
   topic_opt->excludes(summary_opt);
   compare_opt->excludes(topic_opt)->excludes(summary_opt);
-  app.add_option("--topics", compare_topics, "--compare: topics to compare (patterns with *)")
+  app.add_option("--topics", o.compare_topics, "--compare: topics to compare (patterns with *)")
       ->delimiter(',');
-  app.add_option("--exclude", compare_exclude, "--compare: topics not to compare")->delimiter(',');
-  app.add_option("--out", out,
+  app.add_option("--exclude", o.compare_exclude, "--compare: topics not to compare")
+      ->delimiter(',');
+  app.add_option("--out", o.out,
                  "CSV file (--topic; default stdout), folder (--summary) or JSON report "
                  "(--compare)");
-  app.add_option("--scenario", scenario_path,
+  app.add_option("--scenario", o.scenario_path,
                  "--summary: the scenario of the run, for the path's joints (SummaryOptionsFor)");
-  app.add_option("--set", overrides, "--summary: scenario overrides, as the run had them")
+  app.add_option("--set", o.overrides, "--summary: scenario overrides, as the run had them")
       ->take_all();
-  app.add_option("--robot-id", robot_id, "--summary: the robot whose samples to join");
-  app.add_flag("--allow-incomplete", allow_incomplete,
+  app.add_option("--robot-id", o.robot_id, "--summary: the robot whose samples to join");
+  app.add_flag("--allow-incomplete", o.allow_incomplete,
                "accept a file without footer (recorder killed): use its complete chunks");
+}
+
+// What CLI11 cannot check itself; throws a CLI::ParseError.
+void CheckOptions(const ExportOptions& o) {
+  if (!o.summary && o.topic.empty() && o.compare_file.empty()) {
+    throw CLI::RequiredError("--topic, --summary or --compare");
+  }
+  if (o.compare_file.empty() && (!o.compare_topics.empty() || !o.compare_exclude.empty())) {
+    throw CLI::ValidationError("--topics/--exclude", "apply to --compare only");
+  }
+  if (o.summary && o.out.empty()) throw CLI::RequiredError("--out (with --summary)");
+}
+
+// --compare: loads the other recording and compares.
+int CompareWith(const wmr::recorder::LoadedRecording& rec, const ExportOptions& o) {
+  try {
+    const wmr::recorder::LoadedRecording other =
+        wmr::recorder::LoadRecording(o.compare_file, o.allow_incomplete);
+    return Compare(rec, other, wmr::recorder::TopicFilter(o.compare_topics, o.compare_exclude),
+                   o.out);
+  } catch (const wmr::recorder::RecordingError& e) {
+    std::cerr << "wmr-export: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "wmr-export: " << e.what() << "\n";
+    return kExitError;
+  }
+}
+
+// --topic: one topic as CSV, to --out or stdout.
+int ExportTopicCsv(const wmr::recorder::LoadedRecording& rec, const ExportOptions& o) {
+  if (o.out.empty()) {
+    wmr::recorder::WriteTopicCsv(rec, o.topic, std::cout);
+  } else {
+    std::ofstream csv(o.out);
+    if (!csv) throw std::runtime_error("cannot write " + o.out);
+    const std::size_t rows = wmr::recorder::WriteTopicCsv(rec, o.topic, csv);
+    if (!csv) throw std::runtime_error("cannot write " + o.out);
+    std::cerr << "wmr-export: " << rows << " rows of " << o.topic << " -> " << o.out << "\n";
+  }
+  return kExitOk;
+}
+
+// --summary: DIR/samples.csv and DIR/summary.json, as the session launcher writes them.
+int ExportSummary(const wmr::recorder::LoadedRecording& rec, const ExportOptions& o) {
+  wmr::metrics::SummaryOptions options;
+  nlohmann::json scenario_json = nullptr;
+  if (!o.scenario_path.empty()) {
+    const wmr::scenario::Scenario s = wmr::scenario::LoadScenario(o.scenario_path, o.overrides);
+    options = wmr::scoring::SummaryOptionsFor(s.plant);
+    scenario_json = {{"name", s.name}, {"file", o.scenario_path}, {"overrides", o.overrides}};
+  }
+  const wmr::scoring::JoinResult join = wmr::recorder::JoinRecordedSamples(rec, o.robot_id);
+  nlohmann::json j = wmr::metrics::ToJson(wmr::metrics::Summarize(join.rows, options), options);
+  j["scenario"] = scenario_json;
+  j["runner"] = {
+      {"kind", "recording"}, {"file", o.file}, {"complete", rec.recording.report.complete}};
+  j["dds"] = wmr::recorder::JoinCountsJson(join);
+  const std::filesystem::path dir(o.out);
+  std::filesystem::create_directories(dir);
+  std::ofstream csv(dir / "samples.csv");
+  wmr::metrics::WriteCsv(csv, join.rows);
+  std::ofstream json(dir / "summary.json");
+  json << j.dump(2) << "\n";
+  if (!csv || !json) throw std::runtime_error("cannot write into " + o.out);
+  std::cerr << "wmr-export: " << join.rows.size() << " samples -> " << (dir / "samples.csv") << ", "
+            << (dir / "summary.json");
+  if (join.ground_truth_missing > 0 || join.controller_state_missing > 0) {
+    std::cerr << " (" << join.ground_truth_missing << " ground-truth and "
+              << join.controller_state_missing << " controller-state samples missing)";
+  }
+  std::cerr << "\n";
+  return kExitOk;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{kDescription};
+  ExportOptions o;
+  AddOptions(app, o);
   try {
     app.parse(argc, argv);
-    if (!summary && topic.empty() && compare_file.empty()) {
-      throw CLI::RequiredError("--topic, --summary or --compare");
-    }
-    if (compare_file.empty() && (!compare_topics.empty() || !compare_exclude.empty())) {
-      throw CLI::ValidationError("--topics/--exclude", "apply to --compare only");
-    }
-    if (summary && out.empty()) throw CLI::RequiredError("--out (with --summary)");
+    CheckOptions(o);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
 
   wmr::recorder::LoadedRecording rec;
   try {
-    rec = wmr::recorder::LoadRecording(file, allow_incomplete);
+    rec = wmr::recorder::LoadRecording(o.file, o.allow_incomplete);
   } catch (const wmr::recorder::RecordingError& e) {
     std::cerr << "wmr-export: " << e.what() << "\n";
     return kExitBadInput;
   }
   if (!rec.recording.report.complete) {
-    std::cerr << "wmr-export: warning: " << file << " is incomplete ("
+    std::cerr << "wmr-export: warning: " << o.file << " is incomplete ("
               << rec.recording.report.problem << "); using its "
               << rec.recording.report.complete_chunks << " complete chunks\n";
   }
-
-  if (!compare_file.empty()) {
-    try {
-      const wmr::recorder::LoadedRecording other =
-          wmr::recorder::LoadRecording(compare_file, allow_incomplete);
-      return Compare(rec, other, wmr::recorder::TopicFilter(compare_topics, compare_exclude), out);
-    } catch (const wmr::recorder::RecordingError& e) {
-      std::cerr << "wmr-export: " << e.what() << "\n";
-      return kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "wmr-export: " << e.what() << "\n";
-      return kExitError;
-    }
-  }
-
+  if (!o.compare_file.empty()) return CompareWith(rec, o);
   try {
-    if (!summary) {
-      if (out.empty()) {
-        wmr::recorder::WriteTopicCsv(rec, topic, std::cout);
-      } else {
-        std::ofstream csv(out);
-        if (!csv) throw std::runtime_error("cannot write " + out);
-        const std::size_t rows = wmr::recorder::WriteTopicCsv(rec, topic, csv);
-        if (!csv) throw std::runtime_error("cannot write " + out);
-        std::cerr << "wmr-export: " << rows << " rows of " << topic << " -> " << out << "\n";
-      }
-      return kExitOk;
-    }
-
-    wmr::metrics::SummaryOptions options;
-    nlohmann::json scenario_json = nullptr;
-    if (!scenario_path.empty()) {
-      const wmr::scenario::Scenario s = wmr::scenario::LoadScenario(scenario_path, overrides);
-      options = wmr::scoring::SummaryOptionsFor(s.plant);
-      scenario_json = {{"name", s.name}, {"file", scenario_path}, {"overrides", overrides}};
-    }
-    const wmr::scoring::JoinResult join = wmr::recorder::JoinRecordedSamples(rec, robot_id);
-    nlohmann::json j = wmr::metrics::ToJson(wmr::metrics::Summarize(join.rows, options), options);
-    j["scenario"] = scenario_json;
-    j["runner"] = {
-        {"kind", "recording"}, {"file", file}, {"complete", rec.recording.report.complete}};
-    j["dds"] = {{"ground_truth_received", join.ground_truth_received},
-                {"ground_truth_missing", join.ground_truth_missing},
-                {"ground_truth_duplicates", join.ground_truth_duplicates},
-                {"controller_state_missing", join.controller_state_missing}};
-    const std::filesystem::path dir(out);
-    std::filesystem::create_directories(dir);
-    std::ofstream csv(dir / "samples.csv");
-    wmr::metrics::WriteCsv(csv, join.rows);
-    std::ofstream json(dir / "summary.json");
-    json << j.dump(2) << "\n";
-    if (!csv || !json) throw std::runtime_error("cannot write into " + out);
-    std::cerr << "wmr-export: " << join.rows.size() << " samples -> " << (dir / "samples.csv")
-              << ", " << (dir / "summary.json");
-    if (join.ground_truth_missing > 0 || join.controller_state_missing > 0) {
-      std::cerr << " (" << join.ground_truth_missing << " ground-truth and "
-                << join.controller_state_missing << " controller-state samples missing)";
-    }
-    std::cerr << "\n";
-    return kExitOk;
+    return o.summary ? ExportSummary(rec, o) : ExportTopicCsv(rec, o);
   } catch (const wmr::recorder::RecordingError& e) {
     std::cerr << "wmr-export: " << e.what() << "\n";
     return kExitBadInput;

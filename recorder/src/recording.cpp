@@ -179,4 +179,30 @@ scoring::JoinResult JoinRecordedSamples(const LoadedRecording& r, std::uint16_t 
   return scoring::JoinSamples(truth, states, last_seq.value_or(last));
 }
 
+std::vector<const mcap::Message*> SelectReplayWindow(
+    const mcap::Recording& r, const std::function<bool(std::uint16_t channel_id)>& accepts,
+    mcap::Timestamp start_ns, mcap::Timestamp window_ns) {
+  const auto& all = r.messages;
+  std::vector<const mcap::Message*> selected;
+  if (all.empty()) return selected;
+  mcap::Timestamp first = all.front().log_time;
+  for (const auto& m : all) first = std::min(first, m.log_time);
+  for (const auto& m : all) {
+    if (!accepts(m.channel_id)) continue;
+    const mcap::Timestamp rel = m.log_time - first;
+    if (rel < start_ns || (window_ns > 0 && rel >= start_ns + window_ns)) continue;
+    selected.push_back(&m);
+  }
+  std::stable_sort(selected.begin(), selected.end(),
+                   [](const auto* a, const auto* b) { return a->log_time < b->log_time; });
+  return selected;
+}
+
+nlohmann::json JoinCountsJson(const scoring::JoinResult& join) {
+  return {{"ground_truth_received", join.ground_truth_received},
+          {"ground_truth_missing", join.ground_truth_missing},
+          {"ground_truth_duplicates", join.ground_truth_duplicates},
+          {"controller_state_missing", join.controller_state_missing}};
+}
+
 }  // namespace wmr::recorder

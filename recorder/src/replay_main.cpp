@@ -146,63 +146,56 @@ void LogLine(std::string_view line) {
   WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
 }
 
-int Replay(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& stop) {
-  const TopicFilter filter(o.topics, o.exclude);
-  dds::ParticipantFactory factory(ParticipantOptionsOf(o), LogLine);
-  dds::Node node(factory);
-  const dds::QosVariant v =
-      o.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
+dds::QosVariant VariantOf(const ReplayOptions& o) {
+  return o.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
+}
 
-  std::map<std::uint16_t, std::unique_ptr<Publisher>> publishers;
+using Publishers = std::map<std::uint16_t, std::unique_ptr<Publisher>>;
+
+// One writer per recorded channel of our types that passes --topics/--exclude, by channel id.
+Publishers MakePublishers(const ReplayOptions& o, const LoadedRecording& rec, dds::Node& node) {
+  const TopicFilter filter(o.topics, o.exclude);
+  Publishers publishers;
   for (const auto& c : rec.recording.channels) {
     const auto type = rec.TypeOf(c.id);
     if (!type || !filter.Accepts(c.topic)) continue;
-    publishers[c.id] = MakePublisher(*type, node, v);
+    publishers[c.id] = MakePublisher(*type, node, VariantOf(o));
   }
-  if (publishers.empty()) {
-    std::cerr << "wmr-replay: no recorded topic passes --topics/--exclude\n";
-    return kExitBadInput;
-  }
-  const auto& all = rec.recording.messages;
-  if (all.empty()) {
-    std::cerr << "wmr-replay: the recording holds no message\n";
-    return kExitBadInput;
-  }
-  mcap::Timestamp first = all.front().log_time;
-  for (const auto& m : all) first = std::min(first, m.log_time);
-  const auto start_ns = static_cast<mcap::Timestamp>(o.start_s * 1e9);
-  const auto window_ns = static_cast<mcap::Timestamp>(o.duration_s * 1e9);
-  std::vector<const mcap::Message*> selected;
-  for (const auto& m : all) {
-    if (!publishers.contains(m.channel_id)) continue;
-    const mcap::Timestamp rel = m.log_time - first;
-    if (rel < start_ns || (window_ns > 0 && rel >= start_ns + window_ns)) continue;
-    selected.push_back(&m);
-  }
-  std::stable_sort(selected.begin(), selected.end(),
-                   [](const auto* a, const auto* b) { return a->log_time < b->log_time; });
-  if (selected.empty()) {
-    std::cerr << "wmr-replay: no message in the selected window\n";
-    return kExitBadInput;
-  }
+  return publishers;
+}
 
-  if (o.wait_readers > 0) {
-    const bool ok = dds::WaitUntil(
-        [&] {
-          return stop.requested() ||
-                 std::all_of(publishers.begin(), publishers.end(),
-                             [&](const auto& p) { return p.second->matched() >= o.wait_readers; });
-        },
-        milliseconds(static_cast<std::int64_t>(o.startup_timeout_s * 1e3)));
-    if (!ok) WMR_LOG_WARN("not every topic has %d readers; replaying anyway", o.wait_readers);
-  }
-  if (o.paused) WaitWhilePaused(stop);
+// --wait-readers: up to --startup-timeout for that many readers on every topic.
+void WaitForReaders(const ReplayOptions& o, const Publishers& publishers, app::StopSignal& stop) {
+  const bool ok = dds::WaitUntil(
+      [&] {
+        return stop.requested() ||
+               std::all_of(publishers.begin(), publishers.end(),
+                           [&](const auto& p) { return p.second->matched() >= o.wait_readers; });
+      },
+      milliseconds(static_cast<std::int64_t>(o.startup_timeout_s * 1e3)));
+  if (!ok) WMR_LOG_WARN("not every topic has %d readers; replaying anyway", o.wait_readers);
+}
 
-  const mcap::Timestamp base = selected.front()->log_time;
-  const double span_s = static_cast<double>(selected.back()->log_time - base) * 1e-9;
+void SleepUntil(Clock::time_point due, app::StopSignal& stop) {
+  while (!stop.requested() && Clock::now() < due) {
+    std::this_thread::sleep_until(std::min(due, Clock::now() + milliseconds(100)));
+  }
+}
+
+struct PublishCounts {
   std::uint64_t published = 0;
   std::uint64_t failed = 0;
-  const bool pace_by_acks = o.rate == 0 && v == dds::QosVariant::kLockstep;
+};
+
+// Publishes `selected` once (--loop: until stopped) at --rate times the recorded timing; with
+// --rate 0 on reliable writers, at most kAckWindow samples per writer in flight.
+PublishCounts PublishSelected(const ReplayOptions& o,
+                              const std::vector<const mcap::Message*>& selected,
+                              Publishers& publishers, app::StopSignal& stop) {
+  const mcap::Timestamp base = selected.front()->log_time;
+  const double span_s = static_cast<double>(selected.back()->log_time - base) * 1e-9;
+  PublishCounts n;
+  const bool pace_by_acks = o.rate == 0 && VariantOf(o) == dds::QosVariant::kLockstep;
   std::map<std::uint16_t, std::uint64_t> in_flight;
   do {
     const auto wall0 = Clock::now();
@@ -211,11 +204,9 @@ int Replay(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& 
       if (stop.requested()) break;
       const double rel_s = static_cast<double>(m->log_time - base) * 1e-9;
       if (o.rate > 0) {
-        const auto due =
-            wall0 + std::chrono::duration_cast<nanoseconds>(duration<double>(rel_s / o.rate));
-        while (!stop.requested() && Clock::now() < due) {
-          std::this_thread::sleep_until(std::min(due, Clock::now() + milliseconds(100)));
-        }
+        SleepUntil(
+            wall0 + std::chrono::duration_cast<nanoseconds>(duration<double>(rel_s / o.rate)),
+            stop);
       }
       Publisher& p = *publishers[m->channel_id];
       if (pace_by_acks && ++in_flight[m->channel_id] > kAckWindow) {
@@ -226,19 +217,23 @@ int Replay(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& 
         in_flight[m->channel_id] = 1;
       }
       if (p.Publish(m->data)) {
-        ++published;
+        ++n.published;
       } else {
-        ++failed;
+        ++n.failed;
       }
       if (Clock::now() >= next_progress) {
         std::fprintf(stderr, "wmr-replay: %.1f / %.1f s, %llu messages\n", rel_s, span_s,
-                     static_cast<unsigned long long>(published));
+                     static_cast<unsigned long long>(n.published));
         next_progress += std::chrono::seconds(1);
       }
     }
   } while (o.loop && !stop.requested());
-  // As the lockstep plant does: the reliable samples still in flight (all of them, with
-  // --rate 0) reach the readers before the writers are deleted.
+  return n;
+}
+
+// As the lockstep plant does: the reliable samples still in flight (all of them, with --rate 0)
+// reach the readers before the writers are deleted.
+void WaitForAllAcknowledgments(Publishers& publishers) {
   const auto acks_deadline = Clock::now() + std::chrono::seconds(5);
   for (auto& [id, p] : publishers) {
     const auto left = std::chrono::duration_cast<milliseconds>(acks_deadline - Clock::now());
@@ -247,14 +242,46 @@ int Replay(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& 
                    static_cast<unsigned>(id));
     }
   }
-  std::fprintf(stderr, "wmr-replay: done: %llu messages published, %llu failed\n",
-               static_cast<unsigned long long>(published), static_cast<unsigned long long>(failed));
-  return failed == 0 ? kExitOk : kExitError;
 }
 
-int SwapController(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& stop) {
+int Replay(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& stop) {
+  dds::ParticipantFactory factory(ParticipantOptionsOf(o), LogLine);
+  dds::Node node(factory);
+  Publishers publishers = MakePublishers(o, rec, node);
+  if (publishers.empty()) {
+    std::cerr << "wmr-replay: no recorded topic passes --topics/--exclude\n";
+    return kExitBadInput;
+  }
+  if (rec.recording.messages.empty()) {
+    std::cerr << "wmr-replay: the recording holds no message\n";
+    return kExitBadInput;
+  }
+  const std::vector<const mcap::Message*> selected = SelectReplayWindow(
+      rec.recording, [&](std::uint16_t id) { return publishers.contains(id); },
+      static_cast<mcap::Timestamp>(o.start_s * 1e9),
+      static_cast<mcap::Timestamp>(o.duration_s * 1e9));
+  if (selected.empty()) {
+    std::cerr << "wmr-replay: no message in the selected window\n";
+    return kExitBadInput;
+  }
+  if (o.wait_readers > 0) WaitForReaders(o, publishers, stop);
+  if (o.paused) WaitWhilePaused(stop);
+  const PublishCounts n = PublishSelected(o, selected, publishers, stop);
+  WaitForAllAcknowledgments(publishers);
+  std::fprintf(stderr, "wmr-replay: done: %llu messages published, %llu failed\n",
+               static_cast<unsigned long long>(n.published),
+               static_cast<unsigned long long>(n.failed));
+  return n.failed == 0 ? kExitOk : kExitError;
+}
+
+// --swap-controller's input: the robot's recorded sensor samples by seq and its commands.
+struct SwapInput {
   std::vector<msg::SensorSample> sensors;
   std::map<std::uint64_t, msg::Command> recorded;
+};
+
+// kExitOk, or kExitBadInput with the reason on stderr.
+int LoadSwapInput(const ReplayOptions& o, const LoadedRecording& rec, SwapInput& in) {
   if (rec.FindChannel(msg::kSensorTopic) == nullptr ||
       rec.FindChannel(msg::kCommandTopic) == nullptr) {
     std::cerr << "wmr-replay: --swap-controller needs wmr/sensor and wmr/command in " << o.file
@@ -262,77 +289,60 @@ int SwapController(const ReplayOptions& o, const LoadedRecording& rec, app::Stop
     return kExitBadInput;
   }
   for (auto& s : DecodeTopic<msg::SensorSample>(rec, msg::kSensorTopic)) {
-    if (s.robot_id() == o.robot_id) sensors.push_back(std::move(s));
+    if (s.robot_id() == o.robot_id) in.sensors.push_back(std::move(s));
   }
   for (auto& c : DecodeTopic<msg::Command>(rec, msg::kCommandTopic)) {
-    if (c.robot_id() == o.robot_id) recorded.try_emplace(c.seq(), std::move(c));
+    if (c.robot_id() == o.robot_id) in.recorded.try_emplace(c.seq(), std::move(c));
   }
-  std::stable_sort(sensors.begin(), sensors.end(),
+  std::stable_sort(in.sensors.begin(), in.sensors.end(),
                    [](const auto& a, const auto& b) { return a.seq() < b.seq(); });
-  if (sensors.empty()) {
+  if (in.sensors.empty()) {
     std::cerr << "wmr-replay: no wmr/sensor sample of robot " << o.robot_id << "\n";
     return kExitBadInput;
   }
+  return kExitOk;
+}
 
-  dds::ParticipantFactory factory(ParticipantOptionsOf(o), LogLine);
-  dds::Node node(factory);
-  const dds::QosVariant v =
-      o.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
-  dds::Writer<msg::SensorSample> sensor = node.CreateWriter<msg::SensorSample>(v);
-  dds::Reader<msg::Command> command = node.CreateReader<msg::Command>(v);
-  const bool matched = dds::WaitUntil(
-      [&] {
-        return stop.requested() ||
-               (sensor.status().matched() >= 1 && command.status().matched() >= 1);
-      },
-      milliseconds(static_cast<std::int64_t>(o.startup_timeout_s * 1e3)));
-  if (!matched || stop.requested()) {
-    std::cerr << "wmr-replay: no controller on domain " << o.domain << " after "
-              << o.startup_timeout_s << " s (wmr/sensor readers " << sensor.status().matched()
-              << ", wmr/command writers " << command.status().matched() << ")\n";
-    return kExitNoController;
-  }
-  if (o.paused) WaitWhilePaused(stop);
+struct SwapRun {
+  std::map<std::uint64_t, msg::Command> live;  // the controller's answers by seq
+  std::uint64_t timeouts = 0;
+  double wall_time_s = 0.0;
+};
 
-  std::map<std::uint64_t, msg::Command> live;
+// Feeds each sample and waits (up to --reply-timeout) for the command of its seq.
+SwapRun FeedSensors(const ReplayOptions& o, const std::vector<msg::SensorSample>& sensors,
+                    dds::Writer<msg::SensorSample>& sensor, dds::Reader<msg::Command>& command,
+                    app::StopSignal& stop) {
+  SwapRun run;
   const auto reply_timeout =
       std::chrono::duration_cast<nanoseconds>(duration<double>(o.reply_timeout_s));
   const auto t0 = Clock::now();
   auto next_progress = t0 + std::chrono::seconds(1);
-  std::uint64_t timeouts = 0;
   msg::Command c;
   for (const msg::SensorSample& s : sensors) {
     if (stop.requested()) break;
     sensor.Write(s);
     const auto deadline = Clock::now() + reply_timeout;
-    while (!live.contains(s.seq())) {
+    while (!run.live.contains(s.seq())) {
       const auto now = Clock::now();
       if (now > deadline || stop.requested()) break;
       command.WaitForData(std::min<nanoseconds>(deadline - now, milliseconds(50)));
       while (command.Take(c)) {
-        if (c.robot_id() == o.robot_id) live.try_emplace(c.seq(), c);
+        if (c.robot_id() == o.robot_id) run.live.try_emplace(c.seq(), c);
       }
     }
-    if (!live.contains(s.seq())) ++timeouts;
+    if (!run.live.contains(s.seq())) ++run.timeouts;
     if (Clock::now() >= next_progress) {
       std::fprintf(stderr, "wmr-replay: swap: sample %llu of %zu\n",
                    static_cast<unsigned long long>(s.seq()), sensors.size());
       next_progress += std::chrono::seconds(1);
     }
   }
-  // Only the seqs fed are compared (an interrupted run compares what it got through).
-  std::map<std::uint64_t, msg::Command> expected;
-  for (const msg::SensorSample& s : sensors) {
-    if (const auto it = recorded.find(s.seq()); it != recorded.end()) expected.insert(*it);
-  }
-  const CommandComparison cmp = CompareCommands(expected, live);
-  nlohmann::json j = ToJson(cmp);
-  j["recording"] = o.file;
-  j["sensor_samples_fed"] = sensors.size();
-  j["reply_timeouts"] = timeouts;
-  j["wall_time_s"] = duration<double>(Clock::now() - t0).count();
-  j["interrupted"] = stop.requested();
+  run.wall_time_s = duration<double>(Clock::now() - t0).count();
+  return run;
+}
 
+void PrintComparison(const CommandComparison& cmp) {
   std::printf(
       "swap-controller: %s: %llu commands compared, %llu unanswered, %llu live without "
       "a recorded one\n",
@@ -350,6 +360,24 @@ int SwapController(const ReplayOptions& o, const LoadedRecording& rec, app::Stop
                 static_cast<unsigned long long>(f.differing),
                 f.first_divergent_seq ? std::to_string(*f.first_divergent_seq).c_str() : "-");
   }
+}
+
+// Compares what the controller answered with the recorded commands of the seqs fed (an
+// interrupted run compares what it got through), prints the table, writes --report.
+int ReportSwap(const ReplayOptions& o, const SwapInput& in, const SwapRun& run,
+               app::StopSignal& stop) {
+  std::map<std::uint64_t, msg::Command> expected;
+  for (const msg::SensorSample& s : in.sensors) {
+    if (const auto it = in.recorded.find(s.seq()); it != in.recorded.end()) expected.insert(*it);
+  }
+  const CommandComparison cmp = CompareCommands(expected, run.live);
+  nlohmann::json j = ToJson(cmp);
+  j["recording"] = o.file;
+  j["sensor_samples_fed"] = in.sensors.size();
+  j["reply_timeouts"] = run.timeouts;
+  j["wall_time_s"] = run.wall_time_s;
+  j["interrupted"] = stop.requested();
+  PrintComparison(cmp);
   if (!o.report.empty()) {
     std::ofstream out(o.report);
     out << j.dump(2) << "\n";
@@ -361,24 +389,31 @@ int SwapController(const ReplayOptions& o, const LoadedRecording& rec, app::Stop
   return cmp.identical() && !stop.requested() ? kExitOk : kExitDivergent;
 }
 
-}  // namespace
-}  // namespace wmr::recorder
+int SwapController(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& stop) {
+  SwapInput in;
+  if (const int rc = LoadSwapInput(o, rec, in); rc != kExitOk) return rc;
+  dds::ParticipantFactory factory(ParticipantOptionsOf(o), LogLine);
+  dds::Node node(factory);
+  dds::Writer<msg::SensorSample> sensor = node.CreateWriter<msg::SensorSample>(VariantOf(o));
+  dds::Reader<msg::Command> command = node.CreateReader<msg::Command>(VariantOf(o));
+  const bool matched = dds::WaitUntil(
+      [&] {
+        return stop.requested() ||
+               (sensor.status().matched() >= 1 && command.status().matched() >= 1);
+      },
+      milliseconds(static_cast<std::int64_t>(o.startup_timeout_s * 1e3)));
+  if (!matched || stop.requested()) {
+    std::cerr << "wmr-replay: no controller on domain " << o.domain << " after "
+              << o.startup_timeout_s << " s (wmr/sensor readers " << sensor.status().matched()
+              << ", wmr/command writers " << command.status().matched() << ")\n";
+    return kExitNoController;
+  }
+  if (o.paused) WaitWhilePaused(stop);
+  const SwapRun run = FeedSensors(o, in.sensors, sensor, command, stop);
+  return ReportSwap(o, in, run, stop);
+}
 
-int main(int argc, char** argv) {
-  using namespace wmr;
-  // SIGUSR1 (resume from --paused) is taken with sigtimedwait: block it before any thread starts.
-  sigset_t usr1;
-  sigemptyset(&usr1);
-  sigaddset(&usr1, SIGUSR1);
-  pthread_sigmask(SIG_BLOCK, &usr1, nullptr);
-  app::StopSignal stop;  // blocks SIGINT/SIGTERM before any DDS thread exists
-  CLI::App cli{
-      "wmr-replay: republish a wmr-record MCAP file on DDS with its original timing, or\n"
-      "(--swap-controller) feed its wmr/sensor samples to a live wmr-controller in lockstep and\n"
-      "compare the commands it answers with the recorded wmr/command.\n"
-      "Exit codes: 0 done / identical, 1 divergent, 2 bad input, 3 error (no controller)."};
-  recorder::ReplayOptions o;
-  std::string log_level = "info";
+void AddOptions(CLI::App& cli, ReplayOptions& o, std::string& log_level) {
   cli.add_option("FILE", o.file, "the MCAP recording")->required();
   cli.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
   cli.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (default: loopback)");
@@ -407,6 +442,27 @@ int main(int argc, char** argv) {
   cli.add_option("--robot-id", o.robot_id, "swap mode: the robot whose samples to feed");
   cli.add_option("--log-level", log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
+}
+
+}  // namespace
+}  // namespace wmr::recorder
+
+int main(int argc, char** argv) {
+  using namespace wmr;
+  // SIGUSR1 (resume from --paused) is taken with sigtimedwait: block it before any thread starts.
+  sigset_t usr1;
+  sigemptyset(&usr1);
+  sigaddset(&usr1, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &usr1, nullptr);
+  app::StopSignal stop;  // blocks SIGINT/SIGTERM before any DDS thread exists
+  CLI::App cli{
+      "wmr-replay: republish a wmr-record MCAP file on DDS with its original timing, or\n"
+      "(--swap-controller) feed its wmr/sensor samples to a live wmr-controller in lockstep and\n"
+      "compare the commands it answers with the recorded wmr/command.\n"
+      "Exit codes: 0 done / identical, 1 divergent, 2 bad input, 3 error (no controller)."};
+  recorder::ReplayOptions o;
+  std::string log_level = "info";
+  recorder::AddOptions(cli, o, log_level);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

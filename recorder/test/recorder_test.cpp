@@ -9,6 +9,7 @@
 #include "wmr/recorder/bounded_queue.hpp"
 #include "wmr/recorder/command_compare.hpp"
 #include "wmr/recorder/messages.hpp"
+#include "wmr/recorder/recording.hpp"
 #include "wmr/recorder/recording_compare.hpp"
 #include "wmr/recorder/seq_tracker.hpp"
 #include "wmr/recorder/topic_filter.hpp"
@@ -305,6 +306,69 @@ TEST(CompareRecordings, RepeatedSequencesCompareAsMultisets) {
   EXPECT_EQ(c.topics[0].identical, 2u);
   EXPECT_EQ(c.topics[0].only_b, 1u);
   EXPECT_EQ(c.topics[0].differing, 0u);
+}
+
+TEST(JoinCountsJson, EachCountUnderItsOwnNameAndNothingElse) {
+  // The "dds" object of summary.json (wmr-export --summary): the four counts of the join, by name.
+  scoring::JoinResult join;
+  join.rows.resize(3);
+  join.ground_truth_received = 11;
+  join.ground_truth_missing = 2;
+  join.ground_truth_duplicates = 5;
+  join.controller_state_missing = 7;
+  join.missing_seqs = {4, 9};
+  const nlohmann::json expected = nlohmann::json::parse(
+      R"({"ground_truth_received": 11, "ground_truth_missing": 2,
+          "ground_truth_duplicates": 5, "controller_state_missing": 7})");
+  EXPECT_EQ(JoinCountsJson(join), expected);
+}
+
+// The log times of the selected messages, in the order selected.
+std::vector<mcap::Timestamp> LogTimes(const std::vector<const mcap::Message*>& selected) {
+  std::vector<mcap::Timestamp> t;
+  for (const mcap::Message* m : selected) t.push_back(m->log_time);
+  return t;
+}
+
+TEST(SelectReplayWindow, WindowIsRelativeToTheEarliestMessageOfAnyChannel) {
+  mcap::Recording r;
+  r.messages.push_back({1, 0, 1100, 0, {}});
+  r.messages.push_back({2, 0, 1050, 0, {}});  // the earliest, on a channel not replayed
+  r.messages.push_back({1, 1, 1150, 0, {}});
+  r.messages.push_back({1, 2, 1120, 0, {}});
+  r.messages.push_back({1, 3, 1300, 0, {}});
+  r.messages.push_back({1, 4, 1110, 0, {}});  // rel 60: the window's first instant, kept
+  r.messages.push_back({1, 5, 1210, 0, {}});  // rel 160: the window's end, left out
+  const auto channel1 = [](std::uint16_t id) { return id == 1; };
+  // [60, 160) after 1050, by log time.
+  EXPECT_EQ(LogTimes(SelectReplayWindow(r, channel1, 60, 100)),
+            (std::vector<mcap::Timestamp>{1110, 1120, 1150}));
+  // No window: from 60 to the end.
+  EXPECT_EQ(LogTimes(SelectReplayWindow(r, channel1, 60, 0)),
+            (std::vector<mcap::Timestamp>{1110, 1120, 1150, 1210, 1300}));
+  // Everything of both channels.
+  EXPECT_EQ(SelectReplayWindow(
+                r, [](std::uint16_t) { return true; }, 0, 0)
+                .size(),
+            7u);
+  EXPECT_TRUE(SelectReplayWindow(
+                  r, [](std::uint16_t) { return false; }, 0, 0)
+                  .empty());
+  EXPECT_TRUE(SelectReplayWindow(mcap::Recording{}, channel1, 0, 0).empty());
+}
+
+TEST(SelectReplayWindow, EqualLogTimesKeepFileOrder) {
+  mcap::Recording r;
+  r.messages.push_back({1, 10, 500, 0, {}});
+  r.messages.push_back({2, 20, 400, 0, {}});
+  r.messages.push_back({1, 11, 500, 0, {}});
+  r.messages.push_back({2, 21, 500, 0, {}});
+  std::vector<std::uint32_t> sequences;
+  for (const mcap::Message* m : SelectReplayWindow(
+           r, [](std::uint16_t) { return true; }, 0, 0)) {
+    sequences.push_back(m->sequence);
+  }
+  EXPECT_EQ(sequences, (std::vector<std::uint32_t>{20, 10, 11, 21}));
 }
 
 }  // namespace

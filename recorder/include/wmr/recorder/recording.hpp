@@ -4,11 +4,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "wmr/mcap/reader.h"
 #include "wmr/recorder/messages.hpp"
@@ -56,5 +59,16 @@ std::size_t WriteTopicCsv(const LoadedRecording& r, std::string_view topic, std:
 // default the highest ground-truth seq recorded.
 scoring::JoinResult JoinRecordedSamples(const LoadedRecording& r, std::uint16_t robot_id,
                                         std::optional<std::uint64_t> last_seq = {});
+
+// The messages a replay publishes, by ascending log time (file order among equal times): those of
+// the channels `accepts` takes whose log time, relative to the earliest message of the recording
+// (of any channel), lies in [start_ns, start_ns + window_ns); window_ns 0: up to the end.
+std::vector<const mcap::Message*> SelectReplayWindow(
+    const mcap::Recording& r, const std::function<bool(std::uint16_t channel_id)>& accepts,
+    mcap::Timestamp start_ns, mcap::Timestamp window_ns);
+
+// The join's counts, the "dds" object of summary.json: ground_truth_received,
+// ground_truth_missing, ground_truth_duplicates and controller_state_missing.
+nlohmann::json JoinCountsJson(const scoring::JoinResult& join);
 
 }  // namespace wmr::recorder
