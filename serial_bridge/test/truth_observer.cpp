@@ -174,26 +174,119 @@ class StateChecker {
   double d_s1_ = 0, d_s2_ = 0, max_s1_ = 0, max_s2_ = 0;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using wmr::app::StopSignal;
-  namespace app = wmr::app;
-  namespace msg = wmr::msg;
-  StopSignal stop;
-  CLI::App cli_app{"wmr-serial-truth-observer: final and settled errors of wmr/ground_truth"};
+struct ObserverOptions {
   std::uint32_t domain = 0;
   std::string out;
   std::string pacing = "realtime";
   double settle_s = 5.0;
   std::string scenario;
-  cli_app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  cli_app.add_option("--out", out, "JSON output file")->required();
-  cli_app.add_option("--settle", settle_s, "score errors from this simulated time on [s]");
-  cli_app.add_option("--scenario", scenario,
+};
+
+void AddOptions(CLI::App& cli_app, ObserverOptions& o) {
+  cli_app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  cli_app.add_option("--out", o.out, "JSON output file")->required();
+  cli_app.add_option("--settle", o.settle_s, "score errors from this simulated time on [s]");
+  cli_app.add_option("--scenario", o.scenario,
                      "also check wmr/controller_state against this scenario's float law");
-  cli_app.add_option("--pacing", pacing, "lockstep or realtime")
+  cli_app.add_option("--pacing", o.pacing, "lockstep or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
+}
+
+// wmr/ground_truth: the sample and safe-state counts, the last sample, the largest errors after
+// --settle.
+class TruthScore {
+ public:
+  explicit TruthScore(double settle_s) : settle_s_(settle_s) {}
+
+  void OnTruth(const wmr::msg::GroundTruth& g) {
+    ++samples_;
+    if (g.safe_state()) ++safe_;
+    if (g.t_s() >= settle_s_) {
+      max_e1_ = std::max(max_e1_, std::abs(g.e1_m()));
+      max_e2_ = std::max(max_e2_, std::abs(g.e2_m()));
+      max_e3_ = std::max(max_e3_, std::abs(g.e3_rad()));
+    }
+    last_ = g;
+  }
+
+  nlohmann::json Json() const {
+    return {{"samples", samples_},
+            {"safe_state_samples", safe_},
+            {"t_s", last_.t_s()},
+            {"final",
+             {{"e1_m", last_.e1_m()},
+              {"e2_m", last_.e2_m()},
+              {"e3_rad", last_.e3_rad()},
+              {"l_m", last_.l_m()}}},
+            {"max_abs_after_settle", {{"e1_m", max_e1_}, {"e2_m", max_e2_}, {"e3_rad", max_e3_}}}};
+  }
+
+ private:
+  double settle_s_;
+  std::uint64_t samples_ = 0, safe_ = 0;
+  double max_e1_ = 0, max_e2_ = 0, max_e3_ = 0;
+  wmr::msg::GroundTruth last_;
+};
+
+// --scenario: the float law's checker and the topics it reads.
+struct CheckedTopics {
+  CheckedTopics(const ObserverOptions& o, wmr::dds::Node& node, wmr::dds::QosVariant variant)
+      : checker(wmr::scenario::LoadScenario(o.scenario), o.settle_s),
+        sensor(node.CreateReader<wmr::msg::SensorSample>(variant)),
+        state(node.CreateReader<wmr::msg::ControllerState>(variant)),
+        command(node.CreateReader<wmr::msg::Command>(variant)) {}
+
+  void TakeAll() {
+    wmr::msg::SensorSample ss;
+    while (sensor.Take(ss)) checker.OnSensor(ss);
+    wmr::msg::ControllerState cs;
+    while (state.Take(cs)) checker.OnState(cs);
+    wmr::msg::Command c;
+    while (command.Take(c)) checker.OnCommand(c);
+  }
+
+  StateChecker checker;
+  wmr::dds::Reader<wmr::msg::SensorSample> sensor;
+  wmr::dds::Reader<wmr::msg::ControllerState> state;
+  wmr::dds::Reader<wmr::msg::Command> command;
+};
+
+// Reads until stopped; the JSON to write.
+nlohmann::json Observe(const ObserverOptions& o, wmr::app::StopSignal& stop) {
+  wmr::dds::ParticipantOptions po;
+  po.domain_id = o.domain;
+  wmr::dds::ParticipantFactory factory(po, [](std::string_view) {});
+  wmr::dds::Node node(factory);
+  const auto variant =
+      o.pacing == "lockstep" ? wmr::dds::QosVariant::kLockstep : wmr::dds::QosVariant::kDefault;
+  auto reader = node.CreateReader<wmr::msg::GroundTruth>(variant);
+  std::optional<CheckedTopics> checked;
+  if (!o.scenario.empty()) checked.emplace(o, node, variant);
+  TruthScore truth(o.settle_s);
+  wmr::msg::GroundTruth g;
+  while (!stop.requested()) {
+    // With --scenario the sensor samples (kept last, not all) must be taken as they come.
+    reader.WaitForData(std::chrono::milliseconds(checked ? 2 : 100));
+    while (reader.Take(g)) truth.OnTruth(g);
+    if (checked) checked->TakeAll();
+  }
+  nlohmann::json j = truth.Json();
+  if (checked) {
+    j["controller_state"] = checked->checker.Json();
+    j["command"] = checked->checker.CommandJson();
+    j["sensor_errors"] = checked->checker.SensorJson();
+  }
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace app = wmr::app;
+  app::StopSignal stop;
+  CLI::App cli_app{"wmr-serial-truth-observer: final and settled errors of wmr/ground_truth"};
+  ObserverOptions o;
+  AddOptions(cli_app, o);
   try {
     cli_app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -201,65 +294,8 @@ int main(int argc, char** argv) {
   }
   app::InitLog("wmr-serial-truth-observer", app::LogLevel::kWarn);
   try {
-    wmr::dds::ParticipantOptions po;
-    po.domain_id = domain;
-    wmr::dds::ParticipantFactory factory(po, [](std::string_view) {});
-    wmr::dds::Node node(factory);
-    auto reader = node.CreateReader<msg::GroundTruth>(
-        pacing == "lockstep" ? wmr::dds::QosVariant::kLockstep : wmr::dds::QosVariant::kDefault);
-    const auto variant =
-        pacing == "lockstep" ? wmr::dds::QosVariant::kLockstep : wmr::dds::QosVariant::kDefault;
-    std::optional<StateChecker> checker;
-    wmr::dds::Reader<msg::SensorSample> sensor;
-    wmr::dds::Reader<msg::ControllerState> state;
-    wmr::dds::Reader<msg::Command> command;
-    if (!scenario.empty()) {
-      checker.emplace(wmr::scenario::LoadScenario(scenario), settle_s);
-      sensor = node.CreateReader<msg::SensorSample>(variant);
-      state = node.CreateReader<msg::ControllerState>(variant);
-      command = node.CreateReader<msg::Command>(variant);
-    }
-    std::uint64_t samples = 0, safe = 0;
-    double max_e1 = 0, max_e2 = 0, max_e3 = 0;
-    msg::GroundTruth g, last;
-    while (!stop.requested()) {
-      // With --scenario the sensor samples (kept last, not all) must be taken as they come.
-      reader.WaitForData(std::chrono::milliseconds(checker ? 2 : 100));
-      while (reader.Take(g)) {
-        ++samples;
-        if (g.safe_state()) ++safe;
-        if (g.t_s() >= settle_s) {
-          max_e1 = std::max(max_e1, std::abs(g.e1_m()));
-          max_e2 = std::max(max_e2, std::abs(g.e2_m()));
-          max_e3 = std::max(max_e3, std::abs(g.e3_rad()));
-        }
-        last = g;
-      }
-      if (checker) {
-        msg::SensorSample ss;
-        while (sensor.Take(ss)) checker->OnSensor(ss);
-        msg::ControllerState cs;
-        while (state.Take(cs)) checker->OnState(cs);
-        msg::Command c;
-        while (command.Take(c)) checker->OnCommand(c);
-      }
-    }
-    nlohmann::json j = {
-        {"samples", samples},
-        {"safe_state_samples", safe},
-        {"t_s", last.t_s()},
-        {"final",
-         {{"e1_m", last.e1_m()},
-          {"e2_m", last.e2_m()},
-          {"e3_rad", last.e3_rad()},
-          {"l_m", last.l_m()}}},
-        {"max_abs_after_settle", {{"e1_m", max_e1}, {"e2_m", max_e2}, {"e3_rad", max_e3}}}};
-    if (checker) {
-      j["controller_state"] = checker->Json();
-      j["command"] = checker->CommandJson();
-      j["sensor_errors"] = checker->SensorJson();
-    }
-    std::ofstream(out) << j.dump(2) << "\n";
+    const nlohmann::json j = Observe(o, stop);
+    std::ofstream(o.out) << j.dump(2) << "\n";
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("%s", e.what());
     return 1;
