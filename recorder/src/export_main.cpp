@@ -63,7 +63,8 @@ const char kDescription[] =
     "  wmr-export A.mcap --compare B.mcap [--exclude wmr/health] [--out R.json]\n"
     "                                              same messages (topic, count, seq -> bytes)?\n"
     "Exit codes: 0 done, 1 error, 2 unreadable, truncated or corrupted input (or bad "
-    "arguments). --compare: 0 same, 1 different, 2 unreadable input, 3 error.";
+    "arguments). --compare: 0 same, 1 different (or another error: the message says which), 2 "
+    "unreadable input.";
 
 struct ExportOptions {
   std::string file;

@@ -459,7 +459,8 @@ int main(int argc, char** argv) {
       "wmr-replay: republish a wmr-record MCAP file on DDS with its original timing, or\n"
       "(--swap-controller) feed its wmr/sensor samples to a live wmr-controller in lockstep and\n"
       "compare the commands it answers with the recorded wmr/command.\n"
-      "Exit codes: 0 done / identical, 1 divergent, 2 bad input, 3 error (no controller)."};
+      "Exit codes: 0 done / identical, 1 divergent (or another error: the message says which), 2 "
+      "bad input, 3 no controller within the startup timeout."};
   recorder::ReplayOptions o;
   std::string log_level = "info";
   recorder::AddOptions(cli, o, log_level);
