@@ -2,6 +2,7 @@
 // file (or a numbered series of files). See recorder/README.md.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -150,7 +151,13 @@ class TypedSubscription final : public Subscription {
       Item item;
       item.channel = channel_;
       const std::int64_t rx = info.reception_timestamp.to_ns();
-      item.log_time = static_cast<mcap::Timestamp>(rx > 0 ? rx : dds::RealtimeNowNs());
+      // The reception time, but never before the previous message of this channel: a sample
+      // repaired after a lost datagram is received after later ones yet delivered (and written)
+      // before them, and wmr-replay publishes by log time, so a channel's log times must follow
+      // its delivery order (seq order for the reliable topics).
+      item.log_time = std::max(static_cast<mcap::Timestamp>(rx > 0 ? rx : dds::RealtimeNowNs()),
+                               last_log_time_);
+      last_log_time_ = item.log_time;
       const std::int64_t src = info.source_timestamp.to_ns();
       item.publish_time = static_cast<mcap::Timestamp>(src > 0 ? src : 0);
       if constexpr (HasSeq<T>) {
@@ -177,6 +184,7 @@ class TypedSubscription final : public Subscription {
   BoundedQueue<Item>& queue_;
   dds::Reader<T> reader_;
   T sample_;
+  mcap::Timestamp last_log_time_ = 0;  // guarded by mutex_, as the take
 };
 
 // All the counters of the recording, as written into the "wmr.recorder.stats" metadata.

@@ -14,8 +14,10 @@
 // With --seq, also seq_per_topic: for each topic whose messages carry a CDR payload that starts with
 // `uint16 robot_id; uint64 seq` (every wmr.idl type but Health), the seq decoded from the payload
 // itself (not the MCAP record's sequence field, which the recorder fills): {messages, distinct,
-// min, max, duplicates, first_log_time, last_log_time}. A complete lockstep recording holds
-// distinct == messages == max + 1.
+// min, max, duplicates, first_log_time, last_log_time, log_time_inversions}. A complete lockstep
+// recording holds distinct == messages == max + 1. log_time_inversions: in log-time order (file
+// order among equal times, as wmr-replay publishes), how many messages have a lower seq than the
+// one before them; a recording whose replay keeps each topic's order has 0.
 
 import { readFile } from "node:fs/promises";
 
@@ -53,6 +55,7 @@ class Tally {
     this.messages = 0;
     this.seqs = new Map();  // topic -> Map(seq -> count)
     this.spans = new Map();  // topic -> {first, last} log time
+    this.order = new Map();  // topic -> [[logTime, seq], ...] in file order
     this.perTopic = new Map();
     this.first = undefined;
     this.last = undefined;
@@ -66,6 +69,8 @@ class Tally {
         if (!this.seqs.has(topic)) this.seqs.set(topic, new Map());
         const m = this.seqs.get(topic);
         m.set(seq, (m.get(seq) ?? 0) + 1);
+        if (!this.order.has(topic)) this.order.set(topic, []);
+        this.order.get(topic).push([logTime, seq]);
         const span = this.spans.get(topic) ?? { first: logTime, last: logTime };
         if (logTime < span.first) span.first = logTime;
         if (logTime > span.last) span.last = logTime;
@@ -93,9 +98,14 @@ class Tally {
         if (max === undefined || seq > max) max = seq;
       }
       const span = this.spans.get(topic);
+      // Array.prototype.sort is stable: equal log times keep file order.
+      const byTime = [...this.order.get(topic)].sort((a, b) => (a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : 0));
+      let inversions = 0;
+      for (let i = 1; i < byTime.length; i++) if (byTime[i][1] < byTime[i - 1][1]) inversions += 1;
       seqPerTopic[topic] = {
         messages, distinct: m.size, min: Number(min), max: Number(max), duplicates,
         first_log_time: String(span.first), last_log_time: String(span.last),
+        log_time_inversions: inversions,
       };
     }
     return seqPerTopic;

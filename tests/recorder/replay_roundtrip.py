@@ -9,7 +9,7 @@ were running when it was written (the second recorder's own health among them), 
 by design; the test checks that --compare does see that difference when health is included.
 
 Both recordings must be complete: exactly 1001 messages per cyclic topic (seq 0..1000), no seq
-gap, none backwards, nothing lost, counted in the recorder's stats AND in the file by the
+gap, none backwards, each topic's log times in its seq order (what the replay publishes by), nothing lost, counted in the recorder's stats AND in the file by the
 independent reader (tests/mcap-js/verify.mjs --seq), as recorder/README.md claims."""
 import json
 import subprocess
@@ -31,8 +31,10 @@ def expect_complete(mcap):
     check(r.returncode == 0, f"verify.mjs {mcap.name}: {r.stderr}")
     seqs = json.loads(r.stdout)["seq_per_topic"]
     for topic in CYCLIC:
+        # log_time_inversions 0: replayed in log-time order, the topic keeps its seq order (a
+        # repaired sample stamped with its late reception time once replayed 23 places late).
         want = {"messages": CYCLES, "distinct": CYCLES, "min": 0, "max": CYCLES - 1,
-                "duplicates": 0}
+                "duplicates": 0, "log_time_inversions": 0}
         got = {k: seqs.get(topic, {}).get(k) for k in want}
         check(got == want, f"{mcap.name}: {topic} holds {seqs.get(topic)}, want {want}")
 
