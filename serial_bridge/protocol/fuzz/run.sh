@@ -39,7 +39,7 @@ fi
 build="${WMR_FUZZ_BUILD_DIR:-${repo}/build-serial-fuzz}"
 cmake -S "${repo}" -B "${build}" -G Ninja \
   -DCMAKE_C_COMPILER="${cc}" -DCMAKE_CXX_COMPILER="${cxx}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DWMR_COMPONENTS=serial_bridge -DWMR_FUZZ=ON -DBUILD_TESTING=OFF \
+  -DWMR_COMPONENTS="services;controller;serial_bridge" -DWMR_FUZZ=ON -DBUILD_TESTING=OFF \
   -DWMR_BUILD_BENCHMARKS=OFF -DWMR_BUILD_DDS=OFF >/dev/null
 cmake --build "${build}" -j2 --target wmr_serial_decoder_fuzz
 
