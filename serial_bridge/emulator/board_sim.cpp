@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -36,12 +35,6 @@ namespace wmr::serial {
 namespace {
 
 constexpr double kErrorWindowS = 0.5;  // robot role: error log windows of 0.5 s
-
-std::int64_t MonotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 std::int16_t ClampI16(double x) {
   return static_cast<std::int16_t>(std::clamp(std::lround(x), -32767L, 32767L));
@@ -166,7 +159,7 @@ class BoardSim final : public loop::CycleComponent {
   class ReceivingPacer final : public loop::Pacer {
    public:
     explicit ReceivingPacer(BoardSim& sim) : sim_(sim) {}
-    loop::Nanoseconds Now() override { return loop::Nanoseconds{MonotonicNs()}; }
+    loop::Nanoseconds Now() override { return loop::Nanoseconds{dds::MonotonicNowNs()}; }
     void SleepUntil(loop::Nanoseconds deadline) override { sim_.ReceiveUntil(deadline.count()); }
 
    private:
@@ -185,7 +178,7 @@ class BoardSim final : public loop::CycleComponent {
 
   void ReceiveUntil(std::int64_t deadline) {
     for (;;) {
-      const std::int64_t now = MonotonicNs();
+      const std::int64_t now = dds::MonotonicNowNs();
       if (now >= deadline) return;
       pollfd pfd{pty_.master_fd(), POLLIN, 0};
       const int timeout_ms = static_cast<int>((deadline - now + 999'999) / 1'000'000);
@@ -216,13 +209,13 @@ class BoardSim final : public loop::CycleComponent {
     const bool answer = wmr_board_on_frame(&board_, &in, &reply) != 0;
     if (in.id == WMR_MSG_HELLO && board_.role != WMR_ROLE_NONE && !started_) {
       started_ = true;
-      start_ns_ = MonotonicNs();
+      start_ns_ = dds::MonotonicNowNs();
       WMR_LOG_INFO("HELLO accepted (nonce %u): the run starts", in.u.hello.nonce);
     }
     if (in.id == WMR_MSG_SETPOINT && board_.counters.setpoints_accepted != accepted_before) {
       const std::int64_t sent = report_sent_ns_[in.u.setpoint.answers];
       if (sent != 0 && latency_ns_.size() < latency_ns_.capacity()) {
-        latency_ns_.push_back(MonotonicNs() - sent);
+        latency_ns_.push_back(dds::MonotonicNowNs() - sent);
       }
       if (was_safe && board_.safe == 0) LogEvent("resume", "enabled set-point");
     }
@@ -298,14 +291,14 @@ class BoardSim final : public loop::CycleComponent {
     if (!tick_robot_) {
       tick_send_ = wmr_board_cycle(&board_, nullptr, &tick_out_) != 0;
       if (o_.role == BoardRole::kController && started_ && o_.duration_s > 0.0 &&
-          static_cast<double>(MonotonicNs() - start_ns_) * 1e-9 >= o_.duration_s) {
+          static_cast<double>(dds::MonotonicNowNs() - start_ns_) * 1e-9 >= o_.duration_s) {
         done_ = true;
       }
       return;
     }
     const plant::GroundTruth& truth = tick_truth_;
     tick_send_ = wmr_board_cycle(&board_, &tick_in_, &tick_out_) != 0;
-    if (tick_send_) report_sent_ns_[tick_out_.seq] = MonotonicNs();
+    if (tick_send_) report_sent_ns_[tick_out_.seq] = dds::MonotonicNowNs();
     // Score what the board reports (Eq. (40) from its A/D) and the truth.
     const model::PotentiometerParams& pot = o_.scenario.plant.sensor.potentiometer;
     const model::TrackingErrors e40 = model::ErrorsFromPotentiometers(tick_raw_, pot);
@@ -366,7 +359,7 @@ class BoardSim final : public loop::CycleComponent {
                          {"detail", fault.u.fault.detail},
                          {"cycle", fault.u.fault.cycle},
                          {"tick", ticks_},
-                         {"stamp_ns", MonotonicNs()}});
+                         {"stamp_ns", dds::MonotonicNowNs()}});
       WMR_LOG_INFO("FAULT reason %u sent at tick %llu", fault.u.fault.reason,
                    static_cast<unsigned long long>(ticks_));
     }
@@ -378,7 +371,7 @@ class BoardSim final : public loop::CycleComponent {
   // by nu_r per second while the robot stands) and the safe cycles; stamped
   // (CLOCK_MONOTONIC) at both ends, so a test can score each phase of a run.
   void LogErrorWindow(const plant::GroundTruth& truth, const model::TrackingErrors& e40) {
-    if (window_ticks_ == 0) window_start_ns_ = MonotonicNs();
+    if (window_ticks_ == 0) window_start_ns_ = dds::MonotonicNowNs();
     window_e1_.Add(e40.e1_m);
     window_e2_.Add(e40.e2_m);
     window_e3_.Add(e40.e3_rad);
@@ -388,7 +381,7 @@ class BoardSim final : public loop::CycleComponent {
     if (++window_ticks_ < error_window_ticks_) return;
     error_windows_.push_back({{"t_s", truth.t_s},
                               {"start_ns", window_start_ns_},
-                              {"end_ns", MonotonicNs()},
+                              {"end_ns", dds::MonotonicNowNs()},
                               {"e1_m", window_e1_.value},
                               {"e2_m", window_e2_.value},
                               {"e3_rad", window_e3_.value},
@@ -406,7 +399,7 @@ class BoardSim final : public loop::CycleComponent {
     events_.push_back({{"event", event},
                        {"tick", ticks_},
                        {"t_s", t},
-                       {"stamp_ns", MonotonicNs()},
+                       {"stamp_ns", dds::MonotonicNowNs()},
                        {"reason", why}});
     WMR_LOG_INFO("%s safe state at tick %llu (t = %.2f s): %s",
                  std::string_view(event) == "enter" ? "entered" : "left",
