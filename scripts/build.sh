@@ -3,5 +3,7 @@
 # the configure step.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWMR_WERROR=ON "$@"
+source scripts/ccache.sh
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWMR_WERROR=ON \
+  "${wmr_ccache_args[@]}" "$@"
 cmake --build build -j2

@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config clang-format git
+  # compiler cache (scripts/ccache.sh): a machine that built wmr-hil before rebuilds a clean clone fast
+  ccache
   # functional core
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   # tests and benchmarks

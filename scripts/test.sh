@@ -45,8 +45,9 @@ fi
 # fault (a stall, a process alive 1 s after its last cycle, an incomplete recording) fails CI.
 python3 bench/stress_sessions.py 20 --fail-fast --out build/stress
 
+source scripts/ccache.sh
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWMR_SANITIZE=ON \
-  -DWMR_WERROR=ON -DWMR_BUILD_BENCHMARKS=OFF
+  -DWMR_WERROR=ON -DWMR_BUILD_BENCHMARKS=OFF "${wmr_ccache_args[@]}"
 cmake --build build-asan -j2 --target wmr_unit_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure --no-tests=error --timeout 600 -L unit

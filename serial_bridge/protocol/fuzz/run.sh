@@ -37,7 +37,8 @@ if ! "${cxx}" -fsanitize=fuzzer,address,undefined "${probe_dir}/probe.cpp" \
 fi
 
 build="${WMR_FUZZ_BUILD_DIR:-${repo}/build-serial-fuzz}"
-cmake -S "${repo}" -B "${build}" -G Ninja \
+source "${repo}/scripts/ccache.sh"
+cmake -S "${repo}" -B "${build}" -G Ninja "${wmr_ccache_args[@]}" \
   -DCMAKE_C_COMPILER="${cc}" -DCMAKE_CXX_COMPILER="${cxx}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DWMR_COMPONENTS="services;controller;serial_bridge" -DWMR_FUZZ=ON -DBUILD_TESTING=OFF \
   -DWMR_BUILD_BENCHMARKS=OFF -DWMR_BUILD_DDS=OFF >/dev/null
