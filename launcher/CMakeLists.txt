@@ -15,7 +15,7 @@ add_library(wmr_launcher_core
 add_library(wmr::launcher_core ALIAS wmr_launcher_core)
 target_include_directories(wmr_launcher_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wmr_launcher_core PUBLIC wmr::config wmr::metrics wmr::idl wmr::app
+target_link_libraries(wmr_launcher_core PUBLIC wmr::config wmr::metrics wmr::idl wmr::app wmr::gate
                       PRIVATE wmr::build_options)
 
 # The run: the launcher's participant, the report and RunSession, their composition.

@@ -42,7 +42,7 @@ add_library(wmr_board_session STATIC session/src/board_session.cpp session/src/b
 add_library(wmr::board_session ALIAS wmr_board_session)
 target_include_directories(wmr_board_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/session/include)
 target_compile_features(wmr_board_session PUBLIC cxx_std_20)
-target_link_libraries(wmr_board_session PUBLIC wmr::serial_protocol wmr::model
+target_link_libraries(wmr_board_session PUBLIC wmr::serial_protocol wmr::model wmr::gate
                                         PRIVATE wmr::build_options)
 
 if(WMR_BUILD_DDS)
@@ -61,7 +61,7 @@ if(WMR_BUILD_DDS)
   add_executable(wmr-serial-bridge bridge/main.cpp bridge/bridge_node.cpp)
   target_include_directories(wmr-serial-bridge PRIVATE bridge)
   target_link_libraries(wmr-serial-bridge PRIVATE wmr::board_session wmr::serial_link wmr::scenario wmr::metrics
-                                                  wmr::codec wmr::dds wmr::app
+                                                  wmr::codec wmr::dds wmr::app wmr::loop
                                                   nlohmann_json::nlohmann_json wmr::build_options)
 
   # A DDS observer for the tests: final and worst-after-settling errors of wmr/ground_truth, and

@@ -1,6 +1,6 @@
-# What the processes share. model and metrics are pure (Eigen only); config reads YAML;
+# What the processes share. model, gate and metrics are pure (Eigen only); config reads YAML;
 # dds and loop are the runtime of the DDS processes.
-set(WMR_SERVICES "model;config;metrics;app;codec;dds;loop" CACHE STRING "services/ sub-libraries to build")
+set(WMR_SERVICES "model;gate;config;metrics;app;codec;dds;loop" CACHE STRING "services/ sub-libraries to build")
 foreach(sub IN LISTS WMR_SERVICES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})

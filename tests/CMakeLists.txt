@@ -24,3 +24,11 @@ set_tests_properties(it_loopback_only_netns PROPERTIES FIXTURES_REQUIRED mcap_js
 # Real-time (wall-clock paced) sessions: a host stall can trip their thresholds, so CI may rerun
 # each of them once, by name, and says so (scripts/test.sh). Every other test runs exactly once.
 set_property(TEST it_kill_controller it_realtime_session it_host_stall APPEND PROPERTY LABELS realtime)
+
+# A second wmr/command writer (the command gate's intruders): tests/tools/command_writer.cpp.
+add_executable(wmr-test-command-writer tools/command_writer.cpp)
+target_link_libraries(wmr-test-command-writer PRIVATE wmr::dds wmr::app CLI11::CLI11
+                                                      nlohmann_json::nlohmann_json
+                                                      wmr::build_options)
+wmr_add_integration_test(it_command_intruders command_intruders.py)
+set_property(TEST it_command_intruders APPEND PROPERTY LABELS realtime)

@@ -20,6 +20,7 @@ LAYERS = [
     ("", 0),  # the top-level interface targets (build options)
     ("cmake", 0),
     ("services/model", 1),
+    ("services/gate", 1.2),  # on the model's Command
     ("services/config", 1.5),  # YAML over the model's types
     ("services/app", 1),
     ("services/loop", 1.6),  # the executor's percentiles are metrics'

@@ -93,8 +93,13 @@
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_writer>
+    <!-- Depth 64, not 1: every writer of robot 1 writes the same instance, so with depth 1 a
+         second writer (a misconfigured peer, an intruder) evicted the controller's command
+         before the plant's once-a-cycle read; the command gate (services/gate) picks the
+         controller's among what arrived. A writer sending more than 64 samples in one cycle
+         can still evict it: only DDS Security keeps such a writer off the topic. -->
     <data_reader profile_name="wmr_command_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

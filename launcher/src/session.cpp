@@ -1,5 +1,7 @@
 #include "wmr/launcher/session.hpp"
 
+#include "wmr/gate/command_gate.hpp"
+
 #include <unistd.h>
 
 #include <array>
@@ -41,6 +43,13 @@ std::vector<std::string> CommonArgs(const LaunchContext& c, const ComponentSpec&
   return a;
 }
 
+// --command-gate KEY=VALUE for each setting of the session's command_gate map.
+void AppendGateArgs(const LaunchContext& c, std::vector<std::string>& a) {
+  for (const std::string& setting : c.session.command_gate) {
+    a.insert(a.end(), {"--command-gate", setting});
+  }
+}
+
 std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpec& spec) {
   std::vector<std::string> a = CommonArgs(c, spec);
   // --min-truth-readers 1: the plant starts only once the launcher's wmr/ground_truth reader has
@@ -55,6 +64,7 @@ std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpe
     a.insert(a.end(),
              {"--command-timeout-cycles", std::to_string(c.session.command_timeout_cycles)});
   }
+  AppendGateArgs(c, a);
   a.insert(a.end(), spec.args.begin(), spec.args.end());
   return a;
 }
@@ -92,6 +102,7 @@ std::vector<std::string> BridgeArgs(const LaunchContext& c, const ComponentSpec&
   // With a real robot nothing else holds robot time: the bridge stops after the session's
   // duration (counted from the handshake) and its exit ends the session.
   if (ends_session) a.insert(a.end(), {"--duration", FormatDouble(c.duration_s)});
+  if (role == "robot") AppendGateArgs(c, a);
   a.insert(a.end(), spec.args.begin(), spec.args.end());
   return a;
 }
@@ -268,6 +279,28 @@ const KindRow* FindKind(std::string_view component, std::string_view kind) noexc
   return nullptr;
 }
 
+// command_gate: {window_samples: 8, on_invalid: safe, ...}: each key checked by the gate's own
+// parser (the error names the session file and the key), kept as KEY=VALUE in file order.
+std::vector<std::string> ReadCommandGate(MapReader m) {
+  static const char* const kKeys[] = {
+      "window_samples",    "writer_switch_cycles",      "on_invalid",
+      "max_abs_torque_nm", "max_abs_wheel_speed_rad_s", "max_abs_ldot_m_s"};
+  std::vector<std::string> settings;
+  gate::GateConfig check;
+  for (const char* key : kKeys) {
+    if (!m.Has(key)) continue;
+    const std::string setting = std::string(key) + "=" + m.String(key);
+    try {
+      gate::ApplySetting(check, setting);
+    } catch (const std::invalid_argument& e) {
+      m.Fail(key, std::string("= ") + m.String(key) + ": " + e.what());
+    }
+    settings.push_back(setting);
+  }
+  m.Finish();
+  return settings;
+}
+
 Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
   // Relative file names are taken as they are: LoadSession has made them relative to the file
   // that names them.
@@ -309,6 +342,7 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
     if (s.command_timeout_cycles == 0) rt.Fail("command_timeout_cycles", "= 0: must be >= 1");
     rt.Finish();
   }
+  if (top.Has("command_gate")) s.command_gate = ReadCommandGate(top.Map("command_gate"));
 
   MapReader comps = top.Map("components");
   s.plant = plant_lists;
@@ -357,6 +391,10 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   n["startup_timeout_s"] = s.startup_timeout_s;
   if (s.watchdog_s) n["watchdog_s"] = *s.watchdog_s;
   n["realtime"]["command_timeout_cycles"] = s.command_timeout_cycles;
+  for (const std::string& setting : s.command_gate) {
+    const std::size_t eq = setting.find('=');
+    n["command_gate"][setting.substr(0, eq)] = setting.substr(eq + 1);
+  }
   const auto component = [](const ComponentSpec& c) {
     YAML::Node m;
     m["kind"] = c.kind;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,18 @@ std::vector<std::string> Names(const Plan& plan) {
   std::vector<std::string> names;
   for (const auto& p : plan.processes) names.push_back(p.name);
   return names;
+}
+
+TEST(PlanTest, CommandGateGoesToThePlantOnly) {
+  Session s = Load("paper-controllable-sat-realtime.yaml");
+  s.command_gate = {"on_invalid=safe", "window_samples=4"};
+  const Plan plan = PlanOf(s, 10, 1000);
+  const Argv gate{"--command-gate", "on_invalid=safe", "--command-gate", "window_samples=4"};
+  for (const auto& p : plan.processes) {
+    const bool has =
+        std::search(p.argv.begin(), p.argv.end(), gate.begin(), gate.end()) != p.argv.end();
+    EXPECT_EQ(has, p.name == "plant") << p.name;
+  }
 }
 
 TEST(PlanTest, LockstepSil) {

@@ -120,6 +120,21 @@ TEST_F(SessionTest, ResolvedYamlReadsBackTheSame) {
   EXPECT_EQ(r.plant.args, s.plant.args);
 }
 
+TEST_F(SessionTest, CommandGateSettingsArePassedToThePlantAndCheckedAtLoad) {
+  Session s = LoadSession(
+      Write("g.yaml", Good() + "command_gate: {on_invalid: safe, max_abs_torque_nm: 2.5}\n"));
+  EXPECT_EQ(s.command_gate, (std::vector<std::string>{"on_invalid=safe", "max_abs_torque_nm=2.5"}));
+  std::ofstream(dir_ / "resolved.yaml") << ToYaml(s, 2.5);
+  EXPECT_EQ(LoadSession(dir_ / "resolved.yaml").command_gate, s.command_gate);
+  std::string e = ErrorOf(Write("b.yaml", Good() + "command_gate: {on_invalid: maybe}\n"));
+  EXPECT_NE(e.find("command_gate.on_invalid"), std::string::npos) << e;
+  EXPECT_NE(e.find("hold or safe"), std::string::npos) << e;
+  e = ErrorOf(Write("c.yaml", Good() + "command_gate: {window: 3}\n"));
+  EXPECT_NE(e.find("command_gate.window"), std::string::npos) << e;
+  e = ErrorOf(Write("d.yaml", Good() + "command_gate: {window_samples: 0}\n"));
+  EXPECT_NE(e.find("command_gate.window_samples"), std::string::npos) << e;
+}
+
 TEST_F(SessionTest, UnknownKeyIsAnErrorNamingIt) {
   std::string text = Good() + "pacnig: lockstep\n";
   EXPECT_NE(ErrorOf(Write("a.yaml", text)).find("unknown key(s): pacnig"), std::string::npos)

@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   cli_app.add_option("--min-truth-readers", options.min_truth_readers,
                      "wait for this many wmr/ground_truth readers before starting (the session "
                      "launcher asks for 1)");
+  std::vector<std::string> gate_settings;
+  cli_app.add_option("--command-gate", gate_settings, gate::kSettingHelp);
   if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-plant", plant::kExitBadConfig))
     return *code;
   try {
@@ -51,6 +53,13 @@ int main(int argc, char** argv) {
   }
   options.pacing = cli.pacing == "lockstep" ? plant::Pacing::kLockstep : plant::Pacing::kRealTime;
   app::ApplyNodeCli(cli, options);
+  try {
+    options.gate =
+        gate::GateConfigFor({}, options.robot_id, options.command_timeout_cycles, gate_settings);
+  } catch (const std::exception& e) {
+    WMR_LOG_ERROR("bad --command-gate: %s", e.what());
+    return plant::kExitBadConfig;
+  }
   dds::ExitProcess(
       app::RunNode([&] { return plant::RunPlantNode(options, stop); }, plant::kExitError));
 }

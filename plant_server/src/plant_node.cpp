@@ -15,6 +15,8 @@
 #include "wmr/dds/health_reporter.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
+#include "wmr/dds/writer_id.hpp"
+#include "wmr/gate/gate_json.hpp"
 #include "wmr/loop/cycle.hpp"
 #include "wmr/loop/lockstep.hpp"
 #include "wmr/loop/pacer.hpp"
@@ -39,7 +41,6 @@ struct PlantCounters {
   // of theirs was published, so no controller could answer them; the held command is applied and
   // they count neither as late nor towards the command timeout.
   std::uint64_t slept_cycles{0};
-  std::uint64_t stale_commands{0};
   std::uint64_t rejected_commands{0};
   std::uint64_t safe_state_entries{0};
   std::uint64_t safe_state_cycles{0};
@@ -61,7 +62,8 @@ class PlantNode {
                  [](std::string_view line) {
                    WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
                  }),
-        node_(factory_) {
+        node_(factory_),
+        gate_(o.gate) {
     loop_latency_ns_.reserve(steps_ + 1);
     const dds::QosVariant v =
         o.pacing == Pacing::kLockstep ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
@@ -120,35 +122,54 @@ class PlantNode {
     return kExitOk;
   }
 
-  // Takes every command that arrived; keeps the newest valid one. Returns false if none.
+  // Takes every command that arrived and applies those the gate accepts (services/gate): for
+  // this robot, valid, answering one of the last samples published, from the followed writer.
+  // Returns false if none was accepted.
   bool DrainCommands() {
     bool got = false;
     msg::Command c;
     eprosima::fastdds::dds::SampleInfo info;
     while (command_.Take(c, &info)) {
-      if (c.seq() + kStampRing > sim_.seq() && c.seq() <= sim_.seq() &&
+      gate::Offered offered;
+      offered.writer = dds::WriterIdOf(info);
+      offered.robot_id = c.robot_id();
+      offered.seq = c.seq();
+      offered.command = codec::ToCommand(c, &offered.mode_known);
+      const gate::Verdict verdict = gate_.Offer(offered, newest_sample_, have_sample_);
+      if (verdict != gate::Verdict::kAccepted) {
+        OnRefused(offered, verdict);
+        continue;
+      }
+      if (gate_.switched() || gate_.followed_first()) OnFollow(offered);
+      if (c.seq() + kStampRing > newest_sample_ &&
           loop_latency_ns_.size() < loop_latency_ns_.capacity()) {
         loop_latency_ns_.push_back(info.reception_timestamp.to_ns() -
                                    sensor_written_rt_ns_[c.seq() % kStampRing]);
       }
-      bool valid = false;
-      model::Command cmd = codec::ToCommand(c, &valid);
-      if (!valid || !model::IsFinite(cmd)) {
-        ++counters_.rejected_commands;
-        WarnThrottled("rejected a command that is not finite or has an unknown mode (seq %llu)",
-                      static_cast<unsigned long long>(c.seq()));
-        continue;
-      }
-      if (have_command_ && c.seq() < command_seq_) {
-        ++counters_.stale_commands;
-        continue;
-      }
       command_seq_ = c.seq();
-      command_value_ = cmd;
+      command_value_ = offered.command;
       have_command_ = true;
       got = true;
     }
     return got;
+  }
+
+  void OnRefused(const gate::Offered& c, gate::Verdict verdict) {
+    WarnThrottled("refused a command (%s): seq %llu from writer %s (newest sample %llu)",
+                  gate::Name(verdict), static_cast<unsigned long long>(c.seq),
+                  gate::ToString(c.writer).c_str(),
+                  static_cast<unsigned long long>(newest_sample_));
+    if (gate_.wants_safe_state() && o_.pacing == Pacing::kRealTime) {
+      EnterSafeState(std::string("invalid command from the controller (") + gate::Name(verdict) +
+                     ")");
+    }
+  }
+
+  // The first writer followed, or a switch to another (the followed one went silent).
+  void OnFollow(const gate::Offered& c) {
+    WMR_LOG_INFO("%s wmr/command writer %s at sample %llu",
+                 gate_.followed_first() ? "following" : "switched to",
+                 gate::ToString(c.writer).c_str(), static_cast<unsigned long long>(c.seq));
   }
 
   // False when Fast DDS refused the sample: in lockstep (KEEP_ALL, flow-controlled) that means a
@@ -157,6 +178,8 @@ class PlantNode {
     // Fast DDS stamps the command's reception on CLOCK_REALTIME: the loop latency is taken on it.
     sensor_written_rt_ns_[sim_.seq() % kStampRing] = dds::RealtimeNowNs();
     if (sensor_.Write(codec::ToSensorSample(sim_.Measure(), o_.robot_id, dds::MonotonicNowNs()))) {
+      newest_sample_ = sim_.seq();
+      have_sample_ = true;
       return true;
     }
     ++counters_.write_failures;
@@ -466,6 +489,19 @@ class PlantNode {
     health_.Publish(state, f, message);
   }
 
+  // The counts the stats file had before the gate: stale = answering an old sample (or one
+  // answered already); rejected = not finite, unknown mode or out of range, and the plant's own
+  // refusals while stepping.
+  std::uint64_t StaleCommands() const {
+    const gate::GateCounters& n = gate_.counters();
+    return n.count(gate::Verdict::kOldSample) + n.count(gate::Verdict::kDuplicate);
+  }
+  std::uint64_t RejectedCommands() const {
+    const gate::GateCounters& n = gate_.counters();
+    return counters_.rejected_commands + n.count(gate::Verdict::kNotFinite) +
+           n.count(gate::Verdict::kUnknownMode) + n.count(gate::Verdict::kOutOfRange);
+  }
+
   // Percentiles of sensor written -> command received, in microseconds.
   nlohmann::json LatencyJson() const { return metrics::LatencyPercentilesUs(loop_latency_ns_); }
 
@@ -485,8 +521,9 @@ class PlantNode {
           {"deadline_misses", cc.deadline_missed + sensor_.status().deadline_missed()},
           {"late_commands", counters_.late_commands},
           {"slept_cycles", counters_.slept_cycles},
-          {"stale_commands", counters_.stale_commands},
-          {"rejected_commands", counters_.rejected_commands},
+          {"stale_commands", StaleCommands()},
+          {"rejected_commands", RejectedCommands()},
+          {"command_gate", gate::ToJson(gate_)},
           {"write_failures", counters_.write_failures},
           {"safe_state_entries", counters_.safe_state_entries},
           {"safe_state_cycles", counters_.safe_state_cycles},
@@ -532,6 +569,9 @@ class PlantNode {
   dds::HealthReporter health_;
   dds::Reader<msg::Command> command_;
 
+  gate::CommandGate gate_;
+  std::uint64_t newest_sample_{0};  // the last wmr/sensor seq written
+  bool have_sample_{false};
   bool have_command_{false};
   std::uint64_t command_seq_{0};
   model::Command command_value_;

@@ -9,6 +9,7 @@
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
+#include "wmr/gate/command_gate.hpp"
 #include "wmr/scenario/scenario.hpp"
 
 namespace wmr::plant {
@@ -26,6 +27,9 @@ struct PlantNodeOptions {
   int min_truth_readers{0};        ///< wait for this many wmr/ground_truth readers first
   int min_sensor_readers{1};       ///< and this many wmr/sensor readers (controller, recorder)
   std::string stats_file;          ///< JSON counters written at exit (empty: none)
+  /// Which wmr/command samples are applied (services/gate/README.md). robot_id is set from the
+  /// option above; writer_switch_cycles follows command_timeout_cycles unless set explicitly.
+  gate::GateConfig gate;
 };
 
 /// The plant's exit codes: the table every process shares (wmr/app/exit_code.hpp).

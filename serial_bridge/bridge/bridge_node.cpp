@@ -23,6 +23,10 @@
 #include "wmr/dds/health_reporter.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
+#include "wmr/dds/writer_id.hpp"
+#include "wmr/gate/gate_json.hpp"
+#include "wmr/loop/cycle.hpp"
+#include "wmr/loop/pacer.hpp"
 #include "wmr/metrics/percentile.hpp"
 #include "wmr/serial/asio_serial_link.hpp"
 #include "wmr/serial/board_session.hpp"
@@ -59,6 +63,8 @@ BoardSessionConfig SessionConfig(const BridgeOptions& o) {
   c.link_timeout_ns = static_cast<std::int64_t>(o.link_timeout_s * 1e9);
   c.command_timeout_cycles = o.command_timeout_cycles;
   c.link_quality = o.link_quality;
+  c.gate = o.gate;
+  c.gate.robot_id = o.robot_id;
   c.robot.potentiometer = o.scenario.plant.sensor.potentiometer;
   c.robot.path = o.scenario.plant.path;
   c.robot.nu_r_m_s = o.scenario.plant.nu_r_m_s;
@@ -107,27 +113,82 @@ class BridgeNode {
                  o_.port.c_str(), o_.baud_rate);
     PublishHealth(msg::RUNNING, "");
     session_.Start(NowNs());
-    // One pass: read -> update -> write, at most kReadTimeoutMs apart.
-    while (!stop_.requested()) {
-      ServicePort();
-      ReadLink();
-      ServeDds();
-      Execute(session_.Tick(NowNs()));
-      if (health_.Due()) {
-        PublishHealth(session_.safe() ? msg::SAFE_STATE : msg::RUNNING, LinkSummary());
-      }
-      if (o_.duration_s > 0.0 && session_.session_start_ns() > 0 &&
-          static_cast<double>(NowNs() - session_.session_start_ns()) * 1e-9 > o_.duration_s) {
-        exit_reason_ = "duration reached";
-        break;
-      }
-    }
+    // services/loop's cycle skeleton at the scenario's control period (CheckLinkPeriod accepted
+    // it), on the link's clock (ServingPacer): between two deadlines the port is served as
+    // bytes and DDS samples arrive (a frame is answered when it is whole, not at the next
+    // cycle), in passes at most kReadTimeoutMs apart; each cycle is Read (the DDS samples
+    // waiting), Update (the session's periodic work: watchdog, heartbeats, safe set-points)
+    // and Write (health, the duration). The session counts the cycles a host stall skipped on
+    // its own cycle clock (skipped_clock_cycles), so a skipped slot is not run again here.
+    ServingPacer pacer(*this);
+    loop::ExecutorOptions eo;
+    eo.period = nanoseconds(CheckLinkPeriod(o_.scenario.control_period_s));
+    loop::PeriodicExecutor executor(pacer, eo);
+    stop_.OnStop([&executor] { executor.RequestStop(); });
+    BridgeCycle cycle(*this);
+    loop::RunCycles(executor, cycle);
+    stop_.OnStop({});
     if (exit_reason_.empty()) exit_reason_ = "stopped by signal";
     Execute(session_.Stop(NowNs()));  // robot role: leave the robot stopped
     return Finish(kBridgeExitOk);
   }
 
  private:
+  // The link's clock: waits for each deadline by serving the port, DDS and the session.
+  class ServingPacer final : public loop::Pacer {
+   public:
+    explicit ServingPacer(BridgeNode& n) : n_(n) {}
+    loop::Nanoseconds Now() override { return loop::Nanoseconds{NowNs()}; }
+    void SleepUntil(loop::Nanoseconds deadline) override { n_.ServeUntil(deadline.count()); }
+
+   private:
+    BridgeNode& n_;
+  };
+
+  class BridgeCycle final : public loop::CycleComponent {
+   public:
+    explicit BridgeCycle(BridgeNode& n) : n_(n) {}
+    loop::CycleResult Read(const loop::CycleInfo&) override {
+      if (n_.stop_.requested()) return loop::CycleResult::kStop;
+      n_.ServeDds();
+      return loop::CycleResult::kContinue;
+    }
+    loop::CycleResult Update(const loop::CycleInfo&) override {
+      n_.Execute(n_.session_.Tick(NowNs()));
+      return loop::CycleResult::kContinue;
+    }
+    loop::CycleResult Write(const loop::CycleInfo&) override {
+      return n_.WriteCycle() ? loop::CycleResult::kContinue : loop::CycleResult::kStop;
+    }
+
+   private:
+    BridgeNode& n_;
+  };
+
+  // Passes of port, DDS and session until `deadline` (or a stop request).
+  void ServeUntil(std::int64_t deadline) {
+    while (!stop_.requested()) {
+      ServicePort();
+      ReadLink(deadline);
+      ServeDds();
+      Execute(session_.Tick(NowNs()));
+      if (NowNs() >= deadline) return;
+    }
+  }
+
+  // Health when due; false once the duration is reached.
+  bool WriteCycle() {
+    if (health_.Due()) {
+      PublishHealth(session_.safe() ? msg::SAFE_STATE : msg::RUNNING, LinkSummary());
+    }
+    if (o_.duration_s > 0.0 && session_.session_start_ns() > 0 &&
+        static_cast<double>(NowNs() - session_.session_start_ns()) * 1e-9 > o_.duration_s) {
+      exit_reason_ = "duration reached";
+      return false;
+    }
+    return true;
+  }
+
   // A closed or lost link is reopened when the backoff allows; a new open starts a handshake.
   void ServicePort() {
     if (link_.state() == LinkState::kOpen) return;
@@ -145,14 +206,17 @@ class BridgeNode {
     }
   }
 
-  // Waits up to kReadTimeoutMs for bytes (a DDS sample wakes it) and hands them to the session.
-  void ReadLink() {
+  // Waits up to kReadTimeoutMs, and not past `deadline`, for bytes (a DDS sample wakes it) and
+  // hands them to the session.
+  void ReadLink(std::int64_t deadline) {
+    const auto timeout = std::clamp(nanoseconds(deadline - NowNs()), nanoseconds(0),
+                                    nanoseconds(milliseconds(kReadTimeoutMs)));
     if (link_.state() != LinkState::kOpen) {
-      stop_.WaitFor(milliseconds(kReadTimeoutMs));
+      stop_.WaitFor(timeout);
       return;
     }
     std::error_code ec;
-    const std::size_t n = link_.Read(rx_buf_, milliseconds(kReadTimeoutMs), ec);
+    const std::size_t n = link_.Read(rx_buf_, timeout, ec);
     if (ec) {
       OnLinkError(ec);
     } else if (n > 0) {
@@ -183,11 +247,14 @@ class BridgeNode {
   void ServeDds() {
     if (o_.role == Role::kRobot) {
       msg::Command c;
-      while (command_reader_.Take(c)) {
-        if (c.robot_id() != o_.robot_id) continue;
-        bool valid = false;
-        const model::Command cmd = codec::ToCommand(c, &valid);
-        Execute(session_.OnCommand(c.seq(), cmd, valid, NowNs()));
+      eprosima::fastdds::dds::SampleInfo info;
+      while (command_reader_.Take(c, &info)) {
+        gate::Offered offered;
+        offered.writer = dds::WriterIdOf(info);
+        offered.robot_id = c.robot_id();
+        offered.seq = c.seq();
+        offered.command = codec::ToCommand(c, &offered.mode_known);
+        Execute(session_.OnCommand(offered, NowNs()));
       }
     } else {
       msg::SensorSample s;
@@ -364,6 +431,7 @@ class BridgeNode {
             {"board_deadline_misses", n.board_deadline_misses},
             {"stale_commands", n.stale_commands},
             {"refused_commands", n.refused_commands},
+            {"command_gate", gate::ToJson(session_.gate())},
             {"stale_board_setpoints", n.stale_board_setpoints},
             {"board_safe_reports", n.board_safe_reports},
             {"link_safe_entries", n.link_safe_entries},

@@ -12,6 +12,7 @@
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/dds/topic_traits.hpp"
 #include "wmr/scenario/scenario.hpp"
+#include "wmr/serial/board_session.hpp"
 #include "wmr/serial/link_quality.h"
 #include "wmr/serial/messages.h"
 #include "wmr/serial/serial_link.hpp"
@@ -37,6 +38,9 @@ struct BridgeOptions {
   // PROTOCOL.md 3: more than max_rejected_ratio of the frames received over the window rejected:
   // the link is bad (ESTOP reason 10 to the board, safe state). max_rejected_ratio 1: never.
   LinkQualityParams link_quality;
+  // Robot role: which wmr/command samples reach the board (services/gate); its robot_id is
+  // this bridge's.
+  gate::GateConfig gate = DefaultBridgeGate();
   std::string stats_file;
 };
 

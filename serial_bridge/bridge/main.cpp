@@ -52,6 +52,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   cli_app.add_option("--duration", options.duration_s,
                      "stop after this many seconds in session (0: until a signal)");
+  std::vector<std::string> gate_settings;
+  cli_app.add_option(
+      "--command-gate", gate_settings,
+      std::string("robot role: ") + gate::kSettingHelp + " (on_invalid default safe)");
   if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-serial-bridge",
                                     serial::kBridgeExitBadConfig))
     return *code;
@@ -73,5 +77,12 @@ int main(int argc, char** argv) {
   options.link_quality.window_ns = static_cast<std::int64_t>(quality_window_ms * 1e6);
   options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
   app::ApplyNodeCli(cli, options);
+  try {
+    options.gate = gate::GateConfigFor(serial::DefaultBridgeGate(), options.robot_id,
+                                       options.command_timeout_cycles, gate_settings);
+  } catch (const std::exception& e) {
+    WMR_LOG_ERROR("bad --command-gate: %s", e.what());
+    return serial::kBridgeExitBadConfig;
+  }
   return app::RunNode([&] { return serial::RunBridge(options, stop); }, serial::kBridgeExitError);
 }

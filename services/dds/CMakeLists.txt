@@ -14,6 +14,7 @@ add_library(wmr_dds
   include/wmr/dds/profiles.hpp
   include/wmr/dds/stamp.hpp
   include/wmr/dds/topic_traits.hpp
+  include/wmr/dds/writer_id.hpp
   src/endpoint_status.cpp
   src/health_reporter.cpp
   src/node.cpp
@@ -21,7 +22,7 @@ add_library(wmr_dds
   src/profiles.cpp)
 add_library(wmr::dds ALIAS wmr_dds)
 target_include_directories(wmr_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wmr_dds PUBLIC wmr::idl wmr::codec wmr::app fastrtps PRIVATE wmr::build_options)
+target_link_libraries(wmr_dds PUBLIC wmr::idl wmr::codec wmr::app wmr::gate fastrtps PRIVATE wmr::build_options)
 # Fallback location of the shipped profiles for build-tree runs (see FindShippedProfilesFile).
 target_compile_definitions(wmr_dds PRIVATE
   WMR_DDS_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config/dds")

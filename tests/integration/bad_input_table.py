@@ -45,6 +45,10 @@ SESSION_ROWS = [
     ("--domain 300", "", ["--domain", "300"], 2, ["--domain", "0..232"]),
     ("unknown component kind", "components: {plant: {kind: warp-drive}}\n", [], 2,
      ["components.plant.kind", "warp-drive"]),
+    ("command_gate on_invalid", "command_gate: {on_invalid: maybe}\n", [], 2,
+     ["command_gate.on_invalid", "hold or safe"]),
+    ("command_gate limit NaN", "command_gate: {max_abs_torque_nm: .nan}\n", [], 2,
+     ["command_gate.max_abs_torque_nm", "finite number > 0"]),
 ]
 
 
@@ -73,6 +77,10 @@ def test(tmp):
                         [binary("wmr-serial-bridge"), "--port", str(tmp / "no-such-tty"),
                          "--role", "robot", "--domain", "218", "--scenario", str(SCENARIO)],
                         2, ["serial port", "no-such-tty", "does not exist", "--wait-for-port"])
+    # The plant's own flag (no participant: the flags are checked first).
+    failures += run_row("plant", "--command-gate unknown key",
+                        [binary("wmr-plant"), "--scenario", str(SCENARIO), "--command-gate",
+                         "colour=red"], 2, ["--command-gate", "colour=red", "unknown key"])
     check(not failures, "\n".join(failures))
     print(f"{len(SCENARIO_ROWS) + len(SESSION_ROWS)} rows: exit codes and messages as expected")
 

@@ -29,7 +29,8 @@ def build_dir():
 
 def binary(name):
     b = build_dir()
-    for sub in ("plant_server", "controller", "sim", "launcher", "recorder", "serial_bridge"):
+    for sub in ("plant_server", "controller", "sim", "launcher", "recorder", "serial_bridge",
+                "tests"):
         p = b / sub / name
         if p.exists():
             return str(p)

@@ -58,8 +58,9 @@ void Validate(const BoardSessionConfig& c) {
   if (c.board_misses_before_safe < 1) {
     Bad("board_misses_before_safe", c.board_misses_before_safe, "must be at least 1");
   }
-  if (c.recent_samples < 1 || c.recent_samples > 255) {
-    Bad("recent_samples", static_cast<double>(c.recent_samples), "must be in 1 .. 255");
+  gate::Validate(c.gate);
+  if (c.gate.window_samples > 255) {
+    Bad("gate.window_samples", static_cast<double>(c.gate.window_samples), "must be in 1 .. 255");
   }
   if (c.hello_attempts_before_report < 1) {
     Bad("hello_attempts_before_report", c.hello_attempts_before_report, "must be at least 1");
@@ -102,6 +103,7 @@ const char* ReasonName(std::uint8_t reason) {
 BoardSession::BoardSession(const BoardSessionConfig& config)
     : c_((Validate(config), config)),
       period_ns_(CheckLinkPeriod(config.period_s)),
+      gate_(config.gate),
       quality_(config.link_quality) {
   rtt_ns_.reserve(100'000);
   latency_ns_.reserve(200'000);
@@ -374,15 +376,40 @@ void BoardSession::OnSensorReport(std::uint8_t frame_seq, const SensorReport& r)
   }
 }
 
-const SessionOutput& BoardSession::OnCommand(std::uint64_t seq, const model::Command& command,
-                                             bool valid, std::int64_t now_ns) {
+const SessionOutput& BoardSession::OnCommand(const gate::Offered& offered, std::int64_t now_ns) {
   Begin(now_ns);
   if (c_.role != Role::kRobot) return out_;
-  if (sample_seq_ == 0 || seq >= sample_seq_ || seq + c_.recent_samples < sample_seq_ ||
-      answered_[seq % kRing]) {
-    ++n_.stale_commands;
-    return out_;
+  const std::uint64_t seq = offered.seq;
+  const gate::Verdict verdict = gate_.Offer(offered, sample_seq_ - 1, sample_seq_ > 0);
+  if (gate_.followed_first() || gate_.switched()) {
+    Log(LogLevel::kInfo, std::string(gate_.switched() ? "switched to" : "following") +
+                             " wmr/command writer " + gate::ToString(offered.writer) +
+                             " at sample " + std::to_string(seq));
   }
+  switch (verdict) {
+    case gate::Verdict::kAccepted:
+      break;
+    case gate::Verdict::kFutureSample:
+    case gate::Verdict::kOldSample:
+    case gate::Verdict::kDuplicate:
+      ++n_.stale_commands;
+      return out_;
+    case gate::Verdict::kNotFinite:
+    case gate::Verdict::kUnknownMode:
+    case gate::Verdict::kOutOfRange:
+      ++n_.refused_commands;
+      if (gate_.wants_safe_state()) {
+        // The controller's answer was unusable: the board is told to stop (the answer is
+        // SETPOINT zero), as for a value the wire cannot carry.
+        answered_[seq % kRing] = true;
+        SendSafeSetpoint();
+      }
+      return out_;
+    case gate::Verdict::kWrongRobot:
+    case gate::Verdict::kOtherWriter:
+      return out_;  // counted by the gate only
+  }
+  const model::Command& command = offered.command;
   answered_[seq % kRing] = true;
   const std::uint8_t answers = report_seq_[seq % kRing];
   if (latency_ns_.size() < latency_ns_.capacity()) {
@@ -399,7 +426,7 @@ const SessionOutput& BoardSession::OnCommand(std::uint64_t seq, const model::Com
     return out_;
   }
   Setpoint sp;
-  if (!valid || SetpointFromCommand(command, answers, sp) != SetpointMapping::kOk) {
+  if (SetpointFromCommand(command, answers, sp) != SetpointMapping::kOk) {
     ++n_.refused_commands;
     if (!warned_torque_) {
       warned_torque_ = true;

@@ -111,6 +111,8 @@ class Rig {
   std::function<void(std::vector<std::uint8_t>&)> corrupt_to_host;
   // Robot role: the controller behind DDS; nullopt: no answer.
   std::function<std::optional<model::Command>(const SamplePublish&)> controller;
+  // Another wmr/command writer, offered each sample before the controller's answer.
+  std::function<std::optional<gate::Offered>(const SamplePublish&)> intruder;
   // Controller role: the simulated plant's next sample every cycle; nullopt: none.
   std::function<std::optional<model::Measurement>(std::uint64_t cycle)> plant;
 
@@ -160,9 +162,18 @@ class Rig {
     events.insert(events.end(), ev.begin(), ev.end());
     if (ec) Take(session_.OnLinkLost(now_, ec.message()));
     for (const SessionEvent& e : ev) {
+      if (const auto* s = std::get_if<SamplePublish>(&e); s && intruder) {
+        if (std::optional<gate::Offered> o = intruder(*s)) Take(session_.OnCommand(*o, now_));
+      }
       if (const auto* s = std::get_if<SamplePublish>(&e); s && controller) {
-        if (std::optional<model::Command> c = controller(*s))
-          Take(session_.OnCommand(s->measurement.seq, *c, true, now_));
+        if (std::optional<model::Command> c = controller(*s)) {
+          gate::Offered o;
+          o.writer.bytes[0] = 1;
+          o.robot_id = 1;
+          o.seq = s->measurement.seq;
+          o.command = *c;
+          Take(session_.OnCommand(o, now_));
+        }
       }
     }
   }
@@ -370,6 +381,50 @@ TEST(HostSessionRobot, ReportsBecomeSamplesAndCommandsBecomeSetpointsTheBoardApp
   EXPECT_FALSE(rig.session().safe());
   // One RTT probe per second, answered by the board's HEARTBEAT.
   EXPECT_GE(rig.session().rtt_ns().size(), 1u);
+}
+
+// Other writers of wmr/command (services/gate): one answering every report first, with the
+// report's seq, one with a seq far beyond the reports (the largest-seq-wins lock-out of issue
+// 13), one for another robot. Only the controller's set-points reach the board.
+TEST(HostSessionRobot, OnlyTheFollowedControllersCommandsReachTheBoard) {
+  Rig rig(Role::kRobot);
+  rig.controller = [](const SamplePublish& s) { return CommandFor(s.measurement.seq); };
+  rig.Run(100);  // the controller is followed first
+  std::uint64_t offered = 0;
+  rig.intruder = [&offered](const SamplePublish& s) {
+    gate::Offered o;
+    o.writer.bytes[0] = 9;
+    o.robot_id = 1;
+    o.command = CommandFor(s.measurement.seq);
+    o.command.wheel_speed_sp_rad_s = {4.0, 4.0};
+    switch (offered++ % 3) {
+      case 0:
+        o.seq = s.measurement.seq;
+        break;
+      case 1:
+        o.seq = 1'000'000 + offered;
+        break;
+      default:
+        o.seq = s.measurement.seq;
+        o.robot_id = 2;
+        break;
+    }
+    return std::optional(o);
+  };
+  const std::size_t from = rig.to_board.size();
+  rig.Run(600);
+  const auto sps = rig.ToBoard(WMR_MSG_SETPOINT, from);
+  ASSERT_GE(sps.size(), 50u);
+  for (const wmr_msg& m : sps) {
+    EXPECT_EQ(m.u.setpoint.wheel_left_mrad_s, -500) << "a set-point not from the controller";
+  }
+  const gate::GateCounters& g = rig.session().gate().counters();
+  EXPECT_GE(g.count(gate::Verdict::kOtherWriter), offered / 3 - 1);
+  EXPECT_GE(g.count(gate::Verdict::kFutureSample), offered / 3 - 1);
+  EXPECT_GE(g.count(gate::Verdict::kWrongRobot), offered / 3 - 1);
+  EXPECT_EQ(g.writer_switches, 0u);
+  EXPECT_FALSE(rig.session().safe());
+  EXPECT_FALSE(rig.board().safe);
 }
 
 TEST(HostSessionRobot, NoCommandForTheTimeoutCyclesSendsSetpointZero) {

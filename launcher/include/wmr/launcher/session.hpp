@@ -43,7 +43,10 @@ struct Session {
   std::optional<double> duration_s;    // empty: the scenario's
   double startup_timeout_s{10.0};
   std::uint32_t command_timeout_cycles{5};  // realtime only
-  std::optional<double> watchdog_s;         // empty: WatchdogSeconds()'s formula
+  // command_gate: the robot side's acceptance of wmr/command (services/gate/README.md), as
+  // KEY=VALUE settings for --command-gate of wmr-plant and wmr-serial-bridge (robot role).
+  std::vector<std::string> command_gate;
+  std::optional<double> watchdog_s;  // empty: WatchdogSeconds()'s formula
   ComponentSpec plant{"sim", {}, {}};
   ComponentSpec controller{"sim", {}, {}};
   // components.recorder: {enabled: true} starts wmr-record, writing DIR/<name>.mcap.

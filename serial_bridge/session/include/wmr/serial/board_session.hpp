@@ -20,6 +20,7 @@
 #include <variant>
 #include <vector>
 
+#include "wmr/gate/command_gate.hpp"
 #include "wmr/model/command.hpp"
 #include "wmr/model/sensor.hpp"
 #include "wmr/serial/board_codec.hpp"
@@ -40,6 +41,13 @@ inline constexpr std::int64_t kProtocolPeriodNs = 10'000'000;
 // the board's clock against another plant or controller period.
 std::int64_t CheckLinkPeriod(double period_s);
 
+// The bridge's gate: the gate's defaults, but an invalid command is answered with SETPOINT zero.
+inline gate::GateConfig DefaultBridgeGate() {
+  gate::GateConfig g;
+  g.on_invalid = gate::OnInvalid::kSafe;
+  return g;
+}
+
 struct BoardSessionConfig {
   Role role = Role::kRobot;
   std::string link_name = "link";  // for messages: the port
@@ -53,7 +61,10 @@ struct BoardSessionConfig {
   std::int64_t idle_link_timeout_ns = 300'000'000;
   int command_timeout_cycles = 5;    // robot role: reports without an answering command
   int board_misses_before_safe = 2;  // controller role: consecutive unanswered samples
-  std::uint64_t recent_samples = 8;  // robot role: a command must answer one of the last N
+  // Robot role: which wmr/command samples reach the board (services/gate): its window_samples
+  // (a command must answer one of the last N reports; at most 255) and on_invalid (the bridge's
+  // default is safe: SETPOINT zero for an invalid command of the followed controller).
+  gate::GateConfig gate = DefaultBridgeGate();
   LinkQualityParams link_quality;
   std::int64_t hello_interval_ns = 100'000'000;
   int hello_attempts_before_report = 20;  // then "no board" (and still trying)
@@ -172,10 +183,11 @@ class BoardSession {
   const SessionOutput& OnLinkLost(std::int64_t now_ns, const std::string& why);
   // Bytes received from the board.
   const SessionOutput& OnBytes(std::span<const std::uint8_t> bytes, std::int64_t now_ns);
-  // Robot role: a command answering sample `seq` (the seq of a SamplePublish). `valid` false: the
-  // transport could not read its mode (it is refused like a torque command).
-  const SessionOutput& OnCommand(std::uint64_t seq, const model::Command& command, bool valid,
-                                 std::int64_t now_ns);
+  // Robot role: a command from a DDS writer, answering sample `command.seq` (the seq of a
+  // SamplePublish). The gate (config().gate) decides whether it reaches the board: refused ones
+  // are counted by reason (gate().counters()); the followed controller's invalid one is answered
+  // with SETPOINT zero when on_invalid is safe.
+  const SessionOutput& OnCommand(const gate::Offered& command, std::int64_t now_ns);
   // Controller role: a sample from the simulated plant.
   const SessionOutput& OnSample(const model::Measurement& sample, std::int64_t now_ns);
   // Time passes: the handshake, heartbeats and probes, the watchdog, the link quality, the safe
@@ -197,6 +209,7 @@ class BoardSession {
   // ---- statistics ----
   const BoardSessionConfig& config() const { return c_; }
   const SessionCounters& counters() const { return n_; }
+  const gate::CommandGate& gate() const { return gate_; }
   const DecoderCounters& decoder_counters() const { return decoder_.counters(); }
   std::uint64_t clock_cycles() const { return cycle_; }
   std::uint64_t skipped_clock_cycles() const { return skipped_cycles_; }
@@ -240,6 +253,7 @@ class BoardSession {
 
   const BoardSessionConfig c_;
   const std::int64_t period_ns_;
+  gate::CommandGate gate_;
   SessionOutput out_;
   std::int64_t now_ = 0;  // the time of the call being served
 
