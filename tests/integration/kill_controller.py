@@ -61,6 +61,15 @@ def test(tmp):
           "the plant did not report the safe state and the resumption in its log")
     # The killed controller's liveliness loss was seen, and only one entry was needed.
     check(stats["liveliness_lost"] >= 1, "liveliness loss of the killed controller not counted")
+    # The restarted controller is a new wmr/command writer: the command gate followed it
+    # (services/gate/README.md), the switch at the resumption's sample at the latest.
+    gate = stats["command_gate"]
+    switches = [e for e in gate["events"] if e["event"] == "switch"]
+    print(f"command gate: {gate['writer_switches']} writer switch(es) {switches}")
+    check(gate["writer_switches"] == 1 and len(switches) == 1,
+          f"want one switch to the restarted controller: {gate}")
+    check(switches[0]["sample"] <= resumes[0]["sample"],
+          f"switch at sample {switches[0]['sample']} after the resumption {resumes[0]}")
 
 
 if __name__ == "__main__":
