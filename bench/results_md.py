@@ -394,6 +394,13 @@ if os.path.exists(os.path.join(OUT, "sigkill_loss.rc")):
              "A 10 s real-time session recorded and the recorder SIGKILLed at a random time "
              "between 2 and 7 s, 5 times: the time between the last message the independent "
              "reader finds in the file and the kill (the recorder closes a chunk every 1 s).")
+if os.path.exists(os.path.join(OUT, "soak.rc")):
+    verbatim("soak", "Soak: one long real-time HIL session (`bench/soak.py`)",
+             "sessions/hil-robot-emulated.yaml with the recorder on (wmr-controller, "
+             "wmr-serial-bridge --role robot, wmr-board-sim, wmr-record, wmr-hil) for "
+             "WMR_SOAK_S seconds: each process's VmRSS from its first sample after start-up to "
+             "its last, and the session's deadline misses, safe-state entries, late commands "
+             "and lost samples. Goal: flat memory, 0 safe-state entries, 0 lost samples.")
 verbatim("session_bench", "Sessions (`bench/session_bench.sh`)",
          "The lockstep 140 s paper session over DDS against the bare ping-pong round trips it is "
          "made of (same QoS, same run), and a 20 s real-time session's loop figures from "

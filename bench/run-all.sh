@@ -9,7 +9,7 @@
 # latency/wmr-latency, latency/wmr-latency-bare-dds, launcher/wmr-hil and what it starts
 # (wmr-plant, wmr-controller, wmr-record); recorder_bench.sh / serial_bench.sh run if present.
 # DDS domains: 61-63 (session_bench.sh), 150-151 (qos_ablation.sh), 100-112 (wmr-latency --quick, ddsperf included), 191 (loop budget),
-# 140-141 (serial_bench.sh), 195-196 (recorder_bench.sh), 197 (sigkill_loss.py). Loopback only (the shipped profiles).
+# 140-141 (serial_bench.sh), 195-196 (recorder_bench.sh), 197 (sigkill_loss.py), 198 (soak.py). Loopback only (the shipped profiles).
 # Takes ~5 minutes. WMR_SERIAL_BENCH_SECONDS (default 10) bounds serial_bench.sh's two runs.
 set -uo pipefail
 SRC=$(cd "$(dirname "$0")/.." && pwd)
@@ -65,6 +65,11 @@ step session_bench bash bench/session_bench.sh "$BUILD"
 step lockstep_speed python3 bench/lockstep_speed.py "$BUILD" --runs 3 --json "$OUT/lockstep_speed.json"
 # What a SIGKILL of the recorder loses, over 5 kills at random times (a wall-clock figure).
 WMR_BUILD_DIR="$BUILD" step sigkill_loss python3 bench/sigkill_loss.py 5
+# The one-hour soak (real time, recorder and serial bridge on the emulated board), when asked:
+# WMR_SOAK_S=3600 bench/run-all.sh.
+if [[ -n ${WMR_SOAK_S:-} ]]; then
+  WMR_BUILD_DIR="$BUILD" step soak python3 bench/soak.py --duration "$WMR_SOAK_S" --every 60
+fi
 step budget_session "$BUILD/launcher/wmr-hil" run sessions/paper-controllable-sat-realtime.yaml \
   --out "$OUT/budget_session" --duration 10 --domain 191 --quiet
 step budget "$BUILD/latency/wmr-latency" budget \
