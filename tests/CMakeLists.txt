@@ -32,3 +32,8 @@ target_link_libraries(wmr-test-command-writer PRIVATE wmr::dds wmr::app CLI11::C
                                                       wmr::build_options)
 wmr_add_integration_test(it_command_intruders command_intruders.py)
 set_property(TEST it_command_intruders APPEND PROPERTY LABELS realtime)
+# The same with the serial bridge (robot role, emulated board) as the robot side.
+add_test(NAME it_command_intruders_bridge
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/integration/command_intruders.py bridge)
+set_tests_properties(it_command_intruders_bridge PROPERTIES LABELS "integration;realtime" TIMEOUT 180
+                     ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")

@@ -77,7 +77,12 @@ class PlantNode {
     truth_ = node_.CreateWriter<msg::GroundTruth>(v, on_event);
     health_ = dds::HealthReporter(node_, "wmr-plant", o.robot_id, std::chrono::seconds(1),
                                   dds::QosVariant::kDefault, on_event);
-    command_ = node_.CreateReader<msg::Command>(v, on_event);
+    // The command gate hears of writers that went away (liveliness lost, unmatched).
+    command_ = node_.CreateReader<msg::Command>(v, [this, on_event](const dds::EndpointEvent& e) {
+      on_event(e);
+      gone_writers_.Watch(e);
+    });
+    gone_buffer_.reserve(dds::GoneWriters::kMax);
   }
 
   int Run() {
@@ -126,6 +131,8 @@ class PlantNode {
   // this robot, valid, answering one of the last samples published, from the followed writer.
   // Returns false if none was accepted.
   bool DrainCommands() {
+    gone_writers_.Take(gone_buffer_);
+    for (const gate::WriterId& id : gone_buffer_) gate_.OnWriterGone(id);
     bool got = false;
     msg::Command c;
     eprosima::fastdds::dds::SampleInfo info;
@@ -562,6 +569,9 @@ class PlantNode {
   const double period_s_;
   const std::uint64_t steps_;
   PlantSimulator sim_;
+  // Before the node: its reader's listener fills it from Fast DDS's thread.
+  dds::GoneWriters gone_writers_;
+  std::vector<gate::WriterId> gone_buffer_;
   dds::ParticipantFactory factory_;
   dds::Node node_;
   dds::Writer<msg::SensorSample> sensor_;

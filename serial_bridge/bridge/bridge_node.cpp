@@ -87,7 +87,9 @@ class BridgeNode {
     auto wake = [this] { link_.Wake(); };
     if (o.role == Role::kRobot) {
       sensor_writer_ = node_.CreateWriter<msg::SensorSample>(o.qos);
-      command_reader_ = node_.CreateReader<msg::Command>(o.qos, {}, wake);
+      command_reader_ = node_.CreateReader<msg::Command>(
+          o.qos, [this](const dds::EndpointEvent& e) { gone_writers_.Watch(e); }, wake);
+      gone_buffer_.reserve(dds::GoneWriters::kMax);
     } else {
       command_writer_ = node_.CreateWriter<msg::Command>(o.qos);
       state_writer_ = node_.CreateWriter<msg::ControllerState>(o.qos);
@@ -246,6 +248,8 @@ class BridgeNode {
 
   void ServeDds() {
     if (o_.role == Role::kRobot) {
+      gone_writers_.Take(gone_buffer_);
+      for (const gate::WriterId& id : gone_buffer_) session_.OnCommandWriterGone(id);
       msg::Command c;
       eprosima::fastdds::dds::SampleInfo info;
       while (command_reader_.Take(c, &info)) {
@@ -468,6 +472,9 @@ class BridgeNode {
   ReconnectBackoff backoff_;
   std::error_code last_open_error_;
   BoardSession session_;
+  // Before the node: its command reader's listener fills it from Fast DDS's thread.
+  dds::GoneWriters gone_writers_;
+  std::vector<gate::WriterId> gone_buffer_;
   dds::ParticipantFactory factory_;
   dds::Node node_;
   dds::Writer<msg::SensorSample> sensor_writer_;

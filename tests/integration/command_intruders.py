@@ -1,6 +1,7 @@
-"""Other writers of wmr/command during a 10 s real-time session (security off): the plant applies
-none of their commands, keeps tracking, and counts each by the reason it refused it
-(services/gate/README.md).
+"""Other writers of wmr/command during a 10 s real-time session (security off): the robot side
+applies none of their commands, keeps tracking, and counts each by the reason it refused it
+(services/gate/README.md). The robot side is the simulated plant (default) or, with `bridge`, the
+serial bridge in robot role in front of the emulated board (sessions/hil-robot-emulated.yaml).
 
 From t = 2.5 s, for 3 s, six writers join the domain next to the real controller:
   jump    issue 13's intruder: TORQUE +-0.3 N m at 1 kHz, seq from 1 000 000 (with the old
@@ -11,18 +12,20 @@ Checked: every refusal reason is counted, the followed writer never changes, no 
 intruders' seqs never appear as an applied command_seq, and the errors after convergence stay
 those of a tracking robot."""
 import subprocess
+import sys
 import time
 
 from wmrtest import SOURCE, binary, check, main, read_json
 
-DOMAIN = "220"
+BRIDGE = len(sys.argv) > 1 and sys.argv[1] == "bridge"
+DOMAIN = "221" if BRIDGE else "220"
+SESSION = "hil-robot-emulated.yaml" if BRIDGE else "paper-controllable-sat-realtime.yaml"
 KINDS = ["jump", "answer", "nan", "range", "robot", "old"]
 
 
 def test(tmp):
     out = tmp / "rt"
-    hil = subprocess.Popen([binary("wmr-hil"), "run",
-                            str(SOURCE / "sessions/paper-controllable-sat-realtime.yaml"),
+    hil = subprocess.Popen([binary("wmr-hil"), "run", str(SOURCE / "sessions" / SESSION),
                             "--out", str(out), "--domain", DOMAIN, "--duration", "10", "--quiet"],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     writers = []
@@ -47,14 +50,13 @@ def test(tmp):
                 p.wait()
 
     s = read_json(out / "summary.json")
-    plant = s["processes"]["plant"]["stats"]
-    gate = plant["command_gate"]
+    side = s["processes"]["plant.bridge" if BRIDGE else "plant"]["stats"]
+    gate = side["command_gate"]
     by = gate["commands"]
     print("written:", {k: v["written"] for k, v in results.items()})
-    print("plant refused:", {k: v for k, v in by.items() if v}, "switches", gate["writer_switches"])
-    print(f"{plant['cycles']} cycles, {plant['late_commands']} late, "
-          f"{plant['safe_state_entries']} safe-state entries; final error {s['final_error']}; "
-          f"after convergence {s['max_abs_error_after_convergence']}")
+    print("refused:", {k: v for k, v in by.items() if v}, "switches", gate["writer_switches"])
+    print(f"final error {s['final_error']}; after convergence "
+          f"{s['max_abs_error_after_convergence']}")
     for kind in KINDS:
         check(results[kind]["written"] > 100, f"writer {kind} wrote too little: {results[kind]}")
     # Each reason was seen (a best-effort sample may be lost on the way, so not every one).
@@ -63,9 +65,28 @@ def test(tmp):
     for reason, kind in want.items():
         check(by[reason] >= 0.5 * results[kind]["written"],
               f"{reason}: {by[reason]} refused of {results[kind]['written']} written by '{kind}'")
-    check(gate["writer_switches"] == 0, f"the plant switched writers: {gate['events']}")
+    check(gate["writer_switches"] == 0, f"the robot side switched writers: {gate['events']}")
     follows = [e for e in gate["events"] if e["event"] == "follow"]
     check(len(follows) == 1, f"want one followed writer: {gate['events']}")
+    if BRIDGE:
+        # The board's set-points: the controller's only (the intruders' 2 and 6 rad/s or 1000 N m
+        # never reach it), and the board never left its session for them.
+        print(f"bridge: {side['setpoints']} set-points, {side['command_misses']} command misses, "
+              f"{side['command_safe_entries']} command safe-state entries, "
+              f"{side['refused_commands']} refused")
+        # Every set-point sent answers an accepted command of the one followed writer (a host
+        # stall of the link may still give a short safe state: printed, not the intruders').
+        check(by["accepted"] >= side["setpoints"], f"{by['accepted']} accepted, "
+              f"{side['setpoints']} set-points sent")
+        check(side["setpoints"] >= 0.8 * by["accepted"],
+              f"only {side['setpoints']} set-points for {by['accepted']} accepted commands")
+        final = s["final_error"]
+        check(abs(final["e2_mm"]) < 1.0 and abs(final["e3_deg"]) < 0.5,
+              f"not tracking at the end: {final}")
+        return
+    plant = side
+    print(f"{plant['cycles']} cycles, {plant['late_commands']} late, "
+          f"{plant['safe_state_entries']} safe-state entries")
     check(by["accepted"] >= plant["cycles"] - plant["late_commands"] - 5,
           f"{by['accepted']} commands accepted in {plant['cycles']} cycles")
     check(plant["safe_state_entries"] == 0, f"safe state entered: {plant['safe_state_events']}")

@@ -63,11 +63,12 @@ void EndpointStatus::OnLivelinessLost(std::int32_t total, std::int32_t change) {
 }
 
 void EndpointStatus::OnLivelinessChanged(std::int32_t alive_change, std::int32_t not_alive_change,
-                                         std::int32_t not_alive_count) {
+                                         std::int32_t not_alive_count,
+                                         const std::array<std::uint8_t, 16>* remote) {
   // A writer going not-alive raises not_alive_count; coming (back) alive raises alive_count.
   writers_lost_.fetch_add(Positive(not_alive_change));
   writers_recovered_.fetch_add(Positive(alive_change));
-  Notify(EndpointEventKind::kLivelinessChanged, not_alive_count, not_alive_change);
+  Notify(EndpointEventKind::kLivelinessChanged, not_alive_count, not_alive_change, remote);
 }
 
 void EndpointStatus::OnSampleLost(std::int32_t total, std::int32_t change) {
@@ -85,15 +86,22 @@ void EndpointStatus::OnIncompatibleQos(std::int32_t total, std::int32_t change) 
   Notify(EndpointEventKind::kIncompatibleQos, total, change);
 }
 
-void EndpointStatus::OnMatched(std::int32_t current, std::int32_t change) {
+void EndpointStatus::OnMatched(std::int32_t current, std::int32_t change,
+                               const std::array<std::uint8_t, 16>* remote) {
   matched_.store(current);
-  Notify(EndpointEventKind::kMatched, current, change);
+  Notify(EndpointEventKind::kMatched, current, change, remote);
 }
 
-void EndpointStatus::Notify(EndpointEventKind kind, std::int32_t total, std::int32_t change) {
+void EndpointStatus::Notify(EndpointEventKind kind, std::int32_t total, std::int32_t change,
+                            const std::array<std::uint8_t, 16>* remote) {
   if (!callback_) return;
   try {
-    callback_(EndpointEvent{kind, topic_, total, change});
+    EndpointEvent e{kind, topic_, total, change};
+    if (remote != nullptr) {
+      e.has_remote = true;
+      e.remote = *remote;
+    }
+    callback_(e);
   } catch (...) {
     // Never let an exception unwind into a Fast DDS thread.
     callback_errors_.fetch_add(1);
@@ -101,6 +109,15 @@ void EndpointStatus::Notify(EndpointEventKind kind, std::int32_t total, std::int
 }
 
 // --- listeners --------------------------------------------------------------------------------
+
+namespace {
+// A publication handle is the writer's GUID (prefix, then entity id).
+std::array<std::uint8_t, 16> HandleBytes(const eprosima::fastrtps::rtps::InstanceHandle_t& h) {
+  std::array<std::uint8_t, 16> b{};
+  for (std::size_t i = 0; i < b.size(); ++i) b[i] = h.value[i];
+  return b;
+}
+}  // namespace
 
 namespace fdds = eprosima::fastdds::dds;
 
@@ -127,7 +144,8 @@ void ReaderListener::on_data_available(fdds::DataReader*) {
 }
 void ReaderListener::on_subscription_matched(fdds::DataReader*,
                                              const fdds::SubscriptionMatchedStatus& s) {
-  status_.OnMatched(s.current_count, s.current_count_change);
+  const std::array<std::uint8_t, 16> remote = HandleBytes(s.last_publication_handle);
+  status_.OnMatched(s.current_count, s.current_count_change, &remote);
 }
 void ReaderListener::on_requested_deadline_missed(
     fdds::DataReader*, const eprosima::fastrtps::RequestedDeadlineMissedStatus& s) {
@@ -136,7 +154,9 @@ void ReaderListener::on_requested_deadline_missed(
 }
 void ReaderListener::on_liveliness_changed(fdds::DataReader*,
                                            const eprosima::fastrtps::LivelinessChangedStatus& s) {
-  status_.OnLivelinessChanged(s.alive_count_change, s.not_alive_count_change, s.not_alive_count);
+  const std::array<std::uint8_t, 16> remote = HandleBytes(s.last_publication_handle);
+  status_.OnLivelinessChanged(s.alive_count_change, s.not_alive_count_change, s.not_alive_count,
+                              &remote);
 }
 void ReaderListener::on_sample_rejected(fdds::DataReader*,
                                         const eprosima::fastrtps::SampleRejectedStatus& s) {

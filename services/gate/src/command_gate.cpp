@@ -1,5 +1,6 @@
 #include "wmr/gate/command_gate.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -92,6 +93,11 @@ void Validate(const GateConfig& c) {
   if (c.writer_switch_cycles == 0) {
     throw std::invalid_argument("command gate: writer_switch_cycles = 0: expected >= 1");
   }
+  if (c.writer_takeover_cycles < c.writer_switch_cycles) {
+    throw std::invalid_argument(
+        "command gate: writer_takeover_cycles = " + std::to_string(c.writer_takeover_cycles) +
+        ": expected >= writer_switch_cycles (" + std::to_string(c.writer_switch_cycles) + ")");
+  }
   positive("max_abs_torque_nm", c.max_abs_torque_nm);
   positive("max_abs_wheel_speed_rad_s", c.max_abs_wheel_speed_rad_s);
   positive("max_abs_ldot_m_s", c.max_abs_ldot_m_s);
@@ -110,6 +116,8 @@ void ApplySetting(GateConfig& c, std::string_view kv) {
     c.window_samples = ParseCount(key, value);
   } else if (key == "writer_switch_cycles") {
     c.writer_switch_cycles = ParseCount(key, value);
+  } else if (key == "writer_takeover_cycles") {
+    c.writer_takeover_cycles = ParseCount(key, value);
   } else if (key == "on_invalid") {
     if (value == "hold") {
       c.on_invalid = OnInvalid::kHold;
@@ -126,8 +134,8 @@ void ApplySetting(GateConfig& c, std::string_view kv) {
     c.max_abs_ldot_m_s = ParseLimit(key, value);
   } else {
     Bad(key, value,
-        "unknown key (window_samples, writer_switch_cycles, on_invalid, max_abs_torque_nm, "
-        "max_abs_wheel_speed_rad_s, max_abs_ldot_m_s)");
+        "unknown key (window_samples, writer_switch_cycles, writer_takeover_cycles, "
+        "on_invalid, max_abs_torque_nm, max_abs_wheel_speed_rad_s, max_abs_ldot_m_s)");
   }
 }
 
@@ -136,6 +144,7 @@ GateConfig GateConfigFor(GateConfig c, std::uint16_t robot_id, int command_timeo
   c.robot_id = robot_id;
   if (command_timeout_cycles >= 1) {
     c.writer_switch_cycles = static_cast<std::uint64_t>(command_timeout_cycles);
+    c.writer_takeover_cycles = std::max(c.writer_takeover_cycles, c.writer_switch_cycles);
   }
   for (const std::string& s : settings) ApplySetting(c, s);
   Validate(c);
@@ -165,6 +174,10 @@ Verdict CommandGate::Check(const Offered& o) const {
   return Verdict::kAccepted;
 }
 
+void CommandGate::OnWriterGone(const WriterId& id) {
+  if (following_ && id == followed_) followed_gone_ = true;
+}
+
 Verdict CommandGate::Offer(const Offered& o, std::uint64_t newest, bool have_sample) {
   switched_ = false;
   followed_first_ = false;
@@ -180,22 +193,27 @@ Verdict CommandGate::Offer(const Offered& o, std::uint64_t newest, bool have_sam
     wants_safe_ = mine && c_.on_invalid == OnInvalid::kSafe;
     return Count(v);
   }
-  if (following_ && !mine) {
-    // The followed writer is silent once it has answered none of the last writer_switch_cycles
-    // samples (a last_seq_ above newest: the robot side started again; the writer is stale).
-    const bool silent = last_seq_ > newest || newest - last_seq_ >= c_.writer_switch_cycles;
-    if (!silent) return Count(Verdict::kOtherWriter);
+  // A newest sample below the last accepted: the robot side started again (a new run).
+  const bool restarted = following_ && (accepted_at_ > newest || last_seq_ > newest);
+  if (following_ && !mine && !restarted) {
+    const std::uint64_t silent = newest - accepted_at_;
+    const bool may_switch = (followed_gone_ && silent >= c_.writer_switch_cycles) ||
+                            silent >= c_.writer_takeover_cycles;
+    if (!may_switch) return Count(Verdict::kOtherWriter);
   }
-  if (mine && o.seq <= last_seq_) return Count(Verdict::kDuplicate);
+  // Never back in time, whoever writes: a sample already answered is not answered again.
+  if (following_ && !restarted && o.seq <= last_seq_) return Count(Verdict::kDuplicate);
   if (!mine) {
     switched_ = following_;
     followed_first_ = !following_;
     if (switched_) ++n_.writer_switches;
     following_ = true;
     followed_ = o.writer;
+    followed_gone_ = false;
     if (events_.size() < kMaxEvents) events_.push_back({followed_first_, o.seq, o.writer});
   }
   last_seq_ = o.seq;
+  accepted_at_ = newest;
   return Count(Verdict::kAccepted);
 }
 

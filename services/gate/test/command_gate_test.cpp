@@ -54,14 +54,21 @@ TEST(CommandGate, ASeqBeyondThePublishedSamplesNeverLocksTheControllerOut) {
   EXPECT_EQ(g.counters().count(Verdict::kFutureSample), 2u);
 }
 
-TEST(CommandGate, ARestartedControllerIsFollowedAfterWriterSwitchCycles) {
+TEST(CommandGate, ARestartedControllerIsFollowedOnceTheOldOneIsGoneAndSilent) {
   GateConfig c;
   c.writer_switch_cycles = 5;
   CommandGate g(c);
   for (std::uint64_t k = 0; k <= 10; ++k) ASSERT_EQ(g.Offer(Cmd(1, k), k), Verdict::kAccepted);
-  // Writer 1 dies after answering sample 10; writer 2 (the restarted controller) answers from 12.
+  // Writer 1 dies after answering sample 10; DDS reports its liveliness lost at sample 12;
+  // writer 2 (the restarted controller) answers from 12.
   std::uint64_t first_followed = 0;
   for (std::uint64_t k = 12; k <= 30 && first_followed == 0; ++k) {
+    if (k == 12) {
+      g.OnWriterGone(Writer(7));  // another writer: nothing changes
+      EXPECT_FALSE(g.followed_gone());
+      g.OnWriterGone(Writer(1));
+      EXPECT_TRUE(g.followed_gone());
+    }
     const Verdict v = g.Offer(Cmd(2, k), k);
     if (k - 10 < 5) {
       EXPECT_EQ(v, Verdict::kOtherWriter) << k;
@@ -71,7 +78,8 @@ TEST(CommandGate, ARestartedControllerIsFollowedAfterWriterSwitchCycles) {
       first_followed = k;
     }
   }
-  EXPECT_EQ(first_followed, 15u);  // 5 samples (11..15) without an answer from writer 1
+  EXPECT_EQ(first_followed, 15u);  // 5 samples (11..15) without a command of writer 1
+  EXPECT_FALSE(g.followed_gone());
   ASSERT_EQ(g.events().size(), 2u);
   EXPECT_TRUE(g.events()[0].first);
   EXPECT_EQ(g.events()[0].sample, 0u);
@@ -83,11 +91,50 @@ TEST(CommandGate, ARestartedControllerIsFollowedAfterWriterSwitchCycles) {
   EXPECT_EQ(j["events"][1]["event"], "switch");
   EXPECT_EQ(j["commands"]["other_writer"], 3);  // samples 12, 13, 14
   EXPECT_EQ(j["followed_writer"], ToString(Writer(2)));
-  EXPECT_EQ(g.followed(), Writer(2));
-  EXPECT_EQ(g.counters().writer_switches, 1u);
   // The old writer coming back is now the other one.
   EXPECT_EQ(g.Offer(Cmd(1, 16), 16), Verdict::kOtherWriter);
   EXPECT_EQ(g.Offer(Cmd(2, 16), 16), Verdict::kAccepted);
+}
+
+TEST(CommandGate, ALiveButSilentWriterIsTakenOverOnlyAfterTheTakeoverCycles) {
+  GateConfig c;
+  c.writer_switch_cycles = 5;
+  c.writer_takeover_cycles = 50;
+  CommandGate g(c);
+  ASSERT_EQ(g.Offer(Cmd(1, 0), 0), Verdict::kAccepted);
+  // Writer 1 stays alive (no OnWriterGone) but answers nothing; writer 2 answers every sample.
+  for (std::uint64_t k = 1; k < 50; ++k) EXPECT_EQ(g.Offer(Cmd(2, k), k), Verdict::kOtherWriter);
+  EXPECT_EQ(g.Offer(Cmd(2, 50), 50), Verdict::kAccepted);
+  EXPECT_EQ(g.followed(), Writer(2));
+}
+
+TEST(CommandGate, LateCommandsAfterAHostStallDoNotHandTheRobotToAnotherWriter) {
+  // Under load the controller's answers to samples 20..27 arrive late, in a burst at sample 28,
+  // while another writer answered each sample on time. The followed writer is neither gone nor
+  // silent for the takeover cycles: the other writer is refused throughout.
+  CommandGate g({});
+  for (std::uint64_t k = 0; k < 20; ++k) ASSERT_EQ(g.Offer(Cmd(1, k), k), Verdict::kAccepted);
+  for (std::uint64_t k = 20; k < 28; ++k) {
+    EXPECT_EQ(g.Offer(Cmd(2, k), k), Verdict::kOtherWriter) << k;
+  }
+  for (std::uint64_t k = 21; k <= 28; ++k) {
+    EXPECT_EQ(g.Offer(Cmd(1, k), 28), Verdict::kAccepted) << k;
+  }
+  EXPECT_EQ(g.Offer(Cmd(2, 28), 28), Verdict::kOtherWriter);
+  EXPECT_EQ(g.counters().writer_switches, 0u);
+}
+
+TEST(CommandGate, ASwitchNeverAnswersASampleAlreadyAnswered) {
+  GateConfig c;
+  c.writer_switch_cycles = 2;
+  CommandGate g(c);
+  for (std::uint64_t k = 0; k <= 10; ++k) ASSERT_EQ(g.Offer(Cmd(1, k), k), Verdict::kAccepted);
+  g.OnWriterGone(Writer(1));
+  // At sample 12 writer 1 is gone and silent 2 samples: writer 2 may be followed, but not with
+  // an answer to sample 10 or before.
+  EXPECT_EQ(g.Offer(Cmd(2, 10), 12), Verdict::kDuplicate);
+  EXPECT_EQ(g.Offer(Cmd(2, 11), 12), Verdict::kAccepted);
+  EXPECT_EQ(g.followed(), Writer(2));
 }
 
 TEST(CommandGate, AWriterWhoseSeqStartsAgainAtZeroIsFollowedOnceItAnswersRecentSamples) {
@@ -95,6 +142,7 @@ TEST(CommandGate, AWriterWhoseSeqStartsAgainAtZeroIsFollowedOnceItAnswersRecentS
   // answer, so it is the sample window, not the writer's history, that decides.
   CommandGate g({});
   for (std::uint64_t k = 100; k <= 110; ++k) ASSERT_EQ(g.Offer(Cmd(1, k), k), Verdict::kAccepted);
+  g.OnWriterGone(Writer(1));
   EXPECT_EQ(g.Offer(Cmd(2, 0), 120), Verdict::kOldSample);  // stale: answers no recent sample
   EXPECT_EQ(g.Offer(Cmd(2, 120), 120), Verdict::kAccepted);
   EXPECT_EQ(g.followed(), Writer(2));
@@ -175,6 +223,7 @@ TEST(CommandGate, OnInvalidSafeAsksForTheSafeStateOnlyForTheFollowedWriter) {
 TEST(CommandGate, AFollowedWriterThatOnlySendsInvalidCommandsLosesItsPlace) {
   GateConfig c;
   c.writer_switch_cycles = 3;
+  c.writer_takeover_cycles = 3;
   CommandGate g(c);
   ASSERT_EQ(g.Offer(Cmd(1, 0), 0), Verdict::kAccepted);
   EXPECT_EQ(g.Offer(Cmd(1, 1, std::nan("")), 1), Verdict::kNotFinite);
@@ -190,12 +239,14 @@ TEST(CommandGate, SettingsAndValidation) {
   GateConfig c;
   ApplySetting(c, "window_samples=4");
   ApplySetting(c, "writer_switch_cycles=7");
+  ApplySetting(c, "writer_takeover_cycles=70");
   ApplySetting(c, "on_invalid=safe");
   ApplySetting(c, "max_abs_torque_nm=2.5");
   ApplySetting(c, "max_abs_wheel_speed_rad_s=10");
   ApplySetting(c, "max_abs_ldot_m_s=0.05");
   EXPECT_EQ(c.window_samples, 4u);
   EXPECT_EQ(c.writer_switch_cycles, 7u);
+  EXPECT_EQ(c.writer_takeover_cycles, 70u);
   EXPECT_EQ(c.on_invalid, OnInvalid::kSafe);
   EXPECT_DOUBLE_EQ(c.max_abs_torque_nm, 2.5);
   EXPECT_DOUBLE_EQ(c.max_abs_wheel_speed_rad_s, 10.0);
@@ -214,6 +265,9 @@ TEST(CommandGate, SettingsAndValidation) {
   GateConfig zero;
   zero.writer_switch_cycles = 0;
   EXPECT_THROW(CommandGate{zero}, std::invalid_argument);
+  GateConfig short_takeover;
+  short_takeover.writer_takeover_cycles = 3;  // below writer_switch_cycles (5)
+  EXPECT_THROW(CommandGate{short_takeover}, std::invalid_argument);
 }
 
 TEST(CommandGate, WriterIdPrints) {

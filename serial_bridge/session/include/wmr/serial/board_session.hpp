@@ -188,6 +188,8 @@ class BoardSession {
   // are counted by reason (gate().counters()); the followed controller's invalid one is answered
   // with SETPOINT zero when on_invalid is safe.
   const SessionOutput& OnCommand(const gate::Offered& command, std::int64_t now_ns);
+  // Robot role: DDS says this wmr/command writer went away (liveliness lost, unmatched).
+  void OnCommandWriterGone(const gate::WriterId& writer) { gate_.OnWriterGone(writer); }
   // Controller role: a sample from the simulated plant.
   const SessionOutput& OnSample(const model::Measurement& sample, std::int64_t now_ns);
   // Time passes: the handshake, heartbeats and probes, the watchdog, the link quality, the safe

@@ -10,6 +10,7 @@
 // event is caught only by a participant listener. Node creates the participant, publisher and
 // subscriber without listeners.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -38,6 +39,11 @@ struct EndpointEvent {
   std::string_view topic;
   std::int32_t total_count = 0;  // the status's running total (current_count for kMatched)
   std::int32_t change = 0;       // change since the previous event of this kind
+  // Reader, kLivelinessChanged and kMatched: the remote writer concerned (its GUID, prefix then
+  // entity id: Fast DDS's last_publication_handle). For kLivelinessChanged, change > 0 means a
+  // writer went not alive.
+  bool has_remote = false;
+  std::array<std::uint8_t, 16> remote{};
 };
 
 // Called on a Fast DDS thread: keep it short, non-blocking and thread-safe. Exceptions it throws
@@ -73,16 +79,20 @@ class EndpointStatus {
   // Called by the listeners (and by unit tests).
   void OnDeadlineMissed(EndpointEventKind kind, std::int32_t total, std::int32_t change);
   void OnLivelinessLost(std::int32_t total, std::int32_t change);
+  // `remote`: the writer concerned (Fast DDS's last_publication_handle), if known.
   void OnLivelinessChanged(std::int32_t alive_change, std::int32_t not_alive_change,
-                           std::int32_t not_alive_count);
+                           std::int32_t not_alive_count,
+                           const std::array<std::uint8_t, 16>* remote = nullptr);
   void OnSampleLost(std::int32_t total, std::int32_t change);
   void OnSampleRejected(std::int32_t total, std::int32_t change);
   void OnIncompatibleQos(std::int32_t total, std::int32_t change);
-  void OnMatched(std::int32_t current, std::int32_t change);
+  void OnMatched(std::int32_t current, std::int32_t change,
+                 const std::array<std::uint8_t, 16>* remote = nullptr);
   void OnDataAvailable() noexcept { data_available_.fetch_add(1, std::memory_order_relaxed); }
 
  private:
-  void Notify(EndpointEventKind kind, std::int32_t total, std::int32_t change);
+  void Notify(EndpointEventKind kind, std::int32_t total, std::int32_t change,
+              const std::array<std::uint8_t, 16>* remote = nullptr);
 
   std::string topic_;
   EndpointCallback callback_;

@@ -1,10 +1,14 @@
 #pragma once
-// The identity of the DDS writer of a received sample, for the command gate (services/gate).
+// The identity of the DDS writer of a received sample, and of writers that went away, for the
+// command gate (services/gate).
 
 #include <algorithm>
+#include <mutex>
+#include <vector>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "wmr/dds/endpoint_status.hpp"
 #include "wmr/gate/command_gate.hpp"
 
 namespace wmr::dds {
@@ -17,5 +21,35 @@ inline gate::WriterId WriterIdOf(const eprosima::fastdds::dds::SampleInfo& info)
   std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), id.bytes.begin() + 12);
   return id;
 }
+
+// Writers of a topic that went away (their liveliness lost, or unmatched), handed from Fast
+// DDS's listener thread to the loop: Watch() is the reader's EndpointCallback (or is called from
+// it), Take() runs on the loop's thread. Bounded: at most kMax writers wait between two Take().
+class GoneWriters {
+ public:
+  static constexpr std::size_t kMax = 64;
+
+  void Watch(const EndpointEvent& e) {
+    if (!e.has_remote) return;
+    const bool gone = (e.kind == EndpointEventKind::kLivelinessChanged && e.change > 0) ||
+                      (e.kind == EndpointEventKind::kMatched && e.change < 0);
+    if (!gone) return;
+    gate::WriterId id;
+    id.bytes = e.remote;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pending_.size() < kMax) pending_.push_back(id);
+  }
+
+  // The writers gone since the last call (in `out`, cleared first).
+  void Take(std::vector<gate::WriterId>& out) {
+    out.clear();
+    std::lock_guard<std::mutex> lock(mutex_);
+    out.swap(pending_);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<gate::WriterId> pending_;
+};
 
 }  // namespace wmr::dds

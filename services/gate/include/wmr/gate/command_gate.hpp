@@ -11,14 +11,19 @@
 // - It must answer a later sample than the last command applied from the same writer (else
 //   kDuplicate).
 // - One writer is followed at a time: the first whose command passes. Another writer's commands
-//   are ignored (kOtherWriter) until the followed one has had no command applied for
-//   `writer_switch_cycles` published samples (dead, frozen or restarted); then the next writer
-//   whose command passes is followed (a switch).
+//   are ignored (kOtherWriter) until the followed one is gone (DDS told the caller its liveliness
+//   was lost or it unmatched: OnWriterGone) and no command of it was accepted while the robot
+//   side published `writer_switch_cycles` samples, or, gone or not, none was accepted over
+//   `writer_takeover_cycles` samples (a live but silent controller). Then the next writer whose
+//   command passes and answers a later sample than the last one applied is followed (a switch).
 //
 // So no seq, however large, locks the robot out of its controller: a seq beyond the robot's own
 // samples is refused, and a restarted controller (a new writer) is followed again within
-// writer_switch_cycles samples. It does not tell a legitimate writer from an intruder that came
-// first: that is DDS Security's job (access control on wmr/command).
+// writer_switch_cycles samples of the old one's loss. Silence is counted in samples published
+// while no command of the followed writer was accepted (not in the seqs it answered), so a burst
+// of late commands after a host stall does not hand the robot to another writer. The gate does
+// not tell a legitimate writer from an intruder that came first, or that answers while the real
+// controller is gone: that is DDS Security's job (access control on wmr/command).
 
 #include <array>
 #include <cstdint>
@@ -63,8 +68,11 @@ enum class OnInvalid : std::uint8_t {
 struct GateConfig {
   std::uint16_t robot_id = 1;
   std::uint64_t window_samples = 8;  // a command may answer one of the last N samples
-  std::uint64_t writer_switch_cycles =
-      5;  // followed writer silent this long: another may take over
+  // The followed writer gone (liveliness lost, unmatched) and silent this many samples: another
+  // may be followed. Default: the process's command timeout.
+  std::uint64_t writer_switch_cycles = 5;
+  // Silent this many samples although alive: another may be followed (5 s at 10 ms).
+  std::uint64_t writer_takeover_cycles = 500;
   OnInvalid on_invalid = OnInvalid::kHold;
   double max_abs_torque_nm = 50.0;          // |tau_rw|, |tau_lw| (mode TORQUE)
   double max_abs_wheel_speed_rad_s = 50.0;  // |set-point| (mode WHEEL_SPEED)
@@ -81,7 +89,8 @@ void ApplySetting(GateConfig& config, std::string_view key_equals_value);
 // The help text of that flag.
 inline constexpr const char* kSettingHelp =
     "KEY=VALUE, repeatable: which wmr/command samples are applied (services/gate/README.md): "
-    "window_samples, writer_switch_cycles, on_invalid=hold|safe, max_abs_torque_nm, "
+    "window_samples, writer_switch_cycles, writer_takeover_cycles, on_invalid=hold|safe, "
+    "max_abs_torque_nm, "
     "max_abs_wheel_speed_rad_s, max_abs_ldot_m_s";
 
 // The configuration of a robot-side process: `base` (the process's defaults) with its robot_id,
@@ -124,6 +133,10 @@ class CommandGate {
   // first one (everything is then kFutureSample).
   Verdict Offer(const Offered& command, std::uint64_t newest_sample, bool have_sample = true);
 
+  // DDS says writer `id` went away (liveliness lost, unmatched). Only the followed one matters.
+  void OnWriterGone(const WriterId& id);
+  bool followed_gone() const { return followed_gone_; }
+
   // True when the last Offer switched the followed writer, or followed the first one (the
   // caller logs it; events() has it).
   bool switched() const { return switched_; }
@@ -151,6 +164,8 @@ class CommandGate {
   bool following_ = false;
   WriterId followed_{};
   std::uint64_t last_seq_ = 0;
+  std::uint64_t accepted_at_ = 0;  // newest sample when the followed writer's last was accepted
+  bool followed_gone_ = false;
   bool switched_ = false;
   bool followed_first_ = false;
   bool wants_safe_ = false;
