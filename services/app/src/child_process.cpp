@@ -174,18 +174,30 @@ ChildProcess::~ChildProcess() {
 
 const std::optional<ExitStatus>& ChildProcess::Poll() {
   if (status_ || pid_ <= 0) return status_;
-  int st = 0;
-  const pid_t r = ::waitpid(pid_, &st, WNOHANG);
-  if (r == pid_) {
-    if (WIFEXITED(st)) {
-      status_ = ExitStatus{false, WEXITSTATUS(st)};
-    } else if (WIFSIGNALED(st)) {
-      status_ = ExitStatus{true, WTERMSIG(st)};
+  // One state change per call: a stop, a continuation, then (perhaps) the end.
+  for (;;) {
+    int st = 0;
+    const pid_t r = ::waitpid(pid_, &st, WNOHANG | WUNTRACED | WCONTINUED);
+    if (r == pid_) {
+      if (WIFEXITED(st)) {
+        status_ = ExitStatus{false, WEXITSTATUS(st)};
+      } else if (WIFSIGNALED(st)) {
+        status_ = ExitStatus{true, WTERMSIG(st)};
+      } else if (WIFSTOPPED(st)) {
+        stopped_by_ = WSTOPSIG(st);
+        continue;
+      } else if (WIFCONTINUED(st)) {
+        stopped_by_ = 0;
+        continue;
+      }
+      if (status_) stopped_by_ = 0;
+    } else if (r < 0 && errno == EINTR) {
+      continue;
+    } else if (r < 0 && errno == ECHILD) {
+      status_ = ExitStatus{false, -1};  // reaped elsewhere: should not happen
     }
-  } else if (r < 0 && errno == ECHILD) {
-    status_ = ExitStatus{false, -1};  // reaped elsewhere: should not happen
+    return status_;
   }
-  return status_;
 }
 
 std::optional<ExitStatus> ChildProcess::Wait(std::chrono::milliseconds timeout) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -160,6 +162,71 @@ TEST(ChildProcessTest, StopAllStopsEveryChild) {
   ASSERT_TRUE(b.status().has_value());
   EXPECT_EQ(a.status()->code, SIGTERM);
   EXPECT_EQ(b.status()->code, SIGTERM);
+}
+
+TEST(ChildProcessTest, StoppedAndContinuedAreSeen) {
+  ChildProcess c("sleep", {"/bin/sleep", "30"});
+  EXPECT_EQ(c.stopped_by(), 0);
+  const auto until = [&c](auto done) {
+    for (int i = 0; i < 400 && !done(); ++i) {
+      c.Poll();
+      std::this_thread::sleep_for(5ms);
+    }
+    return done();
+  };
+  ASSERT_EQ(::kill(c.pid(), SIGSTOP), 0);
+  EXPECT_TRUE(until([&c] { return c.stopped_by() == SIGSTOP; }));
+  EXPECT_TRUE(c.running());  // stopped is not ended
+  ASSERT_EQ(::kill(c.pid(), SIGCONT), 0);
+  EXPECT_TRUE(until([&c] { return c.stopped_by() == 0; }));
+  EXPECT_TRUE(c.running());
+  EXPECT_EQ(c.Stop(5s).code, SIGTERM);
+  EXPECT_EQ(c.stopped_by(), 0);
+}
+
+// What became of a `sleep 30` that a parent started through ChildProcess, once that parent is
+// SIGKILLed: the signal that ended it, or 0 if it was still running 2 s later (it is then killed).
+// A harness process (a child subreaper, so the orphan is reparented to it and can be waited for
+// by pid) forks the parent, reads the sleeper's pid from it, kills it and watches the orphan.
+int OrphanFate(bool die_with_parent) {
+  const pid_t harness = ::fork();
+  if (harness == 0) {
+    ::prctl(PR_SET_CHILD_SUBREAPER, 1);
+    int pid_pipe[2];
+    if (::pipe(pid_pipe) != 0) ::_exit(200);
+    const pid_t parent = ::fork();
+    if (parent == 0) {
+      ChildOptions o;
+      o.die_with_parent = die_with_parent;
+      ChildProcess sleeper("sleeper", {"/bin/sleep", "30"}, o);
+      const pid_t pid = sleeper.pid();
+      if (::write(pid_pipe[1], &pid, sizeof pid) != sizeof pid) ::_exit(201);
+      for (;;) ::pause();
+    }
+    pid_t orphan = 0;
+    if (::read(pid_pipe[0], &orphan, sizeof orphan) != sizeof orphan) ::_exit(202);
+    ::kill(parent, SIGKILL);
+    int st = 0;
+    ::waitpid(parent, &st, 0);
+    for (int i = 0; i < 200; ++i) {
+      if (::waitpid(orphan, &st, WNOHANG) == orphan) {
+        ::_exit(WIFSIGNALED(st) ? WTERMSIG(st) : 203);
+      }
+      ::usleep(10'000);
+    }
+    ::kill(orphan, SIGKILL);
+    ::waitpid(orphan, &st, 0);
+    ::_exit(0);
+  }
+  int st = 0;
+  ::waitpid(harness, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+TEST(ChildProcessTest, DieWithParentEndsTheChildWhenTheParentIsKilled) {
+  // Without the option the orphan outlives its killed parent (what the option is for).
+  EXPECT_EQ(OrphanFate(false), 0);
+  EXPECT_EQ(OrphanFate(true), SIGTERM);
 }
 
 TEST(TailLinesTest, LastLines) {

@@ -6,6 +6,14 @@
 // anything the child started), stdin from /dev/null, stdout and stderr to files or inherited,
 // with default signal dispositions and an empty signal mask whatever the parent set. Set-up code:
 // the constructor throws; Poll, Signal are cheap and never throw.
+//
+// die_with_parent: the kernel sends the child SIGTERM when the parent dies, however it dies
+// (SIGKILL, a crash, a CI timeout), so no child outlives its parent as an orphan. The kernel ties
+// this to the *thread* that forked (PR_SET_PDEATHSIG fires when that thread ends), so construct
+// such a ChildProcess on a thread that lives as long as the process (the main thread). A parent
+// that died between the fork and the prctl is caught by the child (its parent is no longer the
+// pid that forked it): it exits 1 before exec. The child's SIGTERM handler does the rest: every
+// component of the project stops cleanly on SIGTERM (the robot stopped, files finished).
 
 #include <sys/types.h>
 
@@ -60,8 +68,11 @@ class ChildProcess {
   const ChildOptions& options() const noexcept { return options_; }
   pid_t pid() const noexcept { return pid_; }
 
-  // Reaps the child if it has ended (non-blocking); the status once it has.
+  // Reaps the child if it has ended (non-blocking); the status once it has. Also notes whether it
+  // is stopped (SIGSTOP, SIGTSTP, ...: stopped_by()) or was continued since.
   const std::optional<ExitStatus>& Poll();
+  // The signal that stopped the child, as of the last Poll(); 0 while it runs (or once ended).
+  int stopped_by() const noexcept { return stopped_by_; }
   bool running() { return !Poll().has_value(); }
   const std::optional<ExitStatus>& status() const noexcept { return status_; }
   // Polls until the child ends or `timeout` passes; the status if it ended.
@@ -81,6 +92,7 @@ class ChildProcess {
   ChildOptions options_;
   pid_t pid_{-1};
   std::optional<ExitStatus> status_;
+  int stopped_by_{0};
   bool killed_{false};
 };
 
