@@ -40,6 +40,7 @@ void Collector::OnGroundTruth() {
   while (gt_reader_.Take(g)) {
     if (g.robot_id() != robot_id_) continue;
     last_t_s_ = g.t_s();
+    last_seq_ = g.seq();
     last_safe_ = g.safe_state();
     gt_.push_back(g);
   }
@@ -75,6 +76,7 @@ Progress Collector::progress() const {
   p.ground_truth = gt_.size();
   p.controller_state = cs_.size();
   p.last_t_s = last_t_s_;
+  p.last_seq = last_seq_;
   p.safe_state = last_safe_;
   for (const auto& [name, h] : health_) {
     p.deadline_misses += h.deadline_misses;

@@ -30,6 +30,45 @@ std::vector<std::string> ScenarioOverrides(const Session& session) {
   return overrides;
 }
 
+namespace {
+
+const ComponentSpec& SpecOf(const Session& session, const std::string& component) {
+  if (component == "plant") return session.plant;
+  if (component == "controller") return session.controller;
+  return session.recorder;
+}
+
+// The files and the command line of attempt `attempt` of `p` (its name, component, executable
+// and port are set).
+void SetAttempt(const Plan& plan, const ProcessRow& row, unsigned attempt, PlannedProcess& p) {
+  const std::string stem = p.name + (attempt == 0 ? "" : ".restart" + std::to_string(attempt));
+  p.attempt = attempt;
+  p.log = plan.out_dir / (stem + ".log");
+  p.stats_file = plan.out_dir / (stem + ".stats.json");
+  const LaunchContext context{plan.session,
+                              plan.profiles_file,
+                              plan.duration_s,
+                              p.stats_file,
+                              plan.session.recorder_enabled ? 1 : 0,
+                              p.port,
+                              attempt};
+  p.argv = {p.executable.string()};
+  const auto rest = row.make_args(context, SpecOf(plan.session, p.component));
+  p.argv.insert(p.argv.end(), rest.begin(), rest.end());
+}
+
+}  // namespace
+
+PlannedProcess RestartOf(const Plan& plan, std::size_t index, unsigned attempt) {
+  PlannedProcess p = plan.processes.at(index);
+  const KindRow* row = FindKind(p.component, p.kind);
+  if (row == nullptr || p.row_process >= row->processes.size()) {
+    throw PlanError("no kind " + p.kind + " for " + p.component);  // a plan MakePlan did not make
+  }
+  SetAttempt(plan, row->processes[p.row_process], attempt, p);
+  return p;
+}
+
 Plan MakePlan(const Session& session, const PlanInputs& in) {
   Plan plan;
   plan.session = session;
@@ -62,7 +101,8 @@ Plan MakePlan(const Session& session, const PlanInputs& in) {
     }
     fs::path port;
     if (row->serial) port = spec->port.empty() ? in.out_dir / (component + ".pty") : spec->port;
-    for (const ProcessRow& process : row->processes) {
+    for (std::size_t r = 0; r < row->processes.size(); ++r) {
+      const ProcessRow& process = row->processes[r];
       PlannedProcess p;
       p.name = process.suffix.empty() ? component : component + "." + std::string{process.suffix};
       p.component = component;
@@ -76,20 +116,12 @@ Plan MakePlan(const Session& session, const PlanInputs& in) {
         throw PlanError(component + ": no executable " + exe_name +
                         " (build it, or pass --bin-dir); looked in:" + where);
       }
-      p.log = in.out_dir / (p.name + ".log");
-      p.stats_file = in.out_dir / (p.name + ".stats.json");
       p.port = port;
       p.makes_port = process.makes_port;
       p.ends_session = process.ends_session;
-      const LaunchContext context{plan.session,
-                                  in.profiles_file,
-                                  in.duration_s,
-                                  p.stats_file,
-                                  session.recorder_enabled ? 1 : 0,
-                                  port};
-      p.argv = {p.executable.string()};
-      const auto rest = process.make_args(context, *spec);
-      p.argv.insert(p.argv.end(), rest.begin(), rest.end());
+      p.restart = spec->restart;
+      p.row_process = r;
+      SetAttempt(plan, process, 0, p);
       plan.processes.push_back(std::move(p));
     }
   }

@@ -1,8 +1,11 @@
 #include "wmr/launcher/report.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "wmr/app/exit_code.hpp"
 
@@ -39,7 +42,8 @@ nlohmann::json ProcessesJson(const ReportInputs& in) {
     const PlannedProcess& pp = plan.processes[i];
     nlohmann::json& p = processes[pp.name];
     p["command"] = pp.argv;
-    p["log"] = pp.log.string();
+    p["log"] = (o.log.empty() ? pp.log : o.log).string();
+    p["restarts"] = o.restarts;
     const auto& st = o.status;
     p["exit_code"] = st && !st->signaled ? nlohmann::json(st->code) : nlohmann::json(nullptr);
     p["signal"] =
@@ -95,7 +99,161 @@ nlohmann::json DdsJson(const ReportInputs& in, const nlohmann::json& processes) 
             {"incompatible_qos", gt.incompatible_qos + cs.incompatible_qos}}}};
 }
 
+// An event in a stats file's safe_state_events may be up to this long before the launcher saw
+// the fault it follows: the launcher polls every 10 ms and may itself be descheduled.
+constexpr std::int64_t kFaultSlackNs = 200'000'000;
+
+std::int64_t StampNs(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
+
+std::string Seconds(double s, int decimals = 2) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", decimals, s);
+  return b;
+}
+
+// Every safe_state_events entry of process j's stats files (its last attempt's and those of its
+// failed attempts), with a CLOCK_MONOTONIC stamp_ns, in [from_ns, to_ns).
+std::vector<nlohmann::json> SafeStateEventsOf(const ReportInputs& in, std::size_t j,
+                                              std::int64_t from_ns, std::int64_t to_ns) {
+  std::vector<const nlohmann::json*> files{&in.stats.at(j)};
+  for (std::size_t f = 0; f < in.faults.size() && f < in.fault_stats.size(); ++f) {
+    if (in.faults[f].process == j) files.push_back(&in.fault_stats[f]);
+  }
+  std::vector<nlohmann::json> out;
+  for (const nlohmann::json* stats : files) {
+    if (!stats->is_object() || !stats->contains("safe_state_events")) continue;
+    for (const auto& e : (*stats)["safe_state_events"]) {
+      if (!e.is_object() || !e.contains("stamp_ns") || !e["stamp_ns"].is_number()) continue;
+      const auto stamp = e["stamp_ns"].get<std::int64_t>();
+      if (stamp >= from_ns && stamp < to_ns) out.push_back(e);
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a["stamp_ns"].get<std::int64_t>() < b["stamp_ns"].get<std::int64_t>();
+  });
+  return out;
+}
+
+// "sample 517" / "cycle 88" / "tick 90": where in its own cycles a process put an event.
+std::string EventPlace(const nlohmann::json& e) {
+  for (const char* key : {"sample", "cycle", "tick"}) {
+    if (e.contains(key) && e[key].is_number()) {
+      return std::string(key) + " " + std::to_string(e[key].get<std::uint64_t>());
+    }
+  }
+  return "an unknown cycle";
+}
+
 }  // namespace
+
+nlohmann::json FaultJson(const ReportInputs& in, std::size_t k) {
+  const Plan& plan = in.plan;
+  const Fault& f = in.faults.at(k);
+  const PlannedProcess& pp = plan.processes.at(f.process);
+  const bool died = f.kind == Fault::Kind::kDied;
+  nlohmann::json j = {{"process", pp.name},
+                      {"component", pp.component},
+                      {"event", died ? "died" : "stopped"},
+                      {"attempt", f.attempt},
+                      {"pid", f.pid},
+                      {"session_time_s", f.session_s},
+                      {"stamp_ns", StampNs(f.at)},
+                      {"plant_cycle", f.plant_cycle ? nlohmann::json(*f.plant_cycle) : nullptr},
+                      {"log", f.log.string()},
+                      {"action", std::string(ToString(f.action))},
+                      {"detail", f.detail}};
+  std::string what;
+  if (died) {
+    j["exit_code"] = f.status.signaled ? nlohmann::json(nullptr) : nlohmann::json(f.status.code);
+    j["signal"] = f.status.signaled ? nlohmann::json(app::SignalName(f.status.code))
+                                    : nlohmann::json(nullptr);
+    j["stats"] = k < in.fault_stats.size() ? in.fault_stats[k] : nlohmann::json(nullptr);
+    what = pp.name + " died (" + f.status.Describe(true) + ")";
+  } else {
+    j["signal"] = app::SignalName(f.stop_signal);
+    what = pp.name + " was stopped by " + app::SignalName(f.stop_signal);
+  }
+  if (f.restarted_s) {
+    j["restarted_at_s"] = *f.restarted_s;
+    j["restarted_pid"] = f.restarted_pid;
+  }
+  if (f.continued_s) {
+    j["continued_at_s"] = *f.continued_s;
+    j["stopped_for_s"] = *f.continued_s - f.session_s;
+  }
+  std::vector<std::string> said{
+      what + " at t=" + Seconds(f.session_s) + " s" +
+      (f.plant_cycle ? " (plant cycle " + std::to_string(*f.plant_cycle) + ")" : "") +
+      "; the launcher: " + f.detail};
+  const std::int64_t at_ns = StampNs(f.at);
+  const std::int64_t until_ns = k + 1 < in.faults.size() ? StampNs(in.faults[k + 1].at)
+                                                         : std::numeric_limits<std::int64_t>::max();
+  nlohmann::json others = nlohmann::json::object();
+  for (std::size_t o = 0; o < plan.processes.size(); ++o) {
+    if (o == f.process || !in.outcomes.at(o).started) continue;
+    const std::string& name = plan.processes[o].name;
+    const bool running = std::find(f.running.begin(), f.running.end(), o) != f.running.end();
+    nlohmann::json events = nlohmann::json::array();
+    // The episode this fault caused: up to its first resumption; later ones are only counted
+    // (a liveliness flap of a loaded host seconds later is not this fault's doing).
+    std::vector<nlohmann::json> window =
+        SafeStateEventsOf(in, o, at_ns - kFaultSlackNs, until_ns - kFaultSlackNs);
+    std::size_t episode = 0;
+    while (episode < window.size() && window[episode].value("event", "") != "resume") ++episode;
+    episode = std::min(episode + 1, window.size());
+    const std::size_t later = window.size() - episode;
+    window.resize(episode);
+    for (auto& e : window) {
+      const double after_ms = static_cast<double>(e["stamp_ns"].get<std::int64_t>() - at_ns) / 1e6;
+      const std::string event = e.value("event", "?");
+      const std::string reason = e.value("reason", "");
+      said.push_back(name + ": " +
+                     (event == "enter"    ? "safe state"
+                      : event == "resume" ? "left its safe state"
+                                          : event) +
+                     " at " + EventPlace(e) + ", " + Seconds(after_ms, 0) +
+                     " ms after the fault was seen" + (reason.empty() ? "" : " (" + reason + ")"));
+      e["after_fault_ms"] = after_ms;
+      events.push_back(std::move(e));
+    }
+    std::string then;
+    if (!running) {
+      then = "was not running";
+    } else {
+      const Fault* own = nullptr;
+      for (std::size_t g = k + 1; g < in.faults.size() && own == nullptr; ++g) {
+        if (in.faults[g].process == o) own = &in.faults[g];
+      }
+      const auto& st = in.outcomes[o].status;
+      const std::string end = st ? st->Describe(true) : "still running";
+      if (own != nullptr) {
+        then = "kept running until it " +
+               (own->kind == Fault::Kind::kDied
+                    ? std::string("died")
+                    : "was stopped by " + app::SignalName(own->stop_signal)) +
+               " at t=" + Seconds(own->session_s) + " s";
+      } else if (f.action == Fault::Action::kEndedSession) {
+        then = "stopped with the session (" + end + ")";
+      } else {
+        then = "kept running to the end of the session (" + end + ")";
+      }
+    }
+    if (later > 0) {
+      said.push_back(name + ": " + std::to_string(later) +
+                     " later safe-state event(s), not attributed to this fault");
+    }
+    said.push_back(name + ": " + then);
+    others[name] = {{"running_at_fault", running},
+                    {"then", then},
+                    {"safe_state_events", events},
+                    {"later_safe_state_events", later}};
+  }
+  j["others"] = others;
+  j["consequences"] = said;
+  return j;
+}
 
 // With the potentiometer sensor (40) the along-track error e1 is not observable (e1 = -r_s sin e3):
 // the summary's convergence (e1, e2, e3 within tolerance) never comes. This is the same rule on
@@ -191,6 +349,14 @@ Report MakeReport(const ReportInputs& in) {
   j["processes"] = ProcessesJson(in);
   j["health"] = HealthJson(in.health);
   j["dds"] = DdsJson(in, j["processes"]);
+  j["faults"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < in.faults.size(); ++k) {
+    j["faults"].push_back(FaultJson(in, k));
+    std::string line = "fault " + std::to_string(k + 1) + " of " + std::to_string(in.faults.size());
+    for (const auto& c : j["faults"].back()["consequences"])
+      line += "\n    " + c.get<std::string>();
+    note(line);
+  }
 
   if (in.end == End::kPlantFinished && plan.truth != TruthSource::kNone &&
       join.ground_truth_missing > 0) {

@@ -81,8 +81,19 @@ void PrepareOutputs(const Plan& plan, const fs::path& session_file) {
                             "controller.stats.json", "recorder.stats.json"}) {
     fs::remove(dir / stale);
   }
-  for (const auto& p : plan.processes) {
+  for (std::size_t i = 0; i < plan.processes.size(); ++i) {
+    const PlannedProcess& p = plan.processes[i];
     fs::remove(p.stats_file);
+    // A restart's files from an earlier run would be taken for this run's.
+    const bool restarts = p.restart.when == RestartPolicy::When::kOnFailure;
+    for (unsigned n = 1; restarts && n <= p.restart.max_restarts; ++n) {
+      const PlannedProcess r = RestartOf(plan, i, n);
+      fs::remove(r.stats_file);
+      fs::remove(r.log);
+      if (p.component == "recorder") {
+        fs::remove(dir / (plan.session.name + ".restart" + std::to_string(n) + ".mcap"));
+      }
+    }
     // A link left by an earlier run would look like the emulator's pty: only links go.
     if (p.makes_port && fs::is_symlink(p.port)) fs::remove(p.port);
   }
@@ -110,6 +121,7 @@ void Supervise(Supervisor& supervisor, const Collector& collector, const Plan& p
   auto next_progress = Clock::now() + kProgressPeriod;
   for (;;) {
     if (const int sig = g_signal.load(); sig != 0) supervisor.Interrupt(sig);
+    supervisor.SetPlantCycle(collector.progress().last_seq);
     const auto now = Clock::now();
     if (supervisor.Poll(now)) return;
     if (!quiet && now >= next_progress) {
@@ -238,12 +250,21 @@ int RunSession(const RunOptions& o) {
       collector->TakeGroundTruth(), collector->TakeControllerState(), plan.last_seq);
   collector.reset();
   std::vector<nlohmann::json> stats;
-  for (const auto& p : plan.processes) stats.push_back(ReadStats(p.stats_file));
-  const Report report =
-      MakeReport({plan, o.session_file, scenario.name, scoring::SummaryOptionsFor(scenario.plant),
-                  scenario.plant.sensor.source == model::ErrorSource::kPotentiometer,
-                  supervisor.end(), supervisor.outcomes(), stats, join, health, gt_counts,
-                  cs_counts, wall_s, app::ProcessCpuSeconds().total(), o.quiet});
+  for (std::size_t i = 0; i < plan.processes.size(); ++i) {
+    const ProcessOutcome& out = supervisor.outcomes()[i];
+    stats.push_back(
+        ReadStats(out.stats_file.empty() ? plan.processes[i].stats_file : out.stats_file));
+  }
+  std::vector<nlohmann::json> fault_stats;
+  for (const Fault& f : supervisor.faults()) {
+    // A stopped process's stats file is its attempt's final one, read above.
+    fault_stats.push_back(f.kind == Fault::Kind::kDied ? ReadStats(f.stats_file) : nullptr);
+  }
+  const Report report = MakeReport(
+      {plan, o.session_file, scenario.name, scoring::SummaryOptionsFor(scenario.plant),
+       scenario.plant.sensor.source == model::ErrorSource::kPotentiometer, supervisor.end(),
+       supervisor.outcomes(), stats, join, health, gt_counts, cs_counts, wall_s,
+       app::ProcessCpuSeconds().total(), o.quiet, supervisor.faults(), fault_stats});
   for (const auto& line : report.lines) Say(line);
   const int rc = WriteOutputs(plan, report, join);
   const bool ok = rc == app::ToInt(app::ExitCode::kOk);

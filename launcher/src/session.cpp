@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -69,12 +70,14 @@ std::vector<std::string> SimControllerArgs(const LaunchContext& c, const Compone
   return a;
 }
 
-// wmr-record writes DIR/<session name>.mcap (DIR = the folder of the stats file).
+// wmr-record writes DIR/<session name>.mcap (DIR = the folder of the stats file); a restarted
+// recorder DIR/<session name>.restart<n>.mcap, so the killed one's file is kept as it was.
 std::vector<std::string> RecorderArgs(const LaunchContext& c, const ComponentSpec& spec) {
-  std::vector<std::string> a{
-      "--out",    (c.stats_file.parent_path() / (c.session.name + ".mcap")).string(),
-      "--domain", std::to_string(c.session.domain_id),
-      "--pacing", std::string{ToString(c.session.pacing)}};
+  const std::string file =
+      c.session.name + (c.attempt == 0 ? "" : ".restart" + std::to_string(c.attempt)) + ".mcap";
+  std::vector<std::string> a{"--out",    (c.stats_file.parent_path() / file).string(),
+                             "--domain", std::to_string(c.session.domain_id),
+                             "--pacing", std::string{ToString(c.session.pacing)}};
   if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
   if (!c.stats_file.empty()) a.insert(a.end(), {"--stats-file", c.stats_file.string()});
   a.insert(a.end(), spec.args.begin(), spec.args.end());
@@ -209,6 +212,46 @@ ComponentSpec TakeLists(YAML::Node& components, const std::string& name, const s
   return spec;
 }
 
+// components.<name>.restart: {policy, max_restarts, backoff_s, backoff_max_s}.
+RestartPolicy ReadRestart(MapReader& component, const std::string& name, const KindRow* row) {
+  RestartPolicy r;
+  if (!component.Has("restart")) return r;
+  MapReader m = component.Map("restart");
+  r.when = m.Choice("policy", {"never", "on-failure"}, "") == "never"
+               ? RestartPolicy::When::kNever
+               : RestartPolicy::When::kOnFailure;
+  if (r.when == RestartPolicy::When::kNever) {
+    for (const char* key : {"max_restarts", "backoff_s", "backoff_max_s"}) {
+      if (m.Has(key)) m.Fail(key, "is only for policy: on-failure");
+    }
+    m.Finish();
+    return r;
+  }
+  if (name == "plant") {
+    component.Fail("restart",
+                   "policy: on-failure: the plant cannot be restarted: it owns robot time (a new "
+                   "wmr-plant would start its simulation again at t = 0, seq 0; a new robot-role "
+                   "bridge its sample seq and t_s), so its death ends the session "
+                   "(launcher/README.md, \"Faults and restarts\")");
+  }
+  if (row != nullptr && row->processes.empty()) {
+    component.Fail("restart",
+                   "policy: on-failure: kind " + std::string{row->kind} + " starts no process");
+  }
+  const std::uint64_t n = m.Unsigned("max_restarts", r.max_restarts);
+  if (n < 1 || n > 100) m.Fail("max_restarts", "= " + std::to_string(n) + ": must be 1..100");
+  r.max_restarts = static_cast<std::uint32_t>(n);
+  r.backoff_s = m.NonNegative("backoff_s", r.backoff_s);
+  if (r.backoff_s > 60) m.Fail("backoff_s", "= " + FormatDouble(r.backoff_s) + ": must be <= 60");
+  r.backoff_max_s = m.NonNegative("backoff_max_s", std::max(r.backoff_max_s, r.backoff_s));
+  if (r.backoff_max_s < r.backoff_s || r.backoff_max_s > 600) {
+    m.Fail("backoff_max_s", "= " + FormatDouble(r.backoff_max_s) + ": must be backoff_s (" +
+                                FormatDouble(r.backoff_s) + ") .. 600");
+  }
+  m.Finish();
+  return r;
+}
+
 void ReadKind(MapReader& components, const std::string& name, ComponentSpec& spec) {
   if (!components.Has(name)) {
     components.Fail(name, "missing (required): a map with kind: one of " + KindsOf(name));
@@ -227,6 +270,7 @@ void ReadKind(MapReader& components, const std::string& name, ComponentSpec& spe
   } else if (spec.kind == "serial") {
     c.Fail("port", "missing (required for kind: serial): the serial device, e.g. /dev/ttyUSB0");
   }
+  spec.restart = ReadRestart(c, name, row);
   c.Finish();
 }
 
@@ -240,6 +284,16 @@ std::uint64_t Bounded(MapReader& map, const std::string& key, std::uint64_t fall
 }  // namespace
 
 std::span<const KindRow> KindTable() noexcept { return kKinds; }
+
+double RestartPolicy::BackoffBefore(std::uint32_t n) const noexcept {
+  double wait = backoff_s;
+  for (std::uint32_t i = 1; i < n && wait < backoff_max_s; ++i) wait *= 2;
+  return std::min(wait, backoff_max_s);
+}
+
+std::string_view ToString(RestartPolicy::When when) noexcept {
+  return when == RestartPolicy::When::kNever ? "never" : "on-failure";
+}
 
 std::string KindsOf(std::string_view component) {
   std::string l;
@@ -320,6 +374,7 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
     s.recorder_enabled = rec.Bool("enabled", false);
     s.recorder.args = recorder_lists.args;
     if (!recorder_lists.set.empty()) rec.Fail("set", "the recorder takes no scenario overrides");
+    s.recorder.restart = ReadRestart(rec, "recorder", FindKind("recorder", s.recorder.kind));
     rec.Finish();
   }
   for (const auto& [name, spec] : {std::pair<std::string, const ComponentSpec*>{"plant", &s.plant},
@@ -341,6 +396,19 @@ Session LoadSession(const fs::path& file) {
   const YAML::Node root = config::LoadYamlWithBase(file.string(), {"scenario", "dds_profiles"});
   return ReadSession(root, file);
 }
+
+namespace {
+YAML::Node RestartYaml(const RestartPolicy& r) {
+  YAML::Node m;
+  m["policy"] = std::string{ToString(r.when)};
+  if (r.when == RestartPolicy::When::kOnFailure) {
+    m["max_restarts"] = r.max_restarts;
+    m["backoff_s"] = r.backoff_s;
+    m["backoff_max_s"] = r.backoff_max_s;
+  }
+  return m;
+}
+}  // namespace
 
 YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   YAML::Node n;
@@ -365,6 +433,7 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
     m["args"] = YAML::Node(YAML::NodeType::Sequence);
     for (const auto& v : c.args) m["args"].push_back(v);
     if (!c.port.empty()) m["port"] = c.port.string();
+    m["restart"] = RestartYaml(c.restart);
     return m;
   };
   n["components"]["plant"] = component(s.plant);
@@ -372,6 +441,7 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   n["components"]["recorder"]["enabled"] = s.recorder_enabled;
   n["components"]["recorder"]["args"] = YAML::Node(YAML::NodeType::Sequence);
   for (const auto& v : s.recorder.args) n["components"]["recorder"]["args"].push_back(v);
+  n["components"]["recorder"]["restart"] = RestartYaml(s.recorder.restart);
   return n;
 }
 

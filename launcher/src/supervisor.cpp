@@ -2,6 +2,8 @@
 
 #include <signal.h>
 
+#include <cmath>
+#include <cstdio>
 #include <system_error>
 
 #include "wmr/app/exit_code.hpp"
@@ -14,6 +16,8 @@ int ChildProcessHost::Start(std::size_t index, const PlannedProcess& p) {
   o.stdout_file = p.log;
   o.stderr_file = p.log;
   o.own_process_group = true;  // a Ctrl-C at the terminal reaches the launcher only
+  // ... and so a SIGKILL of the launcher would not: the kernel sends SIGTERM instead.
+  o.die_with_parent = true;
   children_.at(index) = std::make_unique<app::ChildProcess>(p.name, p.argv, o);
   return children_[index]->pid();
 }
@@ -21,6 +25,11 @@ int ChildProcessHost::Start(std::size_t index, const PlannedProcess& p) {
 std::optional<app::ExitStatus> ChildProcessHost::Poll(std::size_t index) {
   auto& c = children_.at(index);
   return c ? c->Poll() : std::nullopt;
+}
+
+int ChildProcessHost::StoppedBy(std::size_t index) {
+  auto& c = children_.at(index);
+  return c ? c->stopped_by() : 0;
 }
 
 void ChildProcessHost::Signal(std::size_t index, int signal) {
@@ -35,6 +44,20 @@ bool ChildProcessHost::Exists(const fs::path& path) {
 std::vector<std::string> ChildProcessHost::LogTail(std::size_t index, std::size_t n) {
   auto& c = children_.at(index);
   return c ? app::TailLines(c->options().stdout_file, n) : std::vector<std::string>{};
+}
+
+std::string_view ToString(Fault::Action a) noexcept {
+  switch (a) {
+    case Fault::Action::kRestarted:
+      return "restarted";
+    case Fault::Action::kRestartCancelled:
+      return "restart-cancelled";
+    case Fault::Action::kEndedSession:
+      return "ended-session";
+    case Fault::Action::kWaited:
+      return "waited";
+  }
+  return "?";
 }
 
 std::string_view ToString(End e) noexcept {
@@ -59,9 +82,12 @@ Supervisor::Supervisor(const Plan& plan, ProcessHost& host, Clock::time_point st
       say_(std::move(say)),
       quiet_(quiet),
       stop_grace_(stop_grace),
+      start_(start),
       watchdog_at_(start + std::chrono::duration_cast<Clock::duration>(
                                std::chrono::duration<double>(plan.watchdog_s))),
-      outcomes_(plan.processes.size()) {}
+      outcomes_(plan.processes.size()),
+      restart_(plan.processes.size()),
+      stopped_(plan.processes.size()) {}
 
 void Supervisor::Interrupt(int signal) {
   if (interrupt_ == 0) interrupt_ = signal;
@@ -88,6 +114,36 @@ std::string Supervisor::Tail(std::size_t i) {
   if (lines.empty()) out += " (empty)";
   for (const auto& l : lines) out += "\n    " + l;
   return out;
+}
+
+double Supervisor::SessionSeconds(Clock::time_point now) const {
+  return std::chrono::duration<double>(now - start_).count();
+}
+
+std::string Supervisor::When(const Fault& f) const {
+  char t[32];
+  std::snprintf(t, sizeof t, "%.2f", f.session_s);
+  return std::string("at t=") + t + " s" +
+         (f.plant_cycle ? " (plant cycle " + std::to_string(*f.plant_cycle) + ")" : "");
+}
+
+Fault& Supervisor::NewFault(Fault::Kind kind, std::size_t i, Clock::time_point now) {
+  const ProcessOutcome& o = outcomes_[i];
+  Fault f;
+  f.kind = kind;
+  f.process = i;
+  f.attempt = o.restarts;
+  f.pid = o.pid;
+  f.at = now;
+  f.session_s = SessionSeconds(now);
+  f.plant_cycle = plant_cycle_;
+  f.log = o.log;
+  f.stats_file = o.stats_file;
+  for (std::size_t j = 0; j < outcomes_.size(); ++j) {
+    if (j != i && outcomes_[j].started && !outcomes_[j].status) f.running.push_back(j);
+  }
+  faults_.push_back(std::move(f));
+  return faults_.back();
 }
 
 bool Supervisor::Reap(std::size_t i) {
@@ -126,6 +182,9 @@ void Supervisor::StartNext(Clock::time_point now) {
       return;
     }
     outcomes_[k].started = true;
+    outcomes_[k].pid = pid;
+    outcomes_[k].log = p.log;
+    outcomes_[k].stats_file = p.stats_file;
     if (!quiet_) {
       std::string cmd;
       for (const auto& a : p.argv) cmd += (cmd.empty() ? "" : " ") + a;
@@ -141,26 +200,27 @@ void Supervisor::StartNext(Clock::time_point now) {
 }
 
 void Supervisor::Watch(Clock::time_point now) {
-  const std::string& ender = plan_.processes[plan_.ender].component;
   for (std::size_t i = 0; i < plan_.processes.size(); ++i) {
-    if (!Reap(i) || !outcomes_[i].started) continue;
+    if (!outcomes_[i].started) continue;
+    if (restart_[i]) {
+      if (now >= restart_[i]->at && !Restart(i, now)) return;
+      continue;
+    }
+    if (!Reap(i)) {
+      WatchStopped(i, now);
+      continue;
+    }
+    if (stopped_[i]) {  // it ended while stopped
+      faults_[*stopped_[i]].continued_s = SessionSeconds(now);
+      stopped_[i].reset();
+    }
     const app::ExitStatus& st = *outcomes_[i].status;
-    const bool is_ender = i == plan_.ender;
-    if (is_ender && st.ok()) {
+    if (i == plan_.ender && st.ok()) {
       BeginStop(End::kPlantFinished, "", now);
       return;
     }
-    if (is_ender || !st.ok()) {
-      const PlannedProcess& p = plan_.processes[i];
-      std::string failure = p.name + " (" + p.argv[0] + ") " +
-                            (is_ender ? "failed" : "ended before the " + ender + " finished") +
-                            ": " + Meaning(st);
-      if (is_ender && plan_.session.controller.kind == "none") {
-        failure += "; the controller is kind: none, so nothing answered wmr/sensor";
-      }
-      BeginStop(End::kFailed, failure + "; " + Tail(i), now);
-      return;
-    }
+    // A clean exit of another process before the ender finished is not a fault (it is done).
+    if ((i == plan_.ender || !st.ok()) && !OnDeath(i, now)) return;
   }
   if (now >= watchdog_at_) {
     std::string failure = "watchdog: the session ran past its wall-clock bound of " +
@@ -176,13 +236,120 @@ void Supervisor::Watch(Clock::time_point now) {
   }
 }
 
+bool Supervisor::OnDeath(std::size_t i, Clock::time_point now) {
+  const PlannedProcess& p = plan_.processes[i];
+  ProcessOutcome& o = outcomes_[i];
+  const app::ExitStatus st = *o.status;
+  const bool is_ender = i == plan_.ender;
+  const RestartPolicy& policy = p.restart;
+  Fault& f = NewFault(Fault::Kind::kDied, i, now);
+  f.status = st;
+  const std::string who = p.name + " (pid " + std::to_string(o.pid) + ", " + p.argv[0] + ")";
+  if (!is_ender && policy.when == RestartPolicy::When::kOnFailure &&
+      o.restarts < policy.max_restarts) {
+    const std::uint32_t n = o.restarts + 1;
+    const double wait_s = policy.BackoffBefore(n);
+    f.action = Fault::Action::kRestarted;
+    f.detail = "restart " + std::to_string(n) + " of " + std::to_string(policy.max_restarts) +
+               " after " + FormatDouble(wait_s) + " s (restart: on-failure)";
+    restart_[i] = PendingRestart{
+        now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s)),
+        faults_.size() - 1};
+    say_(who + " died " + When(f) + ": " + Meaning(st) + "; " + f.detail + "; " + Tail(i));
+    return true;
+  }
+  const std::string& ender = plan_.processes[plan_.ender].component;
+  std::string failure = p.name + " (" + p.argv[0] + ") " +
+                        (is_ender ? "failed" : "ended before the " + ender + " finished") + ": " +
+                        Meaning(st);
+  if (is_ender && plan_.session.controller.kind == "none") {
+    failure += "; the controller is kind: none, so nothing answered wmr/sensor";
+  }
+  f.action = Fault::Action::kEndedSession;
+  if (is_ender) {
+    f.detail = "stopped every process: the " + ender +
+               " owns robot time and is never restarted, so the session ends";
+  } else if (policy.when == RestartPolicy::When::kNever) {
+    f.detail = "stopped every process: restart: never";
+  } else {
+    f.detail =
+        "stopped every process: max_restarts (" + std::to_string(policy.max_restarts) + ") used up";
+    failure += "; restarted " + std::to_string(o.restarts) + " times already (max_restarts " +
+               std::to_string(policy.max_restarts) + ")";
+  }
+  BeginStop(End::kFailed, failure + "; " + Tail(i), now);
+  return false;
+}
+
+bool Supervisor::Restart(std::size_t i, Clock::time_point now) {
+  ProcessOutcome& o = outcomes_[i];
+  Fault& f = faults_[restart_[i]->fault];
+  restart_[i].reset();
+  const unsigned attempt = o.restarts + 1;
+  const PlannedProcess p = RestartOf(plan_, i, attempt);
+  int pid = 0;
+  try {
+    pid = host_.Start(i, p);
+  } catch (const std::exception& e) {
+    f.action = Fault::Action::kEndedSession;
+    f.detail += "; the restart failed (" + std::string(e.what()) + "): stopped every process";
+    BeginStop(End::kFailed,
+              p.name + ": restart " + std::to_string(attempt) + " failed: " + e.what(), now);
+    return false;
+  }
+  o.status.reset();
+  o.killed_after_grace = false;
+  o.pid = pid;
+  o.restarts = attempt;
+  o.log = p.log;
+  o.stats_file = p.stats_file;
+  f.restarted_s = SessionSeconds(now);
+  f.restarted_pid = pid;
+  say_("restarted " + p.name + " (pid " + std::to_string(pid) + ", restart " +
+       std::to_string(attempt) + " of " + std::to_string(p.restart.max_restarts) + ") at t=" +
+       FormatDouble(std::round(*f.restarted_s * 100) / 100) + " s; its log: " + p.log.string());
+  return true;
+}
+
+void Supervisor::WatchStopped(std::size_t i, Clock::time_point now) {
+  const int sig = host_.StoppedBy(i);
+  const PlannedProcess& p = plan_.processes[i];
+  if (sig != 0 && !stopped_[i]) {
+    Fault& f = NewFault(Fault::Kind::kStopped, i, now);
+    f.stop_signal = sig;
+    f.action = Fault::Action::kWaited;
+    f.detail = "waited: a stopped process is not restarted (it may be continued)";
+    stopped_[i] = faults_.size() - 1;
+    say_(p.name + " (pid " + std::to_string(outcomes_[i].pid) + ") stopped by " +
+         app::SignalName(sig) + " " + When(f) + "; " + f.detail);
+  } else if (sig == 0 && stopped_[i]) {
+    Fault& f = faults_[*stopped_[i]];
+    stopped_[i].reset();
+    f.continued_s = SessionSeconds(now);
+    char d[32];
+    std::snprintf(d, sizeof d, "%.2f", *f.continued_s - f.session_s);
+    say_(p.name + " (pid " + std::to_string(outcomes_[i].pid) + ") runs again, " + d +
+         " s after it was seen stopped");
+  }
+}
+
 void Supervisor::BeginStop(End end, std::string failure, Clock::time_point now) {
   end_ = end;
   failure_ = std::move(failure);
   if (!failure_.empty()) say_(failure_);
-  // Every process still running (the controller runs until told): SIGTERM to all at once.
   for (std::size_t i = 0; i < plan_.processes.size(); ++i) {
-    if (!Reap(i)) host_.Signal(i, SIGTERM);
+    if (!restart_[i]) continue;
+    Fault& f = faults_[restart_[i]->fault];
+    f.action = Fault::Action::kRestartCancelled;
+    f.detail += ", not done: the session ended first";
+    restart_[i].reset();
+  }
+  // Every process still running (the controller runs until told): SIGTERM to all at once; a
+  // stopped one is continued first, or it could not act on the SIGTERM.
+  for (std::size_t i = 0; i < plan_.processes.size(); ++i) {
+    if (Reap(i)) continue;
+    if (host_.StoppedBy(i) != 0) host_.Signal(i, SIGCONT);
+    host_.Signal(i, SIGTERM);
   }
   kill_at_ = now + stop_grace_;
   phase_ = Phase::kStopping;

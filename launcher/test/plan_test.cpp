@@ -248,6 +248,33 @@ TEST(PlanTest, ComponentArgsComeLast) {
   EXPECT_EQ(Argv(argv.end() - 2, argv.end()), (Argv{"--log-level", "debug"}));
 }
 
+TEST(PlanTest, ARestartHasItsOwnLogStatsAndRecording) {
+  // README "Faults and restarts": restart n runs the same command with DIR/<name>.restart<n>.log
+  // and .stats.json; a restarted recorder writes DIR/<session>.restart<n>.mcap.
+  Session s = Load("paper-controllable-sat-lockstep.yaml");
+  s.controller.restart = {RestartPolicy::When::kOnFailure, 3, 0.5, 5};
+  const Plan plan = PlanOf(s, 140, 14000);
+  EXPECT_EQ(plan.processes[1].restart.when, RestartPolicy::When::kOnFailure);
+  EXPECT_EQ(plan.processes[2].restart.when, RestartPolicy::When::kNever);
+  EXPECT_EQ(plan.processes[0].attempt, 0u);
+  const PlannedProcess rec = RestartOf(plan, 0, 2);
+  EXPECT_EQ(rec.attempt, 2u);
+  EXPECT_EQ(rec.log, fs::path(kOut) / "recorder.restart2.log");
+  EXPECT_EQ(rec.stats_file, fs::path(kOut) / "recorder.restart2.stats.json");
+  EXPECT_EQ(rec.argv, (Argv{"/opt/wmr/bin/wmr-record", "--out",
+                            kOut + "/paper-controllable-sat-lockstep.restart2.mcap", "--domain",
+                            "0", "--pacing", "lockstep", "--profiles", kProfiles, "--stats-file",
+                            kOut + "/recorder.restart2.stats.json"}));
+  const PlannedProcess ctrl = RestartOf(plan, 1, 1);
+  Argv expected = plan.processes[1].argv;
+  for (auto& a : expected) {
+    if (a == kOut + "/controller.stats.json") a = kOut + "/controller.restart1.stats.json";
+  }
+  EXPECT_EQ(ctrl.argv, expected);
+  EXPECT_EQ(ctrl.name, "controller");
+  EXPECT_EQ(ctrl.restart.max_restarts, 3u);
+}
+
 TEST(PlanTest, Errors) {
   Session session = Load("paper-controllable-sat-lockstep.yaml");
   try {

@@ -53,6 +53,8 @@ struct Fixture {
   std::map<std::string, HealthView> health{
       {"plant_server", {msg::STOPPING, 14001, 40, 50, "done"}}};
   scoring::JoinResult join = Rows(3);
+  std::vector<Fault> faults;
+  std::vector<nlohmann::json> fault_stats;
 
   Report Make(End end, bool quiet = false) const {
     dds::EndpointCounts gt;
@@ -60,7 +62,8 @@ struct Fixture {
     dds::EndpointCounts cs;
     cs.incompatible_qos = 1;
     return MakeReport({plan, "sessions/x.yaml", "paper-controllable-sat", metrics::SummaryOptions{},
-                       false, end, outcomes, stats, join, health, gt, cs, 2.0, 0.5, quiet});
+                       false, end, outcomes, stats, join, health, gt, cs, 2.0, 0.5, quiet, faults,
+                       fault_stats});
   }
 };
 
@@ -177,6 +180,110 @@ TEST(ReportTest, KilledAndNotStarted) {
   // Planned but not started: what it would have been, no command or exit.
   EXPECT_EQ(r.summary["processes"]["plant"]["executable"], "/opt/wmr/bin/wmr-plant");
   EXPECT_FALSE(r.summary["processes"]["plant"].contains("command"));
+}
+
+// A controller SIGKILLed at t = 5.23 s and restarted, then the plant stopped (SIGSTOP) at 7.23 s;
+// the plant's stats file has safe-state events before, after the first and after the second.
+TEST(ReportTest, FaultsWithWhatTheOthersDid) {
+  using std::chrono::milliseconds;
+  Fixture f;
+  const auto t = std::chrono::steady_clock::time_point{} + std::chrono::seconds(1000);
+  const auto ns = [&t](milliseconds after) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>((t + after).time_since_epoch())
+        .count();
+  };
+  Fault killed;
+  killed.process = 0;
+  killed.pid = 321;
+  killed.status = app::ExitStatus{true, SIGKILL};
+  killed.at = t;
+  killed.session_s = 5.23;
+  killed.plant_cycle = 523;
+  killed.log = kOut / "controller.log";
+  killed.running = {1};
+  killed.action = Fault::Action::kRestarted;
+  killed.detail = "restart 1 of 3 after 0.5 s (restart: on-failure)";
+  killed.restarted_s = 5.73;
+  killed.restarted_pid = 330;
+  Fault stopped;
+  stopped.kind = Fault::Kind::kStopped;
+  stopped.process = 1;
+  stopped.pid = 322;
+  stopped.stop_signal = SIGSTOP;
+  stopped.at = t + milliseconds(2000);
+  stopped.session_s = 7.23;
+  stopped.running = {0};
+  stopped.action = Fault::Action::kWaited;
+  stopped.detail = "waited: a stopped process is not restarted (it may be continued)";
+  stopped.continued_s = 8.25;
+  f.faults = {killed, stopped};
+  f.fault_stats = {nullptr, nullptr};
+  f.outcomes[0].restarts = 1;
+  f.outcomes[0].log = kOut / "controller.restart1.log";
+  f.stats[1]["safe_state_events"] = {
+      {{"event", "enter"}, {"sample", 100}, {"stamp_ns", ns(milliseconds(-3000))}},
+      {{"event", "enter"},
+       {"sample", 528},
+       {"stamp_ns", ns(milliseconds(52))},
+       {"reason", "no fresh command for 5 cycles"}},
+      {{"event", "resume"}, {"sample", 590}, {"stamp_ns", ns(milliseconds(630))}},
+      {{"event", "enter"}, {"sample", 650}, {"stamp_ns", ns(milliseconds(1200))}},
+      {{"event", "resume"}, {"sample", 660}, {"stamp_ns", ns(milliseconds(1300))}},
+      {{"event", "enter"}, {"sample", 740}, {"stamp_ns", ns(milliseconds(2100))}}};
+  const Report r = f.Make(End::kPlantFinished);
+  EXPECT_EQ(r.exit_code, 0);  // the faults were handled
+  const auto& j = r.summary["faults"];
+  ASSERT_EQ(j.size(), 2u);
+  const auto& k = j[0];
+  EXPECT_EQ(k["process"], "controller");
+  EXPECT_EQ(k["event"], "died");
+  EXPECT_EQ(k["signal"], "SIGKILL");
+  EXPECT_TRUE(k["exit_code"].is_null());
+  EXPECT_EQ(k["pid"], 321);
+  EXPECT_EQ(k["session_time_s"], 5.23);
+  EXPECT_EQ(k["plant_cycle"], 523);
+  EXPECT_EQ(k["action"], "restarted");
+  EXPECT_EQ(k["restarted_at_s"], 5.73);
+  EXPECT_EQ(k["restarted_pid"], 330);
+  EXPECT_EQ(k["log"], (kOut / "controller.log").string());
+  EXPECT_TRUE(k["stats"].is_null());
+  // The episode the fault caused (up to the first resumption) between this fault and the next
+  // (each less 200 ms), with their delay; the rest of that window only counted.
+  ASSERT_EQ(k["others"]["plant"]["safe_state_events"].size(), 2u);
+  EXPECT_EQ(k["others"]["plant"]["later_safe_state_events"], 2);
+  EXPECT_DOUBLE_EQ(k["others"]["plant"]["safe_state_events"][0]["after_fault_ms"].get<double>(),
+                   52.0);
+  EXPECT_EQ(k["others"]["plant"]["running_at_fault"], true);
+  EXPECT_EQ(k["consequences"],
+            (std::vector<std::string>{
+                "controller died (signal SIGKILL) at t=5.23 s (plant cycle 523); the launcher: "
+                "restart 1 of 3 after 0.5 s (restart: on-failure)",
+                "plant: safe state at sample 528, 52 ms after the fault was seen (no fresh "
+                "command for 5 cycles)",
+                "plant: left its safe state at sample 590, 630 ms after the fault was seen",
+                "plant: 2 later safe-state event(s), not attributed to this fault",
+                "plant: kept running until it was stopped by SIGSTOP at t=7.23 s"}));
+  const auto& s = j[1];
+  EXPECT_EQ(s["event"], "stopped");
+  EXPECT_EQ(s["signal"], "SIGSTOP");
+  EXPECT_EQ(s["action"], "waited");
+  EXPECT_DOUBLE_EQ(s["stopped_for_s"].get<double>(), 8.25 - 7.23);
+  EXPECT_FALSE(s.contains("stats"));
+  EXPECT_EQ(s["consequences"][0],
+            "plant was stopped by SIGSTOP at t=7.23 s; the launcher: waited: a stopped process is "
+            "not restarted (it may be continued)");
+  EXPECT_EQ(s["consequences"][1],
+            "controller: kept running to the end of the session (signal "
+            "SIGTERM)");
+  // The restarted controller: its last attempt's log, and how many restarts.
+  EXPECT_EQ(r.summary["processes"]["controller"]["restarts"], 1);
+  EXPECT_EQ(r.summary["processes"]["controller"]["log"],
+            (kOut / "controller.restart1.log").string());
+  // The console lists them after the run (not with --quiet: the supervisor said them at once).
+  ASSERT_EQ(r.lines.size(), 2u);
+  EXPECT_EQ(r.lines[0].rfind("fault 1 of 2\n    controller died (signal SIGKILL)", 0), 0u)
+      << r.lines[0];
+  EXPECT_TRUE(f.Make(End::kPlantFinished, /*quiet=*/true).lines.empty());
 }
 
 TEST(ReportTest, RealRobotHasNoGroundTruth) {

@@ -170,6 +170,95 @@ TEST_F(SessionTest, BadSetEntryAndEnabledRecorderAreErrors) {
             std::string::npos);
 }
 
+TEST_F(SessionTest, RestartPolicyKeysAndDefaults) {
+  // README "Faults and restarts": never by default; on-failure with max_restarts 3, backoff_s
+  // 0.5, backoff_max_s 5 unless given.
+  const Session plain = LoadSession(Write("plain.yaml", Good()));
+  EXPECT_EQ(plain.controller.restart.when, RestartPolicy::When::kNever);
+  EXPECT_EQ(plain.recorder.restart.when, RestartPolicy::When::kNever);
+  std::string text = Good();
+  text.replace(text.find("controller: {kind: sim}"), 23,
+               "controller: {kind: sim, restart: {policy: on-failure, max_restarts: 2, "
+               "backoff_s: 0.25, backoff_max_s: 0.75}}");
+  text.replace(text.find("recorder: {enabled: false}"), 26,
+               "recorder: {enabled: true, restart: {policy: on-failure}}");
+  const Session s = LoadSession(Write("r.yaml", text));
+  const RestartPolicy& c = s.controller.restart;
+  EXPECT_EQ(c.when, RestartPolicy::When::kOnFailure);
+  EXPECT_EQ(c.max_restarts, 2U);
+  EXPECT_EQ(c.backoff_s, 0.25);
+  EXPECT_EQ(c.backoff_max_s, 0.75);
+  // 0.25 x 2^(n-1), at most 0.75.
+  EXPECT_EQ(c.BackoffBefore(1), 0.25);
+  EXPECT_EQ(c.BackoffBefore(2), 0.5);
+  EXPECT_EQ(c.BackoffBefore(3), 0.75);
+  EXPECT_EQ(c.BackoffBefore(40), 0.75);
+  const RestartPolicy& r = s.recorder.restart;
+  EXPECT_EQ(r.when, RestartPolicy::When::kOnFailure);
+  EXPECT_EQ(r.max_restarts, 3U);
+  EXPECT_EQ(r.backoff_s, 0.5);
+  EXPECT_EQ(r.backoff_max_s, 5.0);
+  EXPECT_EQ(r.BackoffBefore(4), 4.0);
+  EXPECT_EQ(r.BackoffBefore(5), 5.0);
+  // session.yaml spells the policy out and reads back the same.
+  std::ofstream(dir_ / "resolved.yaml") << ToYaml(s, 2.5);
+  const Session back = LoadSession(dir_ / "resolved.yaml");
+  EXPECT_EQ(back.controller.restart.when, RestartPolicy::When::kOnFailure);
+  EXPECT_EQ(back.controller.restart.max_restarts, 2U);
+  EXPECT_EQ(back.controller.restart.backoff_s, 0.25);
+  EXPECT_EQ(back.controller.restart.backoff_max_s, 0.75);
+  EXPECT_EQ(back.recorder.restart.max_restarts, 3U);
+  EXPECT_EQ(back.plant.restart.when, RestartPolicy::When::kNever);
+}
+
+TEST_F(SessionTest, BadRestartPolicyIsAnErrorNamingTheKey) {
+  const auto error_with = [this](const std::string& component_line) {
+    std::string text = Good();
+    const std::string old = component_line.rfind("plant", 0) == 0
+                                ? "plant: {kind: sim, set: [disturbance.enabled=false], args: "
+                                  "[--log-level, debug]}"
+                                : "controller: {kind: sim}";
+    text.replace(text.find(old), old.size(), component_line);
+    return ErrorOf(Write("bad.yaml", text));
+  };
+  std::string e = error_with("controller: {kind: sim, restart: {policy: always}}");
+  EXPECT_NE(e.find("components.controller.restart.policy: = 'always': must be one of never, "
+                   "on-failure"),
+            std::string::npos)
+      << e;
+  e = error_with("controller: {kind: sim, restart: {policy: on-failure, max_restarts: 0}}");
+  EXPECT_NE(e.find("components.controller.restart.max_restarts: = 0: must be 1..100"),
+            std::string::npos)
+      << e;
+  e = error_with("controller: {kind: sim, restart: {policy: on-failure, backoff_s: -1}}");
+  EXPECT_NE(e.find("components.controller.restart.backoff_s"), std::string::npos) << e;
+  e = error_with(
+      "controller: {kind: sim, restart: {policy: on-failure, backoff_s: 2, backoff_max_s: 1}}");
+  EXPECT_NE(e.find("components.controller.restart.backoff_max_s: = 1: must be backoff_s (2) .. "
+                   "600"),
+            std::string::npos)
+      << e;
+  e = error_with("controller: {kind: sim, restart: {policy: never, max_restarts: 2}}");
+  EXPECT_NE(e.find("components.controller.restart.max_restarts: is only for policy: on-failure"),
+            std::string::npos)
+      << e;
+  e = error_with("controller: {kind: sim, restart: {policy: on-failure, limit: 2}}");
+  EXPECT_NE(e.find("unknown key(s): components.controller.restart.limit"), std::string::npos) << e;
+  e = error_with("controller: {kind: none, restart: {policy: on-failure}}");
+  EXPECT_NE(e.find("components.controller.restart: policy: on-failure: kind none starts no "
+                   "process"),
+            std::string::npos)
+      << e;
+  // The plant owns robot time: its death ends the session, whatever the file says.
+  e = error_with("plant: {kind: sim, restart: {policy: on-failure}}");
+  EXPECT_NE(e.find("components.plant.restart: policy: on-failure: the plant cannot be restarted: "
+                   "it owns robot time"),
+            std::string::npos)
+      << e;
+  e = error_with("plant: {kind: sim, restart: {policy: never}}");
+  EXPECT_EQ(e, "(no error)");
+}
+
 TEST_F(SessionTest, RecorderStartsFirstAndWritesTheSessionsMcap) {
   std::string text = Good();
   text.replace(text.find("enabled: false"), 14, "enabled: true");

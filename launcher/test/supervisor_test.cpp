@@ -30,20 +30,28 @@ class FakeHost final : public ProcessHost {
     std::vector<int> signals;
     bool ignores_sigterm{false};
     std::vector<std::string> log;
+    int stopped_by{0};
   };
   explicit FakeHost(std::size_t n) : children(n) {}
 
   int Start(std::size_t i, const PlannedProcess& p) override {
     if (p.name == fail_to_start) throw std::runtime_error("cannot start " + p.name + ": ENOENT");
-    children.at(i).started = true;
+    Child& c = children.at(i);
+    c.started = true;
+    c.status.reset();  // a restart is a new child
+    c.stopped_by = 0;
     started_order.push_back(p.name);
-    return 100 + static_cast<int>(i);
+    started.push_back(p);
+    return 100 + static_cast<int>(i) + 10 * static_cast<int>(p.attempt);
   }
   std::optional<app::ExitStatus> Poll(std::size_t i) override { return children.at(i).status; }
+  int StoppedBy(std::size_t i) override { return children.at(i).stopped_by; }
   void Signal(std::size_t i, int signal) override {
     Child& c = children.at(i);
     c.signals.push_back(signal);
-    if (signal == SIGKILL || (signal == SIGTERM && !c.ignores_sigterm)) {
+    if (signal == SIGCONT) c.stopped_by = 0;
+    // A stopped child acts on SIGTERM only once continued; SIGKILL always.
+    if (signal == SIGKILL || (signal == SIGTERM && !c.ignores_sigterm && c.stopped_by == 0)) {
       c.status = app::ExitStatus{true, signal};
     }
   }
@@ -58,6 +66,7 @@ class FakeHost final : public ProcessHost {
   std::set<fs::path> existing;
   std::string fail_to_start;
   std::vector<std::string> started_order;
+  std::vector<PlannedProcess> started;  // what Start was given, in order
 };
 
 ExecutableLookup Lookup() {
@@ -75,6 +84,15 @@ Plan SilPlan() {
   Session s =
       LoadSession(fs::path(WMR_SOURCE_DIR) / "sessions/paper-controllable-sat-lockstep.yaml");
   s.recorder_enabled = false;
+  return PlanOf(s, 140);
+}
+
+// SilPlan with the controller restarted on failure: at most `max`, back-off 0.5 s doubling to 5 s.
+Plan RestartingPlan(std::uint32_t max = 2) {
+  Session s =
+      LoadSession(fs::path(WMR_SOURCE_DIR) / "sessions/paper-controllable-sat-lockstep.yaml");
+  s.recorder_enabled = false;
+  s.controller.restart = {RestartPolicy::When::kOnFailure, max, 0.5, 5.0};
   return PlanOf(s, 140);
 }
 
@@ -145,6 +163,184 @@ TEST_F(SupervisorTest, ChildEndingEarlyFailsTheRunNamingIt) {
   EXPECT_EQ(host_->children[1].signals, (std::vector<int>{SIGTERM}));
   EXPECT_TRUE(PollAt(2s + 10ms));
   EXPECT_EQ(ToString(sup_->end()), "process-failed");
+}
+
+TEST_F(SupervisorTest, DeathWithoutRestartIsAFaultThatEndsTheSession) {
+  Make(SilPlan());
+  PollAt(0s);
+  sup_->SetPlantCycle(412);
+  host_->children[0].status = app::ExitStatus{true, SIGKILL};
+  PollAt(4130ms);
+  ASSERT_EQ(sup_->faults().size(), 1u);
+  const Fault& f = sup_->faults()[0];
+  EXPECT_EQ(f.kind, Fault::Kind::kDied);
+  EXPECT_EQ(f.process, 0u);
+  EXPECT_EQ(f.pid, 100);
+  EXPECT_EQ(f.status.Describe(), "signal SIGKILL");
+  EXPECT_DOUBLE_EQ(f.session_s, 4.13);
+  EXPECT_EQ(f.plant_cycle, std::optional<std::uint64_t>(412));
+  EXPECT_EQ(f.action, Fault::Action::kEndedSession);
+  EXPECT_EQ(f.detail, "stopped every process: restart: never");
+  EXPECT_EQ(f.running, (std::vector<std::size_t>{1}));  // the plant was running
+  EXPECT_EQ(f.log, kOut / "controller.log");
+  EXPECT_TRUE(
+      Said("controller (/opt/wmr/bin/wmr-controller) ended before the plant finished: "
+           "signal SIGKILL"))
+      << AllSaid();
+  EXPECT_EQ(sup_->end(), End::kFailed);
+}
+
+TEST_F(SupervisorTest, OnFailureRestartsAfterTheBackoffUpToTheLimit) {
+  Make(RestartingPlan(2));
+  PollAt(0s);
+  // Death 1 at 1 s: said at once, with the signal; restart 1 of 2 after 0.5 s.
+  sup_->SetPlantCycle(100);
+  host_->children[0].log = {"controller: serving"};
+  host_->children[0].status = app::ExitStatus{true, SIGKILL};
+  EXPECT_FALSE(PollAt(1s));
+  ASSERT_EQ(sup_->faults().size(), 1u);
+  EXPECT_EQ(sup_->faults()[0].action, Fault::Action::kRestarted);
+  EXPECT_EQ(sup_->faults()[0].detail, "restart 1 of 2 after 0.5 s (restart: on-failure)");
+  EXPECT_TRUE(
+      Said("controller (pid 100, /opt/wmr/bin/wmr-controller) died at t=1.00 s (plant "
+           "cycle 100): signal SIGKILL; restart 1 of 2 after 0.5 s (restart: on-failure); "
+           "last lines of " +
+           (kOut / "controller.log").string() + ":\n    controller: serving"))
+      << AllSaid();
+  EXPECT_TRUE(host_->children[1].signals.empty());  // the plant goes on
+  PollAt(1499ms);
+  EXPECT_EQ(host_->started.size(), 2u);  // not yet
+  PollAt(1500ms);
+  ASSERT_EQ(host_->started.size(), 3u);
+  const PlannedProcess& again = host_->started[2];
+  EXPECT_EQ(again.name, "controller");
+  EXPECT_EQ(again.attempt, 1u);
+  EXPECT_EQ(again.log, kOut / "controller.restart1.log");
+  EXPECT_EQ(again.stats_file, kOut / "controller.restart1.stats.json");
+  EXPECT_EQ(sup_->faults()[0].restarted_s, std::optional<double>(1.5));
+  EXPECT_EQ(sup_->faults()[0].restarted_pid, 110);
+  EXPECT_EQ(sup_->outcomes()[0].restarts, 1u);
+  EXPECT_EQ(sup_->outcomes()[0].log, kOut / "controller.restart1.log");
+  EXPECT_FALSE(sup_->outcomes()[0].status.has_value());
+  EXPECT_TRUE(Said("restarted controller (pid 110, restart 1 of 2) at t=1.5 s; its log: " +
+                   (kOut / "controller.restart1.log").string()))
+      << AllSaid();
+  // Death 2 (exit 1) at 3 s: the back-off doubles, 1 s.
+  host_->Exit(0, 1);
+  PollAt(3s);
+  EXPECT_EQ(sup_->faults()[1].detail, "restart 2 of 2 after 1 s (restart: on-failure)");
+  EXPECT_EQ(sup_->faults()[1].attempt, 1u);
+  EXPECT_EQ(sup_->faults()[1].log, kOut / "controller.restart1.log");
+  PollAt(3999ms);
+  EXPECT_EQ(host_->started.size(), 3u);
+  PollAt(4s);
+  ASSERT_EQ(host_->started.size(), 4u);
+  EXPECT_EQ(host_->started[3].log, kOut / "controller.restart2.log");
+  // Death 3: max_restarts used up, the run fails and every process is stopped.
+  host_->children[0].status = app::ExitStatus{true, SIGSEGV};
+  PollAt(6s);
+  ASSERT_EQ(sup_->faults().size(), 3u);
+  EXPECT_EQ(sup_->faults()[2].action, Fault::Action::kEndedSession);
+  EXPECT_EQ(sup_->faults()[2].detail, "stopped every process: max_restarts (2) used up");
+  EXPECT_EQ(sup_->end(), End::kFailed);
+  EXPECT_NE(sup_->failure().find("controller (/opt/wmr/bin/wmr-controller) ended before the plant "
+                                 "finished: signal SIGSEGV; restarted 2 times already "
+                                 "(max_restarts 2)"),
+            std::string::npos)
+      << sup_->failure();
+  EXPECT_EQ(host_->children[1].signals, (std::vector<int>{SIGTERM}));
+  EXPECT_TRUE(PollAt(6s + 10ms));
+}
+
+TEST_F(SupervisorTest, CleanExitIsNotRestartedAndNotAFault) {
+  Make(RestartingPlan());
+  PollAt(0s);
+  host_->Exit(0, 0);
+  PollAt(1s);
+  PollAt(10s);
+  EXPECT_TRUE(sup_->faults().empty());
+  EXPECT_EQ(host_->started.size(), 2u);
+  host_->Exit(1, 0);
+  EXPECT_TRUE(PollAt(11s));
+  EXPECT_EQ(sup_->end(), End::kPlantFinished);
+}
+
+TEST_F(SupervisorTest, ThePlantIsNeverRestarted) {
+  Make(RestartingPlan());
+  PollAt(0s);
+  host_->children[1].status = app::ExitStatus{true, SIGKILL};
+  PollAt(2s);
+  ASSERT_EQ(sup_->faults().size(), 1u);
+  EXPECT_EQ(sup_->faults()[0].process, 1u);
+  EXPECT_EQ(sup_->faults()[0].action, Fault::Action::kEndedSession);
+  EXPECT_EQ(sup_->faults()[0].detail,
+            "stopped every process: the plant owns robot time and is never restarted, so the "
+            "session ends");
+  EXPECT_EQ(sup_->end(), End::kFailed);
+  EXPECT_TRUE(Said("plant (/opt/wmr/bin/wmr-plant) failed: signal SIGKILL")) << AllSaid();
+  EXPECT_EQ(host_->children[0].signals, (std::vector<int>{SIGTERM}));
+  EXPECT_EQ(host_->started.size(), 2u);
+}
+
+TEST_F(SupervisorTest, ARestartDueWhenTheSessionEndsIsCancelled) {
+  Make(RestartingPlan());
+  PollAt(0s);
+  host_->Exit(0, 1);
+  PollAt(1s);
+  host_->Exit(1, 0);  // the plant finishes within the back-off
+  PollAt(1200ms);
+  EXPECT_EQ(sup_->end(), End::kPlantFinished);
+  EXPECT_EQ(sup_->faults()[0].action, Fault::Action::kRestartCancelled);
+  EXPECT_EQ(sup_->faults()[0].detail,
+            "restart 1 of 2 after 0.5 s (restart: on-failure), not done: the session ended first");
+  EXPECT_TRUE(PollAt(2s));
+  EXPECT_EQ(host_->started.size(), 2u);
+}
+
+TEST_F(SupervisorTest, AFailedRestartEndsTheRun) {
+  Make(RestartingPlan());
+  PollAt(0s);
+  host_->Exit(0, 1);
+  PollAt(1s);
+  host_->fail_to_start = "controller";
+  PollAt(1500ms);
+  EXPECT_EQ(sup_->end(), End::kFailed);
+  EXPECT_EQ(sup_->failure(), "controller: restart 1 failed: cannot start controller: ENOENT");
+  EXPECT_EQ(sup_->faults()[0].action, Fault::Action::kEndedSession);
+  EXPECT_EQ(host_->children[1].signals, (std::vector<int>{SIGTERM}));
+}
+
+TEST_F(SupervisorTest, AStoppedProcessIsReportedAndWaitedFor) {
+  Make(RestartingPlan());
+  PollAt(0s);
+  sup_->SetPlantCycle(200);
+  host_->children[0].stopped_by = SIGSTOP;
+  PollAt(2s);
+  ASSERT_EQ(sup_->faults().size(), 1u);
+  const Fault& f = sup_->faults()[0];
+  EXPECT_EQ(f.kind, Fault::Kind::kStopped);
+  EXPECT_EQ(f.stop_signal, SIGSTOP);
+  EXPECT_EQ(f.action, Fault::Action::kWaited);
+  EXPECT_TRUE(
+      Said("controller (pid 100) stopped by SIGSTOP at t=2.00 s (plant cycle 200); "
+           "waited: a stopped process is not restarted (it may be continued)"))
+      << AllSaid();
+  PollAt(2500ms);
+  EXPECT_EQ(sup_->faults().size(), 1u);  // one fault per stop
+  EXPECT_TRUE(host_->children[0].signals.empty());
+  host_->children[0].stopped_by = 0;
+  PollAt(3010ms);
+  EXPECT_EQ(sup_->faults()[0].continued_s, std::optional<double>(3.01));
+  EXPECT_TRUE(Said("controller (pid 100) runs again, 1.01 s after it was seen stopped"))
+      << AllSaid();
+  // Stopped again when the plant finishes: SIGCONT, so it can act on the SIGTERM.
+  host_->children[0].stopped_by = SIGSTOP;
+  PollAt(4s);
+  host_->Exit(1, 0);
+  PollAt(5s);
+  EXPECT_EQ(host_->children[0].signals, (std::vector<int>{SIGCONT, SIGTERM}));
+  EXPECT_EQ(sup_->end(), End::kPlantFinished);
+  EXPECT_EQ(sup_->faults().size(), 2u);
 }
 
 TEST_F(SupervisorTest, SigtermThenSigkillAfterTheGrace) {

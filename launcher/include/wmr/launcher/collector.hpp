@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,8 @@ struct Progress {
   std::uint64_t ground_truth{0};
   std::uint64_t controller_state{0};
   double last_t_s{0};
-  std::uint64_t deadline_misses{0};  // summed over the processes' last health
+  std::optional<std::uint64_t> last_seq;  // of the newest ground truth
+  std::uint64_t deadline_misses{0};       // summed over the processes' last health
   std::uint64_t late_samples{0};
   bool safe_state{false};  // any process reports SAFE_STATE, or the last ground truth says so
 };
@@ -68,6 +70,7 @@ class Collector {
   std::vector<msg::ControllerState> cs_;
   std::map<std::string, HealthView> health_;
   double last_t_s_{0};
+  std::optional<std::uint64_t> last_seq_;
   bool last_safe_{false};
   std::unique_ptr<dds::Node> node_;
   dds::Reader<msg::GroundTruth> gt_reader_;

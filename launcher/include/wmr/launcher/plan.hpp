@@ -45,6 +45,9 @@ struct PlannedProcess {
   std::filesystem::path port;        // serial kinds: the device or the emulator's pty link
   bool makes_port{false};            // it creates `port`: the next process starts once that exists
   bool ends_session{false};          // its exit ends the run (the process that owns robot time)
+  RestartPolicy restart{};           // its component's components.<c>.restart
+  unsigned attempt{0};               // 0: the first start; n: the n-th restart (RestartOf)
+  std::size_t row_process{0};        // its index in its kind's KindRow::processes
 };
 
 struct Plan {
@@ -82,6 +85,11 @@ struct PlanInputs {
 
 // The plan. Throws PlanError.
 Plan MakePlan(const Session& session, const PlanInputs& inputs);
+
+// Process `index` of the plan as its restart number `attempt` (>= 1) runs: the same command but
+// its own log and stats file, DIR/<name>.restart<n>.log and .stats.json (the dead attempt's
+// files are kept), and for the recorder its own recording, DIR/<session>.restart<n>.mcap.
+PlannedProcess RestartOf(const Plan& plan, std::size_t index, unsigned attempt);
 
 // FindExecutable with --bin-dir and the build-tree paths compiled into wmr-hil.
 ExecutableLookup DefaultExecutableLookup(std::filesystem::path bin_dir,

@@ -35,6 +35,9 @@ struct ReportInputs {
   double wall_s{0};
   double cpu_s{0};
   bool quiet{false};
+  std::vector<Fault> faults{};  // Supervisor::faults()
+  // By faults index: the stats file the failed attempt wrote (null if none: a SIGKILL).
+  std::vector<nlohmann::json> fault_stats{};
 };
 
 struct Report {
@@ -48,6 +51,11 @@ Report MakeReport(const ReportInputs& inputs);
 
 // The last console line: "NAME: done: 14001 samples (140 s of robot time) in 3.1 s; wrote DIR".
 std::string FinalLine(const Plan& plan, const scoring::JoinResult& join, double wall_s, bool ok);
+
+// summary.json faults[k]: the fault, what the launcher did and what the other processes did
+// (their safe-state events from their stats files between this fault and the next, whether they
+// kept running), and the same in sentences (`consequences`).
+nlohmann::json FaultJson(const ReportInputs& inputs, std::size_t k);
 
 // With the potentiometer sensor (40) the convergence of what the controller sees, e2 and e3
 // (summary.json convergence_observable).

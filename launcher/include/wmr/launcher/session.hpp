@@ -21,6 +21,19 @@ namespace wmr::launcher {
 enum class Pacing { kLockstep, kRealtime };
 std::string_view ToString(Pacing pacing) noexcept;
 
+// What the launcher does when a process of a component dies before the session ends:
+// components.<c>.restart (launcher/README.md, "Faults and restarts").
+struct RestartPolicy {
+  enum class When { kNever, kOnFailure };
+  When when{When::kNever};
+  std::uint32_t max_restarts{3};  // restarts of each of the component's processes, per session
+  double backoff_s{0.5};          // the wait before the first restart [s]
+  double backoff_max_s{5.0};      // the longest wait [s]
+  // The wait before restart n (1-based): backoff_s x 2^(n-1), at most backoff_max_s.
+  double BackoffBefore(std::uint32_t n) const noexcept;
+};
+std::string_view ToString(RestartPolicy::When when) noexcept;  // "never", "on-failure"
+
 // One started (or deliberately not started) component of a session.
 struct ComponentSpec {
   std::string kind;               // a row of KindTable() for this component
@@ -29,6 +42,7 @@ struct ComponentSpec {
   // Serial kinds: the serial device (`serial`, required) or the emulator's pty link
   // (`serial-emulated`; empty: DIR/<component>.pty). Other kinds: must be empty.
   std::filesystem::path port{};
+  RestartPolicy restart{};
 };
 
 struct Session {
@@ -73,6 +87,7 @@ struct LaunchContext {
   std::filesystem::path stats_file;     // where this component writes its statistics
   int extra_readers{0};  // readers besides the launcher's that must match first (the recorder)
   std::filesystem::path port{};  // serial kinds: the device or the emulator's pty link (resolved)
+  unsigned attempt{0};  // 0: the first start; n: the n-th restart (the recorder's file name)
 };
 
 using ArgsBuilder = std::vector<std::string> (*)(const LaunchContext& context,

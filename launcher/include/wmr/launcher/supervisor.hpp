@@ -3,8 +3,11 @@
 // The supervision of a run's processes, polled: Poll(now) starts the processes of the plan in
 // order (waiting for a serial emulator's pty link before the next), watches them, decides how
 // the run ends (the ender finished, a process failed, the watchdog, an interruption), then stops
-// the rest: SIGTERM, SIGKILL after the grace. The clock is the caller's (`now`) and the children
-// are behind ProcessHost, so a test drives it with a manual clock and fake children.
+// the rest: SIGTERM, SIGKILL after the grace. A process that dies or is stopped (SIGSTOP) is a
+// fault, said at once and recorded (faults()); a dead one is restarted when its component's
+// restart policy says so (on-failure, up to max_restarts, after the back-off), otherwise the run
+// fails. The clock is the caller's (`now`) and the children are behind ProcessHost, so a test
+// drives it with a manual clock and fake children.
 
 #include <chrono>
 #include <cstddef>
@@ -28,6 +31,8 @@ class ProcessHost {
   virtual int Start(std::size_t index, const PlannedProcess& process) = 0;
   // Its status once it has ended (reaped); nullopt while it runs.
   virtual std::optional<app::ExitStatus> Poll(std::size_t index) = 0;
+  // The signal that stopped it (SIGSTOP, ...) as of the last Poll; 0 while it runs.
+  virtual int StoppedBy(std::size_t index) = 0;
   virtual void Signal(std::size_t index, int signal) = 0;
   // Whether the path a process creates (wmr-board-sim's --pty-link) exists.
   virtual bool Exists(const std::filesystem::path& path) = 0;
@@ -36,12 +41,14 @@ class ProcessHost {
 };
 
 // ProcessHost on real processes (app::ChildProcess: own process group, stdout and stderr to
-// the plan's log). Kills and reaps anything left when it is destroyed.
+// the plan's log, SIGTERM from the kernel if the launcher dies: die_with_parent). Kills and reaps
+// anything left when it is destroyed. Construct and use it on the main thread.
 class ChildProcessHost final : public ProcessHost {
  public:
   explicit ChildProcessHost(std::size_t count) : children_(count) {}
   int Start(std::size_t index, const PlannedProcess& process) override;
   std::optional<app::ExitStatus> Poll(std::size_t index) override;
+  int StoppedBy(std::size_t index) override;
   void Signal(std::size_t index, int signal) override;
   bool Exists(const std::filesystem::path& path) override;
   std::vector<std::string> LogTail(std::size_t index, std::size_t n) override;
@@ -54,12 +61,45 @@ enum class End { kPlantFinished, kFailed, kWatchdog, kInterrupted };
 // summary.json runner.end: "plant-finished", "process-failed", "watchdog", "interrupted".
 std::string_view ToString(End end) noexcept;
 
-// What became of one planned process.
+// What became of one planned process (its last attempt, when it was restarted).
 struct ProcessOutcome {
   bool started{false};
   std::optional<app::ExitStatus> status;  // once reaped
   bool killed_after_grace{false};         // SIGKILLed: it outlived SIGTERM by the grace
+  int pid{0};
+  unsigned restarts{0};         // how many times it was restarted (its last attempt's number)
+  std::filesystem::path log{};  // the last attempt's (PlannedProcess::log for attempt 0)
+  std::filesystem::path stats_file{};  // the last attempt's
 };
+
+// A process that died before the session ended (anything but the ender's clean exit, or a death
+// while the run was being stopped), or was stopped by a signal (SIGSTOP, SIGTSTP, ...).
+struct Fault {
+  enum class Kind { kDied, kStopped };
+  // What the launcher did: restarted it; had a restart due when the session ended first; ended
+  // the session (the ender, policy never, or max_restarts used up); waited (a stopped process).
+  enum class Action { kRestarted, kRestartCancelled, kEndedSession, kWaited };
+  using Clock = std::chrono::steady_clock;
+
+  Kind kind{Kind::kDied};
+  std::size_t process{0};  // Plan::processes index
+  unsigned attempt{0};     // the attempt that failed: 0 as first started, n its n-th restart
+  int pid{0};
+  app::ExitStatus status{};                  // kDied: how it ended
+  int stop_signal{0};                        // kStopped: the signal that stopped it
+  Clock::time_point at{};                    // when the launcher saw it
+  double session_s{0};                       // the same, in seconds since the run's start
+  std::optional<std::uint64_t> plant_cycle;  // the plant's last cycle the launcher had then
+  std::filesystem::path log{};               // the failed attempt's
+  std::filesystem::path stats_file{};        // the failed attempt's
+  std::vector<std::size_t> running{};        // the other processes running at that moment
+  Action action{Action::kEndedSession};
+  std::string detail{};  // what the launcher did, in words ("restart 1 of 3 after 0.5 s", ...)
+  std::optional<double> restarted_s;  // kRestarted: when, in session time
+  int restarted_pid{0};
+  std::optional<double> continued_s;  // kStopped: when it was seen running (or ended) again
+};
+std::string_view ToString(Fault::Action action) noexcept;  // "restarted", "restart-cancelled", ...
 
 class Supervisor {
  public:
@@ -75,6 +115,9 @@ class Supervisor {
 
   // A SIGINT/SIGTERM reached the launcher: stop everything, the run ends kInterrupted.
   void Interrupt(int signal);
+  // The plant's last cycle the caller knows of (the newest ground-truth seq): stamped on the
+  // faults seen from the next Poll on.
+  void SetPlantCycle(std::optional<std::uint64_t> cycle) { plant_cycle_ = cycle; }
   // One step; returns done().
   bool Poll(Clock::time_point now);
   // Every started process has been reaped.
@@ -83,11 +126,20 @@ class Supervisor {
   End end() const noexcept { return end_; }
   const std::string& failure() const noexcept { return failure_; }  // empty: plant finished
   const std::vector<ProcessOutcome>& outcomes() const noexcept { return outcomes_; }
+  const std::vector<Fault>& faults() const noexcept { return faults_; }
 
  private:
   enum class Phase { kStarting, kRunning, kStopping, kDone };
   void StartNext(Clock::time_point now);
   void Watch(Clock::time_point now);
+  // Process i has ended (not the ender's clean exit): a fault, restarted or ending the run.
+  // False when the run stops.
+  bool OnDeath(std::size_t i, Clock::time_point now);
+  bool Restart(std::size_t i, Clock::time_point now);  // false when the run stops
+  void WatchStopped(std::size_t i, Clock::time_point now);
+  Fault& NewFault(Fault::Kind kind, std::size_t i, Clock::time_point now);
+  std::string When(const Fault& fault) const;  // "at t=5.23 s (plant cycle 512)"
+  double SessionSeconds(Clock::time_point now) const;
   void BeginStop(End end, std::string failure, Clock::time_point now);
   void PollStopping(Clock::time_point now);
   bool Reap(std::size_t i);  // polls i; true if it has ended
@@ -99,6 +151,7 @@ class Supervisor {
   std::function<void(const std::string&)> say_;
   bool quiet_;
   Clock::duration stop_grace_;
+  Clock::time_point start_;
   Clock::time_point watchdog_at_;
   Phase phase_{Phase::kStarting};
   std::size_t next_{0};                          // the next process to start
@@ -109,6 +162,14 @@ class Supervisor {
   End end_{End::kFailed};
   std::string failure_;
   std::vector<ProcessOutcome> outcomes_;
+  std::vector<Fault> faults_;
+  std::optional<std::uint64_t> plant_cycle_;
+  struct PendingRestart {
+    Clock::time_point at;
+    std::size_t fault;  // faults_ index
+  };
+  std::vector<std::optional<PendingRestart>> restart_;  // by process
+  std::vector<std::optional<std::size_t>> stopped_;     // by process: its open kStopped fault
 };
 
 }  // namespace wmr::launcher
