@@ -70,8 +70,10 @@ class TruthPublisher {
   void Write(const msg::GroundTruth& m) {
     if (writer_.Write(m)) ++written_;
   }
-  // Lets the last samples reach their readers before the process ends.
-  void Flush() { writer_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0)); }
+  // Lets the last samples reach their readers before the process ends, within wmr-plant's bound
+  // (1 s): a reader that died (a SIGKILLed launcher) must not keep the emulator alive, and no
+  // component may outlive its launcher by more than a second or two (launcher/README.md).
+  void Flush() { writer_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0)); }
   std::uint64_t written() const { return written_; }
 
  private:
