@@ -21,6 +21,30 @@ wmr_add_integration_test(it_loopback_only_netns loopback_only_netns.py)
 wmr_add_integration_test(it_bad_input_table bad_input_table.py)
 wmr_add_integration_test(it_host_stall host_stall.py)
 set_tests_properties(it_loopback_only_netns PROPERTIES FIXTURES_REQUIRED mcap_js SKIP_RETURN_CODE 77)
+# One component's fault in the middle of a real-time wmr-hil session, and the launcher's own
+# SIGKILL (launcher/README.md, "Faults and restarts"): one case per test, domains 130-137, about
+# 16 s each. The bridge case needs the serial bridge and its emulator.
+function(wmr_add_fault_test name script case)
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/integration/${script}
+           ${case})
+  set_tests_properties(${name} PROPERTIES LABELS "integration;realtime" TIMEOUT 120
+                       ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+set(wmr_fault_cases controller-kill controller-stop plant-kill plant-stop recorder-kill)
+if(TARGET wmr-serial-bridge AND TARGET wmr-board-sim)
+  list(APPEND wmr_fault_cases bridge-kill)
+endif()
+foreach(case IN LISTS wmr_fault_cases)
+  string(REPLACE "-" "_" id ${case})
+  wmr_add_fault_test(it_fault_${id} component_faults.py ${case})
+  set_tests_properties(it_fault_${id} PROPERTIES FIXTURES_REQUIRED mcap_js)
+endforeach()
+wmr_add_fault_test(it_launcher_killed_sil launcher_killed.py sil)
+set_tests_properties(it_launcher_killed_sil PROPERTIES FIXTURES_REQUIRED mcap_js)
+if(TARGET wmr-serial-bridge AND TARGET wmr-board-sim)
+  wmr_add_fault_test(it_launcher_killed_hil launcher_killed.py hil)
+endif()
+
 # Real-time (wall-clock paced) sessions: a host stall can trip their thresholds, so CI may rerun
 # each of them once, by name, and says so (scripts/test.sh). Every other test runs exactly once.
 set_property(TEST it_kill_controller it_realtime_session it_host_stall APPEND PROPERTY LABELS realtime)

@@ -196,13 +196,21 @@ nlohmann::json FaultJson(const ReportInputs& in, std::size_t k) {
     const std::string& name = plan.processes[o].name;
     const bool running = std::find(f.running.begin(), f.running.end(), o) != f.running.end();
     nlohmann::json events = nlohmann::json::array();
-    // The episode this fault caused: up to its first resumption; later ones are only counted
-    // (a liveliness flap of a loaded host seconds later is not this fault's doing).
+    // The episode this fault caused: up to its first resumption (or to a second entry, for a
+    // process that logs none); later ones are only counted (a liveliness flap of a loaded host
+    // seconds later is not this fault's doing).
     std::vector<nlohmann::json> window =
         SafeStateEventsOf(in, o, at_ns - kFaultSlackNs, until_ns - kFaultSlackNs);
     std::size_t episode = 0;
-    while (episode < window.size() && window[episode].value("event", "") != "resume") ++episode;
-    episode = std::min(episode + 1, window.size());
+    for (bool entered = false; episode < window.size(); ++episode) {
+      const std::string event = window[episode].value("event", "");
+      if (event == "enter" && entered) break;
+      entered = entered || event == "enter";
+      if (event == "resume") {
+        ++episode;
+        break;
+      }
+    }
     const std::size_t later = window.size() - episode;
     window.resize(episode);
     for (auto& e : window) {

@@ -284,6 +284,19 @@ TEST(ReportTest, FaultsWithWhatTheOthersDid) {
   EXPECT_EQ(r.lines[0].rfind("fault 1 of 2\n    controller died (signal SIGKILL)", 0), 0u)
       << r.lines[0];
   EXPECT_TRUE(f.Make(End::kPlantFinished, /*quiet=*/true).lines.empty());
+
+  // A process that logs entries only (wmr-board-sim, controller role): the episode ends before
+  // its second entry.
+  f.faults = {killed};
+  f.fault_stats = {nullptr};
+  f.stats[1]["safe_state_events"] = {
+      {{"event", "enter"}, {"tick", 599}, {"stamp_ns", ns(milliseconds(30))}},
+      {{"event", "enter"}, {"tick", 1529}, {"stamp_ns", ns(milliseconds(9329))}}};
+  const Report one = f.Make(End::kPlantFinished);
+  const auto& only = one.summary["faults"][0]["others"]["plant"];
+  ASSERT_EQ(only["safe_state_events"].size(), 1u);
+  EXPECT_EQ(only["safe_state_events"][0]["tick"], 599);
+  EXPECT_EQ(only["later_safe_state_events"], 1);
 }
 
 TEST(ReportTest, RealRobotHasNoGroundTruth) {
