@@ -64,7 +64,8 @@ class SupervisionTest : public ::testing::Test {
   // A session file over the paper's scenario with the stand-ins' behaviour in args:.
   fs::path Session(const std::string& pacing, const std::vector<std::string>& plant_args,
                    const std::vector<std::string>& controller_args,
-                   const std::string& controller_kind = "sim") {
+                   const std::string& controller_kind = "sim",
+                   const std::string& controller_restart = "{policy: never}") {
     const fs::path p = dir_ / "session.yaml";
     std::ofstream(p) << "name: supervision-test\n"
                      << "scenario: " << WMR_SOURCE_DIR << "/scenarios/paper-controllable-sat.yaml\n"
@@ -75,7 +76,8 @@ class SupervisionTest : public ::testing::Test {
                      << "components:\n"
                      << "  plant: {kind: sim, args: " << List(plant_args) << "}\n"
                      << "  controller: {kind: " << controller_kind
-                     << ", args: " << List(controller_args) << "}\n";
+                     << ", args: " << List(controller_args) << ", restart: " << controller_restart
+                     << "}\n";
     return p;
   }
   // A domain of this test process's own, so parallel runs do not see each other.
@@ -142,6 +144,37 @@ TEST_F(SupervisionTest, ControllerExitingEarlyFailsTheRunNamingItWithItsLogTail)
   // The plant was stopped with SIGTERM, which the stand-in takes as a clean stop.
   EXPECT_EQ(j["processes"]["plant"]["exit_code"], 0);
   EXPECT_EQ(j["processes"]["plant"]["stats"]["exit_reason"], "signal");
+  EXPECT_EQ(j["runner"]["end"], "process-failed");
+}
+
+TEST_F(SupervisionTest, RestartOnFailureThenTheLimitFailsTheRun) {
+  // The controller exits 1 after 0.3 s each time; max_restarts 1: one restart, then the run fails.
+  const Result r = Run(Session("lockstep", {}, {"--stand-in-exit", "1", "--stand-in-after", "0.3"},
+                               "sim", "{policy: on-failure, max_restarts: 1, backoff_s: 0.1}"));
+  EXPECT_EQ(r.rc, 1) << r.err;
+  EXPECT_NE(r.err.find("died at t="), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(": exit code 1 (error); restart 1 of 1 after 0.1 s (restart: on-failure)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("restarted controller (pid "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ended before the plant finished: exit code 1 (error); restarted 1 times "
+                       "already (max_restarts 1)"),
+            std::string::npos)
+      << r.err;
+  // Each attempt has its own log; both ran to their own end.
+  for (const char* log : {"out/controller.log", "out/controller.restart1.log"}) {
+    EXPECT_NE(ReadText(dir_ / log).find("ending by itself with exit code 1"), std::string::npos)
+        << log;
+  }
+  const auto j = Summary();
+  ASSERT_EQ(j["faults"].size(), 2u) << j["faults"].dump(2);
+  EXPECT_EQ(j["faults"][0]["action"], "restarted");
+  EXPECT_EQ(j["faults"][0]["exit_code"], 1);
+  EXPECT_EQ(j["faults"][0]["restarted_pid"], j["faults"][1]["pid"]);
+  EXPECT_EQ(j["faults"][1]["attempt"], 1);
+  EXPECT_EQ(j["faults"][1]["action"], "ended-session");
+  EXPECT_EQ(j["processes"]["controller"]["restarts"], 1);
+  EXPECT_EQ(j["processes"]["controller"]["log"], (dir_ / "out/controller.restart1.log").string());
   EXPECT_EQ(j["runner"]["end"], "process-failed");
 }
 
