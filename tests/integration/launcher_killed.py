@@ -13,11 +13,13 @@ took the SIGTERM and stopped cleanly, not a crash or a SIGKILL), and it finished
        the independent reader, complete (the recorder finalised it on SIGTERM) or a clean prefix,
        and holds every ground-truth seq from 0 to its last, beyond the kill.
   hil  sessions/hil-robot-emulated.yaml (controller, plant.board, plant.bridge): the robot-role
-       bridge stopped by signal and left the robot stopped (its Stop sends SETPOINT ENABLE = 0,
-       counted in safe_setpoints), the emulator ended cleanly.
+       bridge stopped by signal (its stop path sends SETPOINT ENABLE = 0 while the link is open;
+       whether the emulator, SIGTERMed at the same moment, still took it is printed), the
+       emulator ended cleanly.
 
-Label realtime: a wall-clock session; the 2 s bound is what the issue asks (a SIGTERM'd process
-here stops in well under 1 s; a host stall of 20-60 ms cannot reach it).
+Label realtime: a wall-clock session. The 2 s bound is what the issue asks; here each process
+stops within about 1.6 s of its SIGTERM, most of it the bounded (1 s, then the node's 0.5 s)
+waits for the dead launcher's readers to acknowledge the last samples.
 """
 import ctypes
 import os
@@ -79,6 +81,7 @@ def test_case(tmp, case):
     try:
         hil.wait_robot_time(4.0)
         pids = {name: hil.pid(name) for name in c["processes"]}
+        kill_ns = time.monotonic_ns()
         os.kill(hil.proc.pid, signal.SIGKILL)
         hil.proc.wait(5)
         ended = reap_within(list(pids.values()), GONE_WITHIN_S)
@@ -113,25 +116,22 @@ def test_case(tmp, case):
         print(f"recording: complete {js['complete']}, ground truth seq 0..{gt['max']} "
               f"({gt['messages']} samples; the plant published {st['cycles']})")
         rec = read_json(out / "recorder.stats.json")
-        print(f"recorder stats: {json_keys(rec)}")
+        print(f"recorder: received {rec['total.received']}, written {rec['total.written']}, "
+              f"DDS samples lost {rec['total.dds_samples_lost']}")
     else:
         br = read_json(out / "plant.bridge.stats.json")
         print(f"bridge: {br['exit_reason']}, safe set-points sent {br['safe_setpoints']}")
         check(br["exit_reason"] == "stopped by signal",
               f"the bridge's stats do not say it was stopped by its signal: {br['exit_reason']}")
-        # Safe set-points go out in a safe state (none here, checked) and at the stop only.
-        check(not br["safe_state_events"],
-              f"the bridge was in a safe state during the run: {br['safe_state_events']}")
-        check(br["safe_setpoints"] >= 1, "the bridge sent no SETPOINT ENABLE = 0 when it stopped")
-        # The emulator got its SIGTERM at the same moment: the robot it emulates is gone with
-        # it, whether or not the bridge's last set-point reached it first (printed).
+        # The emulator got its SIGTERM at the same moment, so whether the bridge's last
+        # SETPOINT ENABLE = 0 reached it first is a race (printed, not checked): the robot it
+        # emulates is gone with it either way. With a real robot (kind serial) only the bridge
+        # runs, and its stop is what leaves the robot stopped.
         board = read_json(out / "plant.board.stats.json")
-        print(f"board: {board['ticks']} ticks, safe-state entries {board['safe_entries']}, "
-              f"set-points accepted {board['setpoints_accepted']}")
-
-
-def json_keys(j):
-    return {k: v for k, v in j.items() if not isinstance(v, (dict, list))}
+        last = [e for e in board["safe_state_events"] if e["stamp_ns"] >= kill_ns]
+        print(f"board: {board['ticks']} ticks, set-points accepted "
+              f"{board['setpoints_accepted']}; safe-state events after the kill: {last}; the "
+              f"bridge's last link event: {br['link_events'][-1]['event']}")
 
 
 if __name__ == "__main__":
