@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <utility>
 
 namespace wmr::launcher {
 namespace {
@@ -183,31 +184,27 @@ TEST_F(SessionTest, RestartPolicyKeysAndDefaults) {
   text.replace(text.find("recorder: {enabled: false}"), 26,
                "recorder: {enabled: true, restart: {policy: on-failure}}");
   const Session s = LoadSession(Write("r.yaml", text));
-  const RestartPolicy& c = s.controller.restart;
-  EXPECT_EQ(c.when, RestartPolicy::When::kOnFailure);
-  EXPECT_EQ(c.max_restarts, 2U);
-  EXPECT_EQ(c.backoff_s, 0.25);
-  EXPECT_EQ(c.backoff_max_s, 0.75);
-  // 0.25 x 2^(n-1), at most 0.75.
-  EXPECT_EQ(c.BackoffBefore(1), 0.25);
-  EXPECT_EQ(c.BackoffBefore(2), 0.5);
-  EXPECT_EQ(c.BackoffBefore(3), 0.75);
-  EXPECT_EQ(c.BackoffBefore(40), 0.75);
-  const RestartPolicy& r = s.recorder.restart;
-  EXPECT_EQ(r.when, RestartPolicy::When::kOnFailure);
-  EXPECT_EQ(r.max_restarts, 3U);
-  EXPECT_EQ(r.backoff_s, 0.5);
-  EXPECT_EQ(r.backoff_max_s, 5.0);
-  EXPECT_EQ(r.BackoffBefore(4), 4.0);
-  EXPECT_EQ(r.BackoffBefore(5), 5.0);
+  const auto expect_on_failure = [](const RestartPolicy& p, std::uint32_t max, double backoff_s,
+                                    double backoff_max_s) {
+    EXPECT_EQ(p.when, RestartPolicy::When::kOnFailure);
+    EXPECT_EQ(p.max_restarts, max);
+    EXPECT_EQ(p.backoff_s, backoff_s);
+    EXPECT_EQ(p.backoff_max_s, backoff_max_s);
+  };
+  expect_on_failure(s.controller.restart, 2, 0.25, 0.75);
+  expect_on_failure(s.recorder.restart, 3, 0.5, 5.0);
+  // backoff_s x 2^(n-1), at most backoff_max_s.
+  EXPECT_EQ(s.controller.restart.BackoffBefore(1), 0.25);
+  EXPECT_EQ(s.controller.restart.BackoffBefore(2), 0.5);
+  EXPECT_EQ(s.controller.restart.BackoffBefore(3), 0.75);
+  EXPECT_EQ(s.controller.restart.BackoffBefore(40), 0.75);
+  EXPECT_EQ(s.recorder.restart.BackoffBefore(4), 4.0);
+  EXPECT_EQ(s.recorder.restart.BackoffBefore(5), 5.0);
   // session.yaml spells the policy out and reads back the same.
   std::ofstream(dir_ / "resolved.yaml") << ToYaml(s, 2.5);
   const Session back = LoadSession(dir_ / "resolved.yaml");
-  EXPECT_EQ(back.controller.restart.when, RestartPolicy::When::kOnFailure);
-  EXPECT_EQ(back.controller.restart.max_restarts, 2U);
-  EXPECT_EQ(back.controller.restart.backoff_s, 0.25);
-  EXPECT_EQ(back.controller.restart.backoff_max_s, 0.75);
-  EXPECT_EQ(back.recorder.restart.max_restarts, 3U);
+  expect_on_failure(back.controller.restart, 2, 0.25, 0.75);
+  expect_on_failure(back.recorder.restart, 3, 0.5, 5.0);
   EXPECT_EQ(back.plant.restart.when, RestartPolicy::When::kNever);
 }
 
@@ -221,42 +218,32 @@ TEST_F(SessionTest, BadRestartPolicyIsAnErrorNamingTheKey) {
     text.replace(text.find(old), old.size(), component_line);
     return ErrorOf(Write("bad.yaml", text));
   };
-  std::string e = error_with("controller: {kind: sim, restart: {policy: always}}");
-  EXPECT_NE(e.find("components.controller.restart.policy: = 'always': must be one of never, "
-                   "on-failure"),
-            std::string::npos)
-      << e;
-  e = error_with("controller: {kind: sim, restart: {policy: on-failure, max_restarts: 0}}");
-  EXPECT_NE(e.find("components.controller.restart.max_restarts: = 0: must be 1..100"),
-            std::string::npos)
-      << e;
-  e = error_with("controller: {kind: sim, restart: {policy: on-failure, backoff_s: -1}}");
-  EXPECT_NE(e.find("components.controller.restart.backoff_s"), std::string::npos) << e;
-  e = error_with(
-      "controller: {kind: sim, restart: {policy: on-failure, backoff_s: 2, backoff_max_s: 1}}");
-  EXPECT_NE(e.find("components.controller.restart.backoff_max_s: = 1: must be backoff_s (2) .. "
-                   "600"),
-            std::string::npos)
-      << e;
-  e = error_with("controller: {kind: sim, restart: {policy: never, max_restarts: 2}}");
-  EXPECT_NE(e.find("components.controller.restart.max_restarts: is only for policy: on-failure"),
-            std::string::npos)
-      << e;
-  e = error_with("controller: {kind: sim, restart: {policy: on-failure, limit: 2}}");
-  EXPECT_NE(e.find("unknown key(s): components.controller.restart.limit"), std::string::npos) << e;
-  e = error_with("controller: {kind: none, restart: {policy: on-failure}}");
-  EXPECT_NE(e.find("components.controller.restart: policy: on-failure: kind none starts no "
-                   "process"),
-            std::string::npos)
-      << e;
-  // The plant owns robot time: its death ends the session, whatever the file says.
-  e = error_with("plant: {kind: sim, restart: {policy: on-failure}}");
-  EXPECT_NE(e.find("components.plant.restart: policy: on-failure: the plant cannot be restarted: "
-                   "it owns robot time"),
-            std::string::npos)
-      << e;
-  e = error_with("plant: {kind: sim, restart: {policy: never}}");
-  EXPECT_EQ(e, "(no error)");
+  // The component's entry, and what its error says.
+  const std::pair<std::string, std::string> cases[] = {
+      {"controller: {kind: sim, restart: {policy: always}}",
+       "components.controller.restart.policy: = 'always': must be one of never, on-failure"},
+      {"controller: {kind: sim, restart: {policy: on-failure, max_restarts: 0}}",
+       "components.controller.restart.max_restarts: = 0: must be 1..100"},
+      {"controller: {kind: sim, restart: {policy: on-failure, backoff_s: -1}}",
+       "components.controller.restart.backoff_s"},
+      {"controller: {kind: sim, restart: {policy: on-failure, backoff_s: 2, backoff_max_s: 1}}",
+       "components.controller.restart.backoff_max_s: = 1: must be backoff_s (2) .. 600"},
+      {"controller: {kind: sim, restart: {policy: never, max_restarts: 2}}",
+       "components.controller.restart.max_restarts: is only for policy: on-failure"},
+      {"controller: {kind: sim, restart: {policy: on-failure, limit: 2}}",
+       "unknown key(s): components.controller.restart.limit"},
+      {"controller: {kind: none, restart: {policy: on-failure}}",
+       "components.controller.restart: policy: on-failure: kind none starts no process"},
+      // The plant owns robot time: its death ends the session, whatever the file says.
+      {"plant: {kind: sim, restart: {policy: on-failure}}",
+       "components.plant.restart: policy: on-failure: the plant cannot be restarted: it owns "
+       "robot time"},
+  };
+  for (const auto& [line, expected] : cases) {
+    const std::string e = error_with(line);
+    EXPECT_NE(e.find(expected), std::string::npos) << line << "\n" << e;
+  }
+  EXPECT_EQ(error_with("plant: {kind: sim, restart: {policy: never}}"), "(no error)");
 }
 
 TEST_F(SessionTest, RecorderStartsFirstAndWritesTheSessionsMcap) {

@@ -73,6 +73,17 @@ def only_fault(summary, target, event):
     return f
 
 
+def restarted_after_kill(hil, rc, target):
+    """A SIGKILLed component restarted by its policy: the run did not fail, and the one fault
+    recorded says so. Returns (summary, fault)."""
+    check(rc == 0, f"wmr-hil exit {rc}: a fault the restart policy handled fails no run:\n"
+          + hil.console())
+    s = hil.summary()
+    f = only_fault(s, target, "died")
+    check(f["signal"] == "SIGKILL" and f["action"] == "restarted", f"fault: {f}")
+    return s, f
+
+
 def safe_state_lag(plant, fault_ns, what):
     """The plant's first safe-state entry after the fault, within the threshold + 2 of its own
     published cycles; returns the entry."""
@@ -136,13 +147,9 @@ def test_case(tmp, case):
 
 
 def controller_kill(hil, rc, fault_ns, name):
-    check(rc == 0, f"wmr-hil exit {rc}: a restarted controller's fault fails no run:\n"
-          + hil.console())
+    s, f = restarted_after_kill(hil, rc, "controller")
     check(hil.said("controller (pid ") and hil.said("died at t=") and hil.said(": signal SIGKILL;"),
           "the launcher did not say at once that the controller died of SIGKILL")
-    s = hil.summary()
-    f = only_fault(s, "controller", "died")
-    check(f["signal"] == "SIGKILL" and f["action"] == "restarted", f"fault: {f}")
     check(s["processes"]["controller"]["restarts"] == 1, "the controller was not restarted once")
     plant = read_json(hil.out / "plant.stats.json")
     entry = safe_state_lag(plant, fault_ns, "the SIGKILL")
@@ -232,10 +239,7 @@ def plant_stop(hil, rc, fault_ns, name):
 
 
 def recorder_kill(hil, rc, fault_ns, name):
-    check(rc == 0, f"wmr-hil exit {rc}:\n" + hil.console())
-    s = hil.summary()
-    f = only_fault(s, "recorder", "died")
-    check(f["signal"] == "SIGKILL" and f["action"] == "restarted", f"fault: {f}")
+    s, _ = restarted_after_kill(hil, rc, "recorder")
     first = recording_seqs(hil.out / f"{name}.mcap")
     check(first["complete"] is False, "the killed recorder's file claims to be complete")
     gt1 = check_gap_free(first, "wmr/ground_truth", 0)
@@ -259,10 +263,7 @@ def recorder_kill(hil, rc, fault_ns, name):
 
 
 def bridge_kill(hil, rc, fault_ns, name):
-    check(rc == 0, f"wmr-hil exit {rc}:\n" + hil.console())
-    s = hil.summary()
-    f = only_fault(s, "controller.bridge", "died")
-    check(f["signal"] == "SIGKILL" and f["action"] == "restarted", f"fault: {f}")
+    _, f = restarted_after_kill(hil, rc, "controller.bridge")
     plant = read_json(hil.out / "plant.stats.json")
     entry = safe_state_lag(plant, fault_ns, "the bridge's SIGKILL")
     rows = hil.rows()
