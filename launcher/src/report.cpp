@@ -100,8 +100,11 @@ nlohmann::json DdsJson(const ReportInputs& in, const nlohmann::json& processes) 
 }
 
 // An event in a stats file's safe_state_events may be up to this long before the launcher saw
-// the fault it follows: the launcher polls every 10 ms and may itself be descheduled.
-constexpr std::int64_t kFaultSlackNs = 200'000'000;
+// the fault it follows: the launcher polls every 10 ms and may itself be descheduled, while the
+// plant reacts to a silent controller command_timeout_cycles (50 ms) after its last answer. An
+// event in the window is what the others did after the fault, not proof that the fault caused it
+// (on a loaded host a stall can put the plant in its safe state at any time).
+constexpr std::int64_t kFaultSlackNs = 100'000'000;
 
 std::int64_t StampNs(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();

@@ -185,7 +185,8 @@ TEST(ChildProcessTest, StoppedAndContinuedAreSeen) {
 }
 
 // What became of a `sleep 30` that a parent started through ChildProcess, once that parent is
-// SIGKILLed: the signal that ended it, or 0 if it was still running 2 s later (it is then killed).
+// SIGKILLed: the signal that ended it, or 0 if it was still running 1 s later (it is then killed;
+// the kernel's SIGTERM comes at the parent's death, and `sleep` dies of it at once).
 // A harness process (a child subreaper, so the orphan is reparented to it and can be waited for
 // by pid) forks the parent, reads the sleeper's pid from it, kills it and watches the orphan.
 int OrphanFate(bool die_with_parent) {
@@ -208,7 +209,7 @@ int OrphanFate(bool die_with_parent) {
     ::kill(parent, SIGKILL);
     int st = 0;
     ::waitpid(parent, &st, 0);
-    for (int i = 0; i < 200; ++i) {
+    for (int i = 0; i < 100; ++i) {
       if (::waitpid(orphan, &st, WNOHANG) == orphan) {
         ::_exit(WIFSIGNALED(st) ? WTERMSIG(st) : 203);
       }
