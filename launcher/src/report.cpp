@@ -99,13 +99,6 @@ nlohmann::json DdsJson(const ReportInputs& in, const nlohmann::json& processes) 
             {"incompatible_qos", gt.incompatible_qos + cs.incompatible_qos}}}};
 }
 
-// An event in a stats file's safe_state_events may be up to this long before the launcher saw
-// the fault it follows: the launcher polls every 10 ms and may itself be descheduled, while the
-// plant reacts to a silent controller command_timeout_cycles (50 ms) after its last answer. An
-// event in the window is what the others did after the fault, not proof that the fault caused it
-// (on a loaded host a stall can put the plant in its safe state at any time).
-constexpr std::int64_t kFaultSlackNs = 100'000'000;
-
 std::int64_t StampNs(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
 }
@@ -190,8 +183,13 @@ nlohmann::json FaultJson(const ReportInputs& in, std::size_t k) {
       what + " at t=" + Seconds(f.session_s) + " s" +
       (f.plant_cycle ? " (plant cycle " + std::to_string(*f.plant_cycle) + ")" : "") +
       "; the launcher: " + f.detail};
+  // The others' events from the launcher's last sight of the process running (the fault came
+  // after it, however late a loaded host let the launcher see it) to the next fault's. They are
+  // what followed the fault, not proof that it caused them (a host stall can put the plant in
+  // its safe state at any time).
   const std::int64_t at_ns = StampNs(f.at);
-  const std::int64_t until_ns = k + 1 < in.faults.size() ? StampNs(in.faults[k + 1].at)
+  const std::int64_t since_ns = StampNs(f.since);
+  const std::int64_t until_ns = k + 1 < in.faults.size() ? StampNs(in.faults[k + 1].since)
                                                          : std::numeric_limits<std::int64_t>::max();
   nlohmann::json others = nlohmann::json::object();
   for (std::size_t o = 0; o < plan.processes.size(); ++o) {
@@ -202,8 +200,7 @@ nlohmann::json FaultJson(const ReportInputs& in, std::size_t k) {
     // The episode this fault caused: up to its first resumption (or to a second entry, for a
     // process that logs none); later ones are only counted (a liveliness flap of a loaded host
     // seconds later is not this fault's doing).
-    std::vector<nlohmann::json> window =
-        SafeStateEventsOf(in, o, at_ns - kFaultSlackNs, until_ns - kFaultSlackNs);
+    std::vector<nlohmann::json> window = SafeStateEventsOf(in, o, since_ns, until_ns);
     std::size_t episode = 0;
     for (bool entered = false; episode < window.size(); ++episode) {
       const std::string event = window[episode].value("event", "");
@@ -224,8 +221,10 @@ nlohmann::json FaultJson(const ReportInputs& in, std::size_t k) {
                      (event == "enter"    ? "safe state"
                       : event == "resume" ? "left its safe state"
                                           : event) +
-                     " at " + EventPlace(e) + ", " + Seconds(after_ms, 0) +
-                     " ms after the fault was seen" + (reason.empty() ? "" : " (" + reason + ")"));
+                     " at " + EventPlace(e) + ", " +
+                     (after_ms >= 0 ? Seconds(after_ms, 0) + " ms after the fault was seen"
+                                    : Seconds(-after_ms, 0) + " ms before the launcher saw it") +
+                     (reason.empty() ? "" : " (" + reason + ")"));
       e["after_fault_ms"] = after_ms;
       events.push_back(std::move(e));
     }

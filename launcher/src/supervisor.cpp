@@ -87,7 +87,8 @@ Supervisor::Supervisor(const Plan& plan, ProcessHost& host, Clock::time_point st
                                std::chrono::duration<double>(plan.watchdog_s))),
       outcomes_(plan.processes.size()),
       restart_(plan.processes.size()),
-      stopped_(plan.processes.size()) {}
+      stopped_(plan.processes.size()),
+      seen_running_(plan.processes.size(), start) {}
 
 void Supervisor::Interrupt(int signal) {
   if (interrupt_ == 0) interrupt_ = signal;
@@ -135,6 +136,7 @@ Fault& Supervisor::NewFault(Fault::Kind kind, std::size_t i, Clock::time_point n
   f.attempt = o.restarts;
   f.pid = o.pid;
   f.at = now;
+  f.since = seen_running_[i];
   f.session_s = SessionSeconds(now);
   f.plant_cycle = plant_cycle_;
   f.log = o.log;
@@ -182,6 +184,7 @@ void Supervisor::StartNext(Clock::time_point now) {
       return;
     }
     outcomes_[k].started = true;
+    seen_running_[k] = now;
     outcomes_[k].pid = pid;
     outcomes_[k].log = p.log;
     outcomes_[k].stats_file = p.stats_file;
@@ -208,6 +211,7 @@ void Supervisor::Watch(Clock::time_point now) {
     }
     if (!Reap(i)) {
       WatchStopped(i, now);
+      if (!stopped_[i]) seen_running_[i] = now;
       continue;
     }
     if (stopped_[i]) {  // it ended while stopped
@@ -299,6 +303,7 @@ bool Supervisor::Restart(std::size_t i, Clock::time_point now) {
   }
   o.status.reset();
   o.killed_after_grace = false;
+  seen_running_[i] = now;
   o.pid = pid;
   o.restarts = attempt;
   o.log = p.log;

@@ -197,6 +197,7 @@ TEST(ReportTest, FaultsWithWhatTheOthersDid) {
   killed.pid = 321;
   killed.status = app::ExitStatus{true, SIGKILL};
   killed.at = t;
+  killed.since = t - milliseconds(10);  // the launcher's previous poll saw it running
   killed.session_s = 5.23;
   killed.plant_cycle = 523;
   killed.log = kOut / "controller.log";
@@ -211,6 +212,7 @@ TEST(ReportTest, FaultsWithWhatTheOthersDid) {
   stopped.pid = 322;
   stopped.stop_signal = SIGSTOP;
   stopped.at = t + milliseconds(2000);
+  stopped.since = t + milliseconds(1990);
   stopped.session_s = 7.23;
   stopped.running = {0};
   stopped.action = Fault::Action::kWaited;
@@ -247,8 +249,9 @@ TEST(ReportTest, FaultsWithWhatTheOthersDid) {
   EXPECT_EQ(k["restarted_pid"], 330);
   EXPECT_EQ(k["log"], (kOut / "controller.log").string());
   EXPECT_TRUE(k["stats"].is_null());
-  // The episode the fault caused (up to the first resumption) between this fault and the next
-  // (each less 200 ms), with their delay; the rest of that window only counted.
+  // The episode the fault caused (up to the first resumption) from the launcher's last sight of
+  // the process running to the next fault's, with their delay; the rest of that window only
+  // counted.
   ASSERT_EQ(k["others"]["plant"]["safe_state_events"].size(), 2u);
   EXPECT_EQ(k["others"]["plant"]["later_safe_state_events"], 2);
   EXPECT_DOUBLE_EQ(k["others"]["plant"]["safe_state_events"][0]["after_fault_ms"].get<double>(),
@@ -290,13 +293,16 @@ TEST(ReportTest, FaultsWithWhatTheOthersDid) {
   f.faults = {killed};
   f.fault_stats = {nullptr};
   f.stats[1]["safe_state_events"] = {
-      {{"event", "enter"}, {"tick", 599}, {"stamp_ns", ns(milliseconds(30))}},
+      {{"event", "enter"}, {"tick", 598}, {"stamp_ns", ns(milliseconds(-11))}},  // before
+      {{"event", "enter"}, {"tick", 599}, {"stamp_ns", ns(milliseconds(-5))}},
       {{"event", "enter"}, {"tick", 1529}, {"stamp_ns", ns(milliseconds(9329))}}};
   const Report one = f.Make(End::kPlantFinished);
   const auto& only = one.summary["faults"][0]["others"]["plant"];
   ASSERT_EQ(only["safe_state_events"].size(), 1u);
   EXPECT_EQ(only["safe_state_events"][0]["tick"], 599);
   EXPECT_EQ(only["later_safe_state_events"], 1);
+  EXPECT_EQ(one.summary["faults"][0]["consequences"][1],
+            "plant: safe state at tick 599, 5 ms before the launcher saw it");
 }
 
 TEST(ReportTest, RealRobotHasNoGroundTruth) {

@@ -168,6 +168,7 @@ TEST_F(SupervisorTest, ChildEndingEarlyFailsTheRunNamingIt) {
 TEST_F(SupervisorTest, DeathWithoutRestartIsAFaultThatEndsTheSession) {
   Make(SilPlan());
   PollAt(0s);
+  PollAt(4100ms);  // seen running
   sup_->SetPlantCycle(412);
   host_->children[0].status = app::ExitStatus{true, SIGKILL};
   PollAt(4130ms);
@@ -178,6 +179,8 @@ TEST_F(SupervisorTest, DeathWithoutRestartIsAFaultThatEndsTheSession) {
   EXPECT_EQ(f.pid, 100);
   EXPECT_EQ(f.status.Describe(), "signal SIGKILL");
   EXPECT_DOUBLE_EQ(f.session_s, 4.13);
+  EXPECT_EQ(f.at, t0_ + 4130ms);
+  EXPECT_EQ(f.since, t0_ + 4100ms);  // it died in between
   EXPECT_EQ(f.plant_cycle, std::optional<std::uint64_t>(412));
   EXPECT_EQ(f.action, Fault::Action::kEndedSession);
   EXPECT_EQ(f.detail, "stopped every process: restart: never");

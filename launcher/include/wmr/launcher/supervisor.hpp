@@ -85,10 +85,13 @@ struct Fault {
   std::size_t process{0};  // Plan::processes index
   unsigned attempt{0};     // the attempt that failed: 0 as first started, n its n-th restart
   int pid{0};
-  app::ExitStatus status{};                  // kDied: how it ended
-  int stop_signal{0};                        // kStopped: the signal that stopped it
-  Clock::time_point at{};                    // when the launcher saw it
-  double session_s{0};                       // the same, in seconds since the run's start
+  app::ExitStatus status{};  // kDied: how it ended
+  int stop_signal{0};        // kStopped: the signal that stopped it
+  Clock::time_point at{};    // when the launcher saw it
+  // The launcher's last poll that found the process running before that (its start if none):
+  // the fault happened in (since, at], however late a loaded host let the launcher look.
+  Clock::time_point since{};
+  double session_s{0};                       // `at`, in seconds since the run's start
   std::optional<std::uint64_t> plant_cycle;  // the plant's last cycle the launcher had then
   std::filesystem::path log{};               // the failed attempt's
   std::filesystem::path stats_file{};        // the failed attempt's
@@ -170,6 +173,7 @@ class Supervisor {
   };
   std::vector<std::optional<PendingRestart>> restart_;  // by process
   std::vector<std::optional<std::size_t>> stopped_;     // by process: its open kStopped fault
+  std::vector<Clock::time_point> seen_running_;         // by process: Fault::since
 };
 
 }  // namespace wmr::launcher
