@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <utility>
 
 namespace wmr::launcher {
 namespace {
@@ -183,6 +184,81 @@ TEST_F(SessionTest, BadSetEntryAndEnabledRecorderAreErrors) {
   text.replace(text.find("enabled: false"), 14, "enabled: true, extra: 1");
   EXPECT_NE(ErrorOf(Write("r2.yaml", text)).find("unknown key(s): components.recorder.extra"),
             std::string::npos);
+}
+
+TEST_F(SessionTest, RestartPolicyKeysAndDefaults) {
+  // README "Faults and restarts": never by default; on-failure with max_restarts 3, backoff_s
+  // 0.5, backoff_max_s 5 unless given.
+  const Session plain = LoadSession(Write("plain.yaml", Good()));
+  EXPECT_EQ(plain.controller.restart.when, RestartPolicy::When::kNever);
+  EXPECT_EQ(plain.recorder.restart.when, RestartPolicy::When::kNever);
+  std::string text = Good();
+  text.replace(text.find("controller: {kind: sim}"), 23,
+               "controller: {kind: sim, restart: {policy: on-failure, max_restarts: 2, "
+               "backoff_s: 0.25, backoff_max_s: 0.75}}");
+  text.replace(text.find("recorder: {enabled: false}"), 26,
+               "recorder: {enabled: true, restart: {policy: on-failure}}");
+  const Session s = LoadSession(Write("r.yaml", text));
+  const auto expect_on_failure = [](const RestartPolicy& p, std::uint32_t max, double backoff_s,
+                                    double backoff_max_s) {
+    EXPECT_EQ(p.when, RestartPolicy::When::kOnFailure);
+    EXPECT_EQ(p.max_restarts, max);
+    EXPECT_EQ(p.backoff_s, backoff_s);
+    EXPECT_EQ(p.backoff_max_s, backoff_max_s);
+  };
+  expect_on_failure(s.controller.restart, 2, 0.25, 0.75);
+  expect_on_failure(s.recorder.restart, 3, 0.5, 5.0);
+  // backoff_s x 2^(n-1), at most backoff_max_s.
+  EXPECT_EQ(s.controller.restart.BackoffBefore(1), 0.25);
+  EXPECT_EQ(s.controller.restart.BackoffBefore(2), 0.5);
+  EXPECT_EQ(s.controller.restart.BackoffBefore(3), 0.75);
+  EXPECT_EQ(s.controller.restart.BackoffBefore(40), 0.75);
+  EXPECT_EQ(s.recorder.restart.BackoffBefore(4), 4.0);
+  EXPECT_EQ(s.recorder.restart.BackoffBefore(5), 5.0);
+  // session.yaml spells the policy out and reads back the same.
+  std::ofstream(dir_ / "resolved.yaml") << ToYaml(s, 2.5);
+  const Session back = LoadSession(dir_ / "resolved.yaml");
+  expect_on_failure(back.controller.restart, 2, 0.25, 0.75);
+  expect_on_failure(back.recorder.restart, 3, 0.5, 5.0);
+  EXPECT_EQ(back.plant.restart.when, RestartPolicy::When::kNever);
+}
+
+TEST_F(SessionTest, BadRestartPolicyIsAnErrorNamingTheKey) {
+  const auto error_with = [this](const std::string& component_line) {
+    std::string text = Good();
+    const std::string old = component_line.rfind("plant", 0) == 0
+                                ? "plant: {kind: sim, set: [disturbance.enabled=false], args: "
+                                  "[--log-level, debug]}"
+                                : "controller: {kind: sim}";
+    text.replace(text.find(old), old.size(), component_line);
+    return ErrorOf(Write("bad.yaml", text));
+  };
+  // The component's entry, and what its error says.
+  const std::pair<std::string, std::string> cases[] = {
+      {"controller: {kind: sim, restart: {policy: always}}",
+       "components.controller.restart.policy: = 'always': must be one of never, on-failure"},
+      {"controller: {kind: sim, restart: {policy: on-failure, max_restarts: 0}}",
+       "components.controller.restart.max_restarts: = 0: must be 1..100"},
+      {"controller: {kind: sim, restart: {policy: on-failure, backoff_s: -1}}",
+       "components.controller.restart.backoff_s"},
+      {"controller: {kind: sim, restart: {policy: on-failure, backoff_s: 2, backoff_max_s: 1}}",
+       "components.controller.restart.backoff_max_s: = 1: must be backoff_s (2) .. 600"},
+      {"controller: {kind: sim, restart: {policy: never, max_restarts: 2}}",
+       "components.controller.restart.max_restarts: is only for policy: on-failure"},
+      {"controller: {kind: sim, restart: {policy: on-failure, limit: 2}}",
+       "unknown key(s): components.controller.restart.limit"},
+      {"controller: {kind: none, restart: {policy: on-failure}}",
+       "components.controller.restart: policy: on-failure: kind none starts no process"},
+      // The plant owns robot time: its death ends the session, whatever the file says.
+      {"plant: {kind: sim, restart: {policy: on-failure}}",
+       "components.plant.restart: policy: on-failure: the plant cannot be restarted: it owns "
+       "robot time"},
+  };
+  for (const auto& [line, expected] : cases) {
+    const std::string e = error_with(line);
+    EXPECT_NE(e.find(expected), std::string::npos) << line << "\n" << e;
+  }
+  EXPECT_EQ(error_with("plant: {kind: sim, restart: {policy: never}}"), "(no error)");
 }
 
 TEST_F(SessionTest, RecorderStartsFirstAndWritesTheSessionsMcap) {
