@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 include(CTest)
 include(cmake/BuildOptions.cmake)
+include(cmake/Fuzz.cmake)
 # Ask CMake for its code model (file API), so tools/check_layers.py can read the link graph.
 file(WRITE ${CMAKE_BINARY_DIR}/.cmake/api/v1/query/codemodel-v2 "")
 

@@ -1,25 +1,5 @@
 # The board link protocol, specified in ../PROTOCOL.md.
 
-option(WMR_FUZZ "Build the libFuzzer target on the link decoder (needs clang)" OFF)
-
-# libFuzzer instruments every library the fuzz target reaches; the interface target carries the
-# flags to the libraries and, through their link interface, to every executable in that build.
-set(wmr_serial_fuzzing OFF)
-if(WMR_FUZZ)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND CMAKE_C_COMPILER_ID MATCHES "Clang")
-    set(wmr_serial_fuzzing ON)
-    add_library(wmr_serial_fuzz_instrumentation INTERFACE)
-    target_compile_options(wmr_serial_fuzz_instrumentation INTERFACE
-      -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-      -fno-omit-frame-pointer)
-    target_link_options(wmr_serial_fuzz_instrumentation INTERFACE -fsanitize=address,undefined)
-  else()
-    message(STATUS "WMR_FUZZ: libFuzzer needs clang (compilers are ${CMAKE_C_COMPILER_ID}/"
-                   "${CMAKE_CXX_COMPILER_ID}); skipping the fuzz target. Use "
-                   "serial_bridge/protocol/fuzz/run.sh.")
-  endif()
-endif()
-
 # The board half: plain C99, what the PIC16F877 firmware compiles. No heap, no floats.
 add_library(wmr_link_c STATIC c/wmr_link.c)
 add_library(wmr::link_c ALIAS wmr_link_c)
@@ -49,14 +29,12 @@ target_compile_features(wmr_serial_protocol PUBLIC cxx_std_20)
 set_target_properties(wmr_serial_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(wmr_serial_protocol PUBLIC wmr::link_c PRIVATE wmr::build_options)
 
-if(wmr_serial_fuzzing)
-  target_link_libraries(wmr_link_c PUBLIC wmr_serial_fuzz_instrumentation)
-  target_link_libraries(wmr_serial_protocol PUBLIC wmr_serial_fuzz_instrumentation)
-  add_executable(wmr_serial_decoder_fuzz fuzz/decoder_fuzz.cpp)
-  target_link_libraries(wmr_serial_decoder_fuzz PRIVATE wmr::serial_protocol wmr::build_options)
-  target_compile_options(wmr_serial_decoder_fuzz PRIVATE -fsanitize=fuzzer)
-  target_link_options(wmr_serial_decoder_fuzz PRIVATE -fsanitize=fuzzer)
-endif()
+# The link decoder under libFuzzer (scripts/fuzz.sh) and its corpus replayed as a unit test
+# (cmake/Fuzz.cmake; fuzz/README.md).
+wmr_add_fuzz_target(NAME serial_decoder SOURCE fuzz/decoder_fuzz.cpp
+  LIBS wmr::serial_protocol
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus
+  OPTIONS -max_len=512)
 
 if(BUILD_TESTING)
   # The board half alone, driven from C++ byte by byte.
@@ -66,13 +44,4 @@ if(BUILD_TESTING)
   wmr_add_gtest(wmr_serial_protocol_test LABEL unit
     SOURCES test/codec_test.cpp test/stream_decoder_test.cpp test/link_quality_test.cpp
     LIBS wmr::serial_protocol)
-
-  # The fuzz entry point under a plain main(), built by any compiler: replays the corpus.
-  add_executable(wmr_serial_decoder_fuzz_replay fuzz/decoder_fuzz.cpp fuzz/replay_main.cpp)
-  target_link_libraries(wmr_serial_decoder_fuzz_replay PRIVATE wmr::serial_protocol
-                                                               wmr::build_options)
-  add_test(NAME serial_decoder_fuzz_corpus_replay
-           COMMAND wmr_serial_decoder_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
-  set_tests_properties(serial_decoder_fuzz_corpus_replay PROPERTIES LABELS unit TIMEOUT 60)
-  add_dependencies(wmr_unit_tests wmr_serial_decoder_fuzz_replay)
 endif()

@@ -1,5 +1,6 @@
-// Fuzz entry point on the link decoder. Built two ways: with libFuzzer under clang (WMR_FUZZ)
-// and under a plain main() that replays the corpus as a unit test (replay_main.cpp).
+// Fuzz target on the link decoder (fuzz/README.md). Built two ways (cmake/Fuzz.cmake): with
+// libFuzzer under clang (scripts/fuzz.sh) and as the unit test serial_decoder_fuzz_corpus_replay.
+// The decoder never throws: bad bytes are counted, so every input must simply return.
 //
 // Beyond "no crash, no sanitizer report", it checks the decoder's contracts:
 //  - chunking does not matter: one-shot and chunked StreamDecoders agree on messages and
@@ -11,25 +12,16 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <span>
 #include <variant>
 #include <vector>
 
+#include "fuzz_target.hpp"
 #include "wmr/serial/codec.h"
 #include "wmr/serial/stream_decoder.h"
 #include "wmr_link.h"
 
 namespace {
-
-#define FUZZ_CHECK(cond)                                                            \
-  do {                                                                              \
-    if (!(cond)) {                                                                  \
-      std::fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-      std::abort();                                                                 \
-    }                                                                               \
-  } while (0)
 
 using wmr::serial::Message;
 
@@ -70,8 +62,9 @@ void CheckReencodes(const Message& message) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::span<const std::uint8_t> bytes(data, size);
+WMR_FUZZ_TARGET(wmr::fuzz::NeverThrows) {
+  const std::uint8_t* data = bytes.data();
+  const std::size_t size = bytes.size();
 
   wmr::serial::StreamDecoder whole;
   const std::vector<Message> messages = whole.Push(bytes);
@@ -104,5 +97,4 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const Message& m : messages) {
     CheckReencodes(m);
   }
-  return 0;
 }
