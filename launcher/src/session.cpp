@@ -342,6 +342,11 @@ Session LoadSession(const fs::path& file) {
   return ReadSession(root, file);
 }
 
+Session LoadSessionFromString(std::string_view yaml, const fs::path& file) {
+  return ReadSession(config::ParseYamlWithBase(yaml, file.string(), {"scenario", "dds_profiles"}),
+                     file);
+}
+
 YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   YAML::Node n;
   n["name"] = s.name;

@@ -73,6 +73,12 @@ LoadedRecording LoadRecording(const std::filesystem::path& file, bool allow_inco
   } catch (const std::system_error& e) {
     throw RecordingError(name + ": cannot read: " + e.what());
   }
+  return ReadRecording(bytes, file, allow_incomplete);
+}
+
+LoadedRecording ReadRecording(std::span<const std::byte> bytes, const std::filesystem::path& file,
+                              bool allow_incomplete) {
+  const std::string name = file.string();
   mcap::ReadResult result = mcap::McapReader().TryReadAll(bytes);
   if (!result.recording) {
     throw RecordingError(name + ": not a readable MCAP file: " + result.error);

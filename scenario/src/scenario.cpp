@@ -36,11 +36,24 @@ Scenario ReadScenario(const YAML::Node& node, const std::string& file,
   return s;
 }
 
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  YAML::Node root = config::LoadYamlWithBase(path, {"robot"});
+namespace {
+
+Scenario ReadWithOverrides(YAML::Node root, const std::string& path,
+                           const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) config::ApplyOverride(root, o);
   // File keys are already relative to the file that named them (or absolute).
   return ReadScenario(root, path, ".");
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return ReadWithOverrides(config::LoadYamlWithBase(path, {"robot"}), path, overrides);
+}
+
+Scenario LoadScenarioFromString(std::string_view yaml, const std::string& path,
+                                const std::vector<std::string>& overrides) {
+  return ReadWithOverrides(config::ParseYamlWithBase(yaml, path, {"robot"}), path, overrides);
 }
 
 ControllerSlice ControllerSliceOf(const Scenario& s) {

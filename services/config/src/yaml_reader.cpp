@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace wmr::config {
@@ -17,16 +18,22 @@ std::string Show(const YAML::Node& node) {
 
 }  // namespace
 
-YAML::Node LoadYamlFile(const std::string& path) {
+YAML::Node ParseYaml(std::string_view text, const std::string& name) {
   try {
-    YAML::Node root = YAML::LoadFile(path);
-    if (!root.IsMap()) throw ConfigError(path + ": the top level must be a map of keys");
+    YAML::Node root = YAML::Load(std::string(text));
+    if (!root.IsMap()) throw ConfigError(name + ": the top level must be a map of keys");
     return root;
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open the file");
   } catch (const YAML::ParserException& e) {
-    throw ConfigError(path + ": not valid YAML: " + e.what());
+    throw ConfigError(name + ": not valid YAML: " + e.what());
   }
+}
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseYaml(text.str(), path);
 }
 
 void ApplyOverride(YAML::Node& root, const std::string& assignment) {
@@ -73,14 +80,12 @@ YAML::Node DeepMerge(const YAML::Node& base, const YAML::Node& over) {
 namespace {
 
 YAML::Node LoadWithBase(const std::filesystem::path& path,
-                        const std::vector<std::string>& file_keys,
-                        std::vector<std::string>& chain) {
-  const std::string canonical = std::filesystem::weakly_canonical(path).string();
-  for (const auto& seen : chain) {
-    if (seen == canonical) throw ConfigError(path.string() + ": base files form a cycle");
-  }
-  chain.push_back(canonical);
-  YAML::Node node = LoadYamlFile(path.string());
+                        const std::vector<std::string>& file_keys, std::vector<std::string>& chain);
+
+// `node` was read from `path`: makes its file keys relative to that file's folder and merges it
+// over its `base:` file, if it names one.
+YAML::Node ResolveBase(YAML::Node node, const std::filesystem::path& path,
+                       const std::vector<std::string>& file_keys, std::vector<std::string>& chain) {
   for (const std::string& key : file_keys) {
     if (node[key] && node[key].IsScalar() &&
         std::filesystem::path(node[key].Scalar()).is_relative()) {
@@ -94,11 +99,28 @@ YAML::Node LoadWithBase(const std::filesystem::path& path,
   return DeepMerge(LoadWithBase(base_path, file_keys, chain), node);
 }
 
+YAML::Node LoadWithBase(const std::filesystem::path& path,
+                        const std::vector<std::string>& file_keys,
+                        std::vector<std::string>& chain) {
+  const std::string canonical = std::filesystem::weakly_canonical(path).string();
+  for (const auto& seen : chain) {
+    if (seen == canonical) throw ConfigError(path.string() + ": base files form a cycle");
+  }
+  chain.push_back(canonical);
+  return ResolveBase(LoadYamlFile(path.string()), path, file_keys, chain);
+}
+
 }  // namespace
 
 YAML::Node LoadYamlWithBase(const std::string& path, const std::vector<std::string>& file_keys) {
   std::vector<std::string> chain;
   return LoadWithBase(path, file_keys, chain);
+}
+
+YAML::Node ParseYamlWithBase(std::string_view text, const std::string& path,
+                             const std::vector<std::string>& file_keys) {
+  std::vector<std::string> chain{std::filesystem::weakly_canonical(path).string()};
+  return ResolveBase(ParseYaml(text, path), path, file_keys, chain);
 }
 
 MapReader::MapReader(YAML::Node node, std::string file, std::string prefix)

@@ -145,5 +145,22 @@ TEST(YamlFile, MissingAndMalformedFiles) {
   EXPECT_NE(BaseError(bad_base).find("base: must be a file name"), std::string::npos);
 }
 
+// Text held in memory reads as the file it stands for: base: and file keys from its folder.
+TEST(YamlText, ParseWithBaseResolvesAgainstTheNamedFile) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "in_memory";
+  std::filesystem::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "base.yaml") << "x: 1\nrobot: robot.yaml\n";
+  const YAML::Node n = ParseYamlWithBase("base: sub/base.yaml\ny: 2\n",
+                                         (dir / "never-written.yaml").string(), {"robot"});
+  EXPECT_EQ(n["x"].as<int>(), 1);
+  EXPECT_EQ(n["y"].as<int>(), 2);
+  EXPECT_EQ(n["robot"].as<std::string>(), (dir / "sub" / "robot.yaml").string());
+  EXPECT_FALSE(n["base"]);
+  // The named file itself as its base is a cycle.
+  EXPECT_THROW(
+      ParseYamlWithBase("base: never-written.yaml\n", (dir / "never-written.yaml").string()),
+      ConfigError);
+}
+
 }  // namespace
 }  // namespace wmr::config

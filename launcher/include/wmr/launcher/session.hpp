@@ -54,6 +54,9 @@ struct Session {
 // Reads a session file (strict: unknown keys, a bad pacing, a scenario file that does not exist
 // are errors naming the file, the key and the value). A session may start with `base: FILE`.
 Session LoadSession(const std::filesystem::path& file);
+// The same for a session's text held in memory, read as if it were `file` (which need not
+// exist): its relative paths resolve against that file's folder.
+Session LoadSessionFromString(std::string_view yaml, const std::filesystem::path& file);
 // The same from a tree loaded by config::LoadYamlWithBase(file, {"scenario", "dds_profiles"}).
 Session ReadSession(const YAML::Node& root, const std::filesystem::path& file);
 

@@ -7,6 +7,7 @@
 #include <functional>
 #include <iosfwd>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@ struct LoadedRecording {
 // Loads and reads the whole file. A file without a footer (recorder killed) throws unless
 // allow_incomplete; then the complete chunks are used. Throws RecordingError.
 LoadedRecording LoadRecording(const std::filesystem::path& file, bool allow_incomplete);
+// The same for a recording's bytes held in memory; `file` names it in messages.
+LoadedRecording ReadRecording(std::span<const std::byte> bytes, const std::filesystem::path& file,
+                              bool allow_incomplete);
 
 // Decodes every message of `topic` as T, in file order. Throws RecordingError if a message does
 // not decode or the channel's type is not T.

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "wmr/config/yaml_reader.hpp"
@@ -36,6 +37,10 @@ Scenario ReadScenario(const YAML::Node& root, const std::string& file, const std
 
 /// Loads a scenario file and applies "key.path=value" overrides before reading it.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+/// The same for a scenario's text held in memory, read as if it were the file `path` (which need
+/// not exist): `base:` and `robot:` resolve against its folder, messages name it.
+Scenario LoadScenarioFromString(std::string_view yaml, const std::string& path,
+                                const std::vector<std::string>& overrides = {});
 
 /// The controller's slice: its parameters (period included) and the robot model it assumes.
 struct ControllerSlice {

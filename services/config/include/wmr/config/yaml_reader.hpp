@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace wmr::config {
@@ -21,6 +22,10 @@ class ConfigError : public std::runtime_error {
 
 /// Loads a YAML file; throws ConfigError if it cannot be read or parsed.
 YAML::Node LoadYamlFile(const std::string& path);
+
+/// Parses YAML text held in memory; `name` stands for the file in messages. The top level must be
+/// a map. Throws ConfigError.
+YAML::Node ParseYaml(std::string_view text, const std::string& name);
 
 /// Applies "a.b.c=value" to a YAML tree (the value parsed as YAML, so numbers stay numbers and
 /// "[1, 2]" is a list). Creates maps on the way. Throws ConfigError on a malformed override.
@@ -36,6 +41,10 @@ YAML::Node DeepMerge(const YAML::Node& base, const YAML::Node& over);
 /// file that names it, so a base file can point at files beside itself.
 YAML::Node LoadYamlWithBase(const std::string& path,
                             const std::vector<std::string>& file_keys = {});
+/// The same for text held in memory, read as if it were the file `path` (which need not exist):
+/// `base:` and the file keys resolve against that file's folder.
+YAML::Node ParseYamlWithBase(std::string_view text, const std::string& path,
+                             const std::vector<std::string>& file_keys = {});
 
 /// A view of one YAML map that records which keys were read. Call Finish() when done: any key
 /// not read is reported as unknown. Children share the record of their root.
