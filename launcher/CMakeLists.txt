@@ -89,3 +89,12 @@ if(BUILD_TESTING)
     WMR_HIL_EXE="$<TARGET_FILE:wmr-hil>"
     WMR_STAND_IN_EXE="$<TARGET_FILE:wmr_launcher_stand_in>")
 endif()
+
+# The session reader under libFuzzer (scripts/fuzz.sh) and its corpus replayed as a unit test
+# (cmake/Fuzz.cmake; fuzz/README.md). Every shipped session must be accepted.
+wmr_add_fuzz_target(NAME session SOURCE fuzz/session_fuzz.cpp
+  LIBS wmr::launcher_core wmr::scenario
+  ACCEPT ${PROJECT_SOURCE_DIR}/sessions
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus
+  OPTIONS -max_len=8192 -dict=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/session.dict
+  DEFINITIONS WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -59,7 +59,19 @@ target_compile_definitions(wmr-plot PRIVATE
 add_executable(wmr-replay src/replay_main.cpp)
 target_link_libraries(wmr-replay PRIVATE wmr::recorder_io wmr::app wmr::build_options)
 
+# Reading a recording under libFuzzer (scripts/fuzz.sh) and its corpus replayed as a unit test
+# (cmake/Fuzz.cmake; fuzz/README.md): the MCAP reader and what the tools do with an opened file.
+wmr_add_fuzz_target(NAME recording SOURCE fuzz/recording_fuzz.cpp
+  LIBS wmr::recorder_io wmr::metrics
+  ACCEPT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/valid
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/damaged
+  OPTIONS -max_len=16384 -malloc_limit_mb=256 -dict=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/mcap.dict)
+
 if(BUILD_TESTING)
+  # Writes fuzz/corpus/ (fuzz/README.md): recordings made by our own writer, and damaged copies.
+  add_executable(wmr_recording_fuzz_seeds fuzz/make_seeds.cpp)
+  target_link_libraries(wmr_recording_fuzz_seeds PRIVATE wmr::recorder_io wmr::build_options)
+
   wmr_add_gtest(wmr_recorder_test LABEL unit
     SOURCES test/recorder_test.cpp
     LIBS wmr::recorder_io)

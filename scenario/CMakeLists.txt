@@ -30,3 +30,12 @@ if(BUILD_TESTING)
                   LIBS wmr::sample_join)
   endif()
 endif()
+
+# The scenario reader under libFuzzer (scripts/fuzz.sh) and its corpus replayed as a unit test
+# (cmake/Fuzz.cmake; fuzz/README.md). Every shipped scenario must be accepted.
+wmr_add_fuzz_target(NAME scenario SOURCE fuzz/scenario_fuzz.cpp
+  LIBS wmr::scenario wmr::scoring
+  ACCEPT ${PROJECT_SOURCE_DIR}/scenarios
+  CORPUS ${PROJECT_SOURCE_DIR}/scenarios/base ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus
+  OPTIONS -max_len=8192 -dict=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/scenario.dict
+  DEFINITIONS WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds everything and runs every test once, then 20 back-to-back lockstep sessions (the stress
 # check, no retry), then builds the unit tests alone under AddressSanitizer and
-# UndefinedBehaviorSanitizer and runs them, then fuzzes the board link decoder for 60 s.
+# UndefinedBehaviorSanitizer and runs them (the fuzz corpora replayed among them), then fuzzes
+# each libFuzzer target for 30 s (scripts/fuzz.sh: the board link decoder, the scenario and
+# session readers, the MCAP reader with what the tools do with a recording).
 # Run scripts/install-deps.sh first on a fresh machine (it installs clang and libclang-rt-dev).
 #
 # Retries: none for deterministic tests (lockstep, replay, export, recording, MCAP checks, units):
@@ -52,6 +54,7 @@ cmake --build build-asan -j2 --target wmr_unit_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure --no-tests=error --timeout 600 -L unit
 
-# libFuzzer, bounded to 60 s. run.sh exits 1 on a crash or sanitizer report and 2 without clang
-# or the libFuzzer runtime; install-deps.sh installs both, so any non-zero exit fails the run.
-bash serial_bridge/protocol/fuzz/run.sh 60
+# libFuzzer, 30 s per target (tools/fuzz/README.md). fuzz.sh exits 1 on a crash, hang, leak,
+# sanitizer report or a target that was not built, and 2 without clang or the libFuzzer runtime;
+# install-deps.sh installs both, so any non-zero exit fails the run.
+bash scripts/fuzz.sh 30

@@ -1,0 +1,2 @@
+base: fuzz-input.yaml
+name: base-cycle
