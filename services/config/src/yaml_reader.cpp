@@ -1,6 +1,8 @@
 #include "wmr/config/yaml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,9 +18,58 @@ std::string Show(const YAML::Node& node) {
   return out.c_str();
 }
 
+// YAML is Unicode text of printable characters (YAML 1.2, 5.1: tab, LF, CR, U+0020..U+007E,
+// U+0085, U+00A0..U+D7FF, U+E000..U+FFFD, U+10000..U+10FFFF), here UTF-8. yaml-cpp takes other
+// bytes as they are, and a key or name holding them does not survive being written back (the
+// launcher's DIR/session.yaml) or being part of a file name (a NUL). Returns what is wrong with
+// the first bad character, empty if there is none; `at` is its offset.
+std::string CheckText(std::string_view text, std::size_t& at) {
+  const auto said = [](const char* format, unsigned value) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, format, value);
+    return std::string(buf);
+  };
+  constexpr const char* kNotUtf8 = "byte 0x%02X is not UTF-8 (YAML files are UTF-8 text)";
+  constexpr const char* kControl = "control character U+%04X (not allowed in YAML)";
+  for (std::size_t i = 0; i < text.size();) {
+    at = i;
+    const auto b = static_cast<unsigned char>(text[i]);
+    if (b < 0x80) {
+      if ((b < 0x20 && b != '\t' && b != '\n' && b != '\r') || b == 0x7F) return said(kControl, b);
+      ++i;
+      continue;
+    }
+    const std::size_t n = b >= 0xF0 ? 4 : b >= 0xE0 ? 3 : b >= 0xC0 ? 2 : 0;
+    if (n == 0 || b > 0xF4 || i + n > text.size()) return said(kNotUtf8, b);
+    char32_t c = b & (0x7F >> n);
+    for (std::size_t k = 1; k < n; ++k) {
+      const auto cont = static_cast<unsigned char>(text[i + k]);
+      if ((cont & 0xC0) != 0x80) return said(kNotUtf8, b);
+      c = (c << 6) | (cont & 0x3F);
+    }
+    constexpr char32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};  // shorter forms are invalid
+    if (c < kSmallest[n] || c > 0x10FFFF || (c >= 0xD800 && c <= 0xDFFF)) return said(kNotUtf8, b);
+    if ((c < 0xA0 && c != 0x85) || c == 0xFFFE || c == 0xFFFF) {
+      return said(kControl, static_cast<unsigned>(c));
+    }
+    i += n;
+  }
+  return {};
+}
+
 }  // namespace
 
 YAML::Node ParseYaml(std::string_view text, const std::string& name) {
+  std::size_t at = 0;
+  if (const std::string problem = CheckText(text, at); !problem.empty()) {
+    const std::string_view before = text.substr(0, at);
+    const std::size_t line =
+        1 + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
+    const std::size_t line_start = before.rfind('\n');
+    const std::size_t column = at - (line_start == before.npos ? 0 : line_start + 1) + 1;
+    throw ConfigError(name + ": line " + std::to_string(line) + ", column " +
+                      std::to_string(column) + ": " + problem);
+  }
   try {
     YAML::Node root = YAML::Load(std::string(text));
     if (!root.IsMap()) throw ConfigError(name + ": the top level must be a map of keys");
@@ -71,7 +122,10 @@ YAML::Node DeepMerge(const YAML::Node& base, const YAML::Node& over) {
   if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
   YAML::Node out = YAML::Clone(base);
   for (const auto& kv : over) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {
+      throw ConfigError("a key must be a name, got " + Show(kv.first));
+    }
+    const std::string key = kv.first.Scalar();
     out[key] = base[key] ? DeepMerge(base[key], kv.second) : YAML::Clone(kv.second);
   }
   return out;
@@ -96,7 +150,12 @@ YAML::Node ResolveBase(YAML::Node node, const std::filesystem::path& path,
   if (!node["base"].IsScalar()) throw ConfigError(path.string() + ": base: must be a file name");
   const std::filesystem::path base_path = path.parent_path() / node["base"].Scalar();
   node.remove("base");
-  return DeepMerge(LoadWithBase(base_path, file_keys, chain), node);
+  const YAML::Node base = LoadWithBase(base_path, file_keys, chain);
+  try {
+    return DeepMerge(base, node);
+  } catch (const ConfigError& e) {
+    throw ConfigError(path.string() + ": " + e.what());
+  }
 }
 
 YAML::Node LoadWithBase(const std::filesystem::path& path,
@@ -287,7 +346,11 @@ std::vector<MapReader> MapReader::MapList(const std::string& key) {
 void MapReader::Finish() const {
   std::string unknown;
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(file_ + ": " + (prefix_.empty() ? "top level" : prefix_) +
+                        ": a key must be a name, got " + Show(kv.first));
+    }
+    const std::string k = kv.first.Scalar();
     if (!used_->count(k)) unknown += (unknown.empty() ? "" : ", ") + prefix_ + k;
   }
   if (!unknown.empty()) throw ConfigError(file_ + ": unknown key(s): " + unknown);

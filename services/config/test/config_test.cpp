@@ -145,6 +145,66 @@ TEST(YamlFile, MissingAndMalformedFiles) {
   EXPECT_NE(BaseError(bad_base).find("base: must be a file name"), std::string::npos);
 }
 
+std::string ParseError(const std::string& text) {
+  try {
+    ParseYaml(text, "in.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Found by the scenario and session fuzz targets (scenario/fuzz, launcher/fuzz): yaml-cpp takes
+// any byte; a name holding a NUL or a byte that is not UTF-8 came back changed from the launcher's
+// DIR/session.yaml (and a NUL cuts a file name). Each is an error naming the line and column.
+TEST(YamlText, OnlyUtf8OfPrintableCharacters) {
+  struct Case {
+    std::string text, words;
+  };
+  const Case cases[] = {
+      {std::string("a: 1\nname: x") + '\0' + "y\n", "line 2, column 8: control character U+0000"},
+      {"a: 1\nb: \"\xF2\xF2\"\n", "line 2, column 5: byte 0xF2 is not UTF-8"},
+      {"a: \xC0\xAF\n", "line 1, column 4: byte 0xC0 is not UTF-8"},      // overlong '/'
+      {"a: \xED\xA0\x80\n", "line 1, column 4: byte 0xED is not UTF-8"},  // a surrogate
+      {"a: \xE2\x82\n", "byte 0xE2 is not UTF-8"},                        // cut short
+      {"a: \x1B[0m\n", "control character U+001B"},
+      {"a: \xC2\x85\xC2\x9F\n", "line 1, column 6: control character U+009F"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.words);
+    const std::string e = ParseError(c.text);
+    EXPECT_EQ(e.rfind("in.yaml: line ", 0), 0u) << e;
+    EXPECT_NE(e.find(c.words), std::string::npos) << e;
+  }
+  // Tabs, CR LF, a BOM and characters outside ASCII are text.
+  const YAML::Node ok =
+      ParseYaml("\xEF\xBB\xBF" "a: \"15\xC2\xB0\t\xF0\x9F\x94\xA5\"\r\nb: 1\r\n", "ok.yaml");
+  EXPECT_EQ(ok["a"].as<std::string>(), "15\xC2\xB0\t\xF0\x9F\x94\xA5");
+}
+
+// Found fuzzing the scenario reader: a list or a map as a key threw yaml-cpp's BadConversion,
+// which nothing caught as a configuration error.
+TEST(YamlText, AKeyThatIsNotANameIsAConfigError) {
+  MapReader top(ParseYaml("a: 1\n? [complex, key]\n: 2\n", "keys.yaml"), "keys.yaml");
+  top.Number("a");
+  try {
+    top.Finish();
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "keys.yaml: top level: a key must be a name, got [complex, key]");
+  }
+  const std::filesystem::path dir = ::testing::TempDir();
+  std::ofstream(dir / "keys_base.yaml") << "a: {b: 1}\n";
+  try {
+    ParseYamlWithBase("base: keys_base.yaml\na: {? {x: 1} : 2}\n", (dir / "keys.yaml").string());
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("keys.yaml: a key must be a name, got {x: 1}"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // Text held in memory reads as the file it stands for: base: and file keys from its folder.
 TEST(YamlText, ParseWithBaseResolvesAgainstTheNamedFile) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "in_memory";

@@ -23,8 +23,9 @@ class ConfigError : public std::runtime_error {
 /// Loads a YAML file; throws ConfigError if it cannot be read or parsed.
 YAML::Node LoadYamlFile(const std::string& path);
 
-/// Parses YAML text held in memory; `name` stands for the file in messages. The top level must be
-/// a map. Throws ConfigError.
+/// Parses YAML text held in memory; `name` stands for the file in messages. The text must be UTF-8
+/// of YAML's printable characters (a NUL, another control character or a byte that is not UTF-8
+/// is an error naming its line and column) and the top level a map. Throws ConfigError.
 YAML::Node ParseYaml(std::string_view text, const std::string& name);
 
 /// Applies "a.b.c=value" to a YAML tree (the value parsed as YAML, so numbers stay numbers and
@@ -32,7 +33,8 @@ YAML::Node ParseYaml(std::string_view text, const std::string& name);
 void ApplyOverride(YAML::Node& root, const std::string& assignment);
 
 /// Merges `over` into `base`: maps merge key by key (recursively), anything else in `over`
-/// replaces what `base` holds. Returns a new tree; neither input changes.
+/// replaces what `base` holds. Returns a new tree; neither input changes. A key of `over` that is
+/// not a name (a list or a map as a key) is a ConfigError.
 YAML::Node DeepMerge(const YAML::Node& base, const YAML::Node& over);
 
 /// Loads a YAML file; when its top level has `base: FILE`, that file (relative to this one) is
