@@ -116,13 +116,26 @@ RecordingComparison CompareRecordings(const mcap::Recording& a, const mcap::Reco
   return out;
 }
 
+namespace {
+
+// A topic name as JSON text can hold it: the file's bytes, with each one that is not UTF-8
+// replaced by U+FFFD (dump() throws on such a string, and a recording can hold anything).
+std::string JsonText(const std::string& s) {
+  const std::string quoted =
+      nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return nlohmann::json::parse(quoted).get<std::string>();
+}
+
+}  // namespace
+
 nlohmann::json ToJson(const RecordingComparison& c) {
   nlohmann::json j;
   j["same"] = c.same();
-  j["excluded"] = c.excluded;
+  j["excluded"] = nlohmann::json::array();
+  for (const auto& topic : c.excluded) j["excluded"].push_back(JsonText(topic));
   j["topics"] = nlohmann::json::object();
   for (const auto& t : c.topics) {
-    nlohmann::json& o = j["topics"][t.topic];
+    nlohmann::json& o = j["topics"][JsonText(t.topic)];
     o["same"] = t.same();
     o["in_a"] = t.in_a;
     o["in_b"] = t.in_b;

@@ -308,6 +308,23 @@ TEST(CompareRecordings, RepeatedSequencesCompareAsMultisets) {
   EXPECT_EQ(c.topics[0].differing, 0u);
 }
 
+// Found by the recording fuzz target (recorder/fuzz): a topic name that is not UTF-8 made
+// `wmr-export --compare`'s JSON report throw in dump(), so the report was lost.
+TEST(CompareRecordings, TopicNamesThatAreNotUtf8StillMakeAJsonReport) {
+  mcap::Recording a;
+  a.channels.push_back({1, 1, "wmr/\xF2sensor", "cdr", {}});
+  a.channels.push_back({2, 1, "wmr/\xC0health", "cdr", {}});
+  a.messages.push_back({1, 7, 0, 0, {std::byte{1}}});
+  const RecordingComparison c = CompareRecordings(a, a, TopicFilter({}, {"*health"}));
+  ASSERT_TRUE(c.same());
+  const nlohmann::json j = ToJson(c);
+  std::string text;
+  ASSERT_NO_THROW(text = j.dump(2));
+  EXPECT_EQ(j["topics"].count("wmr/\xEF\xBF\xBDsensor"), 1u) << text;  // U+FFFD
+  EXPECT_EQ(j["topics"]["wmr/\xEF\xBF\xBDsensor"]["identical"], 1);
+  EXPECT_EQ(j["excluded"], nlohmann::json::array({"wmr/\xEF\xBF\xBDhealth"}));
+}
+
 TEST(JoinCountsJson, EachCountUnderItsOwnNameAndNothingElse) {
   // The "dds" object of summary.json (wmr-export --summary): the four counts of the join, by name.
   scoring::JoinResult join;

@@ -45,6 +45,8 @@ struct RecordingComparison {
 RecordingComparison CompareRecordings(const mcap::Recording& a, const mcap::Recording& b,
                                       const TopicFilter& filter);
 
+// Topic names are the file's bytes, except that a byte that is not UTF-8 becomes U+FFFD, so that
+// dump() never throws.
 nlohmann::json ToJson(const RecordingComparison& c);
 
 }  // namespace wmr::recorder
