@@ -1,6 +1,8 @@
 #include "wmr/scoring/sample_join.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <optional>
 #include <unordered_map>
 
 #include "wmr/plant/truth_codec.hpp"
@@ -14,9 +16,28 @@ metrics::SampleRow RowFromMsg(const msg::GroundTruth& g, const msg::ControllerSt
                  t.applied);
 }
 
+namespace {
+
+constexpr std::size_t kMissingListed = 20;
+
+// Counts the seqs first..last (inclusive, first <= last) as missing and lists the first few: in
+// constant time, since a recording's seqs can be anything up to 2^64 - 1 (counting them one by one
+// hung wmr-export --summary on a file whose ground truth held a seq near 2^64; the count
+// saturates at 2^64 - 1).
+void CountMissing(std::uint64_t first, std::uint64_t last, JoinResult& out) {
+  const std::uint64_t gap = last - first;  // one less than the number of seqs
+  const std::uint64_t room = std::numeric_limits<std::uint64_t>::max() - out.ground_truth_missing;
+  out.ground_truth_missing += gap < room ? gap + 1 : room;
+  for (std::uint64_t s = first; out.missing_seqs.size() < kMissingListed; ++s) {
+    out.missing_seqs.push_back(s);
+    if (s == last) break;
+  }
+}
+
+}  // namespace
+
 JoinResult JoinSamples(const std::vector<msg::GroundTruth>& truth,
                        const std::vector<msg::ControllerState>& states, std::uint64_t last_seq) {
-  constexpr std::size_t kMissingListed = 20;
   JoinResult out;
   std::vector<const msg::GroundTruth*> sorted;
   sorted.reserve(truth.size());
@@ -28,31 +49,31 @@ JoinResult JoinSamples(const std::vector<msg::GroundTruth>& truth,
   by_seq.reserve(states.size());
   for (const auto& cs : states) by_seq.try_emplace(cs.seq(), &cs);
 
-  std::uint64_t expected = 0;
+  // The seqs 0..expected - 1 are accounted for; `expected` empty once seq 2^64 - 1 is.
+  std::optional<std::uint64_t> expected = 0;
   bool have_last = false;
   std::uint64_t last = 0;
   for (const auto* g : sorted) {
-    if (have_last && g->seq() == last) {
+    const std::uint64_t seq = g->seq();
+    if (have_last && seq == last) {
       ++out.ground_truth_duplicates;
       continue;
     }
     have_last = true;
-    last = g->seq();
-    for (; expected < g->seq() && expected <= last_seq; ++expected) {
-      ++out.ground_truth_missing;
-      if (out.missing_seqs.size() < kMissingListed) out.missing_seqs.push_back(expected);
+    last = seq;
+    if (expected && seq > *expected && *expected <= last_seq) {
+      CountMissing(*expected, std::min(seq - 1, last_seq), out);
     }
-    expected = g->seq() + 1;
-    const auto it = by_seq.find(g->seq());
+    expected = seq == std::numeric_limits<std::uint64_t>::max()
+                   ? std::nullopt
+                   : std::optional<std::uint64_t>(seq + 1);
+    const auto it = by_seq.find(seq);
     const msg::ControllerState* cs = it == by_seq.end() ? nullptr : it->second;
     if (cs == nullptr) ++out.controller_state_missing;
     out.rows.push_back(RowFromMsg(*g, cs));
-    if (g->seq() <= last_seq) ++out.ground_truth_received;
+    if (seq <= last_seq) ++out.ground_truth_received;
   }
-  for (; expected <= last_seq; ++expected) {
-    ++out.ground_truth_missing;
-    if (out.missing_seqs.size() < kMissingListed) out.missing_seqs.push_back(expected);
-  }
+  if (expected && *expected <= last_seq) CountMissing(*expected, last_seq, out);
   return out;
 }
 

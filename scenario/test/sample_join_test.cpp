@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <sstream>
 
 namespace wmr::scoring {
@@ -95,6 +96,32 @@ TEST(SampleJoinTest, CountsGapsDuplicatesAndMissingStates) {
   EXPECT_EQ(j.controller_state_missing, 1U);
   EXPECT_EQ(j.rows[3].s1, 0.0);
   EXPECT_EQ(j.rows[3].x, 401.0);
+}
+
+// Found by the recording fuzz target (recorder/fuzz): gaps were counted one seq at a time, so a
+// recording whose ground truth held a seq near 2^64 hung wmr-export --summary and wmr-plot (and
+// seq 2^64 - 1 wrapped the next expected seq to 0: an endless loop).
+TEST(SampleJoinTest, HugeSeqsAreCountedNotIterated) {
+  constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+  std::vector<msg::GroundTruth> truth{Truth(0), Truth(kMax - 1), Truth(kMax), Truth(kMax)};
+  JoinResult j = JoinSamples(truth, {State(0)}, kMax);  // the highest seq, as wmr-export uses
+  EXPECT_EQ(j.rows.size(), 3U);
+  EXPECT_EQ(j.ground_truth_received, 3U);
+  EXPECT_EQ(j.ground_truth_duplicates, 1U);
+  EXPECT_EQ(j.ground_truth_missing, kMax - 2);  // 1 .. 2^64 - 3
+  ASSERT_EQ(j.missing_seqs.size(), 20U);
+  EXPECT_EQ(j.missing_seqs.front(), 1U);
+  EXPECT_EQ(j.missing_seqs.back(), 20U);
+  // Samples past the plant's last cycle are rows but neither received nor a gap.
+  j = JoinSamples({Truth(0), Truth(1u << 31), Truth(kMax)}, {}, 3);
+  EXPECT_EQ(j.rows.size(), 3U);
+  EXPECT_EQ(j.ground_truth_received, 1U);
+  EXPECT_EQ(j.ground_truth_missing, 3U);
+  EXPECT_EQ(j.missing_seqs, (std::vector<std::uint64_t>{1, 2, 3}));
+  // No sample at all of 0..2^64 - 1: the count saturates.
+  j = JoinSamples({}, {}, kMax);
+  EXPECT_EQ(j.ground_truth_missing, kMax);
+  EXPECT_EQ(j.missing_seqs.size(), 20U);
 }
 
 TEST(SampleJoinTest, RowsWriteAsWmrSimWritesThem) {
