@@ -431,6 +431,11 @@ Session LoadSession(const fs::path& file) {
   return ReadSession(root, file);
 }
 
+Session LoadSessionFromString(std::string_view yaml, const fs::path& file) {
+  return ReadSession(config::ParseYamlWithBase(yaml, file.string(), {"scenario", "dds_profiles"}),
+                     file);
+}
+
 namespace {
 YAML::Node RestartYaml(const RestartPolicy& r) {
   YAML::Node m;

@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace wmr::config {
@@ -22,12 +23,18 @@ class ConfigError : public std::runtime_error {
 /// Loads a YAML file; throws ConfigError if it cannot be read or parsed.
 YAML::Node LoadYamlFile(const std::string& path);
 
+/// Parses YAML text held in memory; `name` stands for the file in messages. The text must be UTF-8
+/// of YAML's printable characters (a NUL, another control character or a byte that is not UTF-8
+/// is an error naming its line and column) and the top level a map. Throws ConfigError.
+YAML::Node ParseYaml(std::string_view text, const std::string& name);
+
 /// Applies "a.b.c=value" to a YAML tree (the value parsed as YAML, so numbers stay numbers and
 /// "[1, 2]" is a list). Creates maps on the way. Throws ConfigError on a malformed override.
 void ApplyOverride(YAML::Node& root, const std::string& assignment);
 
 /// Merges `over` into `base`: maps merge key by key (recursively), anything else in `over`
-/// replaces what `base` holds. Returns a new tree; neither input changes.
+/// replaces what `base` holds. Returns a new tree; neither input changes. A key of `over` that is
+/// not a name (a list or a map as a key) is a ConfigError.
 YAML::Node DeepMerge(const YAML::Node& base, const YAML::Node& over);
 
 /// Loads a YAML file; when its top level has `base: FILE`, that file (relative to this one) is
@@ -36,6 +43,10 @@ YAML::Node DeepMerge(const YAML::Node& base, const YAML::Node& over);
 /// file that names it, so a base file can point at files beside itself.
 YAML::Node LoadYamlWithBase(const std::string& path,
                             const std::vector<std::string>& file_keys = {});
+/// The same for text held in memory, read as if it were the file `path` (which need not exist):
+/// `base:` and the file keys resolve against that file's folder.
+YAML::Node ParseYamlWithBase(std::string_view text, const std::string& path,
+                             const std::vector<std::string>& file_keys = {});
 
 /// A view of one YAML map that records which keys were read. Call Finish() when done: any key
 /// not read is reported as unknown. Children share the record of their root.
