@@ -137,11 +137,7 @@ class PlantNode {
     msg::Command c;
     eprosima::fastdds::dds::SampleInfo info;
     while (command_.Take(c, &info)) {
-      gate::Offered offered;
-      offered.writer = dds::WriterIdOf(info);
-      offered.robot_id = c.robot_id();
-      offered.seq = c.seq();
-      offered.command = codec::ToCommand(c, &offered.mode_known);
+      const gate::Offered offered = dds::OfferedOf(c, info);
       const gate::Verdict verdict = gate_.Offer(offered, newest_sample_, have_sample_);
       if (verdict != gate::Verdict::kAccepted) {
         OnRefused(offered, verdict);

@@ -253,12 +253,7 @@ class BridgeNode {
       msg::Command c;
       eprosima::fastdds::dds::SampleInfo info;
       while (command_reader_.Take(c, &info)) {
-        gate::Offered offered;
-        offered.writer = dds::WriterIdOf(info);
-        offered.robot_id = c.robot_id();
-        offered.seq = c.seq();
-        offered.command = codec::ToCommand(c, &offered.mode_known);
-        Execute(session_.OnCommand(offered, NowNs()));
+        Execute(session_.OnCommand(dds::OfferedOf(c, info), NowNs()));
       }
     } else {
       msg::SensorSample s;

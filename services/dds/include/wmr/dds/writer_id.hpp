@@ -8,6 +8,7 @@
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "wmr/codec/codec.hpp"
 #include "wmr/dds/endpoint_status.hpp"
 #include "wmr/gate/command_gate.hpp"
 
@@ -20,6 +21,18 @@ inline gate::WriterId WriterIdOf(const eprosima::fastdds::dds::SampleInfo& info)
   std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), id.bytes.begin());
   std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), id.bytes.begin() + 12);
   return id;
+}
+
+// A received wmr/command as the gate judges it: its writer, robot, the sample it answers and
+// its values (mode_known false: a mode this build does not know).
+inline gate::Offered OfferedOf(const msg::Command& c,
+                               const eprosima::fastdds::dds::SampleInfo& info) {
+  gate::Offered o;
+  o.writer = WriterIdOf(info);
+  o.robot_id = c.robot_id();
+  o.seq = c.seq();
+  o.command = codec::ToCommand(c, &o.mode_known);
+  return o;
 }
 
 // Writers of a topic that went away (their liveliness lost, or unmatched), handed from Fast
