@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "wmr/config/model_config.hpp"
 #include "wmr/control/controller_config.hpp"
@@ -21,6 +22,13 @@ Scenario ReadScenario(const YAML::Node& node, const std::string& file,
   s.description = root.String("description", "");
   s.duration_s = root.Positive("duration_s");
   s.control_period_s = root.Positive("control_period_s", s.control_period_s);
+  // The plant integrates each period in sub-steps of at most 1 ms: a period of 10^6 s was 10^9
+  // steps inside one cycle (wmr-sim, wmr-plant hung on their first cycle).
+  if (s.control_period_s > kMaxControlPeriodS) {
+    std::ostringstream value;
+    value << s.control_period_s;
+    root.Fail("control_period_s", "= " + value.str() + ": must be <= 1 s");
+  }
   if (s.duration_s / s.control_period_s > 1e8) {
     root.Fail("duration_s", "more than 1e8 control periods");
   }

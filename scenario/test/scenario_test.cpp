@@ -34,6 +34,42 @@ TEST(ScenarioConfig, BadKeysAreClearErrors) {
   EXPECT_NE(ErrorFor({"plant.max_substep_s=0.01"}).find("max_substep_s = 0.01"), std::string::npos);
 }
 
+// Found probing the fuzz target with seeds (scenario/fuzz): a 10^6 s period with a 10^6 s run
+// passed every check and hung wmr-sim and wmr-plant in their first cycle (10^9 RK4 sub-steps).
+TEST(ScenarioConfig, AControlPeriodLongerThanOneSecondIsRefused) {
+  EXPECT_NE(ErrorFor({"control_period_s=1000000", "duration_s=1000000"})
+                .find("control_period_s: = 1e+06: must be <= 1 s"),
+            std::string::npos);
+  EXPECT_EQ(ErrorFor({"control_period_s=1", "duration_s=10"}), "");
+}
+
+// The text of a scenario held in memory reads as the file it stands for (base:, robot:), and the
+// files it names must be regular files: base: /dev/zero was read for ever.
+TEST(ScenarioConfig, FromStringResolvesLikeTheFileAndReadsOnlyRegularFiles) {
+  const std::string as_if = kScenarios + "in-memory.yaml";
+  const Scenario s = LoadScenarioFromString(
+      "base: base/paper.yaml\nname: in-memory\ncontroller: {law: fixed-torch}\n", as_if,
+      {"duration_s=3"});
+  EXPECT_EQ(s.name, "in-memory");
+  EXPECT_EQ(s.duration_s, 3.0);
+  EXPECT_EQ(s.plant.plant.robot.m_c_kg, LoadScenario(kScenarios + "paper-fixed-sat.yaml")
+                                            .plant.plant.robot.m_c_kg);  // robot: from base/
+  const auto error = [&](const std::string& text) {
+    try {
+      LoadScenarioFromString(text, as_if);
+    } catch (const config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("base: /dev/zero\nname: x\n").find("/dev/zero: not a regular file"),
+            std::string::npos);
+  EXPECT_NE(error("base: base\nname: x\n").find("base: not a regular file"), std::string::npos);
+  EXPECT_NE(error("base: " + std::string(5000, 'a') + "\nname: x\n")
+                .find(": cannot use this file name: File name too long"),
+            std::string::npos);
+}
+
 TEST(ScenarioConfig, MissingRobotParameterNamesTheFile) {
   const auto dir = std::filesystem::temp_directory_path() / "wmr_scenario_test";
   std::filesystem::create_directories(dir);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 namespace wmr::config {
 namespace {
@@ -80,11 +81,26 @@ YAML::Node ParseYaml(std::string_view text, const std::string& name) {
 }
 
 YAML::Node LoadYamlFile(const std::string& path) {
+  // A configuration file names others (base:, robot:): a device or a FIFO there (/dev/zero,
+  // /dev/stdin) would be read forever, so only a regular file is read, and at most the limit.
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    throw ConfigError(path + ": cannot open the file" + (ec ? ": " + ec.message() : ""));
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    throw ConfigError(path + ": not a regular file (a configuration file is a YAML file)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseYaml(text.str(), path);
+  std::string text(kMaxConfigFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigFileBytes) {
+    throw ConfigError(path + ": larger than " + std::to_string(kMaxConfigFileBytes >> 20) +
+                      " MiB: not a configuration file");
+  }
+  return ParseYaml(text, path);
 }
 
 void ApplyOverride(YAML::Node& root, const std::string& assignment) {
@@ -136,6 +152,15 @@ namespace {
 YAML::Node LoadWithBase(const std::filesystem::path& path,
                         const std::vector<std::string>& file_keys, std::vector<std::string>& chain);
 
+// The name a cycle of base: files is detected by. A name the system refuses (too long, a loop of
+// links) is a ConfigError, not std::filesystem's own error.
+std::string CanonicalName(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+  if (ec) throw ConfigError(path.string() + ": cannot use this file name: " + ec.message());
+  return canonical.string();
+}
+
 // `node` was read from `path`: makes its file keys relative to that file's folder and merges it
 // over its `base:` file, if it names one.
 YAML::Node ResolveBase(YAML::Node node, const std::filesystem::path& path,
@@ -161,7 +186,7 @@ YAML::Node ResolveBase(YAML::Node node, const std::filesystem::path& path,
 YAML::Node LoadWithBase(const std::filesystem::path& path,
                         const std::vector<std::string>& file_keys,
                         std::vector<std::string>& chain) {
-  const std::string canonical = std::filesystem::weakly_canonical(path).string();
+  const std::string canonical = CanonicalName(path);
   for (const auto& seen : chain) {
     if (seen == canonical) throw ConfigError(path.string() + ": base files form a cycle");
   }
@@ -178,7 +203,7 @@ YAML::Node LoadYamlWithBase(const std::string& path, const std::vector<std::stri
 
 YAML::Node ParseYamlWithBase(std::string_view text, const std::string& path,
                              const std::vector<std::string>& file_keys) {
-  std::vector<std::string> chain{std::filesystem::weakly_canonical(path).string()};
+  std::vector<std::string> chain{CanonicalName(path)};
   return ResolveBase(ParseYaml(text, path), path, file_keys, chain);
 }
 

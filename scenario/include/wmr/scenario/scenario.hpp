@@ -17,6 +17,10 @@
 
 namespace wmr::scenario {
 
+/// The longest control period a scenario may have (the plant integrates a period in sub-steps of
+/// at most 1 ms, inside one cycle).
+inline constexpr double kMaxControlPeriodS = 1.0;
+
 struct Scenario {
   std::string name;
   std::string description;

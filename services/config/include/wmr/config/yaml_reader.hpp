@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <set>
@@ -20,7 +21,9 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Loads a YAML file; throws ConfigError if it cannot be read or parsed.
+/// Loads a YAML file; throws ConfigError if it cannot be read or parsed, is not a regular file
+/// (a device or a FIFO is never read) or is larger than kMaxConfigFileBytes.
+inline constexpr std::size_t kMaxConfigFileBytes = std::size_t{1} << 20;
 YAML::Node LoadYamlFile(const std::string& path);
 
 /// Parses YAML text held in memory; `name` stands for the file in messages. The text must be UTF-8

@@ -1,0 +1,2 @@
+base: /dev/stdin
+name: repro-base-dev-stdin

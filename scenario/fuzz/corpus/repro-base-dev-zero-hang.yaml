@@ -1,0 +1,2 @@
+base: /dev/zero
+name: zero
