@@ -4,6 +4,7 @@
 #include <zstd.h>
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -47,6 +48,56 @@ ZSTD_DCtx* ThreadZstdContext() {
 struct Lz4DecompressionContextDeleter {
   void operator()(LZ4F_dctx* ctx) const noexcept { LZ4F_freeDecompressionContext(ctx); }
 };
+
+// The most bytes the zstd frames in `in` can decompress to, read from their block headers (RFC
+// 8878, 3.1.1): a raw or RLE block makes its stated size, a compressed block at most 128 KiB, a
+// skippable frame nothing. Empty if the frames do not parse. A pass over headers only: it lets a
+// chunk be refused before its declared size is allocated, since a frame header can claim up to the
+// reader's limit from a few bytes (a 2 KB file made the reader allocate 512 MiB).
+std::optional<std::uint64_t> ZstdOutputBound(std::span<const std::byte> in) {
+  constexpr std::uint64_t kMaxBlock = 128 * 1024;
+  const auto byte = [&](std::size_t i) { return std::to_integer<std::uint32_t>(in[i]); };
+  const auto le32 = [&](std::size_t i) {
+    return byte(i) | byte(i + 1) << 8 | byte(i + 2) << 16 | byte(i + 3) << 24;
+  };
+  std::uint64_t bound = 0;
+  std::size_t pos = 0;
+  while (pos < in.size()) {
+    if (in.size() - pos < 8) return std::nullopt;
+    const std::uint32_t magic = le32(pos);
+    if ((magic & 0xFFFFFFF0U) == 0x184D2A50U) {  // skippable frame: magic, size, data
+      const std::uint64_t size = le32(pos + 4);
+      if (size > in.size() - pos - 8) return std::nullopt;
+      pos += 8 + static_cast<std::size_t>(size);
+      continue;
+    }
+    if (magic != 0xFD2FB528U) return std::nullopt;
+    const std::uint32_t descriptor = byte(pos + 4);
+    const bool single_segment = (descriptor & 0x20U) != 0;
+    constexpr std::size_t kDictionaryIdBytes[] = {0, 1, 2, 4};
+    constexpr std::size_t kContentSizeBytes[] = {0, 2, 4, 8};
+    const std::size_t fcs_flag = descriptor >> 6;
+    const std::size_t header = 4 + 1 + (single_segment ? 0 : 1) +
+                               kDictionaryIdBytes[descriptor & 3U] +
+                               (fcs_flag == 0 && single_segment ? 1 : kContentSizeBytes[fcs_flag]);
+    pos += header;
+    for (bool last = false; !last;) {
+      if (pos + 3 > in.size()) return std::nullopt;
+      const std::uint32_t block = byte(pos) | byte(pos + 1) << 8 | byte(pos + 2) << 16;
+      last = (block & 1U) != 0;
+      const std::uint32_t type = (block >> 1) & 3U;
+      const std::uint64_t size = block >> 3;
+      pos += 3;
+      const std::uint64_t stored = type == 1 ? 1 : type == 2 || type == 0 ? size : 0;
+      if (type == 3 || stored > in.size() - pos) return std::nullopt;  // reserved, or cut off
+      bound += type == 2 ? kMaxBlock : size;
+      pos += static_cast<std::size_t>(stored);
+    }
+    if ((descriptor & 0x04U) != 0) pos += 4;  // content checksum
+    if (pos > in.size()) return std::nullopt;
+  }
+  return bound;
+}
 
 }  // namespace
 
@@ -104,6 +155,13 @@ void Decompress(std::string_view compression, std::span<const std::byte> in,
       ChunkError(chunk_offset, "zstd frame holds " + std::to_string(frame_size) +
                                    " bytes but the chunk declares " +
                                    std::to_string(uncompressed_size));
+    }
+    const std::optional<std::uint64_t> bound = ZstdOutputBound(in);
+    if (!bound) ChunkError(chunk_offset, "records are not complete zstd frames");
+    if (uncompressed_size > *bound) {
+      ChunkError(chunk_offset, "the chunk declares " + std::to_string(uncompressed_size) +
+                                   " bytes, its zstd blocks make at most " +
+                                   std::to_string(*bound));
     }
     out.resize(uncompressed_size);
     const std::size_t n =

@@ -9,7 +9,9 @@
 
 #include "sample_recording.h"
 #include "serialization.h"
+#include "wmr/mcap/byte_sink.h"
 #include "wmr/mcap/reader.h"
+#include "wmr/mcap/writer.h"
 
 namespace wmr::mcap {
 namespace {
@@ -163,6 +165,57 @@ TEST(Corruption, ImpossibleLengthInACutFileEndsTheRead) {
   EXPECT_EQ(r.report.complete_chunks, 2U);
   EXPECT_NE(r.report.problem.find("Chunk record at byte " + std::to_string(at)), std::string::npos)
       << r.report.problem;
+}
+
+// Found with a seed made for the recording fuzz target (recorder/fuzz; its -malloc_limit_mb
+// reported it): a zstd chunk's declared size was checked
+// against its frame header only, and both can claim up to the reader's limit from a few bytes:
+// a 2 KB file made the reader allocate 512 MiB. The size is now checked against what the frame's
+// blocks can make before anything is allocated.
+TEST(Corruption, ZstdChunkClaimingMoreThanItsBlocksMakeIsRefusedUpFront) {
+  const SampleRecording sample = SmallSample(Compression::kZstd);
+  const Recording full = McapReader().ReadAll(sample.bytes);
+  const std::size_t at = full.chunk_indexes.at(1).chunk_start_offset;
+  std::vector<std::byte> bytes(sample.bytes.begin(), sample.bytes.begin() + at);
+  constexpr std::uint64_t kClaim = std::uint64_t{1} << 29;
+  // One zstd frame: single segment, 4-byte content size 2^29, then one last RLE block of 128 KiB.
+  std::vector<std::byte> frame;
+  for (const unsigned b : {0x28U, 0xB5U, 0x2FU, 0xFDU, 0xA0U}) frame.push_back(std::byte(b));
+  detail::PutU32(frame, static_cast<std::uint32_t>(kClaim));
+  const std::uint32_t block = (128U * 1024U) << 3 | 1U << 1 | 1U;
+  for (int i = 0; i < 3; ++i) frame.push_back(std::byte((block >> (8 * i)) & 0xFFU));
+  frame.push_back(std::byte{0});
+  std::vector<std::byte> content;
+  detail::PutU64(content, 0);
+  detail::PutU64(content, 0);
+  detail::PutU64(content, kClaim);  // uncompressed_size, as the frame says
+  detail::PutU32(content, 0);       // no CRC
+  detail::PutString(content, "zstd");
+  detail::PutU64(content, frame.size());
+  detail::PutBytes(content, frame);
+  detail::PutU8(bytes, static_cast<std::uint8_t>(Opcode::kChunk));
+  detail::PutU64(bytes, content.size());
+  detail::PutBytes(bytes, content);
+  const ReadResult result = McapReader().TryReadAll(bytes);
+  ASSERT_FALSE(result.recording.has_value());
+  EXPECT_NE(result.error.find("declares 536870912 bytes, its zstd blocks make at most 131072"),
+            std::string::npos)
+      << result.error;
+
+  // What compresses that well for real still reads: 512 KiB of zeros in a few dozen bytes.
+  MemorySink sink;
+  WriterOptions options;
+  options.compression = Compression::kZstd;
+  McapWriter writer(sink, options);
+  const std::uint16_t channel = writer.AddChannel("zeros", "raw", 0);
+  const std::vector<std::byte> zeros(512 * 1024, std::byte{0});
+  writer.Write(
+      {.channel_id = channel, .sequence = 1, .log_time = 1, .publish_time = 1, .data = zeros});
+  writer.Close();
+  const Recording back = McapReader().ReadAll(sink.bytes());
+  ASSERT_EQ(back.messages.size(), 1U);
+  EXPECT_EQ(back.messages[0].data, zeros);
+  EXPECT_LT(back.chunk_indexes.at(0).compressed_size, 1024U);
 }
 
 TEST(Corruption, ZeroFilledTailIsReportedAsATornWrite) {
