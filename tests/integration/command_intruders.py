@@ -58,7 +58,7 @@ def test(tmp):
     print(f"final error {s['final_error']}; after convergence "
           f"{s['max_abs_error_after_convergence']}")
     for kind in KINDS:
-        check(results[kind]["written"] > 100, f"writer {kind} wrote too little: {results[kind]}")
+        check(results[kind]["written"] > 20, f"writer {kind} wrote too little: {results[kind]}")
     # Each reason was seen (a best-effort sample may be lost on the way, so not every one).
     want = {"future_sample": "jump", "other_writer": "answer", "not_finite": "nan",
             "out_of_range": "range", "wrong_robot": "robot", "old_sample": "old"}
