@@ -116,14 +116,14 @@ def main():
         print(f"{name:12} {figures['processes'][name]}")
     print("dds:", json.dumps(summary.get("dds")))
     (tmp / "soak.json").write_text(json.dumps(figures, indent=2))
-    safe = sum(v.get(k, 0) for v in figures["processes"].values()
+    safe = sum(int(v.get(k, 0)) for v in figures["processes"].values()
                for k in ("safe_state_entries", "safe_entries", "link_safe_entries",
                          "command_safe_entries"))
     rec = figures["processes"].get("recorder", {})
-    rec_lost = sum(rec.get(k, 0) for k in ("total.dds_samples_lost", "total.seq_gaps",
-                                           "total.queue_overflows"))
-    misses = sum(v.get("deadline_misses", 0) for v in figures["processes"].values())
-    late = sum(v.get("late_commands", 0) for v in figures["processes"].values())
+    rec_lost = sum(int(rec.get(k, 0)) for k in ("total.dds_samples_lost", "total.seq_gaps",
+                                                "total.queue_overflows"))
+    misses = sum(int(v.get("deadline_misses", 0)) for v in figures["processes"].values())
+    late = sum(int(v.get("late_commands", 0)) for v in figures["processes"].values())
     lost = find(summary, "dds", "ground_truth_missing")
     growth = max((m["growth_kib"] for m in memory.values()), default=0)
     print(f"SOAK duration_s={a.duration:.0f} safe_state_entries={safe} deadline_misses={misses} "
