@@ -26,6 +26,8 @@ packages=(
   gdb
   # libFuzzer for the board link decoder (serial_bridge/protocol/fuzz/run.sh, in scripts/test.sh)
   clang libclang-rt-dev
+  # firmware in the loop (firmware/): the PIC assembler, the simulator and its module headers
+  gputils gpsim gpsim-dev libglib2.0-dev
 )
 
 if [ "$(id -u)" -ne 0 ]; then
