@@ -32,7 +32,7 @@ endif()
 
 # The tree is the dependency graph: services (model, config, metrics) <- plant_server, controller
 # cores <- scenario <- sim; idl <- services/dds <- the DDS processes (tools/check_layers.py).
-set(WMR_COMPONENTS "services;plant_server;controller;idl;scenario;sim;serial_bridge;recorder;launcher;latency;tests"
+set(WMR_COMPONENTS "services;plant_server;controller;idl;scenario;sim;serial_bridge;firmware;recorder;launcher;latency;tests"
     CACHE STRING "Top-level components to build (a subset builds faster while working on one)")
 foreach(component IN LISTS WMR_COMPONENTS)
   add_subdirectory(${component})

@@ -30,6 +30,7 @@ LAYERS = [
     ("controller/core", 2),
     ("serial_bridge", 2),  # the board's C core and the serial link (the processes are below)
     ("serial_bridge/board", 2.5),  # the board's constant table, from controller/core's params
+    ("firmware", 2.6),  # the PIC firmware's constant table (over the board's C core), the line
     ("plant_server/config", 3),
     ("controller/config", 3),
     ("idl", 3),
