@@ -39,9 +39,10 @@ if(NOT WMR_GPASM)
 else()
   set(fw ${CMAKE_CURRENT_BINARY_DIR}/wmr_board_fw)
   add_custom_command(
-    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/law_constants.inc
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/law_constants.inc ${CMAKE_CURRENT_BINARY_DIR}/trig_table.inc
     COMMAND wmr-firmware-constants --scenario ${WMR_FIRMWARE_SCENARIO}
             --out ${CMAKE_CURRENT_BINARY_DIR}/law_constants.inc
+            --trig-out ${CMAKE_CURRENT_BINARY_DIR}/trig_table.inc --trig-org 0x1400
     DEPENDS wmr-firmware-constants ${WMR_FIRMWARE_SCENARIO}
     COMMENT "firmware: the law's constant table from ${WMR_FIRMWARE_SCENARIO}")
   set(asm_sources src/wmr_board.asm src/q24.inc src/link.inc src/law.inc)
@@ -50,9 +51,10 @@ else()
   # reminders), warnings kept; a warning or error fails the build (gpasm exits non-zero).
   add_custom_command(
     OUTPUT ${fw}.hex ${fw}.cod ${fw}.lst
-    COMMAND ${WMR_GPASM} -p p16f877 -w 1 -I ${CMAKE_CURRENT_SOURCE_DIR}/src
+    COMMAND ${WMR_GPASM} -w 1 -I ${CMAKE_CURRENT_SOURCE_DIR}/src
             -I ${CMAKE_CURRENT_BINARY_DIR} -o ${fw}.hex ${CMAKE_CURRENT_SOURCE_DIR}/src/wmr_board.asm
     DEPENDS ${asm_sources} ${CMAKE_CURRENT_BINARY_DIR}/law_constants.inc
+            ${CMAKE_CURRENT_BINARY_DIR}/trig_table.inc
     COMMENT "firmware: gpasm wmr_board.asm (PIC16F877)")
   add_custom_target(wmr_firmware ALL DEPENDS ${fw}.hex ${fw}.cod)
 endif()
@@ -70,12 +72,29 @@ else()
                                                wmr::build_options)
 endif()
 
-if(TARGET wmr_firmware AND TARGET wmr_gpsim_link AND WMR_GPSIM)
-  set(WMR_FIRMWARE_READY ON PARENT_SCOPE)
+if(TARGET wmr_firmware AND TARGET wmr_gpsim_link)
+  # The gpsim script with this build's paths (the launcher's serial-gpsim kind runs it).
+  set(WMR_FIRMWARE_HEX ${fw}.hex)
+  configure_file(gpsim/wmr_board.stc.in ${CMAKE_CURRENT_BINARY_DIR}/wmr_board.stc.gen @ONLY)
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/wmr_board.stc
+       INPUT ${CMAKE_CURRENT_BINARY_DIR}/wmr_board.stc.gen)
 endif()
 
 if(BUILD_TESTING)
+  # The C board core's law on the firmware test's inputs (the expected values).
+  add_executable(wmr-firmware-law-reference test/law_reference.cpp)
+  target_link_libraries(wmr-firmware-law-reference PRIVATE wmr::board_constants wmr::scenario
+                                                           CLI11::CLI11 wmr::build_options)
   wmr_add_gtest(wmr_uart_line_test LABEL unit
     SOURCES test/uart_line_test.cpp
     LIBS wmr::uart_line)
+
+  # The firmware in gpsim (tests/firmware/): skipped (77) where gpsim or the firmware is missing,
+  # failed instead under WMR_NO_SKIP=1.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME it_firmware_law_table
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/firmware/law_table.py)
+  # Deterministic results (no realtime label: never rerun); gpsim paced to the wall clock.
+  set_tests_properties(it_firmware_law_table PROPERTIES LABELS "integration" TIMEOUT 120
+                       SKIP_RETURN_CODE 77 ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
 endif()

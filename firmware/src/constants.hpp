@@ -19,4 +19,12 @@ long long InverseQ40(long long d);
 /// scale factors. Throws std::invalid_argument when a value does not fit the PIC's format.
 std::string GpasmConstants(const wmr_law_params& p);
 
+/// The firmware's trig table as gpasm source (at org `org`): sin e3 and 1 - cos e3 of the C
+/// core (wmr_q24_sin, wmr_q24_one_minus_cos) for every rotary A/D count with e3 > 0, i.e.
+/// e3 = (2 i + 1) * half_span / adc_max for i = 0 .. 511, as three byte planes each
+/// (`trig_s`: bytes 0, 1, 2 of sin at +0, +512, +1024; `trig_o` likewise, 1536 words later); the
+/// firmware takes e3 < 0 by symmetry. Throws std::invalid_argument unless adc_max = 1023 and
+/// every value fits 24 bits (an angle span up to about +-90 deg).
+std::string GpasmTrigTable(const wmr_law_params& p, unsigned org);
+
 }  // namespace wmr::firmware
