@@ -97,4 +97,11 @@ if(BUILD_TESTING)
   # Deterministic results (no realtime label: never rerun); gpsim paced to the wall clock.
   set_tests_properties(it_firmware_law_table PROPERTIES LABELS "integration" TIMEOUT 120
                        SKIP_RETURN_CODE 77 ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  # The link and the session against the test's own host: 10 ms input, a 50 ms watchdog (a host
+  # stall can trip it: realtime, scripts/test.sh may rerun once).
+  add_test(NAME it_firmware_link_session
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/firmware/link_session.py)
+  set_tests_properties(it_firmware_link_session PROPERTIES LABELS "integration;realtime"
+                       TIMEOUT 120 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
 endif()
