@@ -21,6 +21,14 @@ target_link_libraries(wmr-firmware-constants PRIVATE wmr::firmware_constants wmr
                                                      wmr::scenario wmr::app CLI11::CLI11
                                                      wmr::build_options)
 
+# The process the launcher's serial-gpsim kind starts: checks the firmware's constants against the
+# session's scenario and becomes gpsim (src/board_gpsim_main.cpp).
+add_executable(wmr-board-gpsim src/board_gpsim_main.cpp)
+target_compile_definitions(wmr-board-gpsim PRIVATE WMR_FIRMWARE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(wmr-board-gpsim PRIVATE wmr::firmware_constants wmr::board_constants
+                                              wmr::scenario wmr::app CLI11::CLI11
+                                              wmr::build_options)
+
 find_program(WMR_GPASM gpasm)
 find_library(WMR_GPSIM_LIBRARY gpsim)
 find_path(WMR_GPSIM_INCLUDE gpsim/modules.h)
@@ -104,4 +112,15 @@ if(BUILD_TESTING)
   set_tests_properties(it_firmware_link_session PROPERTIES LABELS "integration;realtime"
                        TIMEOUT 120 SKIP_RETURN_CODE 77
                        ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  if(WMR_BUILD_DDS)
+    # Two 15 s real-time HIL sessions (emulated board, firmware in gpsim) compared (domains 225,
+    # 226) and the bridge / gpsim restarts (domain 227).
+    foreach(name hil_session_gpsim restarts)
+      add_test(NAME it_firmware_${name}
+               COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/firmware/${name}.py)
+      set_tests_properties(it_firmware_${name} PROPERTIES LABELS "integration;realtime"
+                           TIMEOUT 180 SKIP_RETURN_CODE 77
+                           ENVIRONMENT "WMR_BUILD_DIR=${PROJECT_BINARY_DIR}")
+    endforeach()
+  endif()
 endif()

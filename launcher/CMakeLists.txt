@@ -37,7 +37,8 @@ target_link_libraries(wmr-hil PRIVATE wmr::launcher CLI11::CLI11 wmr::build_opti
 # The components' executables of this build tree, when they are defined before this folder
 # (WMR_COMPONENTS order); otherwise wmr-hil looks next to itself (session.hpp, FindExecutable).
 foreach(entry "wmr-plant|PLANT" "wmr-controller|CONTROLLER" "wmr-record|RECORDER"
-              "wmr-board-sim|BOARD_SIM" "wmr-serial-bridge|SERIAL_BRIDGE")
+              "wmr-board-sim|BOARD_SIM" "wmr-serial-bridge|SERIAL_BRIDGE"
+              "wmr-board-gpsim|BOARD_GPSIM")
   string(REPLACE "|" ";" entry "${entry}")
   list(GET entry 0 exe)
   list(GET entry 1 macro)

@@ -394,6 +394,10 @@ void LinkModule::WriteStats() {
 void LinkModule::Quit(int code) {
   WriteStats();
   pty_.reset();  // removes the symlink
+  if (control_fd_ >= 0) {
+    close(control_fd_);
+    unlink(control_path_.c_str());
+  }
   std::printf("wmr_link: quit after %.3f s simulated\n",
               static_cast<double>(Now() - start_cycle_) * get_cycles().seconds_per_cycle());
   std::fflush(stdout);

@@ -62,6 +62,9 @@ int Main(int argc, char** argv) {
 #ifdef WMR_LAUNCHER_BOARD_SIM_EXE
   o.compiled_executables["wmr-board-sim"] = WMR_LAUNCHER_BOARD_SIM_EXE;
 #endif
+#ifdef WMR_LAUNCHER_BOARD_GPSIM_EXE
+  o.compiled_executables["wmr-board-gpsim"] = WMR_LAUNCHER_BOARD_GPSIM_EXE;
+#endif
 #ifdef WMR_LAUNCHER_SERIAL_BRIDGE_EXE
   o.compiled_executables["wmr-serial-bridge"] = WMR_LAUNCHER_SERIAL_BRIDGE_EXE;
 #endif

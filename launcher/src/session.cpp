@@ -168,8 +168,13 @@ constexpr std::array<ProcessRow, 2> kControllerSerialEmulated{{
 }};
 constexpr std::array<ProcessRow, 1> kControllerSerial{
     {{"bridge", "wmr-serial-bridge", &ControllerBridgeArgs}}};
+// The board's PIC firmware in gpsim (firmware/): wmr-board-gpsim takes wmr-board-sim's arguments.
+constexpr std::array<ProcessRow, 2> kControllerSerialGpsim{{
+    {"board", "wmr-board-gpsim", &ControllerBoardArgs, true, false},
+    {"bridge", "wmr-serial-bridge", &ControllerBridgeArgs},
+}};
 
-constexpr std::array<KindRow, 8> kKinds{{
+constexpr std::array<KindRow, 9> kKinds{{
     {"recorder", "mcap", kRecorderMcap},
     {"plant", "sim", kPlantSim, TruthSource::kSimulator},
     {"plant", "serial-emulated", kPlantSerialEmulated, TruthSource::kEmulator, true},
@@ -177,6 +182,7 @@ constexpr std::array<KindRow, 8> kKinds{{
     {"controller", "sim", kControllerSim},
     {"controller", "serial-emulated", kControllerSerialEmulated, TruthSource::kNotPlant, true},
     {"controller", "serial", kControllerSerial, TruthSource::kNotPlant, true},
+    {"controller", "serial-gpsim", kControllerSerialGpsim, TruthSource::kNotPlant, true},
     {"controller", "none", {}},
 }};
 

@@ -168,7 +168,7 @@ TEST_F(SessionTest, BadComponentKindListsTheKinds) {
   text.replace(text.find("controller: {kind: sim}"), 23, "controller: {kind: hardware}");
   const std::string e = ErrorOf(Write("k.yaml", text));
   EXPECT_NE(e.find("components.controller.kind: = 'hardware': must be one of sim, serial-emulated, "
-                   "serial, none"),
+                   "serial, serial-gpsim, none"),
             std::string::npos)
       << e;
 }
@@ -412,6 +412,17 @@ TEST_F(SessionTest, SerialKindsNeedRealtimeAndOnlyTheyTakeAPort) {
   ASSERT_EQ(c->processes.size(), 2u);
   EXPECT_FALSE(c->processes[0].ends_session);  // the simulated plant ends the session
   EXPECT_EQ(c->truth, TruthSource::kNotPlant);
+  // The firmware in gpsim: the same shape, the board process wmr-board-gpsim, which makes the
+  // pty link as wmr-board-sim does.
+  const KindRow* g = FindKind("controller", "serial-gpsim");
+  ASSERT_NE(g, nullptr);
+  EXPECT_TRUE(g->serial);
+  ASSERT_EQ(g->processes.size(), 2u);
+  EXPECT_EQ(g->processes[0].executable, "wmr-board-gpsim");
+  EXPECT_TRUE(g->processes[0].makes_port);
+  EXPECT_FALSE(g->processes[0].ends_session);
+  EXPECT_EQ(g->processes[1].executable, "wmr-serial-bridge");
+  EXPECT_EQ(g->truth, TruthSource::kNotPlant);
 }
 
 TEST(ShippedSessionsTest, EveryFileInSessionsLoads) {
@@ -439,7 +450,7 @@ TEST(ShippedSessionsTest, EveryFileInSessionsLoads) {
     ++n;
   }
   EXPECT_GE(n, 7);
-  EXPECT_EQ(hil, 4);
+  EXPECT_EQ(hil, 5);  // robot and controller, emulated and serial; the controller in gpsim
 }
 
 }  // namespace
