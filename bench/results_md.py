@@ -421,6 +421,14 @@ if os.path.exists(os.path.join(OUT, "serial_bench.rc")):
     verbatim("serial_bench", "Serial bridge (`bench/serial_bench.sh BUILD 10`)",
              "Owned by the serial bridge's engineers; method in serial_bridge/BENCHMARK.md; run "
              "here with 10 s per session instead of its default 30 s to bound the suite.")
+if os.path.exists(os.path.join(OUT, "firmware_bench.rc")):
+    verbatim("firmware_bench", "Firmware in the loop (`bench/firmware_bench.py BUILD 10`)",
+             "The main board's PIC16F877 firmware (firmware/README.md): flash and RAM from "
+             "gpasm's listing; the turnaround the gpsim module measures in instruction cycles "
+             "(end of a SIM_SENSOR on RC7 to the BOARD_SETPOINT's start bit on RC6: the law, the "
+             "wire conversion, the frame and its CRC) at 100 Hz in real time, of the 50 000 of a "
+             "10 ms cycle at 20 MHz; gpsim's CPU share (getrusage over wall time) in that run; "
+             "gpsim free running; and a 15 s hil-controller-gpsim session through wmr-hil.")
 
 w("## Steps")
 w("")

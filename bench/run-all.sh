@@ -9,7 +9,7 @@
 # latency/wmr-latency, latency/wmr-latency-bare-dds, launcher/wmr-hil and what it starts
 # (wmr-plant, wmr-controller, wmr-record); recorder_bench.sh / serial_bench.sh run if present.
 # DDS domains: 61-63 (session_bench.sh), 150-151 (qos_ablation.sh), 100-112 (wmr-latency --quick, ddsperf included), 191 (loop budget),
-# 140-141 (serial_bench.sh), 195-196 (recorder_bench.sh), 197 (sigkill_loss.py), 198 (soak.py). Loopback only (the shipped profiles).
+# 140-141 (serial_bench.sh), 228 (firmware_bench.py), 195-196 (recorder_bench.sh), 197 (sigkill_loss.py), 198 (soak.py). Loopback only (the shipped profiles).
 # Takes ~5 minutes. WMR_SERIAL_BENCH_SECONDS (default 10) bounds serial_bench.sh's two runs.
 set -uo pipefail
 SRC=$(cd "$(dirname "$0")/.." && pwd)
@@ -95,6 +95,9 @@ optional recorder_bench bench/recorder_bench.sh bench/recorder_bench/wmr_recorde
   recorder/wmr-record launcher/wmr-hil -- "$BUILD" "$OUT/recorder_bench"
 optional serial_bench bench/serial_bench.sh serial_bridge/wmr-board-sim \
   serial_bridge/wmr-serial-bridge launcher/wmr-hil -- "$BUILD" "${WMR_SERIAL_BENCH_SECONDS:-10}"
+# The PIC firmware in gpsim (firmware/README.md; DDS domain 228).
+optional firmware_bench bench/firmware_bench.sh firmware/wmr-board-gpsim \
+  firmware/libwmr_gpsim_link.so launcher/wmr-hil -- "$BUILD" 10
 
 cut -d' ' -f1-3 /proc/loadavg >"$OUT/loadavg_after"
 ps -eo pcpu,comm --sort=-pcpu | head -8 >"$OUT/top_after"
