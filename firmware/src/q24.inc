@@ -462,11 +462,27 @@ QMULK   macro d, a, k
         endm
 ; MA = MA * k, k in MB: a constant with two or more zero bytes is the multiplier as it stands
 ; (decided here, at assembly time); otherwise q_mul decides.
+; Exactly as wmr_q24_mul: x * 1.0 is x (no code), x * 2.0 is sat(x + x).
 QMULC   macro k
+        if (k) == 0x01000000
+        else
+        if (k) == 0x02000000
+        movf    MA+0, w
+        movwf   MB+0
+        movf    MA+1, w
+        movwf   MB+1
+        movf    MA+2, w
+        movwf   MB+2
+        movf    MA+3, w
+        movwf   MB+3
+        call    q_add
+        else
         if (((k) & 0xFF) == 0) + ((((k) >> 8) & 0xFF) == 0) + ((((k) >> 16) & 0xFF) == 0) + ((((k) >> 24) & 0xFF) == 0) >= 2
         call    q_mul_k
         else
         call    q_mul
+        endif
+        endif
         endif
         endm
 QADD    macro d, a, b
