@@ -27,6 +27,14 @@ SCENARIO_ROWS = [
     ("top level a list", "- 1\n- 2\n", [], 2, ["the top level must be a map"]),
     ("base cycle", "base: {self}\nname: x\n", [], 2, ["base files form a cycle"]),
     ("not YAML", "a: [1, 2\nb: {\n", [], 2, ["not valid YAML"]),
+    # Found fuzzing the readers (tools/fuzz/README.md): each hung or escaped as another error.
+    ("period above 1 s", None, ["control_period_s=2", "duration_s=10"], 2,
+     ["control_period_s", "must be <= 1 s"]),
+    ("base: /dev/zero", "base: /dev/zero\nname: x\n", [], 2,
+     ["base: /dev/zero: not a regular file"]),
+    ("a list as a key", f"base: {SCENARIO}\n? [a, b]\n: 1\n", [], 2,
+     ["a key must be a name, got [a, b]"]),
+    ("a NUL in a name", "name: a\0b\n", [], 2, ["line 1, column 8: control character U+0000"]),
 ]
 
 # (name, session text after `base: <the paper lockstep session>`, extra flags, exit, words)

@@ -175,7 +175,12 @@ YAML::Node ResolveBase(YAML::Node node, const std::filesystem::path& path,
   if (!node["base"].IsScalar()) throw ConfigError(path.string() + ": base: must be a file name");
   const std::filesystem::path base_path = path.parent_path() / node["base"].Scalar();
   node.remove("base");
-  const YAML::Node base = LoadWithBase(base_path, file_keys, chain);
+  YAML::Node base;
+  try {
+    base = LoadWithBase(base_path, file_keys, chain);
+  } catch (const ConfigError& e) {
+    throw ConfigError(path.string() + ": base: " + e.what());  // which file named it
+  }
   try {
     return DeepMerge(base, node);
   } catch (const ConfigError& e) {
