@@ -177,8 +177,10 @@ TEST(YamlText, OnlyUtf8OfPrintableCharacters) {
     EXPECT_NE(e.find(c.words), std::string::npos) << e;
   }
   // Tabs, CR LF, a BOM and characters outside ASCII are text.
-  const YAML::Node ok =
-      ParseYaml("\xEF\xBB\xBF" "a: \"15\xC2\xB0\t\xF0\x9F\x94\xA5\"\r\nb: 1\r\n", "ok.yaml");
+  const YAML::Node ok = ParseYaml(
+      "\xEF\xBB\xBF"
+      "a: \"15\xC2\xB0\t\xF0\x9F\x94\xA5\"\r\nb: 1\r\n",
+      "ok.yaml");
   EXPECT_EQ(ok["a"].as<std::string>(), "15\xC2\xB0\t\xF0\x9F\x94\xA5");
 }
 
