@@ -22,6 +22,7 @@ LAYERS = [
     ("services/model", 1),
     ("services/config", 1.5),  # YAML over the model's types
     ("services/app", 1),
+    ("services/security", 1),  # OpenSSL only: the DDS Security properties and their check
     ("services/loop", 1.6),  # the executor's percentiles are metrics'
     ("services/metrics", 1.5),
     ("serial_bridge/protocol", 1),

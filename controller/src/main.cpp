@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       "Runs until SIGINT/SIGTERM. Exit codes: 0 stopped, 1 error, 2 bad configuration,\n"
       "3 the state readers never appeared."};
   app::NodeCli cli;
+  cli.security_identity = "controller";
   app::AddNodeOptions(cli_app, cli);
   control::ControllerNodeOptions options;
   cli_app.add_option("--min-state-readers", options.min_state_readers,

@@ -9,6 +9,7 @@
 #include "udp_peer.hpp"
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
+#include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
 
 namespace wmr::latency {
@@ -24,6 +25,7 @@ void AddPeerOptions(CLI::App& app, PeerOptions& o, bool dds) {
                    "udp (config/dds/loopback.xml), shm (shm.xml) or datasharing (datasharing.xml)")
         ->check(CLI::IsMember(kTransports));
     app.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (overrides --transport)");
+    app::AddSecurityOptions(app, o.security_dir, o.security_identity);
     app.add_option("--reliability", o.reliability,
                    "best_effort (wmr_<topic>_* profiles) or reliable (wmr_<topic>_lockstep_*)")
         ->check(CLI::IsMember(kReliabilities));
@@ -74,6 +76,14 @@ void AddMatrixAxes(CLI::App& app, RunOptions& run) {
                  "round trip and uses one more domain), e.g. 0,1,3")
       ->delimiter(',')
       ->check(CLI::Range(0, 16));
+  app.add_option("--security", run.security,
+                 "off and/or on: each configuration without and with DDS Security "
+                 "(authentication, access control, encryption), side by side; on needs --pki")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"off", "on"}));
+  app.add_option("--pki", run.pki,
+                 "--security on: the PKI folder (scripts/make-pki.sh DIR --components "
+                 "latency,controller)");
   app.add_option("--controller-exe", run.controller_exe,
                  "wmr-controller for --echo controller (default: ../controller/wmr-controller "
                  "next to this executable's folder)");

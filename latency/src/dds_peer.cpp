@@ -206,6 +206,8 @@ dds::ParticipantFactory MakeFactory(const PeerOptions& o, std::uint32_t domain) 
                          ? dds::FindShippedProfilesFile(ProfilesFileName(o.transport))
                          : std::filesystem::path(o.profiles);
   po.domain_id = domain;
+  po.security_dir = o.security_dir;
+  po.security_identity = o.security_identity;
   return dds::ParticipantFactory(po, [](std::string_view line) {
     WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
   });

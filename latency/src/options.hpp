@@ -27,6 +27,8 @@ struct PeerOptions {
   std::string out;                 // ping: result JSON; echo: stats JSON written at exit
   std::uint16_t port{0};           // udp-ping: the echo's port on 127.0.0.1
   std::string port_file;           // udp-echo: where to write the port it bound
+  std::string security_dir;        // DDS Security: the PKI (empty: off)
+  std::string security_identity{"latency"};
 };
 
 // Bytes of the blob payload ("sensor" is 0: the SensorSample payload). Accepts 1234, 4k, 64k

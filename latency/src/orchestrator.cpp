@@ -138,12 +138,14 @@ struct Config {
   std::uint32_t domain = 0;     // the ping's; relay k links domain + k - 1 and domain + k
   std::string echo{"latency"};  // wmr only: latency or controller
   int relays = 0;               // wmr only
+  bool secured = false;         // wmr only: DDS Security on (RunOptions::pki)
   std::string name() const {
     if (kind == "raw_udp") return "raw_udp/" + payload;
     std::string n = kind == "bare_fastdds" ? "bare_fastdds/" : "";
     n += transport + "/" + reliability + "/" + dispatch + "/" + payload;
     if (relays > 0) n += "/relays" + std::to_string(relays);
     if (echo == "controller") n += "/controller";
+    if (secured) n += "/secured";
     return n;
   }
   // DDS deliveries per round trip: ping -> (relays) -> echo -> (relays) -> ping.
@@ -173,11 +175,17 @@ class Runner {
   }
 
   std::vector<std::string> PeerArgs(const Config& c, std::uint32_t domain) const {
-    return {
+    std::vector<std::string> a{
         "--profiles",      c.profiles.string(),     "--transport",       c.transport,
         "--reliability",   c.reliability,           "--payload",         c.payload,
         "--domain",        std::to_string(domain),  "--startup-timeout", Fmt(o_.startup_timeout_s),
         "--reply-timeout", Fmt(o_.reply_timeout_s), "--log-level",       o_.log_level};
+    AppendSecurity(c, a);
+    return a;
+  }
+  // --security PKI: every wmr-latency side joins as "latency", wmr-controller as "controller".
+  void AppendSecurity(const Config& c, std::vector<std::string>& a) const {
+    if (c.secured) a.insert(a.end(), {"--security", fs::absolute(o_.pki).string()});
   }
 
   double MaxSeconds() const {
@@ -286,6 +294,7 @@ class Runner {
                      o_.log_level,
                      "--stats-file",
                      echo_out.string()};
+        AppendSecurity(c, echo_argv);
       }
       for (int k = 1; k <= c.relays; ++k) {
         relay_outs.push_back(tmp_ / ("relay" + tag + "_" + std::to_string(k) + ".json"));
@@ -372,6 +381,7 @@ class Runner {
            {"echo", c.kind == "wmr" ? (c.echo == "controller" ? "wmr-controller" : "wmr-latency")
                                     : (c.kind == "raw_udp" ? "udp-echo" : "bare_fastdds")},
            {"relays", c.relays},
+           {"security", c.secured},
            {"hops", c.hops()}};
     json chain =
         json::array({c.echo == "controller" ? "ping (plays the plant: wmr/sensor)" : "ping"});
@@ -560,6 +570,26 @@ class Runner {
   std::map<std::string, std::vector<std::int64_t>> rtts_;
 };
 
+// What security costs: the secured entry's RTT over the same configuration's without security
+// in this run (the entry named the same without "/secured"), if there is one.
+void AddSecurityCost(json& secured, const json& entries) {
+  std::string plain = secured["name"].get<std::string>();
+  plain.erase(plain.size() - std::string{"/secured"}.size());
+  for (const json& e : entries) {
+    if (e["name"] != plain || !e.contains("rtt_us") || !secured.contains("rtt_us")) continue;
+    auto ratio = [&](const char* key) -> json {
+      const double den = e["rtt_us"][key].is_number() ? e["rtt_us"][key].get<double>() : 0.0;
+      return den > 0 && secured["rtt_us"][key].is_number()
+                 ? json(secured["rtt_us"][key].get<double>() / den)
+                 : json(nullptr);
+    };
+    secured["vs_unsecured"] = {{"configuration", plain},
+                               {"p50_ratio", ratio("p50")},
+                               {"p90_ratio", ratio("p90")},
+                               {"p99_ratio", ratio("p99")}};
+  }
+}
+
 void AddRatios(json& e, const json* udp, const json* bare) {
   auto ratio = [](const json& a, const json* b, const char* key) -> json {
     if (b == nullptr) return nullptr;
@@ -603,6 +633,13 @@ void PrintTable(const json& report) {
         Cell(vs.value("p50_over_bare_fastdds", json()), "%.2f").c_str(),
         Cell(e["deadline_misses"]["total"], "%.0f").c_str(), pct(cpu["ping"]).c_str(),
         pct(cpu["echo"]).c_str());
+    if (e.contains("vs_unsecured")) {
+      const json& v = e["vs_unsecured"];
+      std::printf("  security costs: p50 x%s, p90 x%s, p99 x%s (vs %s)\n",
+                  Cell(v["p50_ratio"], "%.2f").c_str(), Cell(v["p90_ratio"], "%.2f").c_str(),
+                  Cell(v["p99_ratio"], "%.2f").c_str(),
+                  v["configuration"].get<std::string>().c_str());
+    }
     if (e.contains("error")) std::printf("  ! %s\n", e["error"].get<std::string>().c_str());
     if (e.contains("warning")) std::printf("  ~ %s\n", e["warning"].get<std::string>().c_str());
   }
@@ -680,7 +717,9 @@ int RunMatrix(const RunOptions& o) {
       for (const auto& d : o.dispatches) {
         for (const auto& p : o.payloads) {
           for (const auto& echo : o.echoes) {
-            for (const int n : o.relays) combos.push_back({t, r, d, p, echo, n});
+            for (const int n : o.relays) {
+              for (const auto& s : o.security) combos.push_back({t, r, d, p, echo, n, s == "on"});
+            }
           }
         }
       }
@@ -700,6 +739,16 @@ int RunMatrix(const RunOptions& o) {
     }
     if (std::find(payloads.begin(), payloads.end(), c.payload) == payloads.end()) {
       payloads.push_back(c.payload);
+    }
+  }
+  if (std::any_of(combos.begin(), combos.end(), [](const Combo& c) { return c.secured; })) {
+    if (o.pki.empty()) throw std::invalid_argument("--security on needs --pki DIR");
+    for (const char* id : {"latency", "controller"}) {
+      if (!fs::is_regular_file(fs::path(o.pki) / id / "cert.pem")) {
+        throw std::invalid_argument("--pki " + o.pki + ": no identity '" + id +
+                                    "' (make it with scripts/make-pki.sh " + o.pki +
+                                    " --components latency,controller)");
+      }
     }
   }
   if (o.external_echo && combos.size() != 1) {
@@ -746,11 +795,13 @@ int RunMatrix(const RunOptions& o) {
              profiles,
              o.external_echo ? o.domain : next_domain(),
              k.echo,
-             k.relays};
+             k.relays,
+             k.secured};
     for (int n = 0; n < k.relays; ++n) next_domain();  // the chain's further domains
     json e = runner.Complete(c, runner.RunOne(c));
     all_ok = all_ok && !e.contains("error") && e["samples"]["received"].get<int>() > 0;
     const std::string key = k.transport + "/" + k.reliability + "/" + k.payload;
+    if (k.secured) AddSecurityCost(e, entries);
     entries.push_back(std::move(e));
     if (o.baselines && !bare_by_key.contains(key)) {
       Config b{"bare_fastdds", k.transport,   k.reliability, "listener", k.payload,

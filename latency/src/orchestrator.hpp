@@ -22,6 +22,7 @@ struct Combo {
   std::string payload;
   std::string echo{"latency"};  // latency (wmr-latency echo) or controller (wmr-controller)
   int relays{0};                // relay processes between ping and echo
+  bool secured{false};          // DDS Security on every participant of the run (RunOptions::pki)
 };
 
 struct RunOptions {
@@ -31,6 +32,11 @@ struct RunOptions {
   std::vector<std::string> payloads{"sensor"};
   std::vector<std::string> echoes{"latency"};
   std::vector<int> relays{0};
+  // DDS Security: "off" and/or "on" (each configuration once per value, side by side); "on"
+  // needs `pki`, a PKI folder of scripts/make-pki.sh with the identity "latency" (and
+  // "controller" for --echo controller).
+  std::vector<std::string> security{"off"};
+  std::string pki;
   std::string controller_exe;       // default: <this exe's dir>/../controller/wmr-controller
   std::string controller_scenario;  // default: the source tree's paper-controllable-sat.yaml
   std::vector<Combo> extra;

@@ -31,6 +31,10 @@ int Main(int argc, char** argv) {
   auto* watchdog_opt = run->add_option(
       "--watchdog", watchdog, "wall-clock bound on the whole session [s] (overrides watchdog_s)");
   run->add_flag("-q,--quiet", o.quiet, "no progress lines; errors only");
+  std::string security;
+  run->add_option("--security", security,
+                  "DDS Security for every process: the PKI folder made by scripts/make-pki.sh "
+                  "(overrides dds_security)");
   run->add_option("--set-plant", o.overrides.set_plant, "extra --set key=value for the plant")
       ->take_all();
   run->add_option("--set-controller", o.overrides.set_controller,
@@ -47,6 +51,7 @@ int Main(int argc, char** argv) {
   o.session_file = session;
   o.out_dir = out;
   o.bin_dir = bin_dir;
+  o.overrides.dds_security = security;
   if (*domain_opt) o.overrides.domain_id = domain;
   if (*duration_opt) o.overrides.duration_s = duration;
   if (*watchdog_opt) o.overrides.watchdog_s = watchdog;

@@ -18,6 +18,10 @@ Session ApplyOverrides(Session session, const SessionOverrides& o) {
     if (!(*o.watchdog_s > 0)) throw config::ConfigError("--watchdog: must be > 0");
     session.watchdog_s = *o.watchdog_s;
   }
+  if (!o.dds_security.empty()) {
+    CheckPkiFolder(o.dds_security, "--security");
+    session.dds_security = o.dds_security;
+  }
   session.plant.set.insert(session.plant.set.end(), o.set_plant.begin(), o.set_plant.end());
   session.controller.set.insert(session.controller.set.end(), o.set_controller.begin(),
                                 o.set_controller.end());

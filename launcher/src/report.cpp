@@ -168,7 +168,10 @@ Report MakeReport(const ReportInputs& in) {
                   {"pacing", std::string(ToString(session.pacing))},
                   {"domain", session.domain_id},
                   {"robot_id", session.robot_id},
-                  {"profiles", plan.profiles_file.string()}};
+                  {"profiles", plan.profiles_file.string()},
+                  {"security", plan.session.dds_security.empty()
+                                   ? nlohmann::json(nullptr)
+                                   : nlohmann::json(plan.session.dds_security.string())}};
   const double last_t = join.rows.empty() ? 0.0 : join.rows.back().t;
   if (session.recorder_enabled) {
     j["recording"] = (plan.out_dir / (session.name + ".mcap")).string();

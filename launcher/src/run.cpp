@@ -168,11 +168,16 @@ Prepared Prepare(const RunOptions& o) {
     dds::ParticipantOptions po;
     po.profiles_file = session.dds_profiles;
     po.domain_id = session.domain_id;
+    po.security_dir = session.dds_security;
+    po.security_identity = "launcher";  // reads wmr/ground_truth, controller_state, health
     r.factory = std::make_unique<dds::ParticipantFactory>(po, [&o](std::string_view line) {
       if (!o.quiet) Say(std::string(line));
     });
   } catch (const std::exception& e) {
-    return fail(app::ExitCode::kBadInput, "bad DDS profiles: " + std::string(e.what()));
+    return fail(app::ExitCode::kBadInput,
+                std::string(session.dds_security.empty() ? "bad DDS profiles: "
+                                                         : "bad DDS profiles or PKI: ") +
+                    e.what());
   }
   try {
     r.plan = MakePlan(

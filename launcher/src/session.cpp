@@ -24,6 +24,14 @@ std::string FormatDouble(double value) {
 
 namespace {
 
+// --security DIR for a process with a participant: each joins as its own identity in DIR (its
+// default --security-identity: plant, controller, recorder, bridge-<role>, board).
+void AppendSecurity(const LaunchContext& c, std::vector<std::string>& a) {
+  if (c.session.dds_security.empty()) return;
+  a.insert(a.end(),
+           {"--security", fs::absolute(c.session.dds_security).lexically_normal().string()});
+}
+
 // What every wmr-plant / wmr-controller shares (their command-line contract, issue 3).
 std::vector<std::string> CommonArgs(const LaunchContext& c, const ComponentSpec& spec) {
   // Absolute: the command lines in the logs and summary.json stay valid from any folder.
@@ -37,6 +45,7 @@ std::vector<std::string> CommonArgs(const LaunchContext& c, const ComponentSpec&
            {"--pacing", std::string{ToString(c.session.pacing)}, "--robot-id",
             std::to_string(c.session.robot_id), "--domain", std::to_string(c.session.domain_id)});
   if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
+  AppendSecurity(c, a);
   if (!c.stats_file.empty()) a.insert(a.end(), {"--stats-file", c.stats_file.string()});
   return a;
 }
@@ -76,6 +85,7 @@ std::vector<std::string> RecorderArgs(const LaunchContext& c, const ComponentSpe
       "--domain", std::to_string(c.session.domain_id),
       "--pacing", std::string{ToString(c.session.pacing)}};
   if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
+  AppendSecurity(c, a);
   if (!c.stats_file.empty()) a.insert(a.end(), {"--stats-file", c.stats_file.string()});
   a.insert(a.end(), spec.args.begin(), spec.args.end());
   return a;
@@ -130,6 +140,7 @@ std::vector<std::string> RobotBoardArgs(const LaunchContext& c, const ComponentS
            {"--duration", FormatDouble(c.duration_s), "--publish-truth", "--robot-id",
             std::to_string(c.session.robot_id), "--domain", std::to_string(c.session.domain_id)});
   if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
+  AppendSecurity(c, a);
   a.insert(a.end(), {"--min-truth-readers", std::to_string(1 + c.extra_readers),
                      "--startup-timeout", FormatDouble(c.session.startup_timeout_s)});
   return a;
@@ -299,6 +310,10 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
       top.Fail("dds_profiles", "= '" + s.dds_profiles.string() + "': no such file");
     }
   }
+  if (const std::string pki = top.String("dds_security", ""); !pki.empty()) {
+    s.dds_security = fs::path(pki).lexically_normal();
+    CheckPkiFolder(s.dds_security, f + ": dds_security");
+  }
   if (top.Has("duration_s")) s.duration_s = top.Positive("duration_s");
   s.startup_timeout_s = top.Positive("startup_timeout_s", s.startup_timeout_s);
   if (top.Has("watchdog_s")) s.watchdog_s = top.Positive("watchdog_s");
@@ -338,7 +353,8 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
 
 Session LoadSession(const fs::path& file) {
   // scenario and dds_profiles are relative to the file that names them (a base file's to it).
-  const YAML::Node root = config::LoadYamlWithBase(file.string(), {"scenario", "dds_profiles"});
+  const YAML::Node root =
+      config::LoadYamlWithBase(file.string(), {"scenario", "dds_profiles", "dds_security"});
   return ReadSession(root, file);
 }
 
@@ -352,6 +368,9 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   n["domain_id"] = s.domain_id;
   if (!s.dds_profiles.empty()) {
     n["dds_profiles"] = fs::absolute(s.dds_profiles).lexically_normal().string();
+  }
+  if (!s.dds_security.empty()) {
+    n["dds_security"] = fs::absolute(s.dds_security).lexically_normal().string();
   }
   n["duration_s"] = effective_duration_s;
   n["startup_timeout_s"] = s.startup_timeout_s;
@@ -373,6 +392,20 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   n["components"]["recorder"]["args"] = YAML::Node(YAML::NodeType::Sequence);
   for (const auto& v : s.recorder.args) n["components"]["recorder"]["args"].push_back(v);
   return n;
+}
+
+void CheckPkiFolder(const fs::path& dir, const std::string& key) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw ConfigError(key + " = '" + dir.string() +
+                      "': no such folder (make the PKI with scripts/make-pki.sh DIR)");
+  }
+  for (const char* shared : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"}) {
+    if (!fs::is_regular_file(dir / shared, ec)) {
+      throw ConfigError(key + " = '" + dir.string() + "': no " + shared +
+                        " in it (not a PKI made by scripts/make-pki.sh?)");
+    }
+  }
 }
 
 double WatchdogSeconds(const Session& s, double effective_duration_s) {

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 done or stopped, 1 error, 2 bad configuration, 3 no controller appeared,\n"
       "4 the controller was lost in lockstep."};
   app::NodeCli cli;
+  cli.security_identity = "plant";
   app::AddNodeOptions(cli_app, cli);
   plant::PlantNodeOptions options;
   double duration_s = 0.0;

@@ -494,6 +494,8 @@ class PlantNode {
           {"overruns", st.overruns},
           {"skipped_slots", st.skipped},
           {"liveliness_lost", cc.writers_lost},
+          {"command_writers_matched_total", cc.matches_total},
+          {"dds_participants", dds::ToJson<nlohmann::json>(node_.participants())},
           {"jitter_p50_us", static_cast<double>(st.lateness.p50.count()) / 1e3},
           {"jitter_p99_us", static_cast<double>(st.lateness.p99.count()) / 1e3},
           {"jitter_max_us", static_cast<double>(st.lateness.max_total.count()) / 1e3},

@@ -48,6 +48,8 @@ struct RecordOptions {
   std::filesystem::path out;
   std::uint32_t domain = 0;
   std::string profiles;
+  std::string security_dir;  // DDS Security: the PKI (docs/SECURITY.md)
+  std::string security_identity = "recorder";
   std::string pacing = "lockstep";
   std::vector<std::string> topics;
   std::vector<std::string> exclude;
@@ -482,6 +484,8 @@ dds::ParticipantOptions ParticipantOptionsOf(const RecordOptions& o) {
   dds::ParticipantOptions po;
   po.profiles_file = o.profiles;
   po.domain_id = o.domain;
+  po.security_dir = o.security_dir;
+  po.security_identity = o.security_identity;
   return po;
 }
 
@@ -544,6 +548,7 @@ void AddOptions(CLI::App& cli, RecordOptions& o, std::string& log_level) {
   cli.add_option("--profiles", o.profiles,
                  "Fast DDS XML profiles file (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the "
                  "shipped loopback-only config/dds/loopback.xml)");
+  app::AddSecurityOptions(cli, o.security_dir, o.security_identity);
   cli.add_option("--pacing", o.pacing, "the session's pacing: picks the QoS profiles")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   cli.add_option("--topics", o.topics, "topics to record (patterns with *; default: all)")

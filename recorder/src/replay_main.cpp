@@ -18,6 +18,7 @@
 
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
+#include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/recorder/command_compare.hpp"
@@ -48,6 +49,8 @@ struct ReplayOptions {
   std::string file;
   std::uint32_t domain = 0;
   std::string profiles;
+  std::string security_dir;  // DDS Security: the PKI (docs/SECURITY.md)
+  std::string security_identity = "replay";
   std::string pacing = "lockstep";
   double rate = 1.0;
   bool loop = false;
@@ -139,6 +142,8 @@ dds::ParticipantOptions ParticipantOptionsOf(const ReplayOptions& o) {
   dds::ParticipantOptions po;
   po.profiles_file = o.profiles;
   po.domain_id = o.domain;
+  po.security_dir = o.security_dir;
+  po.security_identity = o.security_identity;
   return po;
 }
 
@@ -417,6 +422,7 @@ void AddOptions(CLI::App& cli, ReplayOptions& o, std::string& log_level) {
   cli.add_option("FILE", o.file, "the MCAP recording")->required();
   cli.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
   cli.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (default: loopback)");
+  app::AddSecurityOptions(cli, o.security_dir, o.security_identity);
   cli.add_option("--pacing", o.pacing, "QoS profiles to publish with")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   cli.add_option("--rate", o.rate, "speed factor; 0 = as fast as possible")

@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
   options.link_timeout_s = link_timeout_ms * 1e-3;
   options.link_quality.window_ns = static_cast<std::int64_t>(quality_window_ms * 1e6);
   options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
+  // The bridge's identity follows its role: it publishes what the component it stands for does.
+  if (cli.security_identity.empty()) cli.security_identity = "bridge-" + role;
   app::ApplyNodeCli(cli, options);
   return app::RunNode([&] { return serial::RunBridge(options, stop); }, serial::kBridgeExitError);
 }

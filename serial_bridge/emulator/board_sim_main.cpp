@@ -6,6 +6,7 @@
 #include "board_sim.hpp"
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
+#include "wmr/app/node_cli.hpp"
 #include "wmr/serial/board_session.hpp"
 
 namespace {
@@ -21,6 +22,8 @@ struct CommandLine {
   std::string log_level = "info";
   std::uint32_t domain = 0;
   std::string profiles;
+  std::string security_dir;
+  std::string security_identity = "board";
 };
 
 void AddOptions(CLI::App& cli_app, CommandLine& cl) {
@@ -50,6 +53,7 @@ void AddOptions(CLI::App& cli_app, CommandLine& cl) {
       ->check(CLI::Range(0, 232));
   cli_app.add_option("--profiles", cl.profiles,
                      "--publish-truth: Fast DDS XML profiles (default: the shipped loopback)");
+  app::AddSecurityOptions(cli_app, cl.security_dir, cl.security_identity);
   cli_app
       .add_option("--min-truth-readers", options.min_truth_readers,
                   "--publish-truth: wait for this many wmr/ground_truth readers before creating "
@@ -66,6 +70,8 @@ app::ExitCode ResolveOptions(CommandLine& cl) {
   serial::BoardSimOptions& options = cl.options;
   options.dds.domain_id = cl.domain;
   if (!cl.profiles.empty()) options.dds.profiles_file = cl.profiles;
+  options.dds.security_dir = cl.security_dir;
+  options.dds.security_identity = cl.security_identity;
   options.role = cl.role == "robot" ? serial::BoardRole::kRobot : serial::BoardRole::kController;
   try {
     options.scenario = scenario::LoadScenario(cl.scenario, cl.overrides);

@@ -11,6 +11,7 @@ add_library(wmr_dds
   include/wmr/dds/health_reporter.hpp
   include/wmr/dds/node.hpp
   include/wmr/dds/participant_factory.hpp
+  include/wmr/dds/participant_watch.hpp
   include/wmr/dds/profiles.hpp
   include/wmr/dds/stamp.hpp
   include/wmr/dds/topic_traits.hpp
@@ -18,10 +19,12 @@ add_library(wmr_dds
   src/health_reporter.cpp
   src/node.cpp
   src/participant_factory.cpp
+  src/participant_watch.cpp
   src/profiles.cpp)
 add_library(wmr::dds ALIAS wmr_dds)
 target_include_directories(wmr_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wmr_dds PUBLIC wmr::idl wmr::codec wmr::app fastrtps PRIVATE wmr::build_options)
+target_link_libraries(wmr_dds PUBLIC wmr::idl wmr::codec wmr::app wmr::security fastrtps
+  PRIVATE wmr::build_options)
 # Fallback location of the shipped profiles for build-tree runs (see FindShippedProfilesFile).
 target_compile_definitions(wmr_dds PRIVATE
   WMR_DDS_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config/dds")

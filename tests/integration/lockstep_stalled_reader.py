@@ -14,25 +14,9 @@ import signal
 import subprocess
 import time
 
-from wmrtest import SOURCE, binary, check, main, read_json, run
+from wmrtest import SOURCE, binary, check, children, comm, main, read_json, run
 
 FREEZE_S = 1.0  # below the lockstep writers' max_blocking_time (2 s, config/dds/loopback.xml)
-
-
-def children(pid):
-    out = []
-    for task in os.listdir(f"/proc/{pid}/task"):
-        with open(f"/proc/{pid}/task/{task}/children") as f:
-            out += [int(c) for c in f.read().split()]
-    return out
-
-
-def comm(pid):
-    try:
-        with open(f"/proc/{pid}/comm") as f:
-            return f.read().strip()
-    except OSError:
-        return ""
 
 
 def test(tmp):

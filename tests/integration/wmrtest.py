@@ -6,8 +6,11 @@ test uses its own DDS domain so tests can run side by side.
 import json
 import os
 import signal
+import socket
+import struct
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -29,7 +32,8 @@ def build_dir():
 
 def binary(name):
     b = build_dir()
-    for sub in ("plant_server", "controller", "sim", "launcher", "recorder", "serial_bridge"):
+    for sub in ("plant_server", "controller", "sim", "launcher", "recorder", "serial_bridge",
+                "tests", "latency"):
         p = b / sub / name
         if p.exists():
             return str(p)
@@ -47,6 +51,105 @@ def non_loopback_tx_packets():
         except OSError:
             pass
     return total
+
+
+def children(pid):
+    """The child pids of `pid` (every thread's)."""
+    out = []
+    for task in os.listdir(f"/proc/{pid}/task"):
+        with open(f"/proc/{pid}/task/{task}/children") as f:
+            out += [int(c) for c in f.read().split()]
+    return out
+
+
+def comm(pid):
+    try:
+        with open(f"/proc/{pid}/comm") as f:
+            return f.read().strip()
+    except OSError:
+        return ""
+
+
+def make_pki(out, components=None):
+    """A session PKI made by scripts/make-pki.sh into `out` (a test's temporary folder)."""
+    args = ["bash", str(SOURCE / "scripts/make-pki.sh"), str(out)]
+    if components:
+        args += ["--components", ",".join(components)]
+    r = run(args, timeout=120)
+    check(r.returncode == 0, f"make-pki.sh failed ({r.returncode}): {r.stderr}")
+    return Path(out)
+
+
+def udp_ports(pid):
+    """The local ports of the UDP sockets process `pid` holds now."""
+    inodes = set()
+    try:
+        for fd in os.listdir(f"/proc/{pid}/fd"):
+            try:
+                link = os.readlink(f"/proc/{pid}/fd/{fd}")
+            except OSError:
+                continue
+            if link.startswith("socket:["):
+                inodes.add(link[8:-1])
+    except OSError:
+        return set()
+    ports = set()
+    with open("/proc/net/udp") as f:
+        for line in f.readlines()[1:]:
+            fields = line.split()
+            if fields[9] in inodes:
+                ports.add(int(fields[1].split(":")[1], 16))
+    return ports
+
+
+def domain_ports(domain):
+    """The RTPS port range of a DDS domain (7400 + 250 * domain, 250 ports)."""
+    base = 7400 + 250 * domain
+    return range(base, min(base + 250, 65536))
+
+
+class LoopbackCapture:
+    """Every IPv4 UDP datagram on lo to a port in `ports`, as (time, src port, dst port, payload):
+    a raw AF_PACKET socket (root), each packet taken once (as received by the host)."""
+
+    def __init__(self, ports):
+        self.ports = ports
+        self.packets = []
+        self.lock = threading.Lock()
+        self._stop = threading.Event()
+        self._sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.htons(0x0003))
+        self._sock.bind(("lo", 0))
+        self._sock.settimeout(0.2)
+        self._thread = threading.Thread(target=self._loop, daemon=True)
+        self._thread.start()
+
+    def _loop(self):
+        while not self._stop.is_set():
+            try:
+                frame, addr = self._sock.recvfrom(70000)
+            except socket.timeout:
+                continue
+            if addr[2] != socket.PACKET_HOST or len(frame) < 14 + 20 + 8:
+                continue
+            if struct.unpack("!H", frame[12:14])[0] != 0x0800:
+                continue
+            ip = frame[14:]
+            ihl = (ip[0] & 0x0F) * 4
+            if ip[9] != 17:
+                continue
+            src, dst = struct.unpack("!HH", ip[ihl:ihl + 4])
+            if dst in self.ports:
+                with self.lock:
+                    self.packets.append((time.monotonic(), src, dst, bytes(ip[ihl + 8:])))
+
+    def snapshot(self):
+        with self.lock:
+            return list(self.packets)
+
+    def stop(self):
+        self._stop.set()
+        self._thread.join()
+        self._sock.close()
 
 
 def run(args, timeout, **kw):

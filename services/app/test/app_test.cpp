@@ -50,15 +50,19 @@ struct Argv {
 TEST(NodeCli, ParsesTheCommonOptionsIntoANodesOptions) {
   CLI::App app{"test"};
   NodeCli cli;
+  cli.security_identity = "plant";  // the process's default identity
   AddNodeOptions(app, cli);
   Argv a({"node", "--scenario", "s.yaml", "--robot-id", "7", "--domain", "42", "--profiles",
-          "p.xml", "--stats-file", "out.json", "--startup-timeout", "2.5", "--log-level", "warn"});
+          "p.xml", "--stats-file", "out.json", "--startup-timeout", "2.5", "--log-level", "warn",
+          "--security", "/pki"});
   EXPECT_FALSE(ParseNodeCli(app, cli, a.argc(), a.argv(), "test", 2).has_value());
   struct {
     std::uint16_t robot_id = 0;
     struct {
       std::string profiles_file;
       std::uint32_t domain_id = 0;
+      std::string security_dir;
+      std::string security_identity;
     } dds;
     double startup_timeout_s = 0.0;
     std::string stats_file;
@@ -67,6 +71,8 @@ TEST(NodeCli, ParsesTheCommonOptionsIntoANodesOptions) {
   EXPECT_EQ(options.robot_id, 7);
   EXPECT_EQ(options.dds.domain_id, 42u);
   EXPECT_EQ(options.dds.profiles_file, "p.xml");
+  EXPECT_EQ(options.dds.security_dir, "/pki");
+  EXPECT_EQ(options.dds.security_identity, "plant");
   EXPECT_EQ(options.startup_timeout_s, 2.5);
   EXPECT_EQ(options.stats_file, "out.json");
 }

@@ -41,6 +41,7 @@ EndpointCounts EndpointStatus::counts() const noexcept {
   c.data_available = data_available_.load();
   c.callback_errors = callback_errors_.load();
   c.matched = matched_.load();
+  c.matches_total = matches_total_.load();
   return c;
 }
 
@@ -87,6 +88,7 @@ void EndpointStatus::OnIncompatibleQos(std::int32_t total, std::int32_t change) 
 
 void EndpointStatus::OnMatched(std::int32_t current, std::int32_t change) {
   matched_.store(current);
+  matches_total_.fetch_add(Positive(change));
   Notify(EndpointEventKind::kMatched, current, change);
 }
 

@@ -15,6 +15,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
+#include "wmr/app/log.hpp"
+
 namespace wmr::dds {
 namespace {
 
@@ -37,7 +39,9 @@ bool WaitUntil(const std::function<bool()>& pred, std::chrono::milliseconds time
 }
 
 Node::Node(const ParticipantFactory& factory)
-    : profiles_file_(factory.profiles().file.string()), participant_(factory.Create()) {
+    : watch_(std::make_unique<ParticipantWatch>(factory.secured())),
+      profiles_file_(factory.profiles().file.string()),
+      participant_(factory.Create(watch_.get())) {
   // From here on the destructor does not run if we throw: clean up by hand.
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT, nullptr,
                                               fdds::StatusMask::none());
@@ -86,6 +90,14 @@ class TeardownBound {
 };
 
 Node::~Node() {
+  if (const ParticipantCounts c = watch_->counts(); c.unauthenticated > 0 || c.refused > 0) {
+    std::string guids;
+    for (const auto& g : c.unauthenticated_guids) guids += " " + g;
+    WMR_LOG_WARN("DDS Security: %llu participant(s) discovered that never authenticated:%s "
+                 "(%llu handshake(s) refused)",
+                 static_cast<unsigned long long>(c.unauthenticated), guids.c_str(),
+                 static_cast<unsigned long long>(c.refused));
+  }
   Quiesce(kQuiesceBudget);
   // Endpoints, then publisher/subscriber, then topics (delete_contained_entities does it in that
   // order), then the participant; the listeners (members) go last, after nothing can call them.

@@ -24,6 +24,7 @@ struct SessionOverrides {
   std::optional<std::uint32_t> domain_id;
   std::optional<double> duration_s;
   std::optional<double> watchdog_s;
+  std::filesystem::path dds_security;       // --security: overrides dds_security
   std::vector<std::string> set_plant;       // appended to the plant's set:
   std::vector<std::string> set_controller;  // appended to the controller's set:
 };

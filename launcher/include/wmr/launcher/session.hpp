@@ -40,6 +40,9 @@ struct Session {
   std::uint16_t robot_id{1};
   std::uint32_t domain_id{0};
   std::filesystem::path dds_profiles;  // empty: the shipped loopback profile
+  // DDS Security: the PKI folder (scripts/make-pki.sh); every process joins with its own
+  // identity in it (--security). Empty: off.
+  std::filesystem::path dds_security;
   std::optional<double> duration_s;    // empty: the scenario's
   double startup_timeout_s{10.0};
   std::uint32_t command_timeout_cycles{5};  // realtime only
@@ -54,7 +57,8 @@ struct Session {
 // Reads a session file (strict: unknown keys, a bad pacing, a scenario file that does not exist
 // are errors naming the file, the key and the value). A session may start with `base: FILE`.
 Session LoadSession(const std::filesystem::path& file);
-// The same from a tree loaded by config::LoadYamlWithBase(file, {"scenario", "dds_profiles"}).
+// The same from a tree loaded by config::LoadYamlWithBase(file, {"scenario", "dds_profiles",
+// "dds_security"}).
 Session ReadSession(const YAML::Node& root, const std::filesystem::path& file);
 
 // The session as it will run (absolute paths, every default spelt out), loadable again by
@@ -126,5 +130,9 @@ std::filesystem::path FindExecutable(std::string_view name, const std::filesyste
 
 // Shortest text that reads back to the same double ("140", "0.5").
 std::string FormatDouble(double value);
+
+// The files of a PKI folder every identity shares (make-pki.sh's layout); a missing one is an
+// error naming it. Throws config::ConfigError with `key` in the message.
+void CheckPkiFolder(const std::filesystem::path& dir, const std::string& key);
 
 }  // namespace wmr::launcher

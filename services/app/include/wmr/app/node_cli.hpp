@@ -23,7 +23,21 @@ struct NodeCli {
   std::string log_level{"info"};
   std::string stats_file;
   double startup_timeout_s{10.0};
+  // DDS Security (docs/SECURITY.md): the PKI folder (scripts/make-pki.sh) and the identity in
+  // it; a process fills its own default identity ("plant", ...) before parsing.
+  std::string security_dir;
+  std::string security_identity;
 };
+
+// --security DIR and --security-identity NAME, for every process that creates a participant.
+inline void AddSecurityOptions(CLI::App& app, std::string& dir, std::string& identity) {
+  app.add_option("--security", dir,
+                 "DDS Security: the PKI folder made by scripts/make-pki.sh (authentication, access "
+                 "control and encryption; docs/SECURITY.md)");
+  app.add_option("--security-identity", identity,
+                 "with --security: the identity (a component folder of the PKI) to join as")
+      ->capture_default_str();
+}
 
 inline void AddNodeOptions(CLI::App& app, NodeCli& cli) {
   app.add_option("--scenario", cli.scenario, "scenario YAML file (sim/README.md)")->required();
@@ -43,6 +57,7 @@ inline void AddNodeOptions(CLI::App& app, NodeCli& cli) {
   app.add_option("--startup-timeout", cli.startup_timeout_s,
                  "seconds to wait for the peers to appear")
       ->check(CLI::PositiveNumber);
+  AddSecurityOptions(app, cli.security_dir, cli.security_identity);
 }
 
 // Parses the command line, then starts the log as `process` at --log-level. Returns the exit
@@ -60,12 +75,14 @@ inline std::optional<int> ParseNodeCli(CLI::App& app, const NodeCli& cli, int ar
 }
 
 // Copies what every DDS node takes from NodeCli into its options: robot_id, dds.profiles_file,
-// dds.domain_id, startup_timeout_s, stats_file.
+// dds.domain_id, dds.security_dir, dds.security_identity, startup_timeout_s, stats_file.
 template <class NodeOptions>
 void ApplyNodeCli(const NodeCli& cli, NodeOptions& options) {
   options.robot_id = cli.robot_id;
   options.dds.profiles_file = cli.profiles;
   options.dds.domain_id = cli.domain;
+  options.dds.security_dir = cli.security_dir;
+  options.dds.security_identity = cli.security_identity;
   options.startup_timeout_s = cli.startup_timeout_s;
   options.stats_file = cli.stats_file;
 }

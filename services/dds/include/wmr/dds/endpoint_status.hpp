@@ -56,6 +56,9 @@ struct EndpointCounts {
   std::uint64_t data_available = 0;  // reader: on_data_available calls
   std::uint64_t callback_errors = 0;
   std::int32_t matched = 0;  // remote endpoints matched now
+  // Matches ever made (each remote endpoint that matched counts once per match): a writer that
+  // DDS Security refused never adds to it.
+  std::uint64_t matches_total = 0;
 };
 
 // The counters and the callback of one endpoint. Thread-safe; the getters are real-time safe.
@@ -96,6 +99,7 @@ class EndpointStatus {
   std::atomic<std::uint64_t> data_available_{0};
   std::atomic<std::uint64_t> callback_errors_{0};
   std::atomic<std::int32_t> matched_{0};
+  std::atomic<std::uint64_t> matches_total_{0};
 };
 
 class WriterListener final : public eprosima::fastdds::dds::DataWriterListener {

@@ -22,6 +22,7 @@
 #include "wmr/app/exit_code.hpp"
 #include "wmr/dds/endpoint_status.hpp"
 #include "wmr/dds/participant_factory.hpp"
+#include "wmr/dds/participant_watch.hpp"
 #include "wmr/dds/topic_traits.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -164,6 +165,8 @@ class Node {
   }
 
   eprosima::fastdds::dds::DomainParticipant& participant() const noexcept { return *participant_; }
+  // The other participants this one discovered, authenticated and refused (participant_watch.hpp).
+  ParticipantCounts participants() const { return watch_->counts(); }
 
   // Quiets every writer before deletion: waits (within `budget`, shared by all) for each reliable
   // writer's samples to be acknowledged by its readers, then empties every writer's history.
@@ -190,6 +193,7 @@ class Node {
   std::vector<std::unique_ptr<EndpointStatus>> statuses_;
   std::vector<std::unique_ptr<WriterListener>> writer_listeners_;
   std::vector<std::unique_ptr<ReaderListener>> reader_listeners_;
+  std::unique_ptr<ParticipantWatch> watch_;
   std::string profiles_file_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

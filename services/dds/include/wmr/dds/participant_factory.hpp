@@ -9,9 +9,12 @@
 #include "wmr/dds/profiles.hpp"
 #include "wmr/msg/topics.hpp"
 
+#include "wmr/security/pki.hpp"
+
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
-}
+class DomainParticipantListener;
+}  // namespace eprosima::fastdds::dds
 
 namespace wmr::dds {
 
@@ -23,6 +26,13 @@ struct ParticipantOptions {
   std::string participant_profile{msg::kParticipantProfile};
   // Overrides the profile's domainId when set.
   std::optional<std::uint32_t> domain_id{};
+  // DDS Security (docs/SECURITY.md): a PKI folder made by scripts/make-pki.sh. Set, the
+  // participant authenticates as `security_identity` (a component folder of it) with access
+  // control and encryption: the properties are added to the participant profile's QoS. Empty:
+  // off, unless the profiles file itself sets dds.sec.* properties (make-pki.sh's
+  // <identity>/profiles.xml), which are then checked the same way.
+  std::filesystem::path security_dir{};
+  std::string security_identity{};
 };
 
 // Creates DomainParticipants only from XML profiles, never from a DomainParticipantQos built in
@@ -30,23 +40,38 @@ struct ParticipantOptions {
 // discovery off the machine). Set-up code: everything here may throw.
 class ParticipantFactory {
  public:
-  // Loads the profiles (LoadProfiles) and checks that a participant profile is available.
-  // Throws std::runtime_error.
+  // Loads the profiles (LoadProfiles) and checks that a participant profile is available; with
+  // security (options or profile), checks the PKI's files (security::CheckProperties) and says
+  // which identity is in force. Throws std::runtime_error naming what to fix.
   explicit ParticipantFactory(ParticipantOptions options = {}, LogFn log = {});
 
   const LoadedProfiles& profiles() const noexcept { return profiles_; }
   // The participant profile that Create() uses; empty when it uses the file's default profile.
   const std::string& participant_profile() const noexcept { return profile_in_use_; }
 
+  // True when the participants are secured (by the options or by the profile's properties).
+  bool secured() const noexcept { return secured_; }
+  // The identity certificate's subject when secured ("CN=plant,O=wmr-hil"), else empty.
+  const std::string& security_subject() const noexcept { return security_subject_; }
+
   // A new enabled participant (the caller deletes it with
-  // DomainParticipantFactory::delete_participant; Node does). Throws std::runtime_error.
-  eprosima::fastdds::dds::DomainParticipant* Create() const;
+  // DomainParticipantFactory::delete_participant; Node does). `listener` (may be null, must
+  // outlive the participant) gets the participant's discovery and authentication callbacks only
+  // (StatusMask::none(): the endpoints carry their own listeners). Throws std::runtime_error.
+  eprosima::fastdds::dds::DomainParticipant* Create(
+      eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr) const;
 
  private:
+  void UseDefaultProfile();
+  void SetUpSecurity();
+
   ParticipantOptions options_;
   LogFn log_;
   LoadedProfiles profiles_;
   std::string profile_in_use_;
+  security::Properties security_added_;  // added to the profile's QoS by Create()
+  bool secured_ = false;
+  std::string security_subject_;
 };
 
 // Ends a DDS process once every Node it made is destroyed: flushes stdio and calls _exit(code),

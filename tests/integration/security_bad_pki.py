@@ -1,0 +1,51 @@
+"""A bad PKI stops a secured session before any process starts, with a message that says what
+to fix (exit 2): no such folder; a PKI without the launcher's identity; a launcher certificate
+issued by another CA; a plant whose PKI lacks its identity (the plant exits with its bad-config
+code and the launcher names it). Each message is checked for the file and the reason."""
+import shutil
+
+from wmrtest import SOURCE, binary, check, main, make_pki, run
+
+SESSION = str(SOURCE / "sessions/paper-controllable-sat-lockstep.yaml")
+
+
+def hil(tmp, name, pki, timeout=60):
+    return run([binary("wmr-hil"), "run", SESSION, "--out", str(tmp / name), "--domain", "232",
+                "--duration", "1", "--security", str(pki)], timeout=timeout)
+
+
+def test(tmp):
+    r = hil(tmp, "none", tmp / "nowhere")
+    check(r.returncode == 2 and "no such folder" in r.stderr and "make-pki.sh" in r.stderr,
+          f"missing PKI folder: exit {r.returncode}: {r.stderr[-1500:]}")
+
+    pki = make_pki(tmp / "pki", ["plant", "controller"])
+    r = hil(tmp, "nolauncher", pki)
+    want = f"'{pki / 'launcher' / 'cert.pem'}' does not exist"
+    check(r.returncode == 2 and want in r.stderr,
+          f"PKI without the launcher's identity: exit {r.returncode}: {r.stderr[-1500:]}")
+
+    other = make_pki(tmp / "other", ["launcher"])
+    (pki / "launcher").mkdir()
+    for f in ("cert.pem", "key.pem", "permissions.p7s"):
+        shutil.copy(other / "launcher" / f, pki / "launcher")
+    r = hil(tmp, "otherca", pki)
+    check(r.returncode == 2 and "does not verify against the identity CA" in r.stderr and
+          "another CA" in r.stderr,
+          f"launcher certificate of another CA: exit {r.returncode}: {r.stderr[-1500:]}")
+
+    # The launcher's identity is good now; the recorder's is missing: the recorder exits at once
+    # with its bad-configuration code and the run fails naming it.
+    shutil.rmtree(pki / "launcher")
+    make_pki(pki, ["launcher"])
+    r = hil(tmp, "norecorder", pki, timeout=90)
+    log = (tmp / "norecorder" / "recorder.log").read_text()
+    check(r.returncode == 1 and "recorder" in r.stderr,
+          f"PKI without the recorder's identity: exit {r.returncode}: {r.stderr[-1500:]}")
+    check(f"'{pki / 'recorder' / 'cert.pem'}' does not exist" in log,
+          f"recorder.log does not say which file is missing:\n{log[-1500:]}")
+    print("bad PKIs refused with the file and the reason")
+
+
+if __name__ == "__main__":
+    main(test)
