@@ -147,6 +147,8 @@ class LoopbackCapture:
             return list(self.packets)
 
     def stop(self):
+        if self._stop.is_set():
+            return
         self._stop.set()
         self._thread.join()
         self._sock.close()

@@ -8,7 +8,8 @@
 //
 // Exit codes: 0 wrote for the whole duration; 1 the participant could not be created (its
 // security refused locally, the message says why); 2 bad usage; 10 the participant was created
-// but Fast DDS refused the wmr/command writer (access control: no publish permission).
+// but Fast DDS refused the wmr/command writer (access control: no publish permission); it then
+// stays in the domain for --duration before it exits.
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -77,6 +78,9 @@ int Run(const Options& o) {
     writer = node->CreateWriter<msg::Command>(
         o.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault);
   } catch (const std::exception& e) {
+    // Stay in the domain for the duration all the same, as an intruder would: a participant
+    // with a valid certificate authenticates, and still has nothing to write with.
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.duration_s));
     Report("writer-refused", guid.str(), 0, 0, e.what());
     return 10;
   }
