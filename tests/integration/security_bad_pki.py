@@ -1,7 +1,7 @@
 """A bad PKI stops a secured session before any process starts, with a message that says what
 to fix (exit 2): no such folder; a PKI without the launcher's identity; a launcher certificate
-issued by another CA; a plant whose PKI lacks its identity (the plant exits with its bad-config
-code and the launcher names it). Each message is checked for the file and the reason."""
+issued by another CA; a recorder whose certificate file is missing (the recorder exits at once,
+the run fails naming it, and its log names the file). Each message is checked for the file and the reason."""
 import shutil
 
 from wmrtest import SOURCE, binary, check, main, make_pki, run
@@ -21,7 +21,7 @@ def test(tmp):
 
     pki = make_pki(tmp / "pki", ["plant", "controller"])
     r = hil(tmp, "nolauncher", pki)
-    want = f"'{pki / 'launcher' / 'cert.pem'}' does not exist"
+    want = f"has no identity 'launcher' (no folder {pki / 'launcher'})"
     check(r.returncode == 2 and want in r.stderr,
           f"PKI without the launcher's identity: exit {r.returncode}: {r.stderr[-1500:]}")
 
@@ -34,10 +34,11 @@ def test(tmp):
           "another CA" in r.stderr,
           f"launcher certificate of another CA: exit {r.returncode}: {r.stderr[-1500:]}")
 
-    # The launcher's identity is good now; the recorder's is missing: the recorder exits at once
-    # with its bad-configuration code and the run fails naming it.
+    # The launcher's identity is good now, the recorder's certificate is missing: the recorder
+    # exits at once and the run fails naming it.
     shutil.rmtree(pki / "launcher")
-    make_pki(pki, ["launcher"])
+    make_pki(pki, ["launcher", "recorder"])
+    (pki / "recorder" / "cert.pem").unlink()
     r = hil(tmp, "norecorder", pki, timeout=90)
     log = (tmp / "norecorder" / "recorder.log").read_text()
     check(r.returncode == 1 and "recorder" in r.stderr,

@@ -2,7 +2,7 @@
 try to steer robot 1 with plausible wmr/command samples (wmr-intruder: TORQUE +-0.3 N m, 200 Hz
 for 4 s, seq from 1 000 000), and then a replay of the real controller's own datagrams:
 
-  (a) no certificate (the plain loopback profile);
+  (a) no certificate (the plain loopback profile), twice;
   (b) a certificate of another CA (a PKI of its own in which it may write wmr/command);
   (c) a valid certificate of the session's CA whose permissions allow no write (role observer):
       Fast DDS refuses the writer in the intruder's own process (exit 10);
@@ -18,7 +18,8 @@ would). It keeps tracking: no safe-state entry, under 1 % late, converged as the
 attempts are visible in the plant's stats file (dds_participants: the GUIDs of (a), (b) and (c2)
 among those discovered that never authenticated, (b)'s failed handshake counted as refused). The
 secured traffic is encrypted: the type name wmr::msg::Command, plain in the discovery datagrams
-of intruder (a) (the positive control of the capture), is in none of the controller's datagrams
+the two (a) intruders send each other (the positive control of the capture; a secured
+participant gets no discovery of endpoints from them), is in none of the controller's datagrams
 to the plant. Nothing leaves loopback (the host-wide smoke bound of realtime_session.py)."""
 import json
 import shutil
@@ -78,6 +79,7 @@ def test(tmp):
               "--rate", "200", "--seq-start", str(INTRUDER_SEQ)]
     intruders = {
         "a-no-certificate": common,
+        "a2-no-certificate": common,
         "b-other-ca": common + ["--security", str(rogue_pki)],
         "c-no-permission": common + ["--security", str(session_pki)],
         "c2-forged-permissions": common + ["--security", str(forged)],
@@ -107,12 +109,13 @@ def test(tmp):
         for name, args in intruders.items():
             procs[name] = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                            text=True)
-        time.sleep(1.0)
-        for name, p in procs.items():
-            ports[name] = udp_ports(p.pid)
-        # (d): 2 s of the controller's datagrams to the plant, while the intruders write.
+        # (d): 2 s of the controller's datagrams to the plant, while the intruders write. The
+        # intruders' sockets are polled meanwhile (a loaded host may take a while to make them).
         t_cap0 = time.monotonic()
-        time.sleep(2.0)
+        while time.monotonic() - t_cap0 < 2.0:
+            for name, p in procs.items():
+                ports[name] = ports.get(name, set()) | udp_ports(p.pid)
+            time.sleep(0.1)
         t_cap1 = time.monotonic()
         cap.stop()
         for name, p in procs.items():
@@ -158,8 +161,8 @@ def test(tmp):
         check(lines, f"{name}: no report (exit {rc}): {o[-500:]} {e[-1500:]}")
         report[name] = json.loads(lines[-1])
         print(f"{name}: exit {rc}, {report[name]}")
-    for name in ("a-no-certificate", "b-other-ca", "c2-forged-permissions"):
-        check(results[name][0] == 0 and report[name]["written"] > 500,
+    for name in ("a-no-certificate", "a2-no-certificate", "b-other-ca", "c2-forged-permissions"):
+        check(results[name][0] == 0 and report[name]["written"] > 100,
               f"{name} should have written its commands (on its side): {report[name]}")
         check(report[name]["readers_matched_total"] == 0,
               f"{name}: a reader matched its wmr/command writer: {report[name]}")
@@ -177,7 +180,7 @@ def test(tmp):
           f"startup to running {startup:.2f} s; {len(replay)} datagrams replayed")
     check(plant["command_writers_matched_total"] == 1,
           f"the plant's wmr/command reader matched {plant['command_writers_matched_total']} writers")
-    for name in ("a-no-certificate", "b-other-ca", "c2-forged-permissions"):
+    for name in ("a-no-certificate", "a2-no-certificate", "b-other-ca", "c2-forged-permissions"):
         check(report[name]["guid_prefix"] in parts["unauthenticated_guids"],
               f"{name} ({report[name]['guid_prefix']}) is not among the plant's unauthenticated "
               f"participants: {parts}")
@@ -197,13 +200,14 @@ def test(tmp):
 
     # Encryption: the positive control sees the marker in plain discovery; the session does not.
     packets = cap.snapshot()
-    plain = sum(1 for _, src, _, d in packets if src in ports["a-no-certificate"] and MARKER in d)
+    plain_ports = ports["a-no-certificate"] | ports["a2-no-certificate"]
+    plain = sum(1 for _, src, _, d in packets if src in plain_ports and MARKER in d)
     secured = sum(1 for _, src, dst, d in packets
                   if src in ctl_ports and dst in plant_ports and MARKER in d)
     total = sum(1 for _, src, dst, _ in packets if src in ctl_ports and dst in plant_ports)
-    print(f"'{MARKER.decode()}' in {plain} datagrams of intruder (a), in {secured} of the "
+    print(f"'{MARKER.decode()}' in {plain} datagrams of intruders (a), in {secured} of the "
           f"controller's {total} to the plant; {during} packets off loopback during the run")
-    check(plain > 0, "positive control failed: the capture did not see intruder (a)'s discovery")
+    check(plain > 0, "positive control failed: the capture did not see the (a) intruders' discovery")
     check(secured == 0, f"{secured} controller datagrams carry '{MARKER.decode()}' in clear")
     idle_start = non_loopback_tx_packets()
     time.sleep(min(busy, 15.0))

@@ -98,6 +98,16 @@ void ParticipantFactory::SetUpSecurity() {
                                options_.security_dir.string() +
                                "' does not exist (make one with scripts/make-pki.sh DIR)");
     }
+    if (!options_.security_identity.empty() &&
+        !fs::is_directory(options_.security_dir / options_.security_identity, ec)) {
+      throw std::runtime_error(
+          "wmr::dds: DDS Security: the PKI '" + options_.security_dir.string() +
+          "' has no identity '" + options_.security_identity + "' (no folder " +
+          (options_.security_dir / options_.security_identity).string() +
+          "): issue it with scripts/make-pki.sh " + options_.security_dir.string() +
+          " --components " + options_.security_identity + ", or join as another identity with "
+          "--security-identity");
+    }
     try {
       security_added_ =
           security::ParticipantProperties(options_.security_dir, options_.security_identity);
