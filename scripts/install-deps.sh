@@ -14,6 +14,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # DDS (Fast DDS 2.9, Fast-CDR, IDL compiler with its Java runtime)
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # DDS Security: the PKI script (openssl) and the check of its files (libcrypto)
+  openssl libssl-dev
   # peer comparison in wmr-latency --baselines: Cyclone DDS's ddsperf (loopback-only config)
   cyclonedds-tools
   # serial link, recorder compression

@@ -30,6 +30,7 @@ set_tests_properties(it_loopback_only_netns PROPERTIES FIXTURES_REQUIRED mcap_js
 wmr_add_integration_test(it_security_lockstep_matches_sim security_lockstep_matches_sim.py)
 set_tests_properties(it_security_lockstep_matches_sim PROPERTIES FIXTURES_REQUIRED mcap_js)
 wmr_add_integration_test(it_security_intruders security_intruders.py)
+set_tests_properties(it_security_intruders PROPERTIES SKIP_RETURN_CODE 77)
 wmr_add_integration_test(it_security_bad_pki security_bad_pki.py)
 # Real-time (wall-clock paced) sessions: a host stall can trip their thresholds, so CI may rerun
 # each of them once, by name, and says so (scripts/test.sh). Every other test runs exactly once.

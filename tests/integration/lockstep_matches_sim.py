@@ -1,7 +1,7 @@
 """A lockstep paper session over DDS gives the in-process runner's trajectory, bit for bit."""
 import time
 
-from wmrtest import SOURCE, binary, check, main, read_json, run
+from wmrtest import SOURCE, binary, check, check_same_samples, main, read_json, run
 
 
 def test(tmp):
@@ -15,15 +15,7 @@ def test(tmp):
              "--out", str(dds_dir), "--domain", "213", "--quiet"], timeout=170)
     wall = time.monotonic() - t0
     check(r.returncode == 0, f"wmr-hil failed ({r.returncode}): {r.stderr[-2000:]}")
-    a = (sim_dir / "samples.csv").read_bytes()
-    b = (dds_dir / "samples.csv").read_bytes()
-    rows = a.count(b"\n") - 1
-    check(rows == 14001, f"wmr-sim wrote {rows} rows, want 14001")
-    if a != b:
-        la, lb = a.decode().splitlines(), b.decode().splitlines()
-        first = next((i for i, (x, y) in enumerate(zip(la, lb)) if x != y), min(len(la), len(lb)))
-        raise AssertionError(f"samples differ from line {first + 1}:\n sim {la[first] if first < len(la) else '<end>'}"
-                             f"\n dds {lb[first] if first < len(lb) else '<end>'}")
+    check_same_samples(sim_dir / "samples.csv", dds_dir / "samples.csv", 14001)
     s = read_json(dds_dir / "summary.json")
     check(s["convergence_time_s"] == read_json(sim_dir / "summary.json")["convergence_time_s"],
           "summaries disagree on the convergence time")

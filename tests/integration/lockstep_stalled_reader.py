@@ -8,13 +8,13 @@ the blocked write holds the thread that would process the acknowledgments that u
 the writer's whole max_blocking_time, and the plant's reply timeout fires. Written on the
 process's own thread, the write resumes as soon as the recorder acknowledges again.
 """
-import json
 import os
 import signal
 import subprocess
 import time
 
-from wmrtest import SOURCE, binary, check, children, comm, main, read_json, run
+from wmrtest import (SOURCE, binary, check, check_recording_complete, children, comm, main,
+                     read_json, run)
 
 FREEZE_S = 1.0  # below the lockstep writers' max_blocking_time (2 s, config/dds/loopback.xml)
 
@@ -58,15 +58,7 @@ def test(tmp):
     check((sim_dir / "samples.csv").read_bytes() == (dds_dir / "samples.csv").read_bytes(),
           "samples.csv differs from wmr-sim's")
     # The recording, read by @mcap/core (tests/mcap-js), holds each seq of every cyclic topic once.
-    v = run(["node", str(SOURCE / "tests/mcap-js/verify.mjs"), "--seq",
-             str(dds_dir / "paper-controllable-sat-lockstep.mcap")], timeout=120)
-    check(v.returncode == 0, f"verify.mjs failed: {v.stderr}")
-    info = json.loads(v.stdout)
-    for topic in ("wmr/sensor", "wmr/command", "wmr/ground_truth", "wmr/controller_state"):
-        s = info["seq_per_topic"][topic]
-        got = {k: s[k] for k in ("messages", "distinct", "min", "max", "duplicates")}
-        check(got == {"messages": 14001, "distinct": 14001, "min": 0, "max": 14000,
-                      "duplicates": 0}, f"{topic} in the recording: {s}")
+    check_recording_complete(dds_dir / "paper-controllable-sat-lockstep.mcap", 14001)
     print(f"recorder frozen {FREEZE_S} s mid-run: session complete, recording complete, "
           f"plant loop {plant['run_wall_s']:.2f} s")
 

@@ -20,11 +20,14 @@ among those discovered that never authenticated, (b)'s failed handshake counted 
 secured traffic is encrypted: the type name wmr::msg::Command, plain in the discovery datagrams
 the two (a) intruders send each other (the positive control of the capture; a secured
 participant gets no discovery of endpoints from them), is in none of the controller's datagrams
-to the plant. Nothing leaves loopback (the host-wide smoke bound of realtime_session.py)."""
+to the plant. Nothing leaves loopback (the host-wide smoke bound of realtime_session.py).
+Needs root (the raw socket); without it exits 77 (a skip), or fails under WMR_NO_SKIP=1."""
 import json
+import os
 import shutil
 import socket
 import subprocess
+import sys
 import time
 
 from wmrtest import (SOURCE, LoopbackCapture, binary, check, children, comm, domain_ports, main,
@@ -70,6 +73,13 @@ def ground_truth_rows(mcap, out_csv):
 
 
 def test(tmp):
+    try:
+        LoopbackCapture(set()).stop()
+    except PermissionError as e:
+        if os.environ.get("WMR_NO_SKIP") == "1":
+            raise AssertionError(f"cannot capture on lo (needs root; WMR_NO_SKIP=1): {e}")
+        print(f"SKIPPED: cannot open a raw socket on lo (needs root): {e}")
+        sys.exit(77)
     session_pki = make_pki(tmp / "pki", ["plant", "controller", "recorder", "launcher",
                                          "intruder:observer"])
     rogue_pki = make_pki(tmp / "rogue", ["intruder:controller"])

@@ -4,10 +4,10 @@ still gives the in-process runner's trajectory bit for bit, every process says i
 and as whom, and the recorder's file of the secured session reads back complete in the
 independent @mcap/core reader (tests/mcap-js/verify.mjs --seq): each seq of each cyclic topic
 once."""
-import json
 import time
 
-from wmrtest import SOURCE, binary, check, main, make_pki, read_json, run
+from wmrtest import (SOURCE, binary, check, check_recording_complete, check_same_samples, main,
+                     make_pki, read_json, run)
 
 IDENTITIES = {"plant": "CN=plant,O=wmr-hil", "controller": "CN=controller,O=wmr-hil",
               "recorder": "CN=recorder,O=wmr-hil"}
@@ -32,14 +32,7 @@ def test(tmp):
         log = (dds_dir / f"{process}.log").read_text()
         check(f"DDS Security on (authentication, access control, encryption): identity "
               f"'{process}'" in log and subject in log, f"{process}.log: not secured:\n{log[:2000]}")
-    a = (sim_dir / "samples.csv").read_bytes()
-    b = (dds_dir / "samples.csv").read_bytes()
-    check(a.count(b"\n") - 1 == 14001, "wmr-sim did not write 14001 rows")
-    if a != b:
-        la, lb = a.decode().splitlines(), b.decode().splitlines()
-        first = next((i for i, (x, y) in enumerate(zip(la, lb)) if x != y), min(len(la), len(lb)))
-        raise AssertionError(f"samples differ from line {first + 1}:\n sim {la[first] if first < len(la) else '<end>'}"
-                             f"\n dds {lb[first] if first < len(lb) else '<end>'}")
+    check_same_samples(sim_dir / "samples.csv", dds_dir / "samples.csv", 14001)
     s = read_json(dds_dir / "summary.json")
     check(s["session"]["security"] == str(pki), f"summary.json session.security: {s['session']}")
     check(s["dds"]["ground_truth_missing"] == 0, f"ground truth missing: {s['dds']}")
@@ -50,15 +43,7 @@ def test(tmp):
           parts["refused"] == 0, f"the plant's participants: {parts}")
     check(plant["command_writers_matched_total"] == 1, f"command writers: {plant}")
 
-    v = run(["node", str(SOURCE / "tests/mcap-js/verify.mjs"), "--seq",
-             str(dds_dir / "paper-controllable-sat-lockstep.mcap")], timeout=120)
-    check(v.returncode == 0, f"verify.mjs failed: {v.stderr}")
-    info = json.loads(v.stdout)
-    for topic in ("wmr/sensor", "wmr/command", "wmr/ground_truth", "wmr/controller_state"):
-        q = info["seq_per_topic"][topic]
-        got = {k: q[k] for k in ("messages", "distinct", "min", "max", "duplicates")}
-        check(got == {"messages": 14001, "distinct": 14001, "min": 0, "max": 14000,
-                      "duplicates": 0}, f"{topic} in the secured recording: {q}")
+    check_recording_complete(dds_dir / "paper-controllable-sat-lockstep.mcap", 14001)
     print(f"PKI made in {pki_s:.1f} s; secured lockstep session: 14001 rows identical to wmr-sim, "
           f"recording complete; {wall:.1f} s of wall time; plant loop {plant['run_wall_s']:.2f} s")
 

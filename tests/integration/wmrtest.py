@@ -154,6 +154,36 @@ class LoopbackCapture:
         self._sock.close()
 
 
+def check_same_samples(sim_csv, dds_csv, rows):
+    """The session's samples.csv is wmr-sim's byte for byte, `rows` rows; else the first
+    differing line of each."""
+    a, b = Path(sim_csv).read_bytes(), Path(dds_csv).read_bytes()
+    n = a.count(b"\n") - 1
+    check(n == rows, f"wmr-sim wrote {n} rows, want {rows}")
+    if a != b:
+        la, lb = a.decode().splitlines(), b.decode().splitlines()
+        first = next((i for i, (x, y) in enumerate(zip(la, lb)) if x != y), min(len(la), len(lb)))
+        raise TestFailure(f"samples differ from line {first + 1}:\n sim {la[first] if first < len(la) else '<end>'}"
+                          f"\n dds {lb[first] if first < len(lb) else '<end>'}")
+
+
+CYCLIC_TOPICS = ("wmr/sensor", "wmr/command", "wmr/ground_truth", "wmr/controller_state")
+
+
+def check_recording_complete(mcap, samples):
+    """The recording, read by @mcap/core (tests/mcap-js/verify.mjs --seq), holds each seq
+    0..samples-1 of every cyclic topic exactly once. Returns verify.mjs's report."""
+    v = run(["node", str(SOURCE / "tests/mcap-js/verify.mjs"), "--seq", str(mcap)], timeout=120)
+    check(v.returncode == 0, f"verify.mjs failed: {v.stderr}")
+    info = json.loads(v.stdout)
+    for topic in CYCLIC_TOPICS:
+        s = info["seq_per_topic"][topic]
+        got = {k: s[k] for k in ("messages", "distinct", "min", "max", "duplicates")}
+        check(got == {"messages": samples, "distinct": samples, "min": 0, "max": samples - 1,
+                      "duplicates": 0}, f"{topic} in the recording: {s}")
+    return info
+
+
 def run(args, timeout, **kw):
     return subprocess.run(args, capture_output=True, text=True, timeout=timeout, **kw)
 

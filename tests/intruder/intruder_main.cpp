@@ -75,8 +75,8 @@ int Run(const Options& o) {
   guid << node->participant().guid().guidPrefix;
   dds::Writer<msg::Command> writer;
   try {
-    writer = node->CreateWriter<msg::Command>(
-        o.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault);
+    writer = node->CreateWriter<msg::Command>(o.pacing == "lockstep" ? dds::QosVariant::kLockstep
+                                                                     : dds::QosVariant::kDefault);
   } catch (const std::exception& e) {
     // Stay in the domain for the duration all the same, as an intruder would: a participant
     // with a valid certificate authenticates, and still has nothing to write with.

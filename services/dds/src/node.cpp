@@ -93,10 +93,11 @@ Node::~Node() {
   if (const ParticipantCounts c = watch_->counts(); c.unauthenticated > 0 || c.refused > 0) {
     std::string guids;
     for (const auto& g : c.unauthenticated_guids) guids += " " + g;
-    WMR_LOG_WARN("DDS Security: %llu participant(s) discovered that never authenticated:%s "
-                 "(%llu handshake(s) refused)",
-                 static_cast<unsigned long long>(c.unauthenticated), guids.c_str(),
-                 static_cast<unsigned long long>(c.refused));
+    WMR_LOG_WARN(
+        "DDS Security: %llu participant(s) discovered that never authenticated:%s "
+        "(%llu handshake(s) refused)",
+        static_cast<unsigned long long>(c.unauthenticated), guids.c_str(),
+        static_cast<unsigned long long>(c.refused));
   }
   Quiesce(kQuiesceBudget);
   // Endpoints, then publisher/subscriber, then topics (delete_contained_entities does it in that

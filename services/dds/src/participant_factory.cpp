@@ -87,10 +87,11 @@ void ParticipantFactory::SetUpSecurity() {
   std::string source;
   if (!options_.security_dir.empty()) {
     if (security::EnablesSecurity(in_profile)) {
-      throw std::runtime_error("wmr::dds: DDS Security is asked for twice: the " + profile_text +
-                               " already sets dds.sec.* properties, and a PKI folder is given (" +
-                               options_.security_dir.string() +
-                               "); use one: that file alone, or a plain profiles file with the PKI");
+      throw std::runtime_error(
+          "wmr::dds: DDS Security is asked for twice: the " + profile_text +
+          " already sets dds.sec.* properties, and a PKI folder is given (" +
+          options_.security_dir.string() +
+          "); use one: that file alone, or a plain profiles file with the PKI");
     }
     std::error_code ec;
     if (!fs::is_directory(options_.security_dir, ec)) {
@@ -105,7 +106,8 @@ void ParticipantFactory::SetUpSecurity() {
           "' has no identity '" + options_.security_identity + "' (no folder " +
           (options_.security_dir / options_.security_identity).string() +
           "): issue it with scripts/make-pki.sh " + options_.security_dir.string() +
-          " --components " + options_.security_identity + ", or join as another identity with "
+          " --components " + options_.security_identity +
+          ", or join as another identity with "
           "--security-identity");
     }
     try {
@@ -151,7 +153,7 @@ DomainParticipant* ParticipantFactory::Create(
       eprosima::fastrtps::xmlparser::XMLProfileManager::getDefaultParticipantAttributes(attr);
     } else {
       eprosima::fastrtps::xmlparser::XMLProfileManager::fillParticipantAttributes(profile_in_use_,
-                                                                                 attr);
+                                                                                  attr);
     }
     participant = factory->create_participant(options_.domain_id.value_or(attr.domainId), qos,
                                               listener, mask);
@@ -176,7 +178,8 @@ DomainParticipant* ParticipantFactory::Create(
           "wmr::dds: could not create a secured DDS participant (" + security_subject_ + ", " +
           what +
           "): Fast DDS's SECURITY error above says which check failed; check that the "
-          "certificate, the permissions and the governance come from one PKI (scripts/make-pki.sh), "
+          "certificate, the permissions and the governance come from one PKI "
+          "(scripts/make-pki.sh), "
           "that the permissions' validity (UTC) includes now, and that the governance's and the "
           "permissions' domain range holds this domain");
     }

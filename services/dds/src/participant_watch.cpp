@@ -46,9 +46,10 @@ void ParticipantWatch::onParticipantAuthentication(eprosima::fastdds::dds::Domai
     std::lock_guard lock(mutex_);
     ++refused_;
   }
-  WMR_LOG_WARN("DDS Security: participant %s refused: its authentication failed (a certificate "
-               "not issued by this session's identity CA?)",
-               guid.c_str());
+  WMR_LOG_WARN(
+      "DDS Security: participant %s refused: its authentication failed (a certificate "
+      "not issued by this session's identity CA?)",
+      guid.c_str());
 }
 
 ParticipantCounts ParticipantWatch::counts() const {

@@ -227,8 +227,7 @@ CheckResult CheckProperties(const Properties& properties) {
     c.result.subject = NameText(X509_get_subject_name(cert.get()));
     c.result.not_after = TimeText(X509_get0_notAfter(cert.get()));
   }
-  if (StorePtr store = identity_ca ? c.Store(kIdentityCa, *identity_ca) : nullptr;
-      store && cert) {
+  if (StorePtr store = identity_ca ? c.Store(kIdentityCa, *identity_ca) : nullptr; store && cert) {
     StoreCtxPtr ctx(X509_STORE_CTX_new());
     if (ctx && X509_STORE_CTX_init(ctx.get(), store.get(), cert.get(), nullptr) == 1 &&
         X509_verify_cert(ctx.get()) != 1) {

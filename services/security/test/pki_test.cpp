@@ -22,7 +22,8 @@ class PkiTest : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(fs::is_regular_file(Session() / "plant" / "cert.pem"))
-        << "no test PKI in " << WMR_TEST_PKI << ": run the ctest fixture wmr_security_make_test_pki";
+        << "no test PKI in " << WMR_TEST_PKI
+        << ": run the ctest fixture wmr_security_make_test_pki";
     scratch_ = fs::temp_directory_path() / ("wmr-pki-test-" + std::to_string(::getpid()));
     fs::create_directories(scratch_);
   }
@@ -128,8 +129,7 @@ TEST_F(PkiTest, AnEditedGovernanceNoLongerVerifies) {
       CheckProperties(With(ParticipantProperties(Session(), "plant"), kGovernance, Uri(edited)));
   ASSERT_EQ(r.problems.size(), 1u) << All(r);
   EXPECT_NE(r.problems[0].find("governance"), std::string::npos) << All(r);
-  EXPECT_NE(r.problems[0].find("is not signed by the permissions CA"), std::string::npos)
-      << All(r);
+  EXPECT_NE(r.problems[0].find("is not signed by the permissions CA"), std::string::npos) << All(r);
 }
 
 TEST_F(PkiTest, PluginsAndUrisAreChecked) {

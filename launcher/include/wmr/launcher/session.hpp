@@ -43,7 +43,7 @@ struct Session {
   // DDS Security: the PKI folder (scripts/make-pki.sh); every process joins with its own
   // identity in it (--security). Empty: off.
   std::filesystem::path dds_security;
-  std::optional<double> duration_s;    // empty: the scenario's
+  std::optional<double> duration_s;  // empty: the scenario's
   double startup_timeout_s{10.0};
   std::uint32_t command_timeout_cycles{5};  // realtime only
   std::optional<double> watchdog_s;         // empty: WatchdogSeconds()'s formula

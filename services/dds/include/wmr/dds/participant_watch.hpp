@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/common/Guid.h>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
 namespace wmr::dds {
 
