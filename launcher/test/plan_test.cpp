@@ -5,7 +5,10 @@
 #include "wmr/launcher/plan.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -246,6 +249,50 @@ TEST(PlanTest, ComponentArgsComeLast) {
   const Plan plan = PlanOf(session, 140, 14000);
   const auto& argv = plan.processes.back().argv;
   EXPECT_EQ(Argv(argv.end() - 2, argv.end()), (Argv{"--log-level", "debug"}));
+}
+
+TEST(PlanTest, SecurityGoesToEveryProcessWithAParticipant) {
+  // --security DIR (or dds_security): launcher/README.md, "What each process gets": after
+  // --profiles, to the recorder, the controller, the plant, the robot-role emulator and the
+  // bridges; the controller-role emulator has no participant. The folder must hold the PKI's
+  // shared files.
+  const fs::path pki = fs::temp_directory_path() / ("wmr-plan-pki-" + std::to_string(::getpid()));
+  fs::create_directories(pki);
+  SessionOverrides o;
+  o.dds_security = pki;
+  try {
+    ApplyOverrides(Load("paper-controllable-sat-lockstep.yaml"), o);
+    FAIL() << "a folder without the PKI's files was accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string{e.what()}.find("--security = '" + pki.string() + "': no identity_ca.pem"),
+              std::string::npos)
+        << e.what();
+  }
+  for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"}) {
+    std::ofstream(pki / f) << "x";
+  }
+  const std::string abs = fs::absolute(pki).lexically_normal().string();
+  const auto security_after_profiles = [&](const Argv& argv) {
+    const auto at = std::find(argv.begin(), argv.end(), "--security");
+    return at != argv.end() && at + 1 != argv.end() && *(at + 1) == abs && at != argv.begin() &&
+           *(at - 1) == kProfiles;
+  };
+  const Plan sil =
+      PlanOf(ApplyOverrides(Load("paper-controllable-sat-lockstep.yaml"), o), 140, 14000);
+  ASSERT_EQ(Names(sil), (std::vector<std::string>{"recorder", "controller", "plant"}));
+  for (const auto& p : sil.processes) EXPECT_TRUE(security_after_profiles(p.argv)) << p.name;
+  const Plan hil = PlanOf(ApplyOverrides(Load("hil-controller-emulated.yaml"), o), 20, 2000);
+  for (const auto& p : hil.processes) {
+    const bool has = std::find(p.argv.begin(), p.argv.end(), "--security") != p.argv.end();
+    EXPECT_EQ(has, p.name != "controller.board") << p.name;
+  }
+  const Plan robot = PlanOf(ApplyOverrides(Load("hil-robot-emulated.yaml"), o), 20, 2000);
+  for (const auto& p : robot.processes) EXPECT_TRUE(security_after_profiles(p.argv)) << p.name;
+  // No PKI: no flag anywhere.
+  for (const auto& p : PlanOf(Load("paper-controllable-sat-lockstep.yaml"), 140, 14000).processes) {
+    EXPECT_EQ(std::find(p.argv.begin(), p.argv.end(), "--security"), p.argv.end()) << p.name;
+  }
+  fs::remove_all(pki);
 }
 
 TEST(PlanTest, Errors) {

@@ -82,6 +82,26 @@ TEST_F(SessionTest, GoodFileYieldsEveryKey) {
   EXPECT_DOUBLE_EQ(WatchdogSeconds(s, 2.5), 4 + 2.5 * 1.5 + 30);
 }
 
+TEST_F(SessionTest, DdsSecurityIsAPkiFolderRelativeToTheFileAndReadsBack) {
+  // Relative to the session file, like dds_profiles; it must hold the PKI's shared files.
+  const std::string missing = ErrorOf(Write("nopki.yaml", Good() + "dds_security: pki\n"));
+  EXPECT_NE(missing.find("dds_security = '" + (dir_ / "pki").string() +
+                         "': no such folder (make the PKI with scripts/make-pki.sh DIR)"),
+            std::string::npos)
+      << missing;
+  fs::create_directories(dir_ / "pki");
+  EXPECT_NE(ErrorOf(Write("empty.yaml", Good() + "dds_security: pki\n")).find("no identity_ca.pem"),
+            std::string::npos);
+  for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"}) {
+    Write("pki/" + std::string{f}, "x");
+  }
+  const Session s = LoadSession(Write("secured.yaml", Good() + "dds_security: pki\n"));
+  EXPECT_EQ(fs::absolute(s.dds_security).lexically_normal(), (dir_ / "pki").lexically_normal());
+  const fs::path again = Write("again.yaml", YAML::Dump(ToYaml(s, 2.5)));
+  EXPECT_EQ(LoadSession(again).dds_security, fs::absolute(dir_ / "pki").lexically_normal());
+  EXPECT_TRUE(LoadSession(Write("plain.yaml", Good())).dds_security.empty());
+}
+
 TEST_F(SessionTest, DefaultsAndPathsRelativeToTheSessionFile) {
   fs::create_directories(dir_ / "sessions");
   fs::create_directories(dir_ / "scenarios");
