@@ -1,7 +1,8 @@
 """A bad PKI stops a secured session before any process starts, with a message that says what
 to fix (exit 2): no such folder; a PKI without the launcher's identity; a launcher certificate
 issued by another CA; a recorder whose certificate file is missing (the recorder exits at once,
-the run fails naming it, and its log names the file). Each message is checked for the file and the reason."""
+the run fails naming it, and its log names the file). Then the recorder's certificate is issued
+again with the same CAs (a rotation) and the session runs. Each message is checked for the file and the reason."""
 import shutil
 
 from wmrtest import SOURCE, binary, check, main, make_pki, run
@@ -45,7 +46,14 @@ def test(tmp):
           f"PKI without the recorder's identity: exit {r.returncode}: {r.stderr[-1500:]}")
     check(f"'{pki / 'recorder' / 'cert.pem'}' does not exist" in log,
           f"recorder.log does not say which file is missing:\n{log[-1500:]}")
-    print("bad PKIs refused with the file and the reason")
+    # Rotation (docs/SECURITY.md): the recorder's certificate issued again with the same CAs,
+    # every other identity keeping its own: the session runs.
+    old_plant = (pki / "plant" / "cert.pem").read_bytes()
+    make_pki(pki, ["recorder"])
+    check((pki / "plant" / "cert.pem").read_bytes() == old_plant, "rotation touched the plant")
+    r = hil(tmp, "rotated", pki, timeout=90)
+    check(r.returncode == 0, f"after rotating the recorder: exit {r.returncode}: {r.stderr[-1500:]}")
+    print("bad PKIs refused with the file and the reason; a rotated certificate joins")
 
 
 if __name__ == "__main__":

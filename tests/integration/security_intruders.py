@@ -16,7 +16,8 @@ in the whole run (the controller's), no ground-truth sample of the recording car
 seq at or above 1 000 000, and the command seq applied never goes backwards (a replayed command
 would). It keeps tracking: no safe-state entry, under 1 % late, converged as the paper. The
 attempts are visible in the plant's stats file (dds_participants: the GUIDs of (a), (b) and (c2)
-among those discovered that never authenticated, (b)'s failed handshake counted as refused). The
+among those discovered that never authenticated; (a)'s are refused at once, counted in `refused`
+and logged; (b) and (c2) fail the handshake on their side and never complete it). The
 secured traffic is encrypted: the type name wmr::msg::Command, plain in the discovery datagrams
 the two (a) intruders send each other (the positive control of the capture; a secured
 participant gets no discovery of endpoints from them), is in none of the controller's datagrams
@@ -196,7 +197,7 @@ def test(tmp):
               f"participants: {parts}")
     check(report["c-no-permission"]["guid_prefix"] not in parts["unauthenticated_guids"],
           f"c-no-permission holds a valid certificate and should have authenticated: {parts}")
-    check(parts["refused"] >= 1, f"the other CA's handshake was not refused: {parts}")
+    check(parts["refused"] >= 2, f"the (a) intruders were not refused: {parts}")
     check(plant["cycles"] == 1201, f"{plant['cycles']} cycles, want 1201")
 
     rows = ground_truth_rows(out / "paper-controllable-sat-realtime.mcap", tmp / "gt.csv")

@@ -47,8 +47,8 @@ void ParticipantWatch::onParticipantAuthentication(eprosima::fastdds::dds::Domai
     ++refused_;
   }
   WMR_LOG_WARN(
-      "DDS Security: participant %s refused: its authentication failed (a certificate "
-      "not issued by this session's identity CA?)",
+      "DDS Security: participant %s refused: its authentication failed (no certificate, or "
+      "one this session's identity CA did not issue)",
       guid.c_str());
 }
 

@@ -3,11 +3,11 @@
 // What a process saw of the other participants of its domain: discovered, authenticated,
 // refused. Node installs one as its participant's listener (discovery and authentication
 // callbacks only). With DDS Security on, a participant that was discovered but never authorized
-// could not join: one with no certificate (Fast DDS drops it after discovery without a callback:
-// its security attributes do not match the governance) or one whose permissions were not signed
-// by the permissions CA (Fast DDS logs "Error validating remote permissions"); a failed
-// handshake (a certificate of another CA) is reported by Fast DDS as UNAUTHORIZED and counted in
-// `refused`. docs/SECURITY.md.
+// could not join. Fast DDS 2.9.1 reports some of them as UNAUTHORIZED (counted in `refused`, and
+// logged): one without a certificate is refused at once. Others fail on their own side of the
+// handshake and simply never complete it here: a certificate of another CA (it cannot verify
+// ours), permissions signed by another permissions CA. Seen in it_security_intruders;
+// docs/SECURITY.md.
 
 #include <cstdint>
 #include <map>
