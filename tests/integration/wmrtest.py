@@ -3,6 +3,7 @@
 Every process these tests start uses the shipped loopback-only profiles (the default); each
 test uses its own DDS domain so tests can run side by side.
 """
+import ctypes
 import json
 import os
 import signal
@@ -108,6 +109,34 @@ def domain_ports(domain):
     return range(base, min(base + 250, 65536))
 
 
+_SO_ATTACH_FILTER = 26
+_SO_RCVBUFFORCE = 33
+
+
+def _udp_port_filter(lo, hi):
+    """A classic BPF program (struct sock_fprog) that passes the IPv4 UDP frames received on an
+    Ethernet-framed link (PACKET_HOST) whose destination port is in [lo, hi], unfragmented."""
+    prog = [
+        (0x20, 0, 0, 0xFFFFF004),     # ld pkttype
+        (0x15, 0, 10, 0),             # jeq PACKET_HOST, else drop
+        (0x28, 0, 0, 12),             # ldh [12]: ethertype
+        (0x15, 0, 8, 0x0800),         # jeq IPv4, else drop
+        (0x30, 0, 0, 23),             # ldb [23]: protocol
+        (0x15, 0, 6, 17),             # jeq UDP, else drop
+        (0x28, 0, 0, 20),             # ldh [20]: flags, fragment offset
+        (0x45, 4, 0, 0x1FFF),         # jset fragment offset: drop
+        (0xB1, 0, 0, 14),             # ldx 4 * ([14] & 0xf): IP header length
+        (0x48, 0, 0, 16),             # ldh [x + 16]: destination port
+        (0x35, 0, 1, lo),             # jge lo, else drop
+        (0x25, 0, 1, hi),             # jgt hi: drop, else pass
+        (0x06, 0, 0, 0),              # drop
+        (0x06, 0, 0, 0x40000),        # pass the whole frame
+    ]
+    code = b"".join(struct.pack("HBBI", c, jt, jf, k) for c, jt, jf, k in prog)
+    buf = ctypes.create_string_buffer(code)  # the kernel copies the program when attached
+    return struct.pack("HL", len(prog), ctypes.addressof(buf)), buf
+
+
 class LoopbackCapture:
     """Every IPv4 UDP datagram on lo to a port in `ports`, as (time, src port, dst port, payload):
     a raw AF_PACKET socket (root), each packet taken once (as received by the host)."""
@@ -118,6 +147,12 @@ class LoopbackCapture:
         self.lock = threading.Lock()
         self._stop = threading.Event()
         self._sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.htons(0x0003))
+        # The kernel keeps only what the test may want (a socket filter on the port range), in a
+        # large buffer: under load a Python reader of every lo packet dropped RTPS datagrams the
+        # positive controls count, and cost the session CPU.
+        fprog, self._filter = _udp_port_filter(min(ports, default=1), max(ports, default=0))
+        self._sock.setsockopt(socket.SOL_SOCKET, _SO_ATTACH_FILTER, fprog)
+        self._sock.setsockopt(socket.SOL_SOCKET, _SO_RCVBUFFORCE, 64 << 20)
         self._sock.bind(("lo", 0))
         self._sock.settimeout(0.2)
         self._thread = threading.Thread(target=self._loop, daemon=True)
