@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "schema_idl.hpp"
+#include "wmr/app/child_process.hpp"
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
@@ -537,7 +538,7 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
   LogTotals(stats.totals(), files->files());
   PublishHealth(health, stats, msg::STOPPING);
   if (!o.stats_file.empty()) WriteStatsFile(o.stats_file, stats, files->paths());
-  health.writer().get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  dds::WaitForAcknowledgments(health.writer().get(), app::StopAckWait(std::chrono::seconds(1)));
   return kExitOk;
 }
 

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "wmr/app/child_process.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/codec/codec.hpp"
 #include "wmr/dds/health_reporter.hpp"
@@ -27,7 +28,7 @@
 #include "wmr/gate/gate_json.hpp"
 #include "wmr/loop/cycle.hpp"
 #include "wmr/loop/pacer.hpp"
-#include "wmr/metrics/percentile.hpp"
+#include "wmr/metrics/latency_histogram.hpp"
 #include "wmr/serial/asio_serial_link.hpp"
 #include "wmr/serial/board_session.hpp"
 #include "wmr/serial/counters_json.hpp"
@@ -446,9 +447,9 @@ class BridgeNode {
             {"board_faults", BoardFaultsJson()},
             {"safe_state_events", SafeStateEventsJson()},
             {"link_events", LinkEventsJson()},
-            {"rtt_us", metrics::LatencyPercentilesUs(session_.rtt_ns())},
+            {"rtt_us", metrics::LatencyPercentilesUs(session_.rtt())},
             {o_.role == Role::kRobot ? "report_to_setpoint_us" : "sim_sensor_to_board_setpoint_us",
-             metrics::LatencyPercentilesUs(session_.latency_ns())},
+             metrics::LatencyPercentilesUs(session_.latency())},
             {"exit_code", rc},
             {"exit_reason", exit_reason_}};
   }
@@ -457,7 +458,7 @@ class BridgeNode {
     PublishHealth(rc == kBridgeExitOk ? msg::STOPPING : msg::FAULT, exit_reason_);
     WMR_LOG_INFO("%s: %s", exit_reason_.c_str(), LinkSummary().c_str());
     if (!o_.stats_file.empty()) std::ofstream(o_.stats_file) << Stats(rc).dump(2) << "\n";
-    health_.writer().get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    dds::WaitForAcknowledgments(health_.writer().get(), app::StopAckWait(std::chrono::seconds(1)));
     return rc;
   }
 

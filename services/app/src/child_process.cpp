@@ -61,10 +61,39 @@ std::vector<std::string> ChildEnvironment(const ChildOptions& o) {
     if (!drop) env.push_back(entry);
   }
   for (const auto& [k, v] : o.set_env) env.push_back(k + "=" + v);
+  if (o.die_with_parent) {
+    std::erase_if(env, [](const std::string& e) {
+      return e.starts_with(std::string(kParentPidVariable) + "=");
+    });
+    env.push_back(std::string(kParentPidVariable) + "=" + std::to_string(::getpid()));
+  }
   return env;
 }
 
 }  // namespace
+
+bool ParentDied(const char* variable, pid_t parent_now) noexcept {
+  if (variable == nullptr) return false;
+  char* end = nullptr;
+  errno = 0;
+  const long pid = std::strtol(variable, &end, 10);
+  if (end == variable || *end != '\0' || errno != 0 || pid <= 1) return false;
+  return static_cast<long>(parent_now) != pid;
+}
+
+bool ParentDied() noexcept {
+  // The variable as this process was started (read once: a later setenv does not change whose
+  // child it is).
+  static const std::string variable = [] {
+    const char* v = std::getenv(kParentPidVariable);
+    return v != nullptr ? std::string(v) : std::string();
+  }();
+  return !variable.empty() && ParentDied(variable.c_str(), ::getppid());
+}
+
+std::chrono::milliseconds StopAckWait(std::chrono::milliseconds wanted) noexcept {
+  return ParentDied() ? std::chrono::milliseconds{0} : wanted;
+}
 
 std::string SignalName(int signal) {
   const char* abbrev = sigabbrev_np(signal);

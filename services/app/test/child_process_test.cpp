@@ -10,7 +10,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 
@@ -87,6 +89,47 @@ TEST(ChildProcessTest, UnsetEnvironment) {
   ::unsetenv("WMR_CHILD_TEST_GONE");
   ASSERT_TRUE(st.has_value());
   EXPECT_TRUE(st->ok());
+}
+
+TEST(ChildProcessTest, ADieWithParentChildKnowsItsParent) {
+  // WMR_PARENT_PID is this process's pid in a die_with_parent child (whatever this process has),
+  // and absent otherwise.
+  ::setenv(kParentPidVariable, "1234", 1);
+  const auto printed = [](bool die_with_parent) {
+    const auto out = std::filesystem::temp_directory_path() /
+                     ("wmr-child-parent-" + std::to_string(::getpid()) + ".txt");
+    ChildOptions o;
+    o.die_with_parent = die_with_parent;
+    if (!die_with_parent) o.unset_env = {kParentPidVariable};
+    o.stdout_file = out;
+    ChildProcess c("sh", {"/bin/sh", "-c", "printf %s \"${WMR_PARENT_PID:-none}\""}, o);
+    const auto st = c.Wait(10s);
+    EXPECT_TRUE(st.has_value() && st->ok());
+    std::ifstream in(out);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::filesystem::remove(out);
+    return text;
+  };
+  EXPECT_EQ(printed(true), std::to_string(::getpid()));
+  EXPECT_EQ(printed(false), "none");
+  ::unsetenv(kParentPidVariable);
+}
+
+TEST(ChildProcessTest, ParentDiedRule) {
+  EXPECT_FALSE(ParentDied(nullptr, 42));  // not started by a launcher
+  EXPECT_FALSE(ParentDied("42", 42));     // the launcher is still the parent
+  EXPECT_TRUE(ParentDied("42", 1));       // reparented to init
+  EXPECT_TRUE(ParentDied("42", 977));     // reparented to a subreaper
+  EXPECT_FALSE(ParentDied("", 1));        // unreadable values: not a launcher's child
+  EXPECT_FALSE(ParentDied("42x", 1));
+  EXPECT_FALSE(ParentDied("1", 7));
+  EXPECT_FALSE(ParentDied("-5", 7));
+  EXPECT_FALSE(ParentDied("99999999999999999999", 7));
+  // This test binary was not started with die_with_parent: the waits are kept.
+  if (std::getenv(kParentPidVariable) == nullptr) {
+    EXPECT_FALSE(ParentDied());
+    EXPECT_EQ(StopAckWait(std::chrono::milliseconds(700)), std::chrono::milliseconds(700));
+  }
 }
 
 TEST(ChildProcessTest, SearchPath) {

@@ -15,6 +15,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
+#include "wmr/app/child_process.hpp"
 #include "wmr/app/log.hpp"
 
 namespace wmr::dds {
@@ -99,12 +100,20 @@ Node::~Node() {
         static_cast<unsigned long long>(c.unauthenticated), guids.c_str(),
         static_cast<unsigned long long>(c.refused));
   }
-  Quiesce(kQuiesceBudget);
+  Quiesce(app::StopAckWait(kQuiesceBudget));
   // Endpoints, then publisher/subscriber, then topics (delete_contained_entities does it in that
   // order), then the participant; the listeners (members) go last, after nothing can call them.
   TeardownBound bound(kTeardownBound);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+bool WaitForAcknowledgments(fdds::DataWriter* writer, std::chrono::nanoseconds timeout) noexcept {
+  if (writer == nullptr) return true;
+  const std::int64_t ns = std::max<std::int64_t>(timeout.count(), 0);
+  return writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+             static_cast<std::int32_t>(ns / 1'000'000'000),
+             static_cast<std::uint32_t>(ns % 1'000'000'000))) == ReturnCode_t::RETCODE_OK;
 }
 
 QuiesceReport Node::Quiesce(std::chrono::milliseconds budget) noexcept {
@@ -116,12 +125,8 @@ QuiesceReport Node::Quiesce(std::chrono::milliseconds budget) noexcept {
     if (w->get_qos().reliability().kind != fdds::RELIABLE_RELIABILITY_QOS) continue;
     const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
         end - std::chrono::steady_clock::now());
-    const auto ns = std::max<std::int64_t>(left.count(), 0);
     const auto t0 = std::chrono::steady_clock::now();
-    const bool acked =
-        w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-            static_cast<std::int32_t>(ns / 1'000'000'000),
-            static_cast<std::uint32_t>(ns % 1'000'000'000))) == ReturnCode_t::RETCODE_OK;
+    const bool acked = WaitForAcknowledgments(w, left);
     const double waited_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     report.waits.push_back({w->get_topic()->get_name(), waited_ms, acked});

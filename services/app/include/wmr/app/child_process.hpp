@@ -13,7 +13,9 @@
 // such a ChildProcess on a thread that lives as long as the process (the main thread). A parent
 // that died between the fork and the prctl is caught by the child (its parent is no longer the
 // pid that forked it): it exits 1 before exec. The child's SIGTERM handler does the rest: every
-// component of the project stops cleanly on SIGTERM (the robot stopped, files finished).
+// component of the project stops cleanly on SIGTERM (the robot stopped, files finished). Such a
+// child also gets WMR_PARENT_PID (kParentPidVariable), so it can tell that its parent died
+// (ParentDied) and skip the waits meant for its parent's readers (StopAckWait).
 
 #include <sys/types.h>
 
@@ -52,6 +54,25 @@ struct ChildOptions {
   std::vector<std::string> unset_env{};                        // removed from the environment
   std::vector<std::pair<std::string, std::string>> set_env{};  // set (after unset_env)
 };
+
+// A child started with die_with_parent finds its parent's pid in this environment variable.
+inline constexpr const char* kParentPidVariable = "WMR_PARENT_PID";
+
+// In a process started with die_with_parent: true once the parent that started it has died
+// (WMR_PARENT_PID is set and getppid() is no longer that pid). False in a process started any
+// other way (by hand, by a service manager), and in the parent.
+bool ParentDied() noexcept;
+// ParentDied's rule: `variable` (WMR_PARENT_PID's value, or null) names a pid > 1 that is not
+// `parent_now` (getppid()).
+bool ParentDied(const char* variable, pid_t parent_now) noexcept;
+
+// How long a stopping process waits for its readers to acknowledge its last samples: `wanted`, or
+// nothing once its launcher has died. Then every process of the session was sent SIGTERM at the
+// same moment, the launcher's readers are gone (they would be waited for until their lease
+// expires) and the recorder is finishing its file: a wait only delays the stop past the bound of
+// launcher/README.md ("Faults and restarts": no component outlives its launcher by more than a
+// second or two).
+std::chrono::milliseconds StopAckWait(std::chrono::milliseconds wanted) noexcept;
 
 class ChildProcess {
  public:

@@ -112,6 +112,11 @@ struct QuiesceReport {
   std::size_t samples_cleared = 0;
 };
 
+// writer->wait_for_acknowledgments for `timeout` (0: returns at once, acknowledged only if
+// nothing is outstanding); true if every matched reader acknowledged everything written.
+bool WaitForAcknowledgments(eprosima::fastdds::dds::DataWriter* writer,
+                            std::chrono::nanoseconds timeout) noexcept;
+
 // The exit status of a process whose DDS teardown did not return within Node's bound.
 inline constexpr int kExitTeardownHung = app::ToInt(app::ExitCode::kTeardownHung);
 
@@ -124,9 +129,9 @@ class Node {
   // Creates the participant (factory.Create()), a publisher and a subscriber. Throws
   // std::runtime_error.
   explicit Node(const ParticipantFactory& factory);
-  // Quiesce(kQuiesceBudget), then deletes every contained entity, then the participant, then the
-  // listeners. If Fast DDS does not return within kTeardownBound, the process says so on stderr
-  // and exits with kExitTeardownHung instead of hanging.
+  // Quiesce(app::StopAckWait(kQuiesceBudget)), then deletes every contained entity, then the
+  // participant, then the listeners. If Fast DDS does not return within kTeardownBound, the process
+  // says so on stderr and exits with kExitTeardownHung instead of hanging.
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
