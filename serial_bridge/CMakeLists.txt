@@ -42,7 +42,7 @@ add_library(wmr_board_session STATIC session/src/board_session.cpp session/src/b
 add_library(wmr::board_session ALIAS wmr_board_session)
 target_include_directories(wmr_board_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/session/include)
 target_compile_features(wmr_board_session PUBLIC cxx_std_20)
-target_link_libraries(wmr_board_session PUBLIC wmr::serial_protocol wmr::model wmr::gate
+target_link_libraries(wmr_board_session PUBLIC wmr::serial_protocol wmr::model wmr::gate wmr::metrics
                                         PRIVATE wmr::build_options)
 
 if(WMR_BUILD_DDS)

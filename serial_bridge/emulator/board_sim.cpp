@@ -1,4 +1,5 @@
 #include "board_sim.hpp"
+#include "wmr/app/child_process.hpp"
 #include "wmr/plant/truth_codec.hpp"
 
 #include <poll.h>
@@ -23,7 +24,7 @@
 #include "wmr/loop/cycle.hpp"
 #include "wmr/loop/pacer.hpp"
 #include "wmr/loop/periodic_executor.hpp"
-#include "wmr/metrics/percentile.hpp"
+#include "wmr/metrics/latency_histogram.hpp"
 #include "wmr/model/sensor.hpp"
 #include "wmr/plant/plant_simulator.hpp"
 #include "wmr/serial/board_session.hpp"
@@ -73,7 +74,9 @@ class TruthPublisher {
   // Lets the last samples reach their readers before the process ends, within wmr-plant's bound
   // (1 s): a reader that died (a SIGKILLed launcher) must not keep the emulator alive, and no
   // component may outlive its launcher by more than a second or two (launcher/README.md).
-  void Flush() { writer_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0)); }
+  void Flush() {
+    dds::WaitForAcknowledgments(writer_.get(), app::StopAckWait(std::chrono::seconds(1)));
+  }
   std::uint64_t written() const { return written_; }
 
  private:
@@ -87,6 +90,35 @@ struct MaxAbs {
   double value = 0.0;
   void Add(double x) { value = std::max(value, std::abs(x)); }
 };
+
+// One window of the robot role's error log (LogErrorWindow), held compact until the stats file.
+struct ErrorWindow {
+  double t_s = 0.0;
+  std::int64_t start_ns = 0, end_ns = 0;
+  double e1_m = 0.0, e2_m = 0.0, e3_rad = 0.0;
+  double truth_e1_m = 0.0, truth_e2_m = 0.0, truth_e3_rad = 0.0;
+  std::uint64_t safe_cycles = 0;
+};
+
+// The log holds at most this many windows: when full, neighbours are merged in pairs (maxima of
+// both, the later end) and windows become twice as long, so a run of any length keeps a fixed
+// log (a 0.5 s window as JSON grew the emulator by ~11 MB an hour) at a resolution of at least
+// its length / (kMaxErrorWindows / 2).
+constexpr std::size_t kMaxErrorWindows = 2048;
+// The stats file lists the first this many safe-state events and FAULTs (all are counted).
+constexpr std::size_t kMaxLoggedEvents = 1000;
+
+ErrorWindow Merged(const ErrorWindow& a, const ErrorWindow& b) {
+  ErrorWindow m = b;
+  m.start_ns = a.start_ns;
+  m.e1_m = std::max(a.e1_m, b.e1_m);
+  m.e2_m = std::max(a.e2_m, b.e2_m);
+  m.e3_rad = std::max(a.e3_rad, b.e3_rad);
+  m.truth_e2_m = std::max(a.truth_e2_m, b.truth_e2_m);
+  m.truth_e3_rad = std::max(a.truth_e3_rad, b.truth_e3_rad);
+  m.safe_cycles = a.safe_cycles + b.safe_cycles;
+  return m;  // t_s and truth_e1_m: the later window's end
+}
 
 class BoardSim final : public loop::CycleComponent {
  public:
@@ -104,7 +136,6 @@ class BoardSim final : public loop::CycleComponent {
     const wmr_board_config cfg = MakeBoardConfig(o);
     wmr_board_init(&board_, &cfg);
     wmr_link_rx_init(&rx_);
-    latency_ns_.reserve(200'000);
     if (o.role == BoardRole::kController &&
         o.scenario.controller.law != control::Law::kControllableTorch) {
       WMR_LOG_WARN(
@@ -216,9 +247,7 @@ class BoardSim final : public loop::CycleComponent {
     }
     if (in.id == WMR_MSG_SETPOINT && board_.counters.setpoints_accepted != accepted_before) {
       const std::int64_t sent = report_sent_ns_[in.u.setpoint.answers];
-      if (sent != 0 && latency_ns_.size() < latency_ns_.capacity()) {
-        latency_ns_.push_back(dds::MonotonicNowNs() - sent);
-      }
+      if (sent != 0) latency_.Add(dds::MonotonicNowNs() - sent);
       if (was_safe && board_.safe == 0) LogEvent("resume", "enabled set-point");
     }
     if (was_safe == false && board_.safe != 0) {
@@ -357,18 +386,19 @@ class BoardSim final : public loop::CycleComponent {
     wmr_msg fault{};
     if (wmr_board_take_fault(&board_, &fault) != 0) {
       Send(fault);
-      faults_.push_back({{"reason", fault.u.fault.reason},
-                         {"detail", fault.u.fault.detail},
-                         {"cycle", fault.u.fault.cycle},
-                         {"tick", ticks_},
-                         {"stamp_ns", dds::MonotonicNowNs()}});
+      if (faults_.size() < kMaxLoggedEvents)
+        faults_.push_back({{"reason", fault.u.fault.reason},
+                           {"detail", fault.u.fault.detail},
+                           {"cycle", fault.u.fault.cycle},
+                           {"tick", ticks_},
+                           {"stamp_ns", dds::MonotonicNowNs()}});
       WMR_LOG_INFO("FAULT reason %u sent at tick %llu", fault.u.fault.reason,
                    static_cast<unsigned long long>(ticks_));
     }
   }
 
-  // Robot role: for each 0.5 s of plant time, the largest reported (Eq. (40))
-  // errors, the largest true |e2|, |e3|, the true e1 at its end (the
+  // Robot role: for each 0.5 s of plant time (longer in a long run: kMaxErrorWindows), the largest
+  // reported (Eq. (40)) errors, the largest true |e2|, |e3|, the true e1 at its end (the
   // along-track lag behind the reference, which Eq. (40) cannot see: it grows
   // by nu_r per second while the robot stands) and the safe cycles; stamped
   // (CLOCK_MONOTONIC) at both ends, so a test can score each phase of a run.
@@ -381,16 +411,16 @@ class BoardSim final : public loop::CycleComponent {
     window_truth_e3_.Add(truth.errors.e3_rad);
     if (board_.safe) ++window_safe_;
     if (++window_ticks_ < error_window_ticks_) return;
-    error_windows_.push_back({{"t_s", truth.t_s},
-                              {"start_ns", window_start_ns_},
-                              {"end_ns", dds::MonotonicNowNs()},
-                              {"e1_m", window_e1_.value},
-                              {"e2_m", window_e2_.value},
-                              {"e3_rad", window_e3_.value},
-                              {"truth_e1_m", truth.errors.e1_m},
-                              {"truth_e2_m", window_truth_e2_.value},
-                              {"truth_e3_rad", window_truth_e3_.value},
-                              {"safe_cycles", window_safe_}});
+    if (error_windows_.size() == kMaxErrorWindows) {
+      for (std::size_t i = 0; i < kMaxErrorWindows / 2; ++i) {
+        error_windows_[i] = Merged(error_windows_[2 * i], error_windows_[2 * i + 1]);
+      }
+      error_windows_.resize(kMaxErrorWindows / 2);
+      error_window_ticks_ *= 2;
+    }
+    error_windows_.push_back({truth.t_s, window_start_ns_, dds::MonotonicNowNs(), window_e1_.value,
+                              window_e2_.value, window_e3_.value, truth.errors.e1_m,
+                              window_truth_e2_.value, window_truth_e3_.value, window_safe_});
     window_ticks_ = window_safe_ = 0;
     window_e1_ = window_e2_ = window_e3_ = window_truth_e2_ = window_truth_e3_ = MaxAbs{};
   }
@@ -398,11 +428,12 @@ class BoardSim final : public loop::CycleComponent {
   void LogEvent(const char* event, const std::string& why) {
     if (std::string_view(event) == "enter") ++safe_entries_;
     const double t = o_.role == BoardRole::kRobot ? plant_.time_s() : 0.0;
-    events_.push_back({{"event", event},
-                       {"tick", ticks_},
-                       {"t_s", t},
-                       {"stamp_ns", dds::MonotonicNowNs()},
-                       {"reason", why}});
+    if (events_.size() < kMaxLoggedEvents)
+      events_.push_back({{"event", event},
+                         {"tick", ticks_},
+                         {"t_s", t},
+                         {"stamp_ns", dds::MonotonicNowNs()},
+                         {"reason", why}});
     WMR_LOG_INFO("%s safe state at tick %llu (t = %.2f s): %s",
                  std::string_view(event) == "enter" ? "entered" : "left",
                  static_cast<unsigned long long>(ticks_), t, why.c_str());
@@ -432,7 +463,7 @@ class BoardSim final : public loop::CycleComponent {
     ++frames_out_;
   }
 
-  nlohmann::json LatencyJson() const { return metrics::LatencyPercentilesUs(latency_ns_); }
+  nlohmann::json LatencyJson() const { return metrics::LatencyPercentilesUs(latency_); }
 
   static nlohmann::json RxJson(const wmr_link_counters& c) {
     nlohmann::json j = ReceiveErrorsJson(c);
@@ -478,7 +509,20 @@ class BoardSim final : public loop::CycleComponent {
                           {"l_m", final_truth_.state.l_m}};
       j["final_reported"] = {
           {"e1_m", final_e40_.e1_m}, {"e2_m", final_e40_.e2_m}, {"e3_rad", final_e40_.e3_rad}};
-      j["reported_error_windows"] = error_windows_;
+      j["reported_error_windows"] = nlohmann::json::array();
+      for (const ErrorWindow& w : error_windows_) {
+        j["reported_error_windows"].push_back({{"t_s", w.t_s},
+                                               {"start_ns", w.start_ns},
+                                               {"end_ns", w.end_ns},
+                                               {"e1_m", w.e1_m},
+                                               {"e2_m", w.e2_m},
+                                               {"e3_rad", w.e3_rad},
+                                               {"truth_e1_m", w.truth_e1_m},
+                                               {"truth_e2_m", w.truth_e2_m},
+                                               {"truth_e3_rad", w.truth_e3_rad},
+                                               {"safe_cycles", w.safe_cycles}});
+      }
+      j["error_window_s"] = static_cast<double>(error_window_ticks_) * o_.scenario.control_period_s;
     } else {
       j["compared_samples"] = compared_;
       j["fixed_vs_float_max_abs"] = {{"wheel_speed_sp_rad_s", diff_wheel_.value},
@@ -505,7 +549,7 @@ class BoardSim final : public loop::CycleComponent {
   // protocol's (the board refuses other HELLO periods; CheckLinkPeriod throws
   // at construction).
   const std::int64_t period_ns_;
-  const std::uint64_t error_window_ticks_;  // kErrorWindowS in board cycles
+  std::uint64_t error_window_ticks_;  // kErrorWindowS in board cycles, doubled at each merge
   app::StopSignal& stop_;
   TruthPublisher* truth_pub_;  // null without --publish-truth
   Pty pty_;
@@ -519,7 +563,7 @@ class BoardSim final : public loop::CycleComponent {
   bool done_ = false;
   std::int64_t start_ns_ = 0;
   std::int64_t report_sent_ns_[256]{};
-  std::vector<std::int64_t> latency_ns_;
+  metrics::LatencyHistogram latency_;  // fixed memory, whatever the run's length
   std::uint64_t ticks_ = 0, skipped_ = 0, bytes_in_ = 0, frames_out_ = 0;
   std::uint64_t encode_errors_ = 0, write_errors_ = 0, safe_cycles_ = 0, safe_entries_ = 0;
   std::uint64_t compared_ = 0;
@@ -531,7 +575,7 @@ class BoardSim final : public loop::CycleComponent {
   MaxAbs window_e1_, window_e2_, window_e3_, window_truth_e2_, window_truth_e3_;
   std::uint64_t window_ticks_ = 0, window_safe_ = 0;
   std::int64_t window_start_ns_ = 0;
-  nlohmann::json error_windows_ = nlohmann::json::array();
+  std::vector<ErrorWindow> error_windows_;  // at most kMaxErrorWindows
   plant::GroundTruth final_truth_;
   model::TrackingErrors final_e40_;
   // The tick in progress, between ReadTick, UpdateTick and WriteTick.

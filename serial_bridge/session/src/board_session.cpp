@@ -105,8 +105,6 @@ BoardSession::BoardSession(const BoardSessionConfig& config)
       period_ns_(CheckLinkPeriod(config.period_s)),
       gate_(config.gate),
       quality_(config.link_quality) {
-  rtt_ns_.reserve(100'000);
-  latency_ns_.reserve(200'000);
   frames_.reserve(64);
   out_.tx.reserve(8 * kMaxEncodedFrame);
   out_.events.reserve(16);
@@ -283,7 +281,7 @@ void BoardSession::OnFrame(const Message& m) {
   }
   if (const auto* hb = std::get_if<Heartbeat>(&m.payload)) {
     if (rtt_probe_ns_ != 0) {
-      if (rtt_ns_.size() < rtt_ns_.capacity()) rtt_ns_.push_back(now_ - rtt_probe_ns_);
+      rtt_.Add(now_ - rtt_probe_ns_);
       last_rtt_ns_ = now_ - rtt_probe_ns_;
       rtt_probe_ns_ = 0;
     }
@@ -412,9 +410,7 @@ const SessionOutput& BoardSession::OnCommand(const gate::Offered& offered, std::
   const model::Command& command = offered.command;
   answered_[seq % kRing] = true;
   const std::uint8_t answers = report_seq_[seq % kRing];
-  if (latency_ns_.size() < latency_ns_.capacity()) {
-    latency_ns_.push_back(now_ - report_rx_ns_[seq % kRing]);
-  }
+  latency_.Add(now_ - report_rx_ns_[seq % kRing]);
   if (command_safe_ && seq + 1 == sample_seq_) {
     command_safe_ = false;
     command_miss_run_ = 0;
@@ -493,9 +489,7 @@ void BoardSession::OnBoardSetpoint(const BoardSetpoint& b) {
   }
   sim_valid_[b.answers] = false;
   const std::uint64_t seq = sim_sample_seq_[b.answers];
-  if (latency_ns_.size() < latency_ns_.capacity()) {
-    latency_ns_.push_back(now_ - sim_sent_ns_[b.answers]);
-  }
+  latency_.Add(now_ - sim_sent_ns_[b.answers]);
   if (seq == last_sample_seq_) last_sample_answered_ = true;
   if (seq + 1 < last_sample_seq_ || link_bad_) {
     ++n_.stale_board_setpoints;

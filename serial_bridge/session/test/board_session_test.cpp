@@ -377,10 +377,10 @@ TEST(HostSessionRobot, ReportsBecomeSamplesAndCommandsBecomeSetpointsTheBoardApp
   const wmr_setpoint last = WireSetpoint(CommandFor(samples.size() - 1), 0);
   EXPECT_EQ(rig.board().active.wheel_right_mrad_s, last.wheel_right_mrad_s);
   EXPECT_EQ(rig.session().counters().setpoints, sps.size());
-  EXPECT_EQ(rig.session().latency_ns().size(), sps.size());
+  EXPECT_EQ(rig.session().latency().count(), sps.size());
   EXPECT_FALSE(rig.session().safe());
   // One RTT probe per second, answered by the board's HEARTBEAT.
-  EXPECT_GE(rig.session().rtt_ns().size(), 1u);
+  EXPECT_GE(rig.session().rtt().count(), 1u);
 }
 
 // Other writers of wmr/command (services/gate): one answering every report first, with the

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <sstream>
+#include <vector>
 
+#include "wmr/metrics/latency_histogram.hpp"
 #include "wmr/metrics/percentile.hpp"
 #include "wmr/metrics/samples.hpp"
 #include "wmr/metrics/summary.hpp"
@@ -115,13 +118,75 @@ TEST(Percentile, NearestRankIsTheSmallestSampleCoveringP) {
 }
 
 TEST(Percentile, LatencyJsonInMicrosecondsFromUnsortedNanoseconds) {
-  EXPECT_TRUE(LatencyPercentilesUs({}).is_null());
-  const nlohmann::json j = LatencyPercentilesUs({4000, 1000, 3000, 2000});
+  EXPECT_TRUE(LatencyPercentilesUs(std::vector<std::int64_t>{}).is_null());
+  const nlohmann::json j = LatencyPercentilesUs(std::vector<std::int64_t>{4000, 1000, 3000, 2000});
   EXPECT_EQ(j["samples"], 4);
   EXPECT_EQ(j["min"], 1.0);
   EXPECT_EQ(j["p50"], 2.0);  // 2 of 4 at or below 2 us
   EXPECT_EQ(j["p90"], 4.0);
   EXPECT_EQ(j["max"], 4.0);
+}
+
+TEST(LatencyHistogram, BucketsAreContiguousAndNarrow) {
+  // Every value maps to the bucket whose lower bound is at or below it, the next bucket's above
+  // it; widths under 1/128 of the bound above 128 ns, exact below.
+  for (std::int64_t v : {0L, 1L, 127L, 128L, 129L, 255L, 256L, 257L, 1000L, 4095L, 4096L, 999'999L,
+                         10'000'000L, (1L << 39) + 12345L}) {
+    const std::size_t b = LatencyHistogram::BucketOf(v);
+    EXPECT_LE(LatencyHistogram::LowerBound(b), v) << v;
+    EXPECT_GT(LatencyHistogram::LowerBound(b + 1), v) << v;
+    if (v < 128) {
+      EXPECT_EQ(LatencyHistogram::LowerBound(b), v);
+    }
+    EXPECT_LE(LatencyHistogram::LowerBound(b + 1) - LatencyHistogram::LowerBound(b),
+              std::max<std::int64_t>(1, LatencyHistogram::LowerBound(b) / 128))
+        << v;
+  }
+  for (std::size_t b = 0; b + 1 < LatencyHistogram::kBuckets; ++b) {
+    ASSERT_LT(LatencyHistogram::LowerBound(b), LatencyHistogram::LowerBound(b + 1)) << b;
+    ASSERT_EQ(LatencyHistogram::BucketOf(LatencyHistogram::LowerBound(b)), b) << b;
+  }
+  EXPECT_EQ(LatencyHistogram::BucketOf(std::int64_t{1} << 50), LatencyHistogram::kBuckets - 1);
+  EXPECT_EQ(LatencyHistogram::BucketOf(-5), 0u);
+}
+
+TEST(LatencyHistogram, PercentilesWithinABucketBelowTheNearestRank) {
+  // Against the exact nearest rank of the same samples: never above it, at most 1/128 below.
+  std::mt19937_64 rng(7);
+  std::lognormal_distribution<double> d(std::log(80'000.0), 0.6);  // ~80 us, a long tail
+  std::vector<std::int64_t> v;
+  LatencyHistogram h;
+  for (int i = 0; i < 20'000; ++i) {
+    const auto ns = static_cast<std::int64_t>(d(rng));
+    v.push_back(ns);
+    h.Add(ns);
+  }
+  std::sort(v.begin(), v.end());
+  EXPECT_EQ(h.count(), v.size());
+  EXPECT_EQ(h.min(), v.front());
+  EXPECT_EQ(h.max(), v.back());
+  for (double p : {0.0, 0.01, 0.1, 0.5, 0.9, 0.99, 0.999, 1.0}) {
+    const std::int64_t exact = NearestRank(v, p);
+    EXPECT_LE(h.Percentile(p), exact) << p;
+    EXPECT_GE(h.Percentile(p), exact - exact / 128 - 1) << p;
+  }
+  EXPECT_EQ(h.Percentile(0.0), v.front());
+  EXPECT_EQ(h.Percentile(1.0), v.back());
+}
+
+TEST(LatencyHistogram, JsonAsTheVectorFormAndEmptyIsNull) {
+  LatencyHistogram h;
+  EXPECT_TRUE(LatencyPercentilesUs(h).is_null());
+  EXPECT_EQ(h.Percentile(0.5), 0);
+  // Multiples of each bucket's width are exact: the same figures as the vector form.
+  for (std::int64_t ns : {4000, 1000, 3008, 2000}) h.Add(ns);
+  const nlohmann::json a = LatencyPercentilesUs(h);
+  const nlohmann::json b = LatencyPercentilesUs(std::vector<std::int64_t>{4000, 1000, 3008, 2000});
+  EXPECT_EQ(a, b);
+  h.Add(-3);  // counted as 0
+  EXPECT_EQ(h.min(), 0);
+  EXPECT_EQ(h.count(), 5u);
+  EXPECT_LE(sizeof(LatencyHistogram), 36u * 1024u);  // fixed, whatever the run's length
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "wmr/gate/command_gate.hpp"
+#include "wmr/metrics/latency_histogram.hpp"
 #include "wmr/model/command.hpp"
 #include "wmr/model/sensor.hpp"
 #include "wmr/serial/board_codec.hpp"
@@ -218,9 +219,9 @@ class BoardSession {
   int link_timeout_cycles() const;  // ceil(link timeout / period)
   double max_ratio_seen() const { return max_ratio_seen_; }
   std::int64_t last_rtt_ns() const { return last_rtt_ns_; }
-  const std::vector<std::int64_t>& rtt_ns() const { return rtt_ns_; }
+  const metrics::LatencyHistogram& rtt() const { return rtt_; }
   // Report received -> SETPOINT (robot), SIM_SENSOR sent -> BOARD_SETPOINT received (controller).
-  const std::vector<std::int64_t>& latency_ns() const { return latency_ns_; }
+  const metrics::LatencyHistogram& latency() const { return latency_; }
   const std::vector<SafeStateEvent>& safe_state_events() const { return events_; }
   const std::vector<LinkEvent>& link_events() const { return link_events_; }
   const std::vector<BoardFaultRecord>& board_faults() const { return board_faults_; }
@@ -315,8 +316,8 @@ class BoardSession {
   std::array<std::int64_t, kRing> sim_sent_ns_{};
   std::array<bool, kRing> sim_valid_{};
 
-  std::vector<std::int64_t> rtt_ns_;
-  std::vector<std::int64_t> latency_ns_;
+  metrics::LatencyHistogram rtt_;  // fixed memory, whatever the run's length
+  metrics::LatencyHistogram latency_;
   SessionCounters n_;
   std::vector<SafeStateEvent> events_;
   std::vector<LinkEvent> link_events_;
