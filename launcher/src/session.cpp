@@ -71,8 +71,8 @@ std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpe
                      std::to_string(1 + c.extra_readers), "--min-sensor-readers",
                      std::to_string(1 + c.extra_readers)});
   if (c.session.pacing == Pacing::kRealtime) {
-    a.insert(a.end(),
-             {"--command-timeout-cycles", std::to_string(c.session.command_timeout_cycles)});
+    a.insert(a.end(), {"--command-timeout-cycles", std::to_string(c.session.command_timeout_cycles),
+                       "--stall-hold-cycles", std::to_string(c.session.stall_hold_cycles)});
   }
   AppendGateArgs(c, a);
   a.insert(a.end(), spec.args.begin(), spec.args.end());
@@ -409,6 +409,7 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
     s.command_timeout_cycles =
         static_cast<std::uint32_t>(Bounded(rt, "command_timeout_cycles", 5, 1'000'000));
     if (s.command_timeout_cycles == 0) rt.Fail("command_timeout_cycles", "= 0: must be >= 1");
+    s.stall_hold_cycles = static_cast<std::uint32_t>(Bounded(rt, "stall_hold_cycles", 25, 100'000));
     rt.Finish();
   }
   if (top.Has("command_gate")) s.command_gate = ReadCommandGate(top.Map("command_gate"));
@@ -483,6 +484,7 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   n["startup_timeout_s"] = s.startup_timeout_s;
   if (s.watchdog_s) n["watchdog_s"] = *s.watchdog_s;
   n["realtime"]["command_timeout_cycles"] = s.command_timeout_cycles;
+  n["realtime"]["stall_hold_cycles"] = s.stall_hold_cycles;
   for (const std::string& setting : s.command_gate) {
     const std::size_t eq = setting.find('=');
     n["command_gate"][setting.substr(0, eq)] = setting.substr(eq + 1);

@@ -129,7 +129,8 @@ TEST(PlanTest, RealtimeWithCommandLineOverrides) {
                   "controller.gains.k1=0.6", "--pacing", "realtime", "--robot-id", "1", "--domain",
                   "7", "--profiles", kProfiles, "--stats-file", kOut + "/controller.stats.json",
                   "--startup-timeout", "10", "--min-state-readers", "2"}));
-  // Realtime: --command-timeout-cycles from realtime.command_timeout_cycles (5).
+  // Realtime: --command-timeout-cycles from realtime.command_timeout_cycles (5), and
+  // --stall-hold-cycles from realtime.stall_hold_cycles (default 25).
   EXPECT_EQ(plan.processes[2].argv, (Argv{"/opt/wmr/bin/wmr-plant",
                                           "--scenario",
                                           scenario,
@@ -154,7 +155,9 @@ TEST(PlanTest, RealtimeWithCommandLineOverrides) {
                                           "--min-sensor-readers",
                                           "2",
                                           "--command-timeout-cycles",
-                                          "5"}));
+                                          "5",
+                                          "--stall-hold-cycles",
+                                          "25"}));
   EXPECT_DOUBLE_EQ(plan.watchdog_s, 10 + 10 * 1.5 + 30);
 }
 

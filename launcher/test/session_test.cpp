@@ -43,7 +43,7 @@ class SessionTest : public ::testing::Test {
            "domain_id: 7\n"
            "duration_s: 2.5\n"
            "startup_timeout_s: 4\n"
-           "realtime: {command_timeout_cycles: 9}\n"
+           "realtime: {command_timeout_cycles: 9, stall_hold_cycles: 40}\n"
            "components:\n"
            "  plant: {kind: sim, set: [disturbance.enabled=false], args: [--log-level, debug]}\n"
            "  controller: {kind: sim}\n"
@@ -73,6 +73,7 @@ TEST_F(SessionTest, GoodFileYieldsEveryKey) {
   EXPECT_EQ(*s.duration_s, 2.5);
   EXPECT_EQ(s.startup_timeout_s, 4.0);
   EXPECT_EQ(s.command_timeout_cycles, 9U);
+  EXPECT_EQ(s.stall_hold_cycles, 40U);
   EXPECT_EQ(s.plant.kind, "sim");
   EXPECT_EQ(s.plant.set, std::vector<std::string>{"disturbance.enabled=false"});
   EXPECT_EQ(s.plant.args, (std::vector<std::string>{"--log-level", "debug"}));
@@ -137,6 +138,7 @@ TEST_F(SessionTest, ResolvedYamlReadsBackTheSame) {
   EXPECT_EQ(r.domain_id, s.domain_id);
   EXPECT_EQ(r.duration_s, s.duration_s);
   EXPECT_EQ(r.command_timeout_cycles, s.command_timeout_cycles);
+  EXPECT_EQ(r.stall_hold_cycles, s.stall_hold_cycles);
   EXPECT_EQ(r.plant.set, s.plant.set);
   EXPECT_EQ(r.plant.args, s.plant.args);
 }
@@ -337,6 +339,8 @@ TEST_F(SessionTest, KindTableBuildsTheContractsCommandLine) {
                                           "1",
                                           "--command-timeout-cycles",
                                           "9",
+                                          "--stall-hold-cycles",
+                                          "40",
                                           "--log-level",
                                           "debug"};
   EXPECT_EQ(args, expected);

@@ -29,6 +29,12 @@ int main(int argc, char** argv) {
                   "state (default 5 = 50 ms)")
       ->check(CLI::Range(1, 1000));
   cli_app
+      .add_option("--stall-hold-cycles", options.stall_hold_cycles,
+                  "real time: slots in a row this process slept through (a host stall) that are "
+                  "integrated with the held command; beyond them the robot is put in its safe "
+                  "state for the rest of the stall (default 25 = 250 ms)")
+      ->check(CLI::Range(0, 100000));
+  cli_app
       .add_option("--reply-timeout", options.reply_timeout_s,
                   "lockstep: seconds to wait for the command answering one sample")
       ->check(CLI::PositiveNumber);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 
+#include "wmr/app/child_process.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/process_cpu.hpp"
 #include "wmr/codec/codec.hpp"
@@ -21,7 +22,7 @@
 #include "wmr/loop/lockstep.hpp"
 #include "wmr/loop/pacer.hpp"
 #include "wmr/loop/periodic_executor.hpp"
-#include "wmr/metrics/percentile.hpp"
+#include "wmr/metrics/latency_histogram.hpp"
 #include "wmr/plant/truth_codec.hpp"
 
 namespace wmr::plant {
@@ -64,7 +65,6 @@ class PlantNode {
                  }),
         node_(factory_),
         gate_(o.gate) {
-    loop_latency_ns_.reserve(steps_ + 1);
     const dds::QosVariant v =
         o.pacing == Pacing::kLockstep ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
     auto on_event = [](const dds::EndpointEvent& e) {
@@ -144,10 +144,9 @@ class PlantNode {
         continue;
       }
       if (gate_.switched() || gate_.followed_first()) OnFollow(offered);
-      if (c.seq() + kStampRing > newest_sample_ &&
-          loop_latency_ns_.size() < loop_latency_ns_.capacity()) {
-        loop_latency_ns_.push_back(info.reception_timestamp.to_ns() -
-                                   sensor_written_rt_ns_[c.seq() % kStampRing]);
+      if (c.seq() + kStampRing > newest_sample_) {
+        loop_latency_.Add(info.reception_timestamp.to_ns() -
+                          sensor_written_rt_ns_[c.seq() % kStampRing]);
       }
       command_seq_ = c.seq();
       command_value_ = offered.command;
@@ -325,7 +324,8 @@ class PlantNode {
   // the safe state and integrates one period; Write publishes that ground truth, then catches up
   // the slots a host stall skipped (each read, updated and written in turn: the robot's time goes
   // on with the command held, but no sample of theirs went out, so they are slept_cycles and do
-  // not count towards the command timeout), then publishes the next sample and the health.
+  // not count towards the command timeout; past stall_hold_cycles of them the robot is in its
+  // safe state for the rest of the stall), then publishes the next sample and the health.
   class RealTimeCycle final : public loop::CycleComponent {
    public:
     explicit RealTimeCycle(PlantNode& n) : n_(n) {}
@@ -389,7 +389,11 @@ class PlantNode {
     const bool on_time = slot_on_time_;
     if (!sample_published) {
       ++counters_.slept_cycles;
-    } else if (on_time) {
+      ++slept_run_;
+      return;
+    }
+    slept_run_ = 0;
+    if (on_time) {
       late_run_ = 0;
       last_fresh_ = k;
       slept_at_last_fresh_ = counters_.slept_cycles;
@@ -414,7 +418,11 @@ class PlantNode {
     const std::uint64_t k = slot_k_;
     const bool on_time = slot_on_time_;
     const bool alive = ControllerAlive();
-    if (!safe_ && (late_run_ >= o_.command_timeout_cycles || (have_command_ && !alive))) {
+    if (!safe_ && have_command_ && slept_run_ > o_.stall_hold_cycles) {
+      EnterSafeState("the plant slept through " + std::to_string(slept_run_) +
+                     " slots (a stall of this process): the held command is integrated for " +
+                     std::to_string(o_.stall_hold_cycles) + " of them at most");
+    } else if (!safe_ && (late_run_ >= o_.command_timeout_cycles || (have_command_ && !alive))) {
       EnterSafeState(late_run_ >= o_.command_timeout_cycles
                          ? "no fresh command for " + std::to_string(late_run_) + " cycles"
                          : "the controller's liveliness was lost");
@@ -506,7 +514,7 @@ class PlantNode {
   }
 
   // Percentiles of sensor written -> command received, in microseconds.
-  nlohmann::json LatencyJson() const { return metrics::LatencyPercentilesUs(loop_latency_ns_); }
+  nlohmann::json LatencyJson() const { return metrics::LatencyPercentilesUs(loop_latency_); }
 
   int Finish(int rc) {
     PublishHealth(rc == kExitOk ? msg::STOPPING : msg::FAULT, counters_.exit_reason);
@@ -549,7 +557,7 @@ class PlantNode {
     }
     // Let reliable samples (the last ground truth, the final health) reach their readers, within
     // a bound: a reader that died must not keep this process alive.
-    const dds::QuiesceReport q = node_.Quiesce(std::chrono::milliseconds(1000));
+    const dds::QuiesceReport q = node_.Quiesce(app::StopAckWait(std::chrono::milliseconds(1000)));
     for (const dds::QuiesceReport::Wait& w : q.waits) {
       if (!w.acknowledged) {
         WMR_LOG_WARN("%s: not every reader acknowledged the last samples (waited %.0f ms)",
@@ -585,9 +593,9 @@ class PlantNode {
   model::Command command_value_;
   static constexpr std::uint64_t kStampRing = 64;
   std::int64_t sensor_written_rt_ns_[kStampRing]{};
-  std::vector<std::int64_t>
-      loop_latency_ns_;  // reserved for the whole run: no allocation in the loop
+  metrics::LatencyHistogram loop_latency_;  // fixed memory, no allocation in the loop
   int late_run_{0};
+  int slept_run_{0};        // slots in a row slept through (no sample published), up to this one
   double run_wall_s_{0.0};  // wall time of the cycles, start-up and discovery excluded
   std::optional<std::uint64_t> last_fresh_;  // the last sample whose command came on time
   std::uint64_t slept_at_last_fresh_ = 0;    // counters_.slept_cycles at that sample

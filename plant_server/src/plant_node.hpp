@@ -21,7 +21,11 @@ struct PlantNodeOptions {
   Pacing pacing{Pacing::kLockstep};
   std::uint16_t robot_id{1};
   dds::ParticipantOptions dds;
-  int command_timeout_cycles{5};   ///< real time: consecutive late cycles before the safe state
+  int command_timeout_cycles{5};  ///< real time: consecutive late cycles before the safe state
+  /// Real time: slots in a row the plant itself slept through (a host stall, SIGSTOP) that are
+  /// integrated with the held command; the rest of such a stall is integrated in the safe state
+  /// (wheels stopped, torch held), as the robot's wheel boards would stop without fresh commands.
+  int stall_hold_cycles{25};
   double startup_timeout_s{10.0};  ///< how long to wait for the controller to appear
   double reply_timeout_s{5.0};     ///< lockstep: how long to wait for one command
   int min_truth_readers{0};        ///< wait for this many wmr/ground_truth readers first

@@ -29,6 +29,7 @@ from session_run import (HilRun, back_within_tolerance, check_gap_free, first_en
 from wmrtest import check, main, read_json
 
 THRESHOLD = 5  # realtime.command_timeout_cycles of the shipped sessions
+STALL_HOLD = 25  # wmr-plant --stall-hold-cycles (default)
 FAULT_AT_S = 5.0
 RESTART = "restart: {policy: on-failure, max_restarts: 2, backoff_s: 0.5}"
 SIL = "paper-controllable-sat-realtime.yaml"
@@ -208,8 +209,8 @@ def plant_stop(hil, rc, fault_ns, name):
     f = only_fault(s, "plant", "stopped")
     check(f["signal"] == "SIGSTOP" and "continued_at_s" in f, f"fault: {f}")
     plant = read_json(hil.out / "plant.stats.json")
-    # The frozen plant skipped ~100 slots; it integrated them with the held command (robot time
-    # keeps up with the wall clock) but published no sample for them: slept, not late.
+    # The frozen plant skipped ~100 slots; it integrated them (robot time keeps up with the wall
+    # clock) but published no sample for them: slept, not late.
     print(f"plant: skipped slots {plant['skipped_slots']}, slept cycles {plant['slept_cycles']}, "
           f"late commands {plant['late_commands']}, safe-state events "
           f"{plant['safe_state_events']}")
@@ -217,8 +218,23 @@ def plant_stop(hil, rc, fault_ns, name):
           "slots")
     check(plant["slept_cycles"] == plant["skipped_slots"],
           f"slept cycles {plant['slept_cycles']} != skipped slots {plant['skipped_slots']}")
-    for e in plant["safe_state_events"]:
-        if e["event"] == "enter" and e["last_fresh_command_sample"] is not None:
+    # The held command drives the robot for STALL_HOLD slept slots at most; the rest of the
+    # freeze is integrated in the safe state, left when the controller answers again.
+    events = plant["safe_state_events"]
+    stall = [i for i, e in enumerate(events)
+             if e["event"] == "enter" and "slept through" in e["reason"]]
+    check(len(stall) == 1, f"want one safe-state entry for the freeze, got {events}")
+    e = events[stall[0]]
+    check(f"slept through {STALL_HOLD + 1} slots" in e["reason"] and
+          e["slept_cycles_since_fresh_command"] >= STALL_HOLD + 1,
+          f"the safe state did not come after {STALL_HOLD} held slots: {e}")
+    check(stall[0] + 1 < len(events) and events[stall[0] + 1]["event"] == "resume",
+          f"the robot never left the safe state after the freeze: {events}")
+    print(f"plant: safe state at sample {e['sample']} after {STALL_HOLD} held slots of the "
+          f"freeze, resumed at sample {events[stall[0] + 1]['sample']}")
+    for e in events:
+        if e["event"] == "enter" and e["last_fresh_command_sample"] is not None and \
+                "slept through" not in e["reason"]:
             check(published_lag(e) >= THRESHOLD or "liveliness" in e["reason"],
                   f"safe state after {published_lag(e)} published cycles: slept cycles were "
                   f"counted as the controller's lateness: {e}")

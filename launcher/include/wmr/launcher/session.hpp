@@ -60,6 +60,7 @@ struct Session {
   std::optional<double> duration_s;  // empty: the scenario's
   double startup_timeout_s{10.0};
   std::uint32_t command_timeout_cycles{5};  // realtime only
+  std::uint32_t stall_hold_cycles{25};      // realtime only: wmr-plant --stall-hold-cycles
   // command_gate: the robot side's acceptance of wmr/command (services/gate/README.md), as
   // KEY=VALUE settings for --command-gate of wmr-plant and wmr-serial-bridge (robot role).
   std::vector<std::string> command_gate;
