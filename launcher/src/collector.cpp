@@ -3,10 +3,11 @@
 namespace wmr::launcher {
 
 Collector::Collector(const dds::ParticipantFactory& factory, dds::QosVariant variant,
-                     std::uint16_t robot_id)
-    : robot_id_(robot_id) {
-  gt_.reserve(16384);
-  cs_.reserve(16384);
+                     std::uint16_t robot_id, std::filesystem::path samples_csv,
+                     std::uint64_t last_seq)
+    : robot_id_(robot_id),
+      samples_csv_(std::move(samples_csv)),
+      join_(last_seq, kJoinWindow, [this](const metrics::SampleRow& row) { WriteRow(row); }) {
   node_ = std::make_unique<dds::Node>(factory);
   // Not under the lock: a listener that fires meanwhile sees ready_ false and leaves its samples
   // in the reader, where the drain below finds them.
@@ -42,7 +43,8 @@ void Collector::OnGroundTruth() {
     last_t_s_ = g.t_s();
     last_seq_ = g.seq();
     last_safe_ = g.safe_state();
-    gt_.push_back(g);
+    ++gt_received_;
+    join_.AddTruth(g);
   }
 }
 
@@ -51,7 +53,9 @@ void Collector::OnControllerState() {
   if (!ready_) return;
   msg::ControllerState c;
   while (cs_reader_.Take(c)) {
-    if (c.robot_id() == robot_id_) cs_.push_back(c);
+    if (c.robot_id() != robot_id_) continue;
+    ++cs_received_;
+    join_.AddState(c);
   }
 }
 
@@ -73,8 +77,8 @@ void Collector::OnHealth() {
 Progress Collector::progress() const {
   std::lock_guard lock(mutex_);
   Progress p;
-  p.ground_truth = gt_.size();
-  p.controller_state = cs_.size();
+  p.ground_truth = gt_received_;
+  p.controller_state = cs_received_;
   p.last_t_s = last_t_s_;
   p.last_seq = last_seq_;
   p.safe_state = last_safe_;
@@ -93,17 +97,29 @@ std::map<std::string, HealthView> Collector::health() const {
 
 std::uint64_t Collector::ground_truth_count() const {
   std::lock_guard lock(mutex_);
-  return gt_.size();
+  return gt_received_;
 }
 
-std::vector<msg::GroundTruth> Collector::TakeGroundTruth() {
-  std::lock_guard lock(mutex_);
-  return std::move(gt_);
+// Under mutex_ (called by join_ from the listeners, and from FinishJoin).
+void Collector::WriteRow(const metrics::SampleRow& row) {
+  if (csv_failed_) return;
+  if (!csv_.is_open()) {
+    csv_.open(samples_csv_, std::ios::out | std::ios::trunc);
+    csv_ << metrics::CsvHeader() << "\n";
+  }
+  metrics::WriteCsvRow(csv_, row);
+  if (!csv_) csv_failed_ = true;  // said by FinishJoin; the session goes on
 }
 
-std::vector<msg::ControllerState> Collector::TakeControllerState() {
+scoring::JoinResult Collector::FinishJoin() {
   std::lock_guard lock(mutex_);
-  return std::move(cs_);
+  scoring::JoinResult r = join_.Finish();
+  if (csv_.is_open()) {
+    csv_.close();
+    if (!csv_) csv_failed_ = true;
+  }
+  if (csv_failed_) throw std::runtime_error("cannot write " + samples_csv_.string());
+  return r;
 }
 
 }  // namespace wmr::launcher

@@ -86,6 +86,7 @@ nlohmann::json DdsJson(const ReportInputs& in, const nlohmann::json& processes) 
           {"ground_truth_received", join.ground_truth_received},
           {"ground_truth_missing", join.ground_truth_missing},
           {"ground_truth_duplicates", join.ground_truth_duplicates},
+          {"ground_truth_late", join.ground_truth_late},
           {"controller_state_received", join.rows.size() - join.controller_state_missing},
           {"controller_state_missing", join.controller_state_missing},
           {"deadline_misses", have_stats ? SumStat(processes, "deadline_misses") : health_deadline},

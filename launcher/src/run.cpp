@@ -134,13 +134,9 @@ void Supervise(Supervisor& supervisor, const Collector& collector, const Plan& p
 }
 
 // The samples and the summary; the exit code.
-int WriteOutputs(const Plan& plan, const Report& report, const scoring::JoinResult& join) {
+// summary.json (samples.csv was written during the run, by the Collector).
+int WriteOutputs(const Plan& plan, const Report& report) {
   try {
-    if (!join.rows.empty()) {
-      std::ofstream csv(plan.out_dir / "samples.csv");
-      metrics::WriteCsv(csv, join.rows);
-      if (!csv) throw std::runtime_error("cannot write " + (plan.out_dir / "samples.csv").string());
-    }
     std::ofstream out(plan.out_dir / "summary.json");
     out << report.summary.dump(2) << "\n";
     if (!out) throw std::runtime_error("cannot write " + (plan.out_dir / "summary.json").string());
@@ -225,11 +221,11 @@ int RunSession(const RunOptions& o) {
   // The launcher's readers exist before any process starts, so no sample is written before.
   std::unique_ptr<Collector> collector;
   try {
-    collector = std::make_unique<Collector>(*run.factory,
-                                            plan.session.pacing == Pacing::kLockstep
-                                                ? dds::QosVariant::kLockstep
-                                                : dds::QosVariant::kDefault,
-                                            plan.session.robot_id);
+    collector = std::make_unique<Collector>(
+        *run.factory,
+        plan.session.pacing == Pacing::kLockstep ? dds::QosVariant::kLockstep
+                                                 : dds::QosVariant::kDefault,
+        plan.session.robot_id, plan.out_dir / "samples.csv", plan.last_seq);
   } catch (const std::exception& e) {
     Say("cannot create the launcher's DDS readers: " + std::string(e.what()));
     return app::ToInt(app::ExitCode::kError);
@@ -251,8 +247,17 @@ int RunSession(const RunOptions& o) {
   const auto health = collector->health();
   const auto gt_counts = collector->ground_truth_counts();
   const auto cs_counts = collector->controller_state_counts();
-  const scoring::JoinResult join = scoring::JoinSamples(
-      collector->TakeGroundTruth(), collector->TakeControllerState(), plan.last_seq);
+  scoring::JoinResult join;
+  bool samples_ok = true;
+  try {
+    join = collector->FinishJoin();
+    // The rows went to samples.csv as they came; the summary is computed from the file as
+    // written (metrics::WriteCsv's doubles read back exactly).
+    if (std::ifstream csv(plan.out_dir / "samples.csv"); csv) join.rows = metrics::ReadCsv(csv);
+  } catch (const std::exception& e) {
+    Say(e.what());
+    samples_ok = false;
+  }
   collector.reset();
   std::vector<nlohmann::json> stats;
   for (std::size_t i = 0; i < plan.processes.size(); ++i) {
@@ -271,7 +276,8 @@ int RunSession(const RunOptions& o) {
        supervisor.outcomes(), stats, join, health, gt_counts, cs_counts, wall_s,
        app::ProcessCpuSeconds().total(), o.quiet, supervisor.faults(), fault_stats});
   for (const auto& line : report.lines) Say(line);
-  const int rc = WriteOutputs(plan, report, join);
+  int rc = WriteOutputs(plan, report);
+  if (!samples_ok && rc == app::ToInt(app::ExitCode::kOk)) rc = app::ToInt(app::ExitCode::kError);
   const bool ok = rc == app::ToInt(app::ExitCode::kOk);
   if (!o.quiet || !ok) Say(FinalLine(plan, join, wall_s, ok));
   return rc;

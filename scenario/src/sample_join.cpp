@@ -77,4 +77,92 @@ JoinResult JoinSamples(const std::vector<msg::GroundTruth>& truth,
   return out;
 }
 
+StreamingJoin::StreamingJoin(std::uint64_t last_seq, std::uint64_t window, Sink sink)
+    : last_seq_(last_seq), window_(std::max<std::uint64_t>(window, 1)), sink_(std::move(sink)) {}
+
+bool StreamingJoin::WasCountedMissing(std::uint64_t seq) const {
+  for (const auto& [a, b] : missing_ranges_) {
+    if (seq >= a && seq <= b) return true;
+  }
+  return false;
+}
+
+void StreamingJoin::AddTruth(const msg::GroundTruth& g) {
+  const std::uint64_t seq = g.seq();
+  if (done_all_ || seq < next_) {
+    if (!done_all_ && WasCountedMissing(seq)) {
+      ++counts_.ground_truth_late;
+    } else {
+      ++counts_.ground_truth_duplicates;
+    }
+    return;
+  }
+  if (!truth_.try_emplace(seq, g).second) {
+    ++counts_.ground_truth_duplicates;  // the first received wins
+    return;
+  }
+  if (!have_truth_ || seq > newest_truth_) newest_truth_ = seq;
+  have_truth_ = true;
+  Emit(false);
+}
+
+void StreamingJoin::AddState(const msg::ControllerState& c) {
+  const std::uint64_t seq = c.seq();
+  if (done_all_ || seq < next_) return;
+  states_.try_emplace(seq, c);
+  if (!have_state_ || seq > newest_state_) newest_state_ = seq;
+  have_state_ = true;
+  // States with no ground truth coming (a real robot publishes none) must not pile up.
+  while (states_.size() > 2 * window_) states_.erase(states_.begin());
+  Emit(false);
+}
+
+void StreamingJoin::WriteRow(const msg::GroundTruth& g, const msg::ControllerState* cs) {
+  if (cs == nullptr) ++counts_.controller_state_missing;
+  if (g.seq() <= last_seq_) ++counts_.ground_truth_received;
+  ++rows_written_;
+  sink_(RowFromMsg(g, cs));
+}
+
+void StreamingJoin::Emit(bool finishing) {
+  while (!truth_.empty()) {
+    auto head = truth_.begin();
+    const std::uint64_t seq = head->first;
+    const bool far_behind = newest_truth_ - seq >= window_;
+    if (seq > next_) {
+      // A gap before the head: passed once the ground truth is far enough ahead.
+      if (!finishing && !far_behind) return;
+      if (next_ <= last_seq_) {
+        const std::uint64_t to = std::min(seq - 1, last_seq_);
+        CountMissing(next_, to, counts_);
+        if (missing_ranges_.size() < 4096) missing_ranges_.emplace_back(next_, to);
+      }
+      next_ = seq;
+    }
+    const auto state = states_.find(seq);
+    const bool state_here = state != states_.end();
+    const bool state_passed = have_state_ && newest_state_ > seq;
+    if (!finishing && !state_here && !state_passed && !far_behind) return;
+    WriteRow(head->second, state_here ? &state->second : nullptr);
+    truth_.erase(head);
+    while (!states_.empty() && states_.begin()->first <= seq) states_.erase(states_.begin());
+    if (seq == std::numeric_limits<std::uint64_t>::max()) {
+      done_all_ = true;
+      truth_.clear();
+      states_.clear();
+      return;
+    }
+    next_ = seq + 1;
+  }
+}
+
+JoinResult StreamingJoin::Finish() {
+  Emit(true);
+  if (!done_all_ && next_ <= last_seq_) CountMissing(next_, last_seq_, counts_);
+  states_.clear();
+  JoinResult r = std::move(counts_);
+  counts_ = JoinResult{};
+  return r;
+}
+
 }  // namespace wmr::scoring

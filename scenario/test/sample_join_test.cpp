@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
+#include <random>
 #include <sstream>
+#include <variant>
 
 namespace wmr::scoring {
 namespace {
@@ -135,6 +138,129 @@ TEST(SampleJoinTest, RowsWriteAsWmrSimWritesThem) {
   ASSERT_EQ(back.size(), 2U);
   EXPECT_EQ(back[1].x, 0.1 + 0.2);
   EXPECT_EQ(back[1].v_weld, j.rows[1].v_weld);
+}
+
+// StreamingJoin against JoinSamples: one arrival order of ground truth and states (a variant per
+// sample), through the streaming join with `window`; the rows it wrote and its counts.
+using Arrival = std::variant<msg::GroundTruth, msg::ControllerState>;
+
+JoinResult Streamed(const std::vector<Arrival>& arrivals, std::uint64_t last_seq,
+                    std::uint64_t window, std::size_t* most_pending = nullptr) {
+  std::vector<metrics::SampleRow> rows;
+  StreamingJoin join(last_seq, window, [&rows](const metrics::SampleRow& r) { rows.push_back(r); });
+  for (const Arrival& a : arrivals) {
+    if (const auto* g = std::get_if<msg::GroundTruth>(&a)) {
+      join.AddTruth(*g);
+    } else {
+      join.AddState(std::get<msg::ControllerState>(a));
+    }
+    if (most_pending != nullptr) *most_pending = std::max(*most_pending, join.pending());
+  }
+  JoinResult r = join.Finish();
+  EXPECT_EQ(join.rows_written(), rows.size());
+  r.rows = std::move(rows);
+  return r;
+}
+
+void ExpectSameJoin(const JoinResult& a, const JoinResult& b) {
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    EXPECT_EQ(a.rows[i].t, b.rows[i].t) << i;
+    EXPECT_EQ(a.rows[i].x, b.rows[i].x) << i;
+    EXPECT_EQ(a.rows[i].s1, b.rows[i].s1) << i;
+  }
+  EXPECT_EQ(a.ground_truth_received, b.ground_truth_received);
+  EXPECT_EQ(a.ground_truth_missing, b.ground_truth_missing);
+  EXPECT_EQ(a.ground_truth_duplicates, b.ground_truth_duplicates);
+  EXPECT_EQ(a.controller_state_missing, b.controller_state_missing);
+  EXPECT_EQ(a.missing_seqs, b.missing_seqs);
+}
+
+TEST(StreamingJoinTest, SameAsTheBatchJoinWhenSamplesArriveWithinTheWindow) {
+  // 3000 seqs, some lost (every 97th ground truth, every 13th state), one ground truth twice;
+  // each sample arrives at most 20 seqs from its place, states in seq order (one writer).
+  std::mt19937 rng(11);
+  std::vector<std::pair<double, Arrival>> timed;
+  std::vector<msg::GroundTruth> truth;
+  std::vector<msg::ControllerState> states;
+  for (std::uint64_t k = 0; k < 3000; ++k) {
+    if (k % 97 != 5) {
+      const double at = static_cast<double>(k) + std::uniform_real_distribution<>(0, 20)(rng);
+      timed.emplace_back(at, Truth(k));
+      truth.push_back(Truth(k));
+      if (k == 1234) {
+        timed.emplace_back(at + 3, Truth(k));
+        truth.push_back(Truth(k));
+      }
+    }
+    if (k % 13 != 7) {
+      timed.emplace_back(static_cast<double>(k) + 0.5, State(k));
+      states.push_back(State(k));
+    }
+  }
+  std::stable_sort(timed.begin(), timed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  // The batch join sees the samples in arrival order too (duplicates: the first wins).
+  truth.clear();
+  states.clear();
+  std::vector<Arrival> arrivals;
+  for (const auto& [at, a] : timed) {
+    arrivals.push_back(a);
+    if (const auto* g = std::get_if<msg::GroundTruth>(&a)) truth.push_back(*g);
+    if (const auto* c = std::get_if<msg::ControllerState>(&a)) states.push_back(*c);
+  }
+  std::size_t most_pending = 0;
+  const JoinResult streamed = Streamed(arrivals, 3005, 64, &most_pending);
+  ExpectSameJoin(streamed, JoinSamples(truth, states, 3005));
+  EXPECT_EQ(streamed.ground_truth_late, 0U);
+  EXPECT_EQ(streamed.ground_truth_duplicates, 1U);
+  EXPECT_EQ(streamed.ground_truth_missing, 31U + 6U);  // 31 lost, 3000..3005 never written
+  EXPECT_LT(most_pending, 200U);                       // bounded by the window, not by the run
+}
+
+TEST(StreamingJoinTest, TheBatchCasesGiveTheBatchCounts) {
+  // CountsGapsDuplicatesAndMissingStates and HugeSeqsAreCountedNotIterated, streamed.
+  ExpectSameJoin(
+      Streamed({Truth(0), State(0), Truth(2), State(2), Truth(3), Truth(3), State(3), Truth(4)}, 5,
+               8),
+      JoinSamples({Truth(0), Truth(2), Truth(3), Truth(3), Truth(4)},
+                  {State(0), State(2), State(3)}, 5));
+  constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+  ExpectSameJoin(
+      Streamed({Truth(0), State(0), Truth(kMax - 1), Truth(kMax), Truth(kMax)}, kMax, 8),
+      JoinSamples({Truth(0), Truth(kMax - 1), Truth(kMax), Truth(kMax)}, {State(0)}, kMax));
+  ExpectSameJoin(Streamed({Truth(0), Truth(1u << 31), Truth(kMax)}, 3, 8),
+                 JoinSamples({Truth(0), Truth(1u << 31), Truth(kMax)}, {}, 3));
+  ExpectSameJoin(Streamed({}, kMax, 8), JoinSamples({}, {}, kMax));
+}
+
+TEST(StreamingJoinTest, LateSamplesAreCountedNotReordered) {
+  // Window 4: ground truth 2 arrives after 9 (its gap was passed at 6): late, not a row; a
+  // state for an already written row is dropped; rows stay in seq order.
+  std::vector<metrics::SampleRow> rows;
+  StreamingJoin join(9, 4, [&rows](const metrics::SampleRow& r) { rows.push_back(r); });
+  for (std::uint64_t k : {0, 1, 3, 4, 5, 6, 7, 8, 9}) join.AddTruth(Truth(k));
+  join.AddTruth(Truth(2));
+  join.AddTruth(Truth(1));
+  join.AddState(State(0));  // too late: row 0 went out without it
+  const JoinResult r = join.Finish();
+  ASSERT_EQ(rows.size(), 9U);
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_LT(rows[i - 1].t, rows[i].t);
+  EXPECT_EQ(r.ground_truth_late, 1U);
+  EXPECT_EQ(r.ground_truth_duplicates, 1U);
+  EXPECT_EQ(r.ground_truth_missing, 1U);
+  EXPECT_EQ(r.missing_seqs, (std::vector<std::uint64_t>{2}));
+  EXPECT_EQ(r.controller_state_missing, 9U);
+  EXPECT_EQ(rows[0].s1, 0.0);
+}
+
+TEST(StreamingJoinTest, StatesWithoutGroundTruthDoNotPileUp) {
+  // A real robot publishes no ground truth: the states are dropped beyond twice the window.
+  StreamingJoin join(100'000, 16, [](const metrics::SampleRow&) { FAIL() << "no row expected"; });
+  for (std::uint64_t k = 0; k < 100'000; ++k) join.AddState(State(k));
+  EXPECT_LE(join.pending(), 32U);
+  const JoinResult r = join.Finish();
+  EXPECT_EQ(r.ground_truth_missing, 100'001U);
 }
 
 }  // namespace

@@ -1,12 +1,16 @@
 #pragma once
 
-// The launcher's own DDS participant: it keeps every wmr/ground_truth and wmr/controller_state
-// sample of one robot in memory as it arrives (taken in the reader listener, so the readers'
-// KEEP_LAST histories never overflow while the launcher's main thread sleeps) and the last
+// The launcher's own DDS participant: it joins the wmr/ground_truth and wmr/controller_state
+// samples of one robot as they arrive (taken in the reader listener, so the readers' KEEP_LAST
+// histories never overflow while the launcher's main thread sleeps) and writes each row to
+// samples.csv at once (scoring::StreamingJoin), so its memory does not grow with the session's
+// length (holding every sample grew it by 143 MB in a one-hour soak); and it keeps the last
 // wmr/health of every process.
 
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -17,6 +21,7 @@
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/msg/wmr.h"
+#include "wmr/scoring/sample_join.hpp"
 
 namespace wmr::launcher {
 
@@ -40,10 +45,15 @@ struct Progress {
 
 class Collector {
  public:
+  // How far (in seqs) a ground-truth sample waits for its controller state, and a gap for its
+  // sample, before the row is written without it: 10 s at 100 Hz.
+  static constexpr std::uint64_t kJoinWindow = 1000;
+
   // Creates the participant from `factory` and the three readers with the `variant` profiles
-  // (the processes' variant). Throws std::runtime_error.
-  Collector(const dds::ParticipantFactory& factory, dds::QosVariant variant,
-            std::uint16_t robot_id);
+  // (the processes' variant); rows go to `samples_csv` (created with the first row), ground truth
+  // is expected for seqs 0..last_seq. Throws std::runtime_error.
+  Collector(const dds::ParticipantFactory& factory, dds::QosVariant variant, std::uint16_t robot_id,
+            std::filesystem::path samples_csv, std::uint64_t last_seq);
   ~Collector();
   Collector(const Collector&) = delete;
   Collector& operator=(const Collector&) = delete;
@@ -51,9 +61,10 @@ class Collector {
   Progress progress() const;
   std::map<std::string, HealthView> health() const;
   std::uint64_t ground_truth_count() const;
-  // Moves the samples out (call after the processes have ended).
-  std::vector<msg::GroundTruth> TakeGroundTruth();
-  std::vector<msg::ControllerState> TakeControllerState();
+  // After the processes have ended: writes the rows still waiting, closes samples.csv and
+  // returns the join's counts (`rows` empty: they are in the file). Throws std::runtime_error
+  // naming the file if it could not be written.
+  scoring::JoinResult FinishJoin();
   // What the readers' listeners counted (samples lost, rejected, incompatible QoS).
   dds::EndpointCounts ground_truth_counts() const { return gt_reader_.status().counts(); }
   dds::EndpointCounts controller_state_counts() const { return cs_reader_.status().counts(); }
@@ -62,12 +73,17 @@ class Collector {
   void OnGroundTruth();
   void OnControllerState();
   void OnHealth();
+  void WriteRow(const metrics::SampleRow& row);
 
   std::uint16_t robot_id_;
   mutable std::mutex mutex_;
   bool ready_{false};  // the reader handles below are set (listeners may fire before)
-  std::vector<msg::GroundTruth> gt_;
-  std::vector<msg::ControllerState> cs_;
+  std::filesystem::path samples_csv_;
+  std::ofstream csv_;
+  bool csv_failed_{false};
+  std::uint64_t gt_received_{0};
+  std::uint64_t cs_received_{0};
+  scoring::StreamingJoin join_;
   std::map<std::string, HealthView> health_;
   double last_t_s_{0};
   std::optional<std::uint64_t> last_seq_;
