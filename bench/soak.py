@@ -99,9 +99,14 @@ def main():
         # the last one before it exited.
         start = pts[min(1, len(pts) - 1)][1]
         end = pts[-1][1]
+        # Growth over the second half of the run: the histories and buffers a process fills in
+        # its first minutes are not a leak; what still grows then is.
+        half = next((r for t, r in pts if t >= pts[-1][0] / 2), end)
         memory[name] = {"start_kib": start, "end_kib": end, "max_kib": max(p[1] for p in pts),
-                        "samples": len(pts), "growth_kib": end - start}
+                        "samples": len(pts), "growth_kib": end - start,
+                        "second_half_growth_kib": end - half, "series": pts}
         print(f"{name:22} RSS {start / 1024:7.1f} MiB at {pts[min(1, len(pts) - 1)][0]:6.0f} s -> "
+              f"{half / 1024:7.1f} MiB at half time -> "
               f"{end / 1024:7.1f} MiB at {pts[-1][0]:6.0f} s (max {memory[name]['max_kib'] / 1024:.1f})")
     figures = {"duration_s": a.duration, "wall_s": round(wall, 1), "exit": hil.returncode,
                "memory": memory, "dds": summary.get("dds"), "processes": {}}
@@ -119,16 +124,31 @@ def main():
     safe = sum(int(v.get(k, 0)) for v in figures["processes"].values()
                for k in ("safe_state_entries", "safe_entries", "link_safe_entries",
                          "command_safe_entries"))
+    # The emulated robot owns robot time: at its last sample it stops talking, and the bridge's
+    # link timeout then trips once before the launcher stops it. That entry (at the session's last
+    # sample) is the end of the run, not a fault; counted apart.
+    last = (summary.get("dds") or {}).get("ground_truth_expected", 0) - 1
+    at_end = sum(1 for p in procs.values()
+                 for e in ((p.get("stats") or {}).get("safe_state_events") or [])
+                 if e.get("event") == "enter" and e.get("sample", -1) >= last > 0)
+    safe -= at_end
     rec = figures["processes"].get("recorder", {})
-    rec_lost = sum(int(rec.get(k, 0)) for k in ("total.dds_samples_lost", "total.seq_gaps",
+    # Lost by the recorder: what DDS reported lost and what its queue dropped. Its seq gaps are
+    # printed apart: they include seqs never published (slots the emulated board or the plant
+    # slept through: skipped_ticks, skipped_clock_cycles), which no reader could receive.
+    rec_lost = sum(int(rec.get(k, 0)) for k in ("total.dds_samples_lost",
                                                 "total.queue_overflows"))
+    rec_gaps = int(rec.get("total.seq_gaps", 0))
     misses = sum(int(v.get("deadline_misses", 0)) for v in figures["processes"].values())
     late = sum(int(v.get("late_commands", 0)) for v in figures["processes"].values())
     lost = find(summary, "dds", "ground_truth_missing")
     growth = max((m["growth_kib"] for m in memory.values()), default=0)
-    print(f"SOAK duration_s={a.duration:.0f} safe_state_entries={safe} deadline_misses={misses} "
+    late_growth = max((m["second_half_growth_kib"] for m in memory.values()), default=0)
+    print(f"SOAK duration_s={a.duration:.0f} safe_state_entries={safe} "
+          f"safe_state_entries_at_end={at_end} deadline_misses={misses} "
           f"late_commands={late} ground_truth_missing={lost} recorder_lost={rec_lost} "
-          f"max_rss_growth_kib={growth} "
+          f"recorder_seq_gaps={rec_gaps} "
+          f"max_rss_growth_kib={growth} max_second_half_growth_kib={late_growth} "
           f"figures={tmp / 'soak.json'}")
     return 0 if hil.returncode == 0 else 1
 
