@@ -86,6 +86,7 @@ nlohmann::json DdsJson(const ReportInputs& in, const nlohmann::json& processes) 
           {"ground_truth_received", join.ground_truth_received},
           {"ground_truth_missing", join.ground_truth_missing},
           {"ground_truth_duplicates", join.ground_truth_duplicates},
+          {"ground_truth_late", join.ground_truth_late},
           {"controller_state_received", join.rows.size() - join.controller_state_missing},
           {"controller_state_missing", join.controller_state_missing},
           {"deadline_misses", have_stats ? SumStat(processes, "deadline_misses") : health_deadline},
@@ -336,7 +337,10 @@ Report MakeReport(const ReportInputs& in) {
                   {"pacing", std::string(ToString(session.pacing))},
                   {"domain", session.domain_id},
                   {"robot_id", session.robot_id},
-                  {"profiles", plan.profiles_file.string()}};
+                  {"profiles", plan.profiles_file.string()},
+                  {"security", plan.session.dds_security.empty()
+                                   ? nlohmann::json(nullptr)
+                                   : nlohmann::json(plan.session.dds_security.string())}};
   const double last_t = join.rows.empty() ? 0.0 : join.rows.back().t;
   if (session.recorder_enabled) {
     j["recording"] = (plan.out_dir / (session.name + ".mcap")).string();

@@ -27,6 +27,14 @@ std::string FormatDouble(double value) {
 
 namespace {
 
+// --security DIR for a process with a participant: each joins as its own identity in DIR (its
+// default --security-identity: plant, controller, recorder, bridge-<role>, board).
+void AppendSecurity(const LaunchContext& c, std::vector<std::string>& a) {
+  if (c.session.dds_security.empty()) return;
+  a.insert(a.end(),
+           {"--security", fs::absolute(c.session.dds_security).lexically_normal().string()});
+}
+
 // What every wmr-plant / wmr-controller shares (their command-line contract, issue 3).
 std::vector<std::string> CommonArgs(const LaunchContext& c, const ComponentSpec& spec) {
   // Absolute: the command lines in the logs and summary.json stay valid from any folder.
@@ -40,6 +48,7 @@ std::vector<std::string> CommonArgs(const LaunchContext& c, const ComponentSpec&
            {"--pacing", std::string{ToString(c.session.pacing)}, "--robot-id",
             std::to_string(c.session.robot_id), "--domain", std::to_string(c.session.domain_id)});
   if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
+  AppendSecurity(c, a);
   if (!c.stats_file.empty()) a.insert(a.end(), {"--stats-file", c.stats_file.string()});
   return a;
 }
@@ -62,8 +71,8 @@ std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpe
                      std::to_string(1 + c.extra_readers), "--min-sensor-readers",
                      std::to_string(1 + c.extra_readers)});
   if (c.session.pacing == Pacing::kRealtime) {
-    a.insert(a.end(),
-             {"--command-timeout-cycles", std::to_string(c.session.command_timeout_cycles)});
+    a.insert(a.end(), {"--command-timeout-cycles", std::to_string(c.session.command_timeout_cycles),
+                       "--stall-hold-cycles", std::to_string(c.session.stall_hold_cycles)});
   }
   AppendGateArgs(c, a);
   a.insert(a.end(), spec.args.begin(), spec.args.end());
@@ -89,6 +98,7 @@ std::vector<std::string> RecorderArgs(const LaunchContext& c, const ComponentSpe
                              "--domain", std::to_string(c.session.domain_id),
                              "--pacing", std::string{ToString(c.session.pacing)}};
   if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
+  AppendSecurity(c, a);
   if (!c.stats_file.empty()) a.insert(a.end(), {"--stats-file", c.stats_file.string()});
   a.insert(a.end(), spec.args.begin(), spec.args.end());
   return a;
@@ -144,6 +154,7 @@ std::vector<std::string> RobotBoardArgs(const LaunchContext& c, const ComponentS
            {"--duration", FormatDouble(c.duration_s), "--publish-truth", "--robot-id",
             std::to_string(c.session.robot_id), "--domain", std::to_string(c.session.domain_id)});
   if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
+  AppendSecurity(c, a);
   a.insert(a.end(), {"--min-truth-readers", std::to_string(1 + c.extra_readers),
                      "--startup-timeout", FormatDouble(c.session.startup_timeout_s)});
   return a;
@@ -392,6 +403,10 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
       top.Fail("dds_profiles", "= '" + s.dds_profiles.string() + "': no such file");
     }
   }
+  if (const std::string pki = top.String("dds_security", ""); !pki.empty()) {
+    s.dds_security = fs::path(pki).lexically_normal();
+    CheckPkiFolder(s.dds_security, f + ": dds_security");
+  }
   if (top.Has("duration_s")) s.duration_s = top.Positive("duration_s");
   s.startup_timeout_s = top.Positive("startup_timeout_s", s.startup_timeout_s);
   if (top.Has("watchdog_s")) s.watchdog_s = top.Positive("watchdog_s");
@@ -400,6 +415,7 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
     s.command_timeout_cycles =
         static_cast<std::uint32_t>(Bounded(rt, "command_timeout_cycles", 5, 1'000'000));
     if (s.command_timeout_cycles == 0) rt.Fail("command_timeout_cycles", "= 0: must be >= 1");
+    s.stall_hold_cycles = static_cast<std::uint32_t>(Bounded(rt, "stall_hold_cycles", 25, 100'000));
     rt.Finish();
   }
   if (top.Has("command_gate")) s.command_gate = ReadCommandGate(top.Map("command_gate"));
@@ -433,7 +449,8 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
 
 Session LoadSession(const fs::path& file) {
   // scenario and dds_profiles are relative to the file that names them (a base file's to it).
-  const YAML::Node root = config::LoadYamlWithBase(file.string(), {"scenario", "dds_profiles"});
+  const YAML::Node root =
+      config::LoadYamlWithBase(file.string(), {"scenario", "dds_profiles", "dds_security"});
   return ReadSession(root, file);
 }
 
@@ -466,10 +483,14 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   if (!s.dds_profiles.empty()) {
     n["dds_profiles"] = fs::absolute(s.dds_profiles).lexically_normal().string();
   }
+  if (!s.dds_security.empty()) {
+    n["dds_security"] = fs::absolute(s.dds_security).lexically_normal().string();
+  }
   n["duration_s"] = effective_duration_s;
   n["startup_timeout_s"] = s.startup_timeout_s;
   if (s.watchdog_s) n["watchdog_s"] = *s.watchdog_s;
   n["realtime"]["command_timeout_cycles"] = s.command_timeout_cycles;
+  n["realtime"]["stall_hold_cycles"] = s.stall_hold_cycles;
   for (const std::string& setting : s.command_gate) {
     const std::size_t eq = setting.find('=');
     n["command_gate"][setting.substr(0, eq)] = setting.substr(eq + 1);
@@ -492,6 +513,20 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   for (const auto& v : s.recorder.args) n["components"]["recorder"]["args"].push_back(v);
   n["components"]["recorder"]["restart"] = RestartYaml(s.recorder.restart);
   return n;
+}
+
+void CheckPkiFolder(const fs::path& dir, const std::string& key) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw ConfigError(key + " = '" + dir.string() +
+                      "': no such folder (make the PKI with scripts/make-pki.sh DIR)");
+  }
+  for (const char* shared : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"}) {
+    if (!fs::is_regular_file(dir / shared, ec)) {
+      throw ConfigError(key + " = '" + dir.string() + "': no " + shared +
+                        " in it (not a PKI made by scripts/make-pki.sh?)");
+    }
+  }
 }
 
 double WatchdogSeconds(const Session& s, double effective_duration_s) {

@@ -43,7 +43,7 @@ class SessionTest : public ::testing::Test {
            "domain_id: 7\n"
            "duration_s: 2.5\n"
            "startup_timeout_s: 4\n"
-           "realtime: {command_timeout_cycles: 9}\n"
+           "realtime: {command_timeout_cycles: 9, stall_hold_cycles: 40}\n"
            "components:\n"
            "  plant: {kind: sim, set: [disturbance.enabled=false], args: [--log-level, debug]}\n"
            "  controller: {kind: sim}\n"
@@ -73,6 +73,7 @@ TEST_F(SessionTest, GoodFileYieldsEveryKey) {
   EXPECT_EQ(*s.duration_s, 2.5);
   EXPECT_EQ(s.startup_timeout_s, 4.0);
   EXPECT_EQ(s.command_timeout_cycles, 9U);
+  EXPECT_EQ(s.stall_hold_cycles, 40U);
   EXPECT_EQ(s.plant.kind, "sim");
   EXPECT_EQ(s.plant.set, std::vector<std::string>{"disturbance.enabled=false"});
   EXPECT_EQ(s.plant.args, (std::vector<std::string>{"--log-level", "debug"}));
@@ -81,6 +82,26 @@ TEST_F(SessionTest, GoodFileYieldsEveryKey) {
   EXPECT_FALSE(s.recorder_enabled);
   EXPECT_FALSE(s.watchdog_s.has_value());
   EXPECT_DOUBLE_EQ(WatchdogSeconds(s, 2.5), 4 + 2.5 * 1.5 + 30);
+}
+
+TEST_F(SessionTest, DdsSecurityIsAPkiFolderRelativeToTheFileAndReadsBack) {
+  // Relative to the session file, like dds_profiles; it must hold the PKI's shared files.
+  const std::string missing = ErrorOf(Write("nopki.yaml", Good() + "dds_security: pki\n"));
+  EXPECT_NE(missing.find("dds_security = '" + (dir_ / "pki").string() +
+                         "': no such folder (make the PKI with scripts/make-pki.sh DIR)"),
+            std::string::npos)
+      << missing;
+  fs::create_directories(dir_ / "pki");
+  EXPECT_NE(ErrorOf(Write("empty.yaml", Good() + "dds_security: pki\n")).find("no identity_ca.pem"),
+            std::string::npos);
+  for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"}) {
+    Write("pki/" + std::string{f}, "x");
+  }
+  const Session s = LoadSession(Write("secured.yaml", Good() + "dds_security: pki\n"));
+  EXPECT_EQ(fs::absolute(s.dds_security).lexically_normal(), (dir_ / "pki").lexically_normal());
+  const fs::path again = Write("again.yaml", YAML::Dump(ToYaml(s, 2.5)));
+  EXPECT_EQ(LoadSession(again).dds_security, fs::absolute(dir_ / "pki").lexically_normal());
+  EXPECT_TRUE(LoadSession(Write("plain.yaml", Good())).dds_security.empty());
 }
 
 TEST_F(SessionTest, DefaultsAndPathsRelativeToTheSessionFile) {
@@ -117,6 +138,7 @@ TEST_F(SessionTest, ResolvedYamlReadsBackTheSame) {
   EXPECT_EQ(r.domain_id, s.domain_id);
   EXPECT_EQ(r.duration_s, s.duration_s);
   EXPECT_EQ(r.command_timeout_cycles, s.command_timeout_cycles);
+  EXPECT_EQ(r.stall_hold_cycles, s.stall_hold_cycles);
   EXPECT_EQ(r.plant.set, s.plant.set);
   EXPECT_EQ(r.plant.args, s.plant.args);
 }
@@ -317,6 +339,8 @@ TEST_F(SessionTest, KindTableBuildsTheContractsCommandLine) {
                                           "1",
                                           "--command-timeout-cycles",
                                           "9",
+                                          "--stall-hold-cycles",
+                                          "40",
                                           "--log-level",
                                           "debug"};
   EXPECT_EQ(args, expected);

@@ -15,6 +15,9 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
+#include "wmr/app/child_process.hpp"
+#include "wmr/app/log.hpp"
+
 namespace wmr::dds {
 namespace {
 
@@ -37,7 +40,9 @@ bool WaitUntil(const std::function<bool()>& pred, std::chrono::milliseconds time
 }
 
 Node::Node(const ParticipantFactory& factory)
-    : profiles_file_(factory.profiles().file.string()), participant_(factory.Create()) {
+    : watch_(std::make_unique<ParticipantWatch>(factory.secured())),
+      profiles_file_(factory.profiles().file.string()),
+      participant_(factory.Create(watch_.get())) {
   // From here on the destructor does not run if we throw: clean up by hand.
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT, nullptr,
                                               fdds::StatusMask::none());
@@ -86,12 +91,29 @@ class TeardownBound {
 };
 
 Node::~Node() {
-  Quiesce(kQuiesceBudget);
+  if (const ParticipantCounts c = watch_->counts(); c.unauthenticated > 0 || c.refused > 0) {
+    std::string guids;
+    for (const auto& g : c.unauthenticated_guids) guids += " " + g;
+    WMR_LOG_WARN(
+        "DDS Security: %llu participant(s) discovered that never authenticated:%s "
+        "(%llu handshake(s) refused)",
+        static_cast<unsigned long long>(c.unauthenticated), guids.c_str(),
+        static_cast<unsigned long long>(c.refused));
+  }
+  Quiesce(app::StopAckWait(kQuiesceBudget));
   // Endpoints, then publisher/subscriber, then topics (delete_contained_entities does it in that
   // order), then the participant; the listeners (members) go last, after nothing can call them.
   TeardownBound bound(kTeardownBound);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+bool WaitForAcknowledgments(fdds::DataWriter* writer, std::chrono::nanoseconds timeout) noexcept {
+  if (writer == nullptr) return true;
+  const std::int64_t ns = std::max<std::int64_t>(timeout.count(), 0);
+  return writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+             static_cast<std::int32_t>(ns / 1'000'000'000),
+             static_cast<std::uint32_t>(ns % 1'000'000'000))) == ReturnCode_t::RETCODE_OK;
 }
 
 QuiesceReport Node::Quiesce(std::chrono::milliseconds budget) noexcept {
@@ -103,12 +125,8 @@ QuiesceReport Node::Quiesce(std::chrono::milliseconds budget) noexcept {
     if (w->get_qos().reliability().kind != fdds::RELIABLE_RELIABILITY_QOS) continue;
     const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
         end - std::chrono::steady_clock::now());
-    const auto ns = std::max<std::int64_t>(left.count(), 0);
     const auto t0 = std::chrono::steady_clock::now();
-    const bool acked =
-        w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-            static_cast<std::int32_t>(ns / 1'000'000'000),
-            static_cast<std::uint32_t>(ns % 1'000'000'000))) == ReturnCode_t::RETCODE_OK;
+    const bool acked = WaitForAcknowledgments(w, left);
     const double waited_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     report.waits.push_back({w->get_topic()->get_name(), waited_ms, acked});

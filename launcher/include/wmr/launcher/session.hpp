@@ -54,9 +54,13 @@ struct Session {
   std::uint16_t robot_id{1};
   std::uint32_t domain_id{0};
   std::filesystem::path dds_profiles;  // empty: the shipped loopback profile
-  std::optional<double> duration_s;    // empty: the scenario's
+  // DDS Security: the PKI folder (scripts/make-pki.sh); every process joins with its own
+  // identity in it (--security). Empty: off.
+  std::filesystem::path dds_security;
+  std::optional<double> duration_s;  // empty: the scenario's
   double startup_timeout_s{10.0};
   std::uint32_t command_timeout_cycles{5};  // realtime only
+  std::uint32_t stall_hold_cycles{25};      // realtime only: wmr-plant --stall-hold-cycles
   // command_gate: the robot side's acceptance of wmr/command (services/gate/README.md), as
   // KEY=VALUE settings for --command-gate of wmr-plant and wmr-serial-bridge (robot role).
   std::vector<std::string> command_gate;
@@ -74,7 +78,8 @@ Session LoadSession(const std::filesystem::path& file);
 // The same for a session's text held in memory, read as if it were `file` (which need not
 // exist): its relative paths resolve against that file's folder.
 Session LoadSessionFromString(std::string_view yaml, const std::filesystem::path& file);
-// The same from a tree loaded by config::LoadYamlWithBase(file, {"scenario", "dds_profiles"}).
+// The same from a tree loaded by config::LoadYamlWithBase(file, {"scenario", "dds_profiles",
+// "dds_security"}).
 Session ReadSession(const YAML::Node& root, const std::filesystem::path& file);
 
 // The session as it will run (absolute paths, every default spelt out), loadable again by
@@ -147,5 +152,9 @@ std::filesystem::path FindExecutable(std::string_view name, const std::filesyste
 
 // Shortest text that reads back to the same double ("140", "0.5").
 std::string FormatDouble(double value);
+
+// The files of a PKI folder every identity shares (make-pki.sh's layout); a missing one is an
+// error naming it. Throws config::ConfigError with `key` in the message.
+void CheckPkiFolder(const std::filesystem::path& dir, const std::string& key);
 
 }  // namespace wmr::launcher

@@ -22,6 +22,7 @@
 #include "wmr/app/exit_code.hpp"
 #include "wmr/dds/endpoint_status.hpp"
 #include "wmr/dds/participant_factory.hpp"
+#include "wmr/dds/participant_watch.hpp"
 #include "wmr/dds/topic_traits.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -111,6 +112,11 @@ struct QuiesceReport {
   std::size_t samples_cleared = 0;
 };
 
+// writer->wait_for_acknowledgments for `timeout` (0: returns at once, acknowledged only if
+// nothing is outstanding); true if every matched reader acknowledged everything written.
+bool WaitForAcknowledgments(eprosima::fastdds::dds::DataWriter* writer,
+                            std::chrono::nanoseconds timeout) noexcept;
+
 // The exit status of a process whose DDS teardown did not return within Node's bound.
 inline constexpr int kExitTeardownHung = app::ToInt(app::ExitCode::kTeardownHung);
 
@@ -123,9 +129,9 @@ class Node {
   // Creates the participant (factory.Create()), a publisher and a subscriber. Throws
   // std::runtime_error.
   explicit Node(const ParticipantFactory& factory);
-  // Quiesce(kQuiesceBudget), then deletes every contained entity, then the participant, then the
-  // listeners. If Fast DDS does not return within kTeardownBound, the process says so on stderr
-  // and exits with kExitTeardownHung instead of hanging.
+  // Quiesce(app::StopAckWait(kQuiesceBudget)), then deletes every contained entity, then the
+  // participant, then the listeners. If Fast DDS does not return within kTeardownBound, the process
+  // says so on stderr and exits with kExitTeardownHung instead of hanging.
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -164,6 +170,8 @@ class Node {
   }
 
   eprosima::fastdds::dds::DomainParticipant& participant() const noexcept { return *participant_; }
+  // The other participants this one discovered, authenticated and refused (participant_watch.hpp).
+  ParticipantCounts participants() const { return watch_->counts(); }
 
   // Quiets every writer before deletion: waits (within `budget`, shared by all) for each reliable
   // writer's samples to be acknowledged by its readers, then empties every writer's history.
@@ -190,6 +198,7 @@ class Node {
   std::vector<std::unique_ptr<EndpointStatus>> statuses_;
   std::vector<std::unique_ptr<WriterListener>> writer_listeners_;
   std::vector<std::unique_ptr<ReaderListener>> reader_listeners_;
+  std::unique_ptr<ParticipantWatch> watch_;
   std::string profiles_file_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
