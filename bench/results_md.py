@@ -401,6 +401,13 @@ if os.path.exists(os.path.join(OUT, "soak.rc")):
              "WMR_SOAK_S seconds: each process's VmRSS from its first sample after start-up to "
              "its last, and the session's deadline misses, safe-state entries, late commands "
              "and lost samples. Goal: flat memory, 0 safe-state entries, 0 lost samples.")
+if os.path.exists(os.path.join(OUT, "latency_security.rc")):
+    verbatim("latency_security", "What DDS Security costs (`wmr-latency --security off,on`)",
+             "Each configuration (sensor payload, listener dispatch, udp, best effort and "
+             "reliable) without and with DDS Security (authentication builtin.PKI-DH, access "
+             "control, AES-GCM on every submessage and payload: the governance of "
+             "`scripts/make-pki.sh`), side by side in the same run; `vs_unsecured` is the "
+             "secured side's percentile over the plain one's (latency/README.md).")
 verbatim("session_bench", "Sessions (`bench/session_bench.sh`)",
          "The lockstep 140 s paper session over DDS against the bare ping-pong round trips it is "
          "made of (same QoS, same run), and a 20 s real-time session's loop figures from "

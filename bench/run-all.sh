@@ -8,7 +8,7 @@
 # Needs in BUILD_DIR: bench/wmr_core_bench, bench/wmr_codec_bench, bench/wmr_dds_pingpong,
 # latency/wmr-latency, latency/wmr-latency-bare-dds, launcher/wmr-hil and what it starts
 # (wmr-plant, wmr-controller, wmr-record); recorder_bench.sh / serial_bench.sh run if present.
-# DDS domains: 61-63 (session_bench.sh), 150-151 (qos_ablation.sh), 100-112 (wmr-latency --quick, ddsperf included), 191 (loop budget),
+# DDS domains: 61-63 (session_bench.sh), 150-151 (qos_ablation.sh), 100-112 (wmr-latency --quick, ddsperf included), 113-116 (--security off,on), 191 (loop budget),
 # 140-141 (serial_bench.sh), 228 (firmware_bench.py), 195-196 (recorder_bench.sh), 197 (sigkill_loss.py), 198 (soak.py). Loopback only (the shipped profiles).
 # Takes ~5 minutes. WMR_SERIAL_BENCH_SECONDS (default 10) bounds serial_bench.sh's two runs.
 set -uo pipefail
@@ -58,6 +58,12 @@ for k in 2 3; do
   step "latency_quick_$k" "$BUILD/latency/wmr-latency" --quick --baselines \
     --json "$OUT/latency_quick_$k.json" --domain 100 --log-level warn
 done
+# What DDS Security costs per round trip: each configuration without and with it, side by side
+# (a PKI of its own in OUT; docs/SECURITY.md). Domains 113-116.
+step security_pki bash scripts/make-pki.sh "$OUT/pki" --components latency,controller
+step latency_security "$BUILD/latency/wmr-latency" --security off,on --pki "$OUT/pki" \
+  --reliability best_effort,reliable --payload sensor --json "$OUT/latency_security.json" \
+  --domain 113 --log-level warn
 # What the shipped deadline and liveliness policies cost per round trip (3 runs per variant).
 step qos_ablation bash bench/qos_ablation.sh "$BUILD" 3 3000
 step session_bench bash bench/session_bench.sh "$BUILD"
