@@ -17,9 +17,11 @@ took the SIGTERM and stopped cleanly, not a crash or a SIGKILL), and it finished
        whether the emulator, SIGTERMed at the same moment, still took it is printed), the
        emulator ended cleanly.
 
-Label realtime: a wall-clock session. The 2 s bound is what the issue asks; here each process
-stops within about 1.6 s of its SIGTERM, most of it the bounded (1 s, then the node's 0.5 s)
-waits for the dead launcher's readers to acknowledge the last samples.
+Label realtime: a wall-clock session. The 2 s bound is what the issue asks. A process whose
+launcher died skips the waits for its readers' acknowledgments (app::StopAckWait: WMR_PARENT_PID
+is no longer its parent), so the plant and the recorder end within about 0.01 s of the SIGTERM
+and the controller within 0.5 s (2026-12-18; before, ~1.6 s of bounded waits for the dead
+launcher's readers).
 """
 import ctypes
 import os
