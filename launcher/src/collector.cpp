@@ -105,7 +105,7 @@ void Collector::WriteRow(const metrics::SampleRow& row) {
   if (csv_failed_) return;
   if (!csv_.is_open()) {
     csv_.open(samples_csv_, std::ios::out | std::ios::trunc);
-    csv_ << metrics::CsvHeader() << "\n";
+    metrics::WriteCsv(csv_, {});  // the header
   }
   metrics::WriteCsvRow(csv_, row);
   if (!csv_) csv_failed_ = true;  // said by FinishJoin; the session goes on

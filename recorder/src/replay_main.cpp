@@ -87,11 +87,7 @@ class TypedPublisher final : public Publisher {
   }
   std::int32_t matched() const override { return writer_.status().matched(); }
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout) override {
-    const auto ms = timeout.count();
-    return writer_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-               static_cast<std::int32_t>(ms / 1000),
-               static_cast<std::uint32_t>(ms % 1000) * 1'000'000u)) ==
-           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    return dds::WaitForAcknowledgments(writer_.get(), timeout);
   }
 
  private:

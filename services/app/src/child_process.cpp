@@ -61,10 +61,12 @@ std::vector<std::string> ChildEnvironment(const ChildOptions& o) {
     if (!drop) env.push_back(entry);
   }
   for (const auto& [k, v] : o.set_env) env.push_back(k + "=" + v);
+  // WMR_PARENT_PID names the parent of the process that holds it: never inherited, so a child
+  // started without die_with_parent does not take its grandparent's pid for its parent's.
+  std::erase_if(env, [](const std::string& e) {
+    return e.starts_with(std::string(kParentPidVariable) + "=");
+  });
   if (o.die_with_parent) {
-    std::erase_if(env, [](const std::string& e) {
-      return e.starts_with(std::string(kParentPidVariable) + "=");
-    });
     env.push_back(std::string(kParentPidVariable) + "=" + std::to_string(::getpid()));
   }
   return env;

@@ -93,14 +93,13 @@ TEST(ChildProcessTest, UnsetEnvironment) {
 
 TEST(ChildProcessTest, ADieWithParentChildKnowsItsParent) {
   // WMR_PARENT_PID is this process's pid in a die_with_parent child (whatever this process has),
-  // and absent otherwise.
+  // and absent otherwise: never inherited (this process has it set to 1234).
   ::setenv(kParentPidVariable, "1234", 1);
   const auto printed = [](bool die_with_parent) {
     const auto out = std::filesystem::temp_directory_path() /
                      ("wmr-child-parent-" + std::to_string(::getpid()) + ".txt");
     ChildOptions o;
     o.die_with_parent = die_with_parent;
-    if (!die_with_parent) o.unset_env = {kParentPidVariable};
     o.stdout_file = out;
     ChildProcess c("sh", {"/bin/sh", "-c", "printf %s \"${WMR_PARENT_PID:-none}\""}, o);
     const auto st = c.Wait(10s);
