@@ -21,11 +21,15 @@ target_link_libraries(wmr_launcher_core PUBLIC wmr::config wmr::metrics wmr::idl
 # The run: the launcher's participant, the report and RunSession, their composition.
 add_library(wmr_launcher
   include/wmr/launcher/collector.hpp
+  include/wmr/launcher/recorder_client.hpp
   include/wmr/launcher/report.hpp
   include/wmr/launcher/run.hpp
+  include/wmr/launcher/tool_target.hpp
   src/collector.cpp
+  src/recorder_client.cpp
   src/report.cpp
-  src/run.cpp)
+  src/run.cpp
+  src/tool_target.cpp)
 add_library(wmr::launcher ALIAS wmr_launcher)
 target_include_directories(wmr_launcher PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -11,11 +11,15 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${wmr_recorder_id
 file(READ ${wmr_recorder_idl} WMR_IDL_TEXT)
 configure_file(src/schema_idl.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/schema_idl.hpp @ONLY)
 
-# Pure: topic filters, the queue, seq gaps (no DDS, no IDL).
+# Pure: topic filters, the queue, seq gaps, the snapshot window, the control rules (no DDS, no
+# IDL).
 add_library(wmr_recorder_core
   include/wmr/recorder/bounded_queue.hpp
+  include/wmr/recorder/recorder_control.hpp
   include/wmr/recorder/seq_tracker.hpp
+  include/wmr/recorder/snapshot_window.hpp
   include/wmr/recorder/topic_filter.hpp
+  src/recorder_control.cpp
   src/seq_tracker.cpp
   src/topic_filter.cpp)
 add_library(wmr::recorder_core ALIAS wmr_recorder_core)
@@ -79,7 +83,8 @@ if(BUILD_TESTING)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   set(wmr_recorder_it_dir ${PROJECT_SOURCE_DIR}/tests/recorder)
   foreach(script IN ITEMS record_sigkill bad_input record_lockstep export_matches_sim
-                         swap_controller replay_roundtrip options_exercised)
+                         swap_controller replay_roundtrip options_exercised snapshot_fault
+                         pause_split)
     add_test(NAME it_recorder_${script}
              COMMAND ${Python3_EXECUTABLE} ${wmr_recorder_it_dir}/${script}.py)
     set_tests_properties(it_recorder_${script} PROPERTIES LABELS integration TIMEOUT 90
@@ -87,7 +92,11 @@ if(BUILD_TESTING)
   endforeach()
   set_tests_properties(it_recorder_record_sigkill it_recorder_record_lockstep
                        it_recorder_replay_roundtrip it_recorder_options_exercised
+                       it_recorder_snapshot_fault it_recorder_pause_split
                        PROPERTIES FIXTURES_REQUIRED mcap_js)
+  # Real-time sessions driven from outside (wmr-hil recorder, signals, a killed controller).
+  set_property(TEST it_recorder_snapshot_fault it_recorder_pause_split APPEND PROPERTY LABELS
+               realtime)
   # A real-time session killed mid-run (scripts/test.sh may rerun it once, by name).
   set_property(TEST it_recorder_record_sigkill APPEND PROPERTY LABELS realtime)
 endif()

@@ -22,8 +22,10 @@
 #   controller, bridge-controller
 #                           publish wmr/command, wmr/controller_state, wmr/health; subscribe wmr/sensor
 #   board                   (wmr-board-sim --publish-truth) publish wmr/ground_truth, wmr/health
-#   recorder                publish wmr/health; subscribe every topic
-#   launcher                (wmr-hil's collector) subscribe wmr/ground_truth, wmr/controller_state, wmr/health
+#   recorder                publish wmr/health, wmr/recorder/status; subscribe every topic
+#   launcher                (wmr-hil's collector, wmr-hil recorder) subscribe wmr/ground_truth,
+#                           wmr/controller_state, wmr/health, wmr/recorder/status; publish
+#                           wmr/recorder/request
 #   observer                subscribe every topic, publish nothing
 #   latency                 (wmr-latency, a bench tool: never in a production PKI) publish and
 #                           subscribe wmr/sensor, wmr/command and wmr/latency/*
@@ -34,7 +36,7 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-usage() { sed -n '2,33p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,35p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() {
   echo "make-pki.sh: $*" >&2
   exit 2
@@ -169,10 +171,11 @@ role_rules() { # role -> the <publish>/<subscribe> elements
     board)
       echo "<publish>$(topics_xml wmr/ground_truth wmr/health)</publish>" ;;
     recorder)
-      echo "<publish>$(topics_xml wmr/health)</publish>"
+      echo "<publish>$(topics_xml wmr/health wmr/recorder/status)</publish>"
       echo "<subscribe>$(topics_xml '*')</subscribe>" ;;
     launcher)
-      echo "<subscribe>$(topics_xml wmr/ground_truth wmr/controller_state wmr/health)</subscribe>" ;;
+      echo "<publish>$(topics_xml wmr/recorder/request)</publish>"
+      echo "<subscribe>$(topics_xml wmr/ground_truth wmr/controller_state wmr/health wmr/recorder/status)</subscribe>" ;;
     observer)
       echo "<subscribe>$(topics_xml '*')</subscribe>" ;;
     latency)

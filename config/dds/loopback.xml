@@ -264,5 +264,45 @@
       </qos>
     </data_reader>
 
+    <!-- wmr/recorder/request: what wmr-record is asked to do (pause, resume, split, snapshot).
+         RELIABLE, VOLATILE: a request is for the recorders running when it is sent. KEEP_LAST 16
+         per recorder name, so a burst of requests is served in order. -->
+    <data_writer profile_name="wmr_recorder_request_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="wmr_recorder_request_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- wmr/recorder/status: the recorder's state, the answer to a request. TRANSIENT_LOCAL
+         KEEP_LAST 1 per recorder: a tool that joins later sees the current state. -->
+    <data_writer profile_name="wmr_recorder_status_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="wmr_recorder_status_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
   </profiles>
 </dds>

@@ -5,7 +5,9 @@
 #include <iostream>
 
 #include "wmr/dds/participant_factory.hpp"
+#include "wmr/launcher/recorder_client.hpp"
 #include "wmr/launcher/run.hpp"
+#include "wmr/launcher/tool_target.hpp"
 
 namespace {
 
@@ -42,11 +44,35 @@ int Main(int argc, char** argv) {
       ->take_all();
   run->add_option("--bin-dir", bin_dir,
                   "folder holding wmr-plant, wmr-controller, ... (default: the build tree)");
+  wmr::launcher::RecorderRequestOptions rec;
+  CLI::App* recorder = app.add_subcommand(
+      "recorder", "ask a running wmr-record to pause, resume, split, snapshot or give its status");
+  std::string rec_target;
+  double rec_timeout = 5.0;
+  recorder->add_option("SESSION_OR_DOMAIN", rec_target, "a session file, or a DDS domain id")
+      ->required();
+  recorder->add_option("COMMAND", rec.command, "pause, resume, split, snapshot or status")
+      ->required()
+      ->check(CLI::IsMember({"pause", "resume", "split", "snapshot", "status"}));
+  recorder->add_option("--name", rec.recorder, "the recorder's --name (default wmr-record)");
+  recorder->add_option("--reason", rec.reason, "free text, kept in the file with the request");
+  recorder->add_option("--timeout", rec_timeout, "seconds to wait for the recorder and its answer")
+      ->check(CLI::Range(0.1, 600.0));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return wmr::app::ToInt(rc == 0 ? wmr::app::ExitCode::kOk : wmr::app::ExitCode::kBadInput);
+  }
+  if (recorder->parsed()) {
+    try {
+      rec.target = wmr::launcher::ResolveToolTarget(rec_target);
+    } catch (const std::exception& e) {
+      std::cerr << "wmr-hil recorder: " << e.what() << "\n";
+      return wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
+    }
+    rec.timeout = std::chrono::milliseconds(static_cast<long long>(rec_timeout * 1e3));
+    return wmr::launcher::SendRecorderRequest(rec, std::cout, std::cerr);
   }
   o.session_file = session;
   o.out_dir = out;

@@ -9,9 +9,11 @@
 #include "wmr/recorder/bounded_queue.hpp"
 #include "wmr/recorder/command_compare.hpp"
 #include "wmr/recorder/messages.hpp"
+#include "wmr/recorder/recorder_control.hpp"
 #include "wmr/recorder/recording.hpp"
 #include "wmr/recorder/recording_compare.hpp"
 #include "wmr/recorder/seq_tracker.hpp"
+#include "wmr/recorder/snapshot_window.hpp"
 #include "wmr/recorder/topic_filter.hpp"
 
 namespace wmr::recorder {
@@ -386,6 +388,142 @@ TEST(SelectReplayWindow, EqualLogTimesKeepFileOrder) {
     sequences.push_back(m->sequence);
   }
   EXPECT_EQ(sequences, (std::vector<std::uint32_t>{20, 10, 11, 21}));
+}
+
+// The snapshot window: what goes into an event, what ages out, what a second trigger does.
+struct TestItem {
+  std::uint64_t log_time = 0;
+  std::vector<std::byte> data;
+};
+
+class ListSink final : public SnapshotSink<TestItem> {
+ public:
+  struct Event {
+    std::uint64_t trigger = 0;
+    std::vector<std::uint64_t> times;
+    int extends = 0;
+    bool closed = false, cut_short = false;
+  };
+  void OpenEvent(std::uint64_t t, const std::string&) override { events.push_back({t, {}}); }
+  void Extend(std::uint64_t, const std::string&) override { ++events.back().extends; }
+  void Write(const TestItem& i) override { events.back().times.push_back(i.log_time); }
+  void CloseEvent(bool cut_short) override {
+    events.back().closed = true;
+    events.back().cut_short = cut_short;
+  }
+  std::vector<Event> events;
+};
+
+TestItem At(std::uint64_t t, std::size_t bytes = 10) { return {t, std::vector<std::byte>(bytes)}; }
+
+TEST(SnapshotWindow, EventHoldsTheSecondsBeforeAndAfterAndNothingOlder) {
+  ListSink sink;
+  SnapshotWindow<TestItem> w({.before_ns = 100, .after_ns = 50, .max_bytes = 0}, sink);
+  for (std::uint64_t t = 0; t <= 1000; t += 10) w.Add(At(t));
+  EXPECT_LE(w.buffered(), 11u);  // 900..1000: what is older than 100 ns aged out
+  EXPECT_EQ(w.counts().aged_out, 101u - w.buffered());
+  w.Trigger(1000, "safe state");
+  for (std::uint64_t t = 1010; t <= 1200; t += 10) w.Add(At(t));
+  ASSERT_EQ(sink.events.size(), 1u);
+  const auto& e = sink.events[0];
+  EXPECT_TRUE(e.closed);  // closed by the first message after 1050
+  EXPECT_FALSE(e.cut_short);
+  std::vector<std::uint64_t> expected;
+  for (std::uint64_t t = 900; t <= 1050; t += 10) expected.push_back(t);
+  EXPECT_EQ(e.times, expected);
+  // The buffer kept filling during the event: the next one has its whole window.
+  EXPECT_EQ(w.buffered(), 11u);
+  w.Trigger(1200, "again");
+  ASSERT_EQ(sink.events.size(), 2u);
+  EXPECT_EQ(sink.events[1].times.front(), 1100u);
+  EXPECT_EQ(sink.events[1].times.size(), 11u);
+}
+
+TEST(SnapshotWindow, TriggerInThePastLeavesOutWhatIsOlderThanItsWindow) {
+  ListSink sink;
+  SnapshotWindow<TestItem> w({.before_ns = 100, .after_ns = 0, .max_bytes = 0}, sink);
+  for (std::uint64_t t = 0; t <= 300; t += 10) w.Add(At(t));
+  w.Trigger(250, "late trigger");  // buffer holds 200..300; the event starts at 150
+  w.Tick(251);
+  ASSERT_EQ(sink.events.size(), 1u);
+  EXPECT_EQ(sink.events[0].times.front(), 200u);
+  EXPECT_EQ(sink.events[0].times.back(), 250u);  // later messages are not the event's
+  EXPECT_TRUE(sink.events[0].closed);
+  EXPECT_EQ(w.buffered(), 11u);  // all of 200..300 stays for the next event
+}
+
+TEST(SnapshotWindow, SecondTriggerExtendsTheOpenEvent) {
+  ListSink sink;
+  SnapshotWindow<TestItem> w({.before_ns = 20, .after_ns = 30, .max_bytes = 0}, sink);
+  for (std::uint64_t t = 0; t <= 100; t += 10) w.Add(At(t));
+  w.Trigger(100, "a");
+  w.Add(At(110));
+  w.Trigger(110, "b");  // the end moves from 130 to 140
+  for (std::uint64_t t = 120; t <= 200; t += 10) w.Add(At(t));
+  ASSERT_EQ(sink.events.size(), 1u);
+  EXPECT_EQ(sink.events[0].extends, 1);
+  EXPECT_EQ(sink.events[0].times, (std::vector<std::uint64_t>{80, 90, 100, 110, 120, 130, 140}));
+  EXPECT_EQ(w.counts().events, 1u);
+  EXPECT_EQ(w.counts().triggers, 2u);
+}
+
+TEST(SnapshotWindow, ByteBoundDropsTheOldestAndTickAndFinishClose) {
+  ListSink sink;
+  SnapshotWindow<TestItem> w({.before_ns = 1000, .after_ns = 100, .max_bytes = 35}, sink);
+  for (std::uint64_t t = 0; t < 10; ++t) w.Add(At(t * 10, 10));
+  EXPECT_EQ(w.buffered(), 3u);
+  EXPECT_LE(w.buffered_bytes(), 35u);
+  EXPECT_EQ(w.counts().evicted_bytes, 7u);
+  w.Trigger(90, "x");
+  w.Tick(150);  // before the end (190): still open
+  EXPECT_TRUE(w.event_open());
+  w.Tick(191);
+  EXPECT_FALSE(w.event_open());
+  EXPECT_FALSE(sink.events[0].cut_short);
+  w.Trigger(300, "y");
+  w.Finish();
+  ASSERT_EQ(sink.events.size(), 2u);
+  EXPECT_TRUE(sink.events[1].cut_short);
+  EXPECT_THROW(SnapshotWindow<TestItem>({.before_ns = 0, .after_ns = 0, .max_bytes = 0}, sink),
+               std::invalid_argument);
+}
+
+TEST(RecorderControl, RulesPerModeAndState) {
+  const ControlState cont{false, false}, cont_paused{false, true}, snap{true, false},
+      snap_paused{true, true};
+  EXPECT_TRUE(Decide(cont, ControlCommand::kPause).act);
+  EXPECT_FALSE(Decide(cont_paused, ControlCommand::kPause).act);  // already paused: ok, no-op
+  EXPECT_TRUE(Decide(cont_paused, ControlCommand::kPause).ok);
+  EXPECT_TRUE(Decide(cont_paused, ControlCommand::kResume).act);
+  EXPECT_FALSE(Decide(cont, ControlCommand::kResume).act);
+  EXPECT_TRUE(Decide(cont, ControlCommand::kSplit).act);
+  EXPECT_TRUE(Decide(cont_paused, ControlCommand::kSplit).act);
+  EXPECT_FALSE(Decide(snap, ControlCommand::kSplit).ok);
+  EXPECT_FALSE(Decide(cont, ControlCommand::kSnapshot).ok);
+  EXPECT_NE(Decide(cont, ControlCommand::kSnapshot).message.find("--mode snapshot"),
+            std::string::npos);
+  EXPECT_TRUE(Decide(snap, ControlCommand::kSnapshot).act);
+  EXPECT_FALSE(Decide(snap_paused, ControlCommand::kSnapshot).ok);
+  EXPECT_TRUE(Decide(snap, ControlCommand::kStatus).ok);
+  EXPECT_FALSE(Decide(snap, ControlCommand::kStatus).act);
+  for (const char* n : {"pause", "resume", "split", "snapshot", "status"}) {
+    const auto c = ParseControlCommand(n);
+    ASSERT_TRUE(c.has_value()) << n;
+    EXPECT_EQ(ControlCommandName(*c), n);
+  }
+  EXPECT_FALSE(ParseControlCommand("Pause").has_value());
+}
+
+TEST(BoundedQueue, ForcePushGoesPastTheCapacityButNotPastClose) {
+  BoundedQueue<int> q(1);
+  EXPECT_TRUE(q.TryPush(1));
+  EXPECT_FALSE(q.TryPush(2));
+  EXPECT_TRUE(q.ForcePush(3));
+  EXPECT_EQ(q.high_water(), 2u);
+  q.Close();
+  EXPECT_FALSE(q.ForcePush(4));
+  EXPECT_EQ(q.Pop(std::chrono::milliseconds(0)), 1);
+  EXPECT_EQ(q.Pop(std::chrono::milliseconds(0)), 3);
 }
 
 }  // namespace

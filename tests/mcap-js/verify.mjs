@@ -4,7 +4,8 @@
 // Reads an MCAP file with the official TypeScript implementation (@mcap/core), as a check of
 // recorder/mcap that shares no code with it, and prints one JSON object on stdout:
 //   {complete, schemas, channels, messages, messages_per_topic, first_log_time, last_log_time,
-//    metadata_names}
+//    metadata_names, metadata}
+// metadata: every Metadata record in file order, as {name, values: {key: value}}.
 // Times are uint64 nanoseconds as decimal strings (they do not fit a JSON double); "0" when there
 // are no messages. A complete file (closing magic present) is read with McapIndexedReader, and its
 // data-section and summary CRCs are recomputed here; any other file with McapStreamReader, which
@@ -60,6 +61,11 @@ class Tally {
     this.first = undefined;
     this.last = undefined;
     this.metadataNames = [];
+    this.metadata = [];
+  }
+  addMetadata(name, map) {
+    this.metadataNames.push(name);
+    this.metadata.push({ name, values: Object.fromEntries(map) });
   }
   message(topic, logTime, data) {
     this.messages += 1;
@@ -122,6 +128,7 @@ class Tally {
       first_log_time: String(this.first ?? 0n),
       last_log_time: String(this.last ?? 0n),
       metadata_names: this.metadataNames,
+      metadata: this.metadata,
     };
   }
 }
@@ -158,7 +165,9 @@ async function readIndexed(bytes, decompressHandlers) {
     if (channel === undefined) throw new Error(`message on unknown channel ${message.channelId}`);
     tally.message(channel.topic, message.logTime, message.data);
   }
-  for await (const metadata of reader.readMetadata()) tally.metadataNames.push(metadata.name);
+  for await (const metadata of reader.readMetadata()) {
+    tally.addMetadata(metadata.name, metadata.metadata);
+  }
   if (reader.statistics !== undefined && Number(reader.statistics.messageCount) !== tally.messages) {
     throw new Error(
       `Statistics count ${reader.statistics.messageCount} messages, indexes give ${tally.messages}`,
@@ -188,7 +197,7 @@ function readStream(bytes, decompressHandlers) {
         break;
       }
       case "Metadata":
-        tally.metadataNames.push(record.name);
+        tally.addMetadata(record.name, record.metadata);
         break;
       default:
         break;

@@ -95,6 +95,18 @@ def verify_js(path):
     return json.loads(r.stdout)
 
 
+def verify_js_many(paths):
+    """verify_js --seq of several files (with every Metadata record's values), in order."""
+    r = run(["bash", str(MCAP_JS / "setup.sh")], timeout=300)
+    check(r.returncode == 0, f"tests/mcap-js/setup.sh failed: {r.stderr}")
+    infos = []
+    for path in paths:
+        r = run(["node", str(MCAP_JS / "verify.mjs"), "--seq", str(path)], timeout=60)
+        check(r.returncode == 0, f"verify.mjs failed on {path}: {r.stderr}")
+        infos.append(json.loads(r.stdout))
+    return infos
+
+
 def csv_rows(path):
     lines = Path(path).read_text().splitlines()
     header = lines[0].split(",")

@@ -6,9 +6,10 @@
 namespace wmr::app {
 namespace {
 
-sigset_t StopSet() {
+sigset_t StopSet(bool take_user1) {
   sigset_t set;
   sigemptyset(&set);
+  if (take_user1) sigaddset(&set, SIGUSR1);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGUSR2);  // used by the destructor to wake the signal thread
@@ -17,15 +18,24 @@ sigset_t StopSet() {
 
 }  // namespace
 
-StopSignal::StopSignal() {
-  const sigset_t set = StopSet();
+StopSignal::StopSignal(bool take_user1) : take_user1_(take_user1) {
+  const sigset_t set = StopSet(take_user1_);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   thread_ = std::thread([this] {
-    const sigset_t wait_set = StopSet();
+    const sigset_t wait_set = StopSet(take_user1_);
     for (;;) {
       int sig = 0;
       if (sigwait(&wait_set, &sig) != 0) continue;
       if (sig == SIGUSR2) return;
+      if (sig == SIGUSR1) {
+        std::function<void()> callback;
+        {
+          std::lock_guard lock(mutex_);
+          callback = user1_callback_;
+        }
+        if (callback) callback();
+        continue;
+      }
       signal_ = sig;
       Request();
     }
@@ -61,6 +71,11 @@ bool StopSignal::WaitFor(std::chrono::nanoseconds timeout) {
 void StopSignal::OnStop(std::function<void()> callback) {
   std::lock_guard lock(mutex_);
   callback_ = std::move(callback);
+}
+
+void StopSignal::OnUser1(std::function<void()> callback) {
+  std::lock_guard lock(mutex_);
+  user1_callback_ = std::move(callback);
 }
 
 }  // namespace wmr::app

@@ -12,6 +12,8 @@ inline constexpr std::string_view kCommandTopic = "wmr/command";
 inline constexpr std::string_view kGroundTruthTopic = "wmr/ground_truth";
 inline constexpr std::string_view kControllerStateTopic = "wmr/controller_state";
 inline constexpr std::string_view kHealthTopic = "wmr/health";
+inline constexpr std::string_view kRecorderRequestTopic = "wmr/recorder/request";
+inline constexpr std::string_view kRecorderStatusTopic = "wmr/recorder/status";
 
 // The participant profile every wmr-hil process uses.
 inline constexpr std::string_view kParticipantProfile = "wmr_participant";

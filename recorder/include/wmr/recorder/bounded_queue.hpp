@@ -47,6 +47,19 @@ class BoundedQueue {
     return true;
   }
 
+  // Queues `item` even when the queue is full (never when closed): for the rare items that must
+  // not be lost (the recorder's control requests). False only when closed.
+  bool ForcePush(T item) {
+    {
+      std::lock_guard lock(mutex_);
+      if (closed_) return false;
+      items_.push_back(std::move(item));
+      if (items_.size() > high_water_) high_water_ = items_.size();
+    }
+    cv_.notify_one();
+    return true;
+  }
+
   // Moves every queued item (oldest first) into `out` (cleared first), waiting up to `wait` for
   // the wake threshold or Close(). Returns the number of items; 0 when none came.
   std::size_t PopBatch(std::vector<T>& out, std::chrono::nanoseconds wait) {

@@ -14,7 +14,9 @@ namespace wmr::app {
 
 class StopSignal {
  public:
-  StopSignal();
+  /// `take_user1`: SIGUSR1 is blocked and taken too, and runs the OnUser1 callback (each time)
+  /// instead of ending the process (wmr-record: snapshot or split on request).
+  explicit StopSignal(bool take_user1 = false);
   ~StopSignal();
   StopSignal(const StopSignal&) = delete;
   StopSignal& operator=(const StopSignal&) = delete;
@@ -28,6 +30,8 @@ class StopSignal {
   bool WaitFor(std::chrono::nanoseconds timeout);
   /// Called once, on the signal thread, when a stop is requested.
   void OnStop(std::function<void()> callback);
+  /// Called on the signal thread for each SIGUSR1 (only with take_user1).
+  void OnUser1(std::function<void()> callback);
 
  private:
   std::atomic<bool> requested_{false};
@@ -36,6 +40,8 @@ class StopSignal {
   bool settled_{false};  // the callback has run; guarded by mutex_
   std::condition_variable cv_;
   std::function<void()> callback_;
+  std::function<void()> user1_callback_;
+  bool take_user1_;
   std::thread thread_;
 };
 

@@ -55,6 +55,20 @@ struct TopicTraits<msg::Health> {
   static constexpr std::string_view kProfileStem = "wmr_health";
   static constexpr bool kHasLockstepVariant = false;
 };
+template <>
+struct TopicTraits<msg::RecorderRequest> {
+  using PubSubType = msg::RecorderRequestPubSubType;
+  static constexpr std::string_view kTopic = msg::kRecorderRequestTopic;
+  static constexpr std::string_view kProfileStem = "wmr_recorder_request";
+  static constexpr bool kHasLockstepVariant = false;
+};
+template <>
+struct TopicTraits<msg::RecorderStatus> {
+  using PubSubType = msg::RecorderStatusPubSubType;
+  static constexpr std::string_view kTopic = msg::kRecorderStatusTopic;
+  static constexpr std::string_view kProfileStem = "wmr_recorder_status";
+  static constexpr bool kHasLockstepVariant = false;
+};
 
 // "wmr_sensor_lockstep_writer" and the like.
 template <class T>
