@@ -27,6 +27,15 @@ else
   same="NO: the lockstep DDS session differs from wmr-sim"
 fi
 
+# Claim (ii), the sensitivity to the gains: the paired random gain sweeps of both torches (and
+# the paper's fixed law as printed), in-process on every core, and the heat-map grids
+# (sim/README.md, "Sensitivity"). wmr-verdict reads $out/sweeps/*/sweep.json.
+for sweep in controllable-random fixed-e2-random paper-fixed-random controllable-k3-k22 \
+             fixed-e2-k3-k4; do
+  echo "== sweep $sweep (in-process, every core)"
+  ./build/sim/wmr-sweep "sweeps/$sweep.yaml" --out "$out/sweeps/$sweep"
+done
+
 set +e
 ./build/sim/wmr-verdict "$out"
 verdict=$?

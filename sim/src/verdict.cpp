@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace wmr::sim {
 namespace {
@@ -93,6 +95,74 @@ std::vector<ClaimCheck> CheckPaperClaims(const std::map<std::string, nlohmann::j
     out.push_back(Missing("fixed-e2-converges", "fixed-e2 converges", "fixed-e2-sat"));
   }
   return out;
+}
+
+ClaimCheck CheckSensitivityClaim(const std::map<std::string, nlohmann::json>& sweeps) {
+  const std::string id = "paper-claim-ii-sensitivity";
+  const std::string claim =
+      "(ii) with the controllable torch the system is less sensitive to the control parameters "
+      "than with the fixed torch (every gain 0.25x to 4x, paired random draws)";
+  const nlohmann::json* c = Find(sweeps, kSensitivityControllable);
+  const nlohmann::json* f = Find(sweeps, kSensitivityFixed);
+  if (!c || !f) {
+    return Missing(id, claim, std::string(c ? kSensitivityFixed : kSensitivityControllable));
+  }
+  const auto count = [](const nlohmann::json& j) {
+    return std::to_string(j["converged"].get<long>()) + "/" + std::to_string(j["runs"].get<long>());
+  };
+  std::string measured = "converged: controllable " + count(*c) + ", fixed-torch-e2 " + count(*f);
+  if (const nlohmann::json* p = Find(sweeps, kSensitivityPaperFixed)) {
+    measured += ", the paper's fixed torch (21) " + count(*p);
+  }
+  const double fc = (*c)["converged_fraction"].get<double>();
+  const double ff = (*f)["converged_fraction"].get<double>();
+  if ((*c)["converged"].get<long>() < kSensitivityMinConverged ||
+      (*f)["converged"].get<long>() < kSensitivityMinConverged) {
+    return {id, claim, measured,
+            "not comparable: fewer than " + std::to_string(kSensitivityMinConverged) +
+                " converged runs in a sweep, so its spreads say nothing",
+            false};
+  }
+  // Indicators of low sensitivity (sim/README.md, "Sensitivity"): a larger converged fraction,
+  // and for each figure a smaller spread p90 - p10 over the converged runs, in the figure's own
+  // unit. The ratio p90 / p10 is shown beside it but not judged: a figure near zero (max abs(e2)
+  // of 1e-5 mm with the torch) makes it large while the performance is at its best.
+  int for_controllable = fc >= ff ? 1 : 0;
+  measured +=
+      "; spread p90-p10 over the converged runs, controllable vs fixed-torch-e2 (ratio "
+      "fixed/controllable; p90/p10 of each):";
+  const std::vector<std::pair<const char*, const char*>> figures = {
+      {"convergence_time_s", "convergence time [s]"},
+      {"max_e2_mm", "max abs(e2) after convergence [mm]"},
+      {"welding_speed_rms_error_mm_s", "welding-speed RMS error [mm/s]"}};
+  bool first = true;
+  for (const auto& [key, label] : figures) {
+    const auto& jc = (*c)["over_converged_runs"][key];
+    const auto& jf = (*f)["over_converged_runs"][key];
+    const double sc = jc["spread_p90_minus_p10"].get<double>();
+    const double sf = jf["spread_p90_minus_p10"].get<double>();
+    const auto rel = [](const nlohmann::json& q) {
+      return q["spread_p90_over_p10"].is_number()
+                 ? Fmt("%.3g", q["spread_p90_over_p10"].get<double>())
+                 : std::string("undefined");
+    };
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s %.3g vs %.3g (%.2f; %s vs %s)", label, sc, sf,
+                  sc > 0.0 ? sf / sc : 0.0, rel(jc).c_str(), rel(jf).c_str());
+    measured += std::string(first ? " " : ", ") + buf;
+    first = false;
+    for_controllable += sc < sf ? 1 : 0;
+  }
+  // Majority of the four indicators; a tie cannot rank the two torches.
+  const std::string score = std::to_string(for_controllable) + " of 4 indicators";
+  if (for_controllable >= 3) {
+    return {id, claim, measured, "reproduced: " + score + " favour the controllable torch", true};
+  }
+  if (for_controllable <= 1) {
+    return {id, claim, measured, "refuted: " + score + " favour the controllable torch", true};
+  }
+  return {id, claim, measured, "not comparable: a tie, " + score + " favour the controllable torch",
+          false};
 }
 
 std::string VerdictMarkdown(const std::vector<ClaimCheck>& checks) {

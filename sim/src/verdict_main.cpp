@@ -1,6 +1,7 @@
 // wmr-verdict: checks the paper's claims against the summaries in OUT_DIR/<scenario>/summary.json
-// and writes OUT_DIR/verdict.md and OUT_DIR/verdict.json. Exit 0 when every claim came out as
-// expected, 1 otherwise.
+// (and claim (ii) against the gain sweeps in OUT_DIR/sweeps/<name>/sweep.json) and writes
+// OUT_DIR/verdict.md and OUT_DIR/verdict.json. Exit 0 when every claim came out as expected, 1
+// otherwise.
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -23,7 +24,19 @@ int main(int argc, char** argv) {
       std::ifstream in(file);
       summaries[entry.path().filename().string()] = nlohmann::json::parse(in);
     }
-    const auto checks = wmr::sim::CheckPaperClaims(summaries);
+    // The gain sweeps of claim (ii): OUT_DIR/sweeps/<name>/sweep.json.
+    std::map<std::string, nlohmann::json> sweeps;
+    const auto sweep_dir = std::filesystem::path(out_dir) / "sweeps";
+    if (std::filesystem::is_directory(sweep_dir)) {
+      for (const auto& entry : std::filesystem::directory_iterator(sweep_dir)) {
+        const auto file = entry.path() / "sweep.json";
+        if (!entry.is_directory() || !std::filesystem::exists(file)) continue;
+        std::ifstream in(file);
+        sweeps[entry.path().filename().string()] = nlohmann::json::parse(in);
+      }
+    }
+    auto checks = wmr::sim::CheckPaperClaims(summaries);
+    checks.push_back(wmr::sim::CheckSensitivityClaim(sweeps));
     const std::string md = wmr::sim::VerdictMarkdown(checks);
     nlohmann::json j = nlohmann::json::array();
     bool all = true;
