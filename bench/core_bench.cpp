@@ -3,6 +3,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <sstream>
+
+#include "wmr/metrics/summary.hpp"
 #include "wmr/scenario/scenario.hpp"
 #include "wmr/scoring/rows.hpp"
 #include "wmr/sim/run.hpp"
@@ -48,6 +51,31 @@ void BM_PaperScenario140s(benchmark::State& state) {
       s.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PaperScenario140s)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+// What wmr-sim does around the loop: reading the scenario file, the summary, samples.csv.
+void BM_LoadScenario(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(wmr::scenario::LoadScenario(kScenario));
+}
+BENCHMARK(BM_LoadScenario)->Unit(benchmark::kMillisecond);
+
+void BM_Summarize140s(benchmark::State& state) {
+  const wmr::scenario::Scenario s = wmr::scenario::LoadScenario(kScenario);
+  const wmr::sim::RunResult r = wmr::sim::Run(s);
+  const wmr::metrics::SummaryOptions o = wmr::scoring::SummaryOptionsFor(s.plant);
+  for (auto _ : state) benchmark::DoNotOptimize(wmr::metrics::Summarize(r.rows, o));
+}
+BENCHMARK(BM_Summarize140s)->Unit(benchmark::kMillisecond);
+
+void BM_WriteSamplesCsv140s(benchmark::State& state) {
+  const wmr::scenario::Scenario s = wmr::scenario::LoadScenario(kScenario);
+  const wmr::sim::RunResult r = wmr::sim::Run(s);
+  for (auto _ : state) {
+    std::ostringstream out;
+    wmr::metrics::WriteCsv(out, r.rows);
+    benchmark::DoNotOptimize(out.str().size());
+  }
+}
+BENCHMARK(BM_WriteSamplesCsv140s)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -408,6 +408,13 @@ if os.path.exists(os.path.join(OUT, "latency_security.rc")):
              "control, AES-GCM on every submessage and payload: the governance of "
              "`scripts/make-pki.sh`), side by side in the same run; `vs_unsecured` is the "
              "secured side's percentile over the plain one's (latency/README.md).")
+if os.path.exists(os.path.join(OUT, "sweep_bench.rc")):
+    verbatim("sweep_bench", "In-process runs and sweeps (`bench/sweep_bench.py BUILD --runs 15`)",
+             "The whole `wmr-sim` process of the 140 s paper scenario (fork to exit: start-up, "
+             "the loop, samples.csv and summary.json), 15 runs after one warm-up, goal >= 3000x "
+             "real time; and `wmr-sweep sweeps/controllable-random.yaml` (100 runs) on 1 thread "
+             "and on every core, in runs per second against the wmr-sim processes per second of "
+             "the same benchmark.")
 verbatim("session_bench", "Sessions (`bench/session_bench.sh`)",
          "The lockstep 140 s paper session over DDS against the bare ping-pong round trips it is "
          "made of (same QoS, same run), and a 20 s real-time session's loop figures from "

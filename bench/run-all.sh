@@ -76,6 +76,8 @@ WMR_BUILD_DIR="$BUILD" step sigkill_loss python3 bench/sigkill_loss.py 5
 if [[ -n ${WMR_SOAK_S:-} ]]; then
   WMR_BUILD_DIR="$BUILD" step soak python3 bench/soak.py --duration "$WMR_SOAK_S" --every 60
 fi
+# In-process runs: the whole wmr-sim process against wmr-sweep runs per second (no DDS).
+step sweep_bench python3 bench/sweep_bench.py "$BUILD" --runs 15
 step budget_session "$BUILD/launcher/wmr-hil" run sessions/paper-controllable-sat-realtime.yaml \
   --out "$OUT/budget_session" --duration 10 --domain 191 --quiet
 step budget "$BUILD/latency/wmr-latency" budget \

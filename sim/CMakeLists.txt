@@ -1,5 +1,6 @@
 # The in-process runner wmr-sim (plant + controller with no DDS) and the paper's verdict. The
 # scenario it runs is scenario/'s.
+find_package(Threads REQUIRED)
 add_library(wmr_sim src/run.cpp src/sweep.cpp src/verdict.cpp)
 add_library(wmr::sim ALIAS wmr_sim)
 target_include_directories(wmr_sim PUBLIC include)
@@ -7,10 +8,10 @@ target_link_libraries(wmr_sim PUBLIC wmr::scenario wmr::scoring wmr::metrics
                       PRIVATE wmr::loop wmr::build_options)
 
 add_executable(wmr-sim src/main.cpp)
-target_link_libraries(wmr-sim PRIVATE wmr::sim wmr::app CLI11::CLI11 wmr::build_options)
+target_link_libraries(wmr-sim PRIVATE wmr::sim wmr::app CLI11::CLI11 Threads::Threads
+                      wmr::build_options)
 
 # wmr-sweep: a scenario over a grid or random sample of parameters, on all cores.
-find_package(Threads REQUIRED)
 target_link_libraries(wmr_sim PRIVATE Threads::Threads)
 add_executable(wmr-sweep src/sweep_main.cpp)
 target_link_libraries(wmr-sweep PRIVATE wmr::sim wmr::app CLI11::CLI11 wmr::build_options)

@@ -2,11 +2,14 @@
 // DIR/samples.csv and DIR/summary.json.
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <thread>
+#include <vector>
 
 #include "wmr/app/exit_code.hpp"
 #include "wmr/control/controller_config.hpp"
@@ -47,22 +50,69 @@ nlohmann::json ScenarioJson(const wmr::scenario::Scenario& scenario, const SimOp
                               : "potentiometer"}};
 }
 
-// DIR/samples.csv and DIR/summary.json; false (the reason on stderr) when they cannot be written.
-bool WriteOutputs(const std::string& out_dir, const wmr::sim::RunResult& result,
-                  const nlohmann::json& summary_json) {
+// DIR/samples.csv, written row by row on its own thread while the loop runs (the rows appear
+// in the reserved buffer of RunInto, counted by `done`): formatting ~20 doubles a row overlaps
+// the loop on a second core instead of following it. kAbort stops it.
+class CsvWriter {
+ public:
+  static constexpr std::size_t kAbort = static_cast<std::size_t>(-1);
+
+  CsvWriter(const std::filesystem::path& file, const wmr::metrics::SampleRow* rows,
+            std::size_t count)
+      : buffer_(std::size_t{1} << 20) {
+    out_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    out_.open(file);
+    if (out_) thread_ = std::thread([this, rows, count] { Write(rows, count); });
+  }
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+  ~CsvWriter() { Abort(); }
+
+  std::atomic<std::size_t>& done() { return done_; }
+  bool opened() const { return thread_.joinable() || ok_; }
+  void Abort() {
+    if (thread_.joinable()) {
+      done_.store(kAbort, std::memory_order_release);
+      done_.notify_all();
+      thread_.join();
+    }
+  }
+  /// Waits for the last row; true when every row was written and the file closed cleanly.
+  bool Finish() {
+    if (thread_.joinable()) thread_.join();
+    return ok_;
+  }
+
+ private:
+  void Write(const wmr::metrics::SampleRow* rows, std::size_t count) {
+    wmr::metrics::WriteCsv(out_, {});  // the header
+    std::size_t seen = 0;
+    while (seen < count) {
+      const std::size_t available = done_.load(std::memory_order_acquire);
+      if (available == kAbort) return;
+      if (available == seen) {
+        done_.wait(seen, std::memory_order_acquire);
+        continue;
+      }
+      for (; seen < available; ++seen) wmr::metrics::WriteCsvRow(out_, rows[seen]);
+    }
+    out_.close();
+    ok_ = !out_.fail();
+  }
+
+  std::vector<char> buffer_;
+  std::ofstream out_;
+  std::atomic<std::size_t> done_{0};
+  bool ok_ = false;
+  std::thread thread_;
+};
+
+// DIR (created) or false with the reason on stderr.
+bool MakeOutputDir(const std::string& out_dir) {
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) {
     std::cerr << "wmr-sim: cannot create " << out_dir << ": " << ec.message() << "\n";
-    return false;
-  }
-  const std::filesystem::path dir(out_dir);
-  std::ofstream csv(dir / "samples.csv");
-  wmr::metrics::WriteCsv(csv, result.rows);
-  std::ofstream json(dir / "summary.json");
-  json << summary_json.dump(2) << "\n";
-  if (!csv || !json) {
-    std::cerr << "wmr-sim: cannot write into " << out_dir << "\n";
     return false;
   }
   return true;
@@ -108,8 +158,19 @@ int Main(int argc, char** argv) {
     return wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
   }
 
+  if (!MakeOutputDir(o.out_dir)) return wmr::app::ToInt(wmr::app::ExitCode::kError);
+  const std::filesystem::path dir(o.out_dir);
+  wmr::sim::RunResult result;
+  const std::size_t rows = scenario.Steps() + 1;
+  result.rows.reserve(rows);  // RunInto keeps this buffer: the writer reads it as rows appear
+  CsvWriter csv(dir / "samples.csv", result.rows.data(), rows);
+  if (!csv.opened()) {
+    std::cerr << "wmr-sim: cannot write into " << o.out_dir << "\n";
+    return wmr::app::ToInt(wmr::app::ExitCode::kError);
+  }
+
   const auto t0 = std::chrono::steady_clock::now();
-  const wmr::sim::RunResult result = wmr::sim::Run(scenario);
+  wmr::sim::RunInto(scenario, result, &csv.done());
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -122,8 +183,14 @@ int Main(int argc, char** argv) {
                  {"speed_vs_real_time", scenario.duration_s / wall_s},
                  {"rejected_commands", result.rejected_commands},
                  {"invalid_measurements", result.invalid_measurements}};
-  if (!WriteOutputs(o.out_dir, result, j)) return wmr::app::ToInt(wmr::app::ExitCode::kError);
-  if (!o.quiet) PrintReport(scenario, summary, wall_s, o.out_dir);
+  std::ofstream json(dir / "summary.json");
+  json << j.dump(2) << "\n";
+  json.close();
+  if (!csv.Finish() || !json) {
+    std::cerr << "wmr-sim: cannot write into " << o.out_dir << "\n";
+    return wmr::app::ToInt(wmr::app::ExitCode::kError);
+  }
+  if (!o.quiet) PrintReport(scenario, summary, wall_s, dir);
   return wmr::app::ToInt(wmr::app::ExitCode::kOk);
 }
 

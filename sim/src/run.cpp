@@ -16,13 +16,14 @@ namespace {
 // row. The same calls in the same order as a plain for-loop, so the rows are bit-exact.
 class SimCycle final : public loop::CycleComponent {
  public:
-  SimCycle(const scenario::Scenario& s, RunResult& result)
+  SimCycle(const scenario::Scenario& s, RunResult& result, std::atomic<std::size_t>* rows_done)
       : s_(s),
         steps_(s.Steps()),
         plant_(s.plant),
         slice_(scenario::ControllerSliceOf(s)),
         controller_(slice_.params, slice_.nominal_robot),
-        result_(result) {}
+        result_(result),
+        rows_done_(rows_done) {}
 
   loop::CycleResult Read(const loop::CycleInfo&) override {
     truth_ = plant_.Truth();
@@ -46,6 +47,11 @@ class SimCycle final : public loop::CycleComponent {
       applied = plant_.Preview(out_.command, s_.control_period_s);
     }
     result_.rows.push_back(scoring::MakeRow(truth_, out_.s1, out_.s2, applied));
+    if (rows_done_) {
+      const std::size_t n = result_.rows.size();
+      rows_done_->store(n, std::memory_order_release);
+      if (n % 64 == 0 || k == steps_) rows_done_->notify_all();
+    }
     return k < steps_ ? loop::CycleResult::kContinue : loop::CycleResult::kStop;
   }
 
@@ -59,6 +65,7 @@ class SimCycle final : public loop::CycleComponent {
   const control::SlidingModeController controller_;
   control::ControllerMemory memory_;
   RunResult& result_;
+  std::atomic<std::size_t>* const rows_done_;
   plant::GroundTruth truth_;
   model::Measurement measurement_;
   control::ControllerOutput out_;
@@ -68,8 +75,13 @@ class SimCycle final : public loop::CycleComponent {
 
 RunResult Run(const scenario::Scenario& s) {
   RunResult result;
+  RunInto(s, result);
+  return result;
+}
+
+void RunInto(const scenario::Scenario& s, RunResult& result, std::atomic<std::size_t>* rows_done) {
   result.rows.reserve(s.Steps() + 1);
-  SimCycle cycle(s, result);
+  SimCycle cycle(s, result, rows_done);
   // As fast as possible: virtual time, one period per cycle, nothing skipped. The plant is
   // integrated with control_period_s itself; the executor's period only labels the slots.
   loop::AsFastAsPossiblePacer pacer;
@@ -80,7 +92,6 @@ RunResult Run(const scenario::Scenario& s) {
   loop::PeriodicExecutor executor(pacer, eo);
   loop::RunCycles(executor, cycle);
   result.invalid_measurements = cycle.invalid_measurements();
-  return result;
 }
 
 }  // namespace wmr::sim

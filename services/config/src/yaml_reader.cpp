@@ -93,9 +93,16 @@ YAML::Node LoadYamlFile(const std::string& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open the file");
-  std::string text(kMaxConfigFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  // In pieces up to one byte past the limit: a buffer of the limit's size, zeroed for every file
+  // read, was most of wmr-sim's start-up (3 files, 1 MiB each).
+  std::string text;
+  char piece[1 << 14];
+  while (text.size() <= kMaxConfigFileBytes &&
+         in.read(piece, static_cast<std::streamsize>(
+                            std::min(sizeof piece, kMaxConfigFileBytes + 1 - text.size())))
+                 .gcount() > 0) {
+    text.append(piece, static_cast<std::size_t>(in.gcount()));
+  }
   if (text.size() > kMaxConfigFileBytes) {
     throw ConfigError(path + ": larger than " + std::to_string(kMaxConfigFileBytes >> 20) +
                       " MiB: not a configuration file");

@@ -2,6 +2,8 @@
 // The in-process runner: a scenario's plant (plant_server/core) and controller (controller/core)
 // in one loop with no DDS, as fast as the CPU allows. The scenario itself is scenario/'s.
 
+#include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -18,5 +20,13 @@ struct RunResult {
 
 /// Runs the scenario in-process as fast as the CPU allows: Measure -> Update -> Advance.
 RunResult Run(const scenario::Scenario& scenario);
+
+/// The same into `result`, whose rows are reserved here (Steps() + 1; a caller that reserved as
+/// many already keeps its buffer, so the rows never move). When `rows_done` is given it is raised
+/// (release) after each row and notified every 64 rows and at the end, so another thread may read
+/// rows.data()[0, rows_done) while the run goes on (wmr-sim writes samples.csv that way). The rows
+/// are those of Run, bit for bit.
+void RunInto(const scenario::Scenario& scenario, RunResult& result,
+             std::atomic<std::size_t>* rows_done = nullptr);
 
 }  // namespace wmr::sim
