@@ -14,8 +14,9 @@
 3. gpsim free running (WMR_GPSIM_PACING=free, the same traffic): simulated instruction cycles
    per second of wall time (MIPS).
 4. A real-time HIL session through wmr-hil (sessions/hil-controller-gpsim.yaml, 15 s, DDS domain
-   228): the bridge's SIM_SENSOR -> BOARD_SETPOINT latency (wire time of both frames at 113 636
-   baud: 4.22 ms), deadline misses, the plant's late commands, gpsim's CPU share."""
+   228): the bridge's SIM_SENSOR -> BOARD_SETPOINT latency (wire time of both frames, 21 + 27
+   bytes at the firmware's 250 000 baud: 1.92 ms), deadline misses, the plant's late commands,
+   gpsim's CPU share and how far its simulated time led the wall clock in an exchange."""
 import json
 import os
 import random
@@ -106,7 +107,9 @@ def main():
               f"{b['board_deadline_misses']}, plant late commands {s['dds']['late_commands']}, "
               f"safe-state entries {s['dds']['safe_state_entries']}; convergence (e2, e3) "
               f"{s['convergence_observable']['time_s']} s; gpsim "
-              f"{100 * g['cpu_s'] / g['wall_s']:.1f} % of a core")
+              f"{100 * g['cpu_s'] / g['wall_s']:.1f} % of a core, lead max "
+              f"{g['max_lead_ms']:.1f} ms (allowed {g['lead_us'] / 1000:.0f}), lag max "
+              f"{g['max_lag_ms']:.1f} ms")
     return 0
 
 

@@ -41,6 +41,15 @@ endif()
 set(WMR_FIRMWARE_SCENARIO ${PROJECT_SOURCE_DIR}/scenarios/paper-controllable-sat-potentiometer.yaml
     CACHE FILEPATH "The scenario whose controller constants the firmware build bakes in")
 
+# The line rate: the USART's SPBRG with BRGH = 1 (baud = 20 MHz / (16 (SPBRG + 1)): 4 gives
+# 250 000 baud, 10 the 113 636 of the first firmware), assembled into the firmware and, as the
+# bit time in instruction cycles (4 (SPBRG + 1)), compiled into the gpsim module's default.
+set(WMR_FIRMWARE_SPBRG 4 CACHE STRING "The firmware's USART SPBRG (BRGH = 1, 20 MHz)")
+if(NOT WMR_FIRMWARE_SPBRG MATCHES "^[0-9]+$" OR WMR_FIRMWARE_SPBRG GREATER 255)
+  message(FATAL_ERROR "WMR_FIRMWARE_SPBRG must be 0..255, not '${WMR_FIRMWARE_SPBRG}'")
+endif()
+math(EXPR WMR_FIRMWARE_CYCLES_PER_BIT "4 * (${WMR_FIRMWARE_SPBRG} + 1)")
+
 if(NOT WMR_GPASM)
   message(STATUS "firmware: gpasm not found (apt-get install gputils): the PIC firmware is not "
                  "built and its tests are skipped")
@@ -59,7 +68,7 @@ else()
   # reminders), warnings kept; a warning or error fails the build (gpasm exits non-zero).
   add_custom_command(
     OUTPUT ${fw}.hex ${fw}.cod ${fw}.lst
-    COMMAND ${WMR_GPASM} -w 1 -I ${CMAKE_CURRENT_SOURCE_DIR}/src
+    COMMAND ${WMR_GPASM} -w 1 -D SPBRG_VALUE=${WMR_FIRMWARE_SPBRG} -I ${CMAKE_CURRENT_SOURCE_DIR}/src
             -I ${CMAKE_CURRENT_BINARY_DIR} -o ${fw}.hex ${CMAKE_CURRENT_SOURCE_DIR}/src/wmr_board.asm
     DEPENDS ${asm_sources} ${CMAKE_CURRENT_BINARY_DIR}/law_constants.inc
             ${CMAKE_CURRENT_BINARY_DIR}/trig_table.inc
@@ -76,6 +85,8 @@ else()
                                     ${PROJECT_SOURCE_DIR}/serial_bridge/emulator/pty.cpp)
   target_include_directories(wmr_gpsim_link PRIVATE ${PROJECT_SOURCE_DIR}/serial_bridge/emulator)
   target_include_directories(wmr_gpsim_link SYSTEM PRIVATE ${WMR_GPSIM_INCLUDE})
+  target_compile_definitions(wmr_gpsim_link
+                             PRIVATE WMR_FIRMWARE_CYCLES_PER_BIT=${WMR_FIRMWARE_CYCLES_PER_BIT})
   target_link_libraries(wmr_gpsim_link PRIVATE wmr::uart_line ${WMR_GPSIM_LIBRARY} PkgConfig::WMR_GLIB
                                                wmr::build_options)
 endif()

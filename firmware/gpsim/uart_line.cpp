@@ -1,5 +1,6 @@
 #include "uart_line.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -75,9 +76,12 @@ UartReceiver::Sample UartReceiver::OnSample(std::uint64_t now, bool level) {
   return s;
 }
 
-std::int64_t WallPacer::WaitNs(std::int64_t sim_ns, std::int64_t wall_ns) {
+std::int64_t WallPacer::WaitNs(std::int64_t sim_ns, std::int64_t wall_ns, std::int64_t lead_ns) {
   const std::int64_t ahead = sim_ns + offset_ns_ - wall_ns;
-  if (ahead >= 0) return ahead;
+  if (ahead >= 0) {
+    if (ahead > worst_lead_ns_) worst_lead_ns_ = ahead;
+    return ahead > lead_ns ? ahead - std::max<std::int64_t>(lead_ns, 0) : 0;
+  }
   const std::int64_t lag = -ahead;
   if (lag > worst_lag_ns_) worst_lag_ns_ = lag;
   if (lag > max_lag_ns_) {
@@ -85,6 +89,21 @@ std::int64_t WallPacer::WaitNs(std::int64_t sim_ns, std::int64_t wall_ns) {
     ++resyncs_;
   }
   return 0;
+}
+
+void ReleaseQueue::Hold(std::uint8_t byte, std::int64_t due_ns) {
+  // Due times never go back (a resync moves them forward only): the queue stays in order.
+  if (!held_.empty() && due_ns < held_.back().due_ns) due_ns = held_.back().due_ns;
+  held_.push_back({byte, due_ns});
+}
+
+std::deque<std::uint8_t> ReleaseQueue::TakeDue(std::int64_t now_ns) {
+  std::deque<std::uint8_t> out;
+  while (!held_.empty() && held_.front().due_ns <= now_ns) {
+    out.push_back(held_.front().byte);
+    held_.pop_front();
+  }
+  return out;
 }
 
 }  // namespace wmr::firmware

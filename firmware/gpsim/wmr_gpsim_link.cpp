@@ -11,9 +11,20 @@
 //   WMR_GPSIM_LINK            path of the symlink to the pty's slave (required)
 //   WMR_GPSIM_CONTROL         control FIFO (made afresh): lines "stats", "quit"
 //   WMR_GPSIM_STATS           JSON statistics file, written on "stats", "quit" and SIGTERM
-//   WMR_GPSIM_CYCLES_PER_BIT  bit time in instruction cycles (44: 20 MHz, BRGH 1, SPBRG 10)
+//   WMR_GPSIM_CYCLES_PER_BIT  bit time in instruction cycles (default the firmware's: 4 (SPBRG +
+//   1),
+//                             20 for SPBRG 4 = 250 000 baud at 20 MHz with BRGH 1)
 //   WMR_GPSIM_PACING          realtime (default) or free
 //   WMR_GPSIM_SLICE_CYCLES    simulated cycles between wall-clock checks (2500 = 0.5 ms)
+//   WMR_GPSIM_LEAD_US         how far simulated time may run ahead of the wall clock during an
+//                             exchange (10000 = one control period; 0: never beyond a slice)
+//
+// Lead: from bytes for the PIC until its answer is out (or kAnswerWindow cycles after the last
+// byte to the PIC, for a frame it does not answer) the module does not wait at the slice
+// boundaries, up to WMR_GPSIM_LEAD_US ahead of the wall clock: the exchange is simulated in one
+// go, not in ten waits each of which a loaded host may stretch. What the PIC sends is held
+// until the wall time it left the PIC (ReleaseQueue), so the host never gets a byte earlier
+// than from the real chip; bytes from the host during a lead enter the PIC late by the lead.
 #define IN_MODULE
 
 #include <fcntl.h>
@@ -47,8 +58,18 @@
 #include "pty.hpp"
 #include "uart_line.hpp"
 
+#ifndef WMR_FIRMWARE_CYCLES_PER_BIT
+#error "WMR_FIRMWARE_CYCLES_PER_BIT (4 (SPBRG + 1), the firmware's bit time) comes from the build"
+#endif
+#define WMR_STR2(x) #x
+#define WMR_STR(x) WMR_STR2(x)
+
 namespace {
 
+// The firmware's bit time (firmware/CMakeLists.txt: WMR_FIRMWARE_SPBRG).
+constexpr const char* kDefaultCyclesPerBit = WMR_STR(WMR_FIRMWARE_CYCLES_PER_BIT);
+
+using wmr::firmware::ReleaseQueue;
 using wmr::firmware::UartReceiver;
 using wmr::firmware::UartTransmitter;
 using wmr::firmware::WallPacer;
@@ -132,6 +153,11 @@ class LinkModule : public Module {
   void Serve(std::int64_t wait_ns);
   void ReadPty();
   void ReadControl();
+  bool InExchange();
+  void ReleaseDue();
+  double SimSeconds() {
+    return static_cast<double>(Now() - start_cycle_) * get_cycles().seconds_per_cycle();
+  }
   void StartDriving();
   void WriteStats();
   [[noreturn]] void Quit(int code);
@@ -139,6 +165,7 @@ class LinkModule : public Module {
 
   std::uint32_t cycles_per_bit_;
   std::uint64_t slice_cycles_;
+  std::int64_t lead_ns_;
   bool realtime_;
   std::string link_path_, control_path_, stats_path_;
   std::unique_ptr<wmr::serial::Pty> pty_;
@@ -154,6 +181,10 @@ class LinkModule : public Module {
   UartTransmitter to_pic_;
   UartReceiver from_pic_;
   WallPacer pacer_{100'000'000};  // 100 ms behind: resynchronise instead of running free
+  ReleaseQueue release_;          // bytes from the PIC not yet due on the wall clock
+  // The exchange (InExchange): the last byte to the PIC, the last line activity from it.
+  std::uint64_t last_to_pic_ = 0, last_from_pic_ = 0;
+  bool exchanged_ = false;
 
   bool started_ = false;
   std::uint64_t start_cycle_ = 0;
@@ -162,7 +193,7 @@ class LinkModule : public Module {
 
   // Statistics.
   std::uint64_t bytes_to_pic_ = 0, bytes_from_pic_ = 0, framing_errors_ = 0, glitches_ = 0;
-  std::uint64_t pty_write_drops_ = 0, en_rises_ = 0, en_falls_ = 0;
+  std::uint64_t pty_write_drops_ = 0, en_rises_ = 0, en_falls_ = 0, held_max_ = 0;
   bool en_level_ = false;
   // Turnaround: the end of the stop bit of a delimiter (0x00) that emptied the queue to the
   // PIC, to the next start bit from the PIC: the firmware's decode + law + encode time.
@@ -193,17 +224,21 @@ void SensePin::setDrivenState(bool state) {
 
 LinkModule::LinkModule(const char* name)
     : Module(name, "wmr-hil: the PIC's USART pins behind a pseudo-terminal"),
-      cycles_per_bit_(static_cast<std::uint32_t>(
-          std::strtoul(Env("WMR_GPSIM_CYCLES_PER_BIT", "44").c_str(), nullptr, 10))),
+      cycles_per_bit_(static_cast<std::uint32_t>(std::strtoul(
+          Env("WMR_GPSIM_CYCLES_PER_BIT", kDefaultCyclesPerBit).c_str(), nullptr, 10))),
       slice_cycles_(std::strtoull(Env("WMR_GPSIM_SLICE_CYCLES", "2500").c_str(), nullptr, 10)),
+      lead_ns_(1000 * std::strtoll(Env("WMR_GPSIM_LEAD_US", "10000").c_str(), nullptr, 10)),
       realtime_(Env("WMR_GPSIM_PACING", "realtime") != "free"),
       link_path_(Env("WMR_GPSIM_LINK", "")),
       control_path_(Env("WMR_GPSIM_CONTROL", "")),
       stats_path_(Env("WMR_GPSIM_STATS", "")),
-      to_pic_(cycles_per_bit_ >= 4 ? cycles_per_bit_ : 44),
-      from_pic_(cycles_per_bit_ >= 4 ? cycles_per_bit_ : 44) {
+      to_pic_(cycles_per_bit_ >= 4 ? cycles_per_bit_ : WMR_FIRMWARE_CYCLES_PER_BIT),
+      from_pic_(cycles_per_bit_ >= 4 ? cycles_per_bit_ : WMR_FIRMWARE_CYCLES_PER_BIT) {
   if (cycles_per_bit_ < 4) Fatal("WMR_GPSIM_CYCLES_PER_BIT must be at least 4");
   if (slice_cycles_ < 100) Fatal("WMR_GPSIM_SLICE_CYCLES must be at least 100");
+  if (lead_ns_ < 0 || lead_ns_ > 100'000'000) {
+    Fatal("WMR_GPSIM_LEAD_US must be 0..100000 (microseconds)");
+  }
   if (Env("WMR_GPSIM_PACING", "realtime") != "free" &&
       Env("WMR_GPSIM_PACING", "realtime") != "realtime") {
     Fatal("WMR_GPSIM_PACING must be realtime or free");
@@ -264,10 +299,16 @@ void LinkModule::OnLevel(SensePin* pin, bool level) {
 
 void LinkModule::OnSample() {
   const auto s = from_pic_.OnSample(Now(), rx_pin_->getDrivenState());
+  last_from_pic_ = Now();
   if (s.byte) {
     ++bytes_from_pic_;
     const std::uint8_t b = *s.byte;
-    if (write(pty_->master_fd(), &b, 1) != 1) ++pty_write_drops_;
+    if (realtime_) {
+      release_.Hold(b, pacer_.WallOf(static_cast<std::int64_t>(SimSeconds() * 1e9)));
+      held_max_ = std::max<std::uint64_t>(held_max_, release_.size());
+    } else if (write(pty_->master_fd(), &b, 1) != 1) {
+      ++pty_write_drops_;
+    }
   }
   if (s.framing_error) ++framing_errors_;
   if (s.glitch) ++glitches_;
@@ -283,6 +324,8 @@ void LinkModule::OnDrive() {
   tx_pin_->putState(s.level);
   if (s.finished) {
     ++bytes_to_pic_;
+    last_to_pic_ = Now();
+    exchanged_ = true;
     if (*s.finished == 0 && to_pic_.queued() == 0 && !s.next) delimiter_end_ = Now();
   }
   if (s.next) drive_.Arm(*s.next);
@@ -297,27 +340,53 @@ void LinkModule::OnPace() {
   }
   std::int64_t wait_ns = 0;
   if (realtime_) {
-    const double sim_s =
-        static_cast<double>(Now() - start_cycle_) * get_cycles().seconds_per_cycle();
-    wait_ns = pacer_.WaitNs(static_cast<std::int64_t>(sim_s * 1e9), MonotonicNs() - start_wall_ns_);
+    ReleaseDue();
+    wait_ns = pacer_.WaitNs(static_cast<std::int64_t>(SimSeconds() * 1e9),
+                            MonotonicNs() - start_wall_ns_, InExchange() ? lead_ns_ : 0);
   }
   Serve(wait_ns);
   if (g_terminate) Quit(0);
   pace_.Arm(Now() + slice_cycles_);
 }
 
+// An exchange is under way: bytes for the PIC queued or on the line, its answer awaited (up to
+// kAnswerWindow cycles after the last byte to it: the law takes under 20 000), or the PIC
+// sending (until two byte times after its last line activity: the gaps between its bytes).
+bool LinkModule::InExchange() {
+  constexpr std::uint64_t kAnswerWindow = 25'000;  // 5 ms at 20 MHz
+  if (to_pic_.busy() || to_pic_.queued() > 0 || from_pic_.busy()) return true;
+  if (!exchanged_) return false;
+  if (delimiter_end_ && Now() - last_to_pic_ < kAnswerWindow) return true;
+  return Now() - last_from_pic_ < 20ULL * cycles_per_bit_;
+}
+
+// Writes the held bytes whose wall time has come (in one write).
+void LinkModule::ReleaseDue() {
+  if (release_.empty()) return;
+  const std::deque<std::uint8_t> due = release_.TakeDue(MonotonicNs() - start_wall_ns_);
+  if (due.empty()) return;
+  const std::vector<std::uint8_t> buf(due.begin(), due.end());
+  const ssize_t n = write(pty_->master_fd(), buf.data(), buf.size());
+  if (n < static_cast<ssize_t>(buf.size())) {
+    pty_write_drops_ += buf.size() - static_cast<std::size_t>(std::max<ssize_t>(n, 0));
+  }
+}
+
 // Waits up to wait_ns for the pty and the control FIFO, handling what arrives (at least one
-// non-blocking look at both).
+// non-blocking look at both), and releases held bytes: it wakes for the last one held.
 void LinkModule::Serve(std::int64_t wait_ns) {
   const std::int64_t deadline = MonotonicNs() + wait_ns;
   for (;;) {
     pollfd fds[2] = {{pty_->master_fd(), POLLIN, 0}, {control_fd_, POLLIN, 0}};
-    const std::int64_t left = std::max<std::int64_t>(0, deadline - MonotonicNs());
+    std::int64_t until = deadline;
+    if (!release_.empty()) until = std::min(until, release_.last_due_ns() + start_wall_ns_);
+    const std::int64_t left = std::max<std::int64_t>(0, until - MonotonicNs());
     const timespec ts{static_cast<time_t>(left / 1'000'000'000),
                       static_cast<long>(left % 1'000'000'000)};
     const int n = ppoll(fds, control_fd_ >= 0 ? 2 : 1, &ts, nullptr);
     if (n > 0 && (fds[0].revents & POLLIN)) ReadPty();
     if (n > 0 && control_fd_ >= 0 && (fds[1].revents & POLLIN)) ReadControl();
+    if (realtime_) ReleaseDue();
     if (g_terminate || MonotonicNs() >= deadline) return;
     if (n > 0 && (fds[0].revents & POLLIN)) return;  // bytes for the PIC: simulate on now
   }
@@ -363,7 +432,8 @@ void LinkModule::WriteStats() {
   std::snprintf(
       text, sizeof text,
       "{\"sim_s\": %.6f, \"wall_s\": %.6f, \"cpu_s\": %.6f, \"cycles\": %llu, "
-      "\"realtime\": %s, \"resyncs\": %llu, \"max_lag_ms\": %.3f, "
+      "\"realtime\": %s, \"resyncs\": %llu, \"max_lag_ms\": %.3f, \"lead_us\": %lld, "
+      "\"max_lead_ms\": %.3f, \"held_max\": %llu, "
       "\"bytes_to_pic\": %llu, \"bytes_from_pic\": %llu, \"framing_errors\": %llu, "
       "\"glitches\": %llu, \"pty_write_drops\": %llu, \"en_level\": %d, "
       "\"en_rises\": %llu, \"en_falls\": %llu, \"turnaround_count\": %zu, "
@@ -371,7 +441,8 @@ void LinkModule::WriteStats() {
       "\"turnaround_cycles_p99\": %u, \"turnaround_cycles_max\": %u}\n",
       sim_s, wall_s, cpu_s, static_cast<unsigned long long>(Now() - start_cycle_),
       realtime_ ? "true" : "false", static_cast<unsigned long long>(pacer_.resyncs()),
-      static_cast<double>(pacer_.max_lag_ns()) * 1e-6,
+      static_cast<double>(pacer_.max_lag_ns()) * 1e-6, static_cast<long long>(lead_ns_ / 1000),
+      static_cast<double>(pacer_.max_lead_ns()) * 1e-6, static_cast<unsigned long long>(held_max_),
       static_cast<unsigned long long>(bytes_to_pic_),
       static_cast<unsigned long long>(bytes_from_pic_),
       static_cast<unsigned long long>(framing_errors_), static_cast<unsigned long long>(glitches_),
@@ -392,6 +463,14 @@ void LinkModule::WriteStats() {
 }
 
 void LinkModule::Quit(int code) {
+  // Bytes still held go out now (a quit does not wait for the wall clock).
+  while (!release_.empty()) {
+    const std::deque<std::uint8_t> rest = release_.TakeDue(release_.last_due_ns());
+    const std::vector<std::uint8_t> buf(rest.begin(), rest.end());
+    if (write(pty_->master_fd(), buf.data(), buf.size()) != static_cast<ssize_t>(buf.size())) {
+      ++pty_write_drops_;
+    }
+  }
   WriteStats();
   pty_.reset();  // removes the symlink
   if (control_fd_ >= 0) {

@@ -9,7 +9,7 @@
 ; drives: 0 before the handshake, in the safe state and while an ESTOP is latched.
 ;
 ; Timing: TMR1 at Fosc/4 reset by CCP1's special event every 50 000 cycles (10 ms); the USART at
-; 113 636 baud (BRGH = 1, SPBRG = 10); received bytes are queued by the interrupt, decoded by
+; 250 000 baud (BRGH = 1, SPBRG = SPBRG_VALUE = 4 from the build); received bytes are queued by the interrupt, decoded by
 ; the main loop.
         list    p=16f877, r=dec
         errorlevel -302                 ; "not in bank 0": the banks are switched by hand
@@ -36,6 +36,9 @@ MSG_HEARTBEAT      equ 0x30
 MSG_FAULT          equ 0x40
 MSG_ESTOP          equ 0x41
 CYCLE_COUNTS    equ 50000               ; TMR1 counts per 10 ms at 5 MHz
+        ifndef SPBRG_VALUE
+        error "SPBRG_VALUE (the USART's SPBRG) is set by the build: gpasm -D SPBRG_VALUE=4"
+        endif
 
 ; ---- RAM -------------------------------------------------------------------------------------
         cblock  0x70                    ; common to all banks: interrupt context, counters
@@ -163,7 +166,7 @@ clear1:
         movwf   TRISC
         movlw   0xFE                    ; RD0: drive enable
         movwf   TRISD
-        movlw   10
+        movlw   SPBRG_VALUE
         movwf   SPBRG
         movlw   (1 << TXEN) | (1 << BRGH)
         movwf   TXSTA

@@ -109,5 +109,32 @@ TEST(WallPacer, WaitsWhenAheadAndResyncsAfterALongLag) {
   EXPECT_EQ(p.max_lag_ns(), 300'000'000);
 }
 
+TEST(WallPacer, LeadsByTheAllowanceAndNoMore) {
+  WallPacer p(100'000'000);
+  EXPECT_EQ(p.WaitNs(5'000'000, 1'000'000, 10'000'000), 0);           // 4 ms ahead, 10 allowed
+  EXPECT_EQ(p.WaitNs(14'000'000, 1'000'000, 10'000'000), 3'000'000);  // 13 ahead: back to 10
+  EXPECT_EQ(p.WaitNs(14'000'000, 1'000'000), 13'000'000);  // the exchange over: wait it all
+  EXPECT_EQ(p.max_lead_ns(), 13'000'000);
+  EXPECT_EQ(p.WallOf(14'000'000), 14'000'000);
+  EXPECT_EQ(p.WaitNs(15'000'000, 315'000'000, 10'000'000), 0);  // 300 ms behind: resync
+  EXPECT_EQ(p.WallOf(15'000'000), 315'000'000);
+}
+
+TEST(ReleaseQueue, HoldsEachByteUntilItsWallTime) {
+  ReleaseQueue q;
+  q.Hold(0x00, 1'000);
+  q.Hold(0x41, 2'000);
+  q.Hold(0x42, 3'000);
+  EXPECT_EQ(q.last_due_ns(), 3'000);
+  EXPECT_TRUE(q.TakeDue(999).empty());
+  EXPECT_EQ(q.TakeDue(2'500), (std::deque<std::uint8_t>{0x00, 0x41}));
+  EXPECT_EQ(q.size(), 1u);
+  q.Hold(0x43, 2'000);  // earlier than the last held (a clock step): kept in order
+  EXPECT_EQ(q.last_due_ns(), 3'000);
+  EXPECT_TRUE(q.TakeDue(2'999).empty());
+  EXPECT_EQ(q.TakeDue(3'000), (std::deque<std::uint8_t>{0x42, 0x43}));
+  EXPECT_TRUE(q.empty());
+}
+
 }  // namespace
 }  // namespace wmr::firmware
