@@ -46,4 +46,9 @@ if(BUILD_TESTING)
   add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
                                ${PROJECT_BINARY_DIR})
   set_tests_properties(layers PROPERTIES LABELS unit)
+  # config/dds/loopback-fleet.xml is loopback.xml plus socket buffers, nothing else.
+  add_test(NAME fleet_profile COMMAND ${Python3_EXECUTABLE}
+                                      ${PROJECT_SOURCE_DIR}/tools/check_fleet_profile.py
+                                      ${PROJECT_SOURCE_DIR})
+  set_tests_properties(fleet_profile PROPERTIES LABELS unit)
 endif()

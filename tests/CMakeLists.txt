@@ -75,3 +75,11 @@ wmr_add_integration_test(it_security_bad_pki security_bad_pki.py)
 # each of them once, by name, and says so (scripts/test.sh). Every other test runs exactly once.
 set_property(TEST it_kill_controller it_realtime_session it_host_stall it_security_intruders
              APPEND PROPERTY LABELS realtime)
+
+# Several robots in one session (launcher/README.md "Several robots"), domains 80-81: three
+# robots in lockstep against wmr-sim, and one robot's controller killed in real time.
+wmr_add_integration_test(it_fleet_lockstep fleet_lockstep.py)
+set_tests_properties(it_fleet_lockstep PROPERTIES FIXTURES_REQUIRED mcap_js)
+wmr_add_integration_test(it_fleet_controller_kill fleet_faults.py)
+set_tests_properties(it_fleet_controller_kill PROPERTIES FIXTURES_REQUIRED mcap_js
+                     LABELS "integration;realtime")

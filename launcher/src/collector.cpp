@@ -1,13 +1,49 @@
 #include "wmr/launcher/collector.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+
 namespace wmr::launcher {
+
+Collector::Table::Table(const CollectedRobot& r, std::uint64_t window)
+    : robot(r),
+      join(r.last_seq, window, [this](const metrics::SampleRow& row) { WriteRow(row); }) {}
+
+// Under the collector's mutex (called by join from the listeners, and from FinishJoin).
+void Collector::Table::WriteRow(const metrics::SampleRow& row) {
+  if (csv_failed) return;
+  if (!csv.is_open()) {
+    csv.open(robot.samples_csv, std::ios::out | std::ios::trunc);
+    metrics::WriteCsv(csv, {});  // the header
+  }
+  metrics::WriteCsvRow(csv, row);
+  if (!csv) csv_failed = true;  // said by FinishJoin; the session goes on
+}
+
+Progress Collector::Table::ProgressOf() const {
+  Progress p;
+  p.ground_truth = gt_received;
+  p.controller_state = cs_received;
+  p.last_t_s = last_t_s;
+  p.last_seq = last_seq;
+  p.safe_state = last_safe;
+  for (const auto& [name, h] : health) {
+    p.deadline_misses += h.deadline_misses;
+    p.late_samples += h.late_samples;
+    p.safe_state = p.safe_state || h.state == msg::SAFE_STATE;
+  }
+  return p;
+}
 
 Collector::Collector(const dds::ParticipantFactory& factory, dds::QosVariant variant,
                      std::uint16_t robot_id, std::filesystem::path samples_csv,
                      std::uint64_t last_seq)
-    : robot_id_(robot_id),
-      samples_csv_(std::move(samples_csv)),
-      join_(last_seq, kJoinWindow, [this](const metrics::SampleRow& row) { WriteRow(row); }) {
+    : Collector(factory, variant, {{robot_id, std::move(samples_csv), last_seq}}) {}
+
+Collector::Collector(const dds::ParticipantFactory& factory, dds::QosVariant variant,
+                     std::vector<CollectedRobot> robots) {
+  if (robots.empty()) throw std::invalid_argument("Collector: no robot");
+  for (const CollectedRobot& r : robots) tables_.push_back(std::make_unique<Table>(r, kJoinWindow));
   node_ = std::make_unique<dds::Node>(factory);
   // Not under the lock: a listener that fires meanwhile sees ready_ false and leaves its samples
   // in the reader, where the drain below finds them.
@@ -30,21 +66,30 @@ Collector::~Collector() {
     std::lock_guard lock(mutex_);
     ready_ = false;
   }
-  node_.reset();  // the listeners stop before the vectors go
+  node_.reset();  // the listeners stop before the tables go
 }
 
-// Listener callbacks (a Fast DDS thread): take everything there is, keep this robot's.
+// A handful of robots: a linear search is cheaper than a map.
+Collector::Table* Collector::Find(std::uint16_t robot_id) const {
+  for (const auto& t : tables_) {
+    if (t->robot.robot_id == robot_id) return t.get();
+  }
+  return nullptr;
+}
+
+// Listener callbacks (a Fast DDS thread): take everything there is, keep our robots'.
 void Collector::OnGroundTruth() {
   std::lock_guard lock(mutex_);
   if (!ready_) return;
   msg::GroundTruth g;
   while (gt_reader_.Take(g)) {
-    if (g.robot_id() != robot_id_) continue;
-    last_t_s_ = g.t_s();
-    last_seq_ = g.seq();
-    last_safe_ = g.safe_state();
-    ++gt_received_;
-    join_.AddTruth(g);
+    Table* t = Find(g.robot_id());
+    if (t == nullptr || t->finished) continue;
+    t->last_t_s = g.t_s();
+    t->last_seq = g.seq();
+    t->last_safe = g.safe_state();
+    ++t->gt_received;
+    t->join.AddTruth(g);
   }
 }
 
@@ -53,9 +98,10 @@ void Collector::OnControllerState() {
   if (!ready_) return;
   msg::ControllerState c;
   while (cs_reader_.Take(c)) {
-    if (c.robot_id() != robot_id_) continue;
-    ++cs_received_;
-    join_.AddState(c);
+    Table* t = Find(c.robot_id());
+    if (t == nullptr || t->finished) continue;
+    ++t->cs_received;
+    t->join.AddState(c);
   }
 }
 
@@ -64,8 +110,9 @@ void Collector::OnHealth() {
   if (!ready_) return;
   msg::Health h;
   while (health_reader_.Take(h)) {
-    if (h.robot_id() != robot_id_) continue;
-    HealthView& v = health_[std::string(h.process())];
+    Table* t = Find(h.robot_id());
+    if (t == nullptr) continue;
+    HealthView& v = t->health[std::string(h.process())];
     v.state = h.state();
     v.cycles = h.cycles();
     v.deadline_misses = h.deadline_misses();
@@ -76,49 +123,68 @@ void Collector::OnHealth() {
 
 Progress Collector::progress() const {
   std::lock_guard lock(mutex_);
-  Progress p;
-  p.ground_truth = gt_received_;
-  p.controller_state = cs_received_;
-  p.last_t_s = last_t_s_;
-  p.last_seq = last_seq_;
-  p.safe_state = last_safe_;
-  for (const auto& [name, h] : health_) {
-    p.deadline_misses += h.deadline_misses;
-    p.late_samples += h.late_samples;
-    p.safe_state = p.safe_state || h.state == msg::SAFE_STATE;
+  if (tables_.size() == 1) return tables_.front()->ProgressOf();
+  Progress all;
+  bool first = true;
+  for (const auto& t : tables_) {
+    const Progress p = t->ProgressOf();
+    all.ground_truth += p.ground_truth;
+    all.controller_state += p.controller_state;
+    all.deadline_misses += p.deadline_misses;
+    all.late_samples += p.late_samples;
+    all.safe_state = all.safe_state || p.safe_state;
+    // The robot furthest behind (one that has not started yet: none).
+    if (first || !p.last_seq || (all.last_seq && *p.last_seq < *all.last_seq)) {
+      all.last_seq = p.last_seq;
+      all.last_t_s = p.last_t_s;
+    }
+    first = false;
   }
-  return p;
+  return all;
+}
+
+Progress Collector::progress(std::uint16_t robot_id) const {
+  std::lock_guard lock(mutex_);
+  const Table* t = Find(robot_id);
+  return t != nullptr ? t->ProgressOf() : Progress{};
 }
 
 std::map<std::string, HealthView> Collector::health() const {
+  return health(tables_.front()->robot.robot_id);
+}
+
+std::map<std::string, HealthView> Collector::health(std::uint16_t robot_id) const {
   std::lock_guard lock(mutex_);
-  return health_;
+  const Table* t = Find(robot_id);
+  return t != nullptr ? t->health : std::map<std::string, HealthView>{};
 }
 
 std::uint64_t Collector::ground_truth_count() const {
   std::lock_guard lock(mutex_);
-  return gt_received_;
+  std::uint64_t n = 0;
+  for (const auto& t : tables_) n += t->gt_received;
+  return n;
 }
 
-// Under mutex_ (called by join_ from the listeners, and from FinishJoin).
-void Collector::WriteRow(const metrics::SampleRow& row) {
-  if (csv_failed_) return;
-  if (!csv_.is_open()) {
-    csv_.open(samples_csv_, std::ios::out | std::ios::trunc);
-    metrics::WriteCsv(csv_, {});  // the header
-  }
-  metrics::WriteCsvRow(csv_, row);
-  if (!csv_) csv_failed_ = true;  // said by FinishJoin; the session goes on
-}
-
-scoring::JoinResult Collector::FinishJoin() {
+bool Collector::complete() const {
   std::lock_guard lock(mutex_);
-  scoring::JoinResult r = join_.Finish();
-  if (csv_.is_open()) {
-    csv_.close();
-    if (!csv_) csv_failed_ = true;
+  return std::all_of(tables_.begin(), tables_.end(),
+                     [](const auto& t) { return t->gt_received >= t->robot.last_seq + 1; });
+}
+
+scoring::JoinResult Collector::FinishJoin() { return FinishJoin(tables_.front()->robot.robot_id); }
+
+scoring::JoinResult Collector::FinishJoin(std::uint16_t robot_id) {
+  std::lock_guard lock(mutex_);
+  Table* t = Find(robot_id);
+  if (t == nullptr) throw std::invalid_argument("Collector: no robot " + std::to_string(robot_id));
+  t->finished = true;  // later samples of this robot are not joined
+  scoring::JoinResult r = t->join.Finish();
+  if (t->csv.is_open()) {
+    t->csv.close();
+    if (!t->csv) t->csv_failed = true;
   }
-  if (csv_failed_) throw std::runtime_error("cannot write " + samples_csv_.string());
+  if (t->csv_failed) throw std::runtime_error("cannot write " + t->robot.samples_csv.string());
   return r;
 }
 

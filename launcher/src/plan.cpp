@@ -2,6 +2,8 @@
 
 #include "wmr/config/yaml_reader.hpp"
 
+#include <algorithm>
+
 namespace wmr::launcher {
 namespace fs = std::filesystem;
 
@@ -49,15 +51,23 @@ void SetAttempt(const Plan& plan, const ProcessRow& row, unsigned attempt, Plann
   p.attempt = attempt;
   p.log = plan.out_dir / (stem + ".log");
   p.stats_file = plan.out_dir / (stem + ".stats.json");
-  const LaunchContext context{plan.session,
-                              plan.profiles_file,
-                              plan.duration_s,
-                              p.stats_file,
-                              plan.session.recorder_enabled ? 1 : 0,
-                              p.port,
-                              attempt};
+  // A fleet's plant or controller runs its robot's session (robot_id, scenario, set:).
+  const PlannedRobot* robot = nullptr;
+  for (const PlannedRobot& r : plan.robots) {
+    if (p.robot && r.spec.robot_id == *p.robot) robot = &r;
+  }
+  const Session session = robot != nullptr ? RobotSession(plan.session, robot->spec) : Session{};
+  const Session& run_as = robot != nullptr ? session : plan.session;
+  LaunchContext context{run_as,
+                        plan.profiles_file,
+                        robot != nullptr ? robot->duration_s : plan.duration_s,
+                        p.stats_file,
+                        plan.session.recorder_enabled ? 1 : 0,
+                        p.port,
+                        attempt};
+  context.controllers = plan.robots.empty() ? 1 : static_cast<int>(plan.robots.size());
   p.argv = {p.executable.string()};
-  const auto rest = row.make_args(context, SpecOf(plan.session, p.component));
+  const auto rest = row.make_args(context, SpecOf(run_as, p.component));
   p.argv.insert(p.argv.end(), rest.begin(), rest.end());
 }
 
@@ -80,15 +90,39 @@ Plan MakePlan(const Session& session, const PlanInputs& in) {
   plan.profiles_file = in.profiles_file;
   plan.duration_s = in.duration_s;
   plan.last_seq = in.last_seq;
-  plan.watchdog_s = WatchdogSeconds(session, in.duration_s);
+  if (session.fleet()) {
+    if (in.robots.size() != session.robots.size()) {
+      throw PlanError("a fleet plan needs each robot's duration and last seq");  // a caller's bug
+    }
+    for (std::size_t r = 0; r < session.robots.size(); ++r) {
+      const RobotSpec& spec = session.robots[r];
+      plan.robots.push_back(
+          {spec, in.robots[r].first, in.robots[r].second, in.out_dir / RobotName(spec.robot_id)});
+      plan.duration_s = std::max(plan.duration_s, in.robots[r].first);
+      plan.last_seq = std::max(plan.last_seq, in.robots[r].second);
+    }
+  }
+  plan.watchdog_s = WatchdogSeconds(session, plan.duration_s);
 
   // Start order: the recorder (its readers must match first), the controller (the plant waits
-  // for it), the plant.
-  std::vector<std::pair<std::string, const ComponentSpec*>> wanted;
-  if (session.recorder_enabled) wanted.emplace_back("recorder", &plan.session.recorder);
-  wanted.emplace_back("controller", &plan.session.controller);
-  wanted.emplace_back("plant", &plan.session.plant);
-  for (const auto& [component, spec] : wanted) {
+  // for it), the plant; in a fleet every robot's controller, then every robot's plant.
+  struct Wanted {
+    std::string component;
+    const ComponentSpec* spec;
+    std::optional<std::uint16_t> robot;
+  };
+  std::vector<Wanted> wanted;
+  if (session.recorder_enabled) wanted.push_back({"recorder", &plan.session.recorder, {}});
+  if (!session.fleet()) {
+    wanted.push_back({"controller", &plan.session.controller, {}});
+    wanted.push_back({"plant", &plan.session.plant, {}});
+  }
+  for (const char* component : {"controller", "plant"}) {
+    for (const RobotSpec& r : session.fleet() ? session.robots : std::vector<RobotSpec>{}) {
+      wanted.push_back({component, &SpecOf(plan.session, component), r.robot_id});
+    }
+  }
+  for (const auto& [component, spec, robot] : wanted) {
     const KindRow* row = FindKind(component, spec->kind);
     if (row == nullptr) {
       throw PlanError("bad session: components." + component + ".kind = '" + spec->kind +
@@ -109,6 +143,8 @@ Plan MakePlan(const Session& session, const PlanInputs& in) {
       const ProcessRow& process = row->processes[r];
       PlannedProcess p;
       p.name = process.suffix.empty() ? component : component + "." + std::string{process.suffix};
+      if (robot) p.name = RobotName(*robot) + "/" + p.name;
+      p.robot = robot;
       p.component = component;
       p.kind = spec->kind;
       const std::string exe_name{process.executable};
@@ -133,10 +169,34 @@ Plan MakePlan(const Session& session, const PlanInputs& in) {
   for (std::size_t i = 0; i < plan.processes.size(); ++i) {
     if (plan.processes[i].ends_session && enders++ == 0) plan.ender = i;
   }
+  if (enders > 1 && !session.fleet()) {
+    throw PlanError("bad plan: " + std::to_string(enders) + " processes own robot time");
+  }
   if (enders == 0) {
     throw PlanError("bad session: components.plant is not started: the session would never end");
   }
   return plan;
+}
+
+Plan RobotPlan(const Plan& plan, std::size_t robot_index, std::vector<std::size_t>* indices) {
+  const PlannedRobot& robot = plan.robots.at(robot_index);
+  Plan p;
+  p.session = RobotSession(plan.session, robot.spec);
+  p.out_dir = plan.out_dir;
+  p.profiles_file = plan.profiles_file;
+  p.duration_s = robot.duration_s;
+  p.last_seq = robot.last_seq;
+  p.watchdog_s = plan.watchdog_s;
+  p.truth = plan.truth;
+  p.notes = plan.notes;
+  for (std::size_t i = 0; i < plan.processes.size(); ++i) {
+    const PlannedProcess& pp = plan.processes[i];
+    if (pp.robot ? *pp.robot != robot.spec.robot_id : pp.component != "recorder") continue;
+    if (pp.ends_session) p.ender = p.processes.size();
+    p.processes.push_back(pp);
+    if (indices != nullptr) indices->push_back(i);
+  }
+  return p;
 }
 
 ExecutableLookup DefaultExecutableLookup(fs::path bin_dir,

@@ -389,6 +389,139 @@ Report MakeReport(const ReportInputs& in) {
   return r;
 }
 
+std::vector<Fault> RobotFaults(const std::vector<Fault>& faults,
+                               const std::vector<std::size_t>& indices,
+                               const std::vector<nlohmann::json>& fault_stats,
+                               std::vector<nlohmann::json>* robot_fault_stats) {
+  const auto local = [&indices](std::size_t i) -> std::optional<std::size_t> {
+    const auto it = std::find(indices.begin(), indices.end(), i);
+    if (it == indices.end()) return std::nullopt;
+    return static_cast<std::size_t>(it - indices.begin());
+  };
+  std::vector<Fault> out;
+  for (std::size_t k = 0; k < faults.size(); ++k) {
+    const auto process = local(faults[k].process);
+    if (!process) continue;
+    Fault f = faults[k];
+    f.process = *process;
+    f.running.clear();
+    for (std::size_t r : faults[k].running) {
+      if (const auto l = local(r)) f.running.push_back(*l);
+    }
+    out.push_back(std::move(f));
+    if (robot_fault_stats != nullptr) {
+      robot_fault_stats->push_back(k < fault_stats.size() ? fault_stats[k] : nullptr);
+    }
+  }
+  return out;
+}
+
+nlohmann::json FleetRow(const RobotReport& robot) {
+  const nlohmann::json& s = robot.report.summary;
+  const nlohmann::json dds = s.value("dds", nlohmann::json::object());
+  const auto count = [&dds](const char* key) {
+    return dds.contains(key) ? dds[key] : nlohmann::json(nullptr);
+  };
+  return {{"robot_id", robot.robot_id},
+          {"scenario_name", robot.scenario_name},
+          {"dir", robot.dir.string()},
+          {"ok", robot.report.exit_code == app::ToInt(app::ExitCode::kOk)},
+          {"samples", s.value("samples", nlohmann::json(0))},
+          {"convergence_time_s", s.value("convergence_time_s", nlohmann::json(nullptr))},
+          {"max_abs_error_after_convergence",
+           s.value("max_abs_error_after_convergence", nlohmann::json(nullptr))},
+          {"late_commands", count("late_commands")},
+          {"safe_state_entries", count("safe_state_entries")},
+          {"deadline_misses", count("deadline_misses")},
+          {"ground_truth_missing", count("ground_truth_missing")}};
+}
+
+std::string FleetCsv(const nlohmann::json& fleet) {
+  std::string out =
+      "robot_id,scenario_name,ok,samples,convergence_time_s,e1_after_convergence_mm,"
+      "e2_after_convergence_mm,e3_after_convergence_deg,late_commands,safe_state_entries,"
+      "deadline_misses,ground_truth_missing\n";
+  const auto cell = [](const nlohmann::json& v) -> std::string {
+    if (v.is_null()) return "";
+    if (v.is_string()) return v.get<std::string>();
+    if (v.is_number_float()) return FormatDouble(v.get<double>());
+    return v.dump();
+  };
+  for (const auto& row : fleet) {
+    const nlohmann::json& after = row["max_abs_error_after_convergence"];
+    const auto error = [&](const char* key) {
+      return after.is_object() && after.contains(key) ? cell(after[key]) : std::string{};
+    };
+    out += cell(row["robot_id"]) + "," + cell(row["scenario_name"]) + "," + cell(row["ok"]) + "," +
+           cell(row["samples"]) + "," + cell(row["convergence_time_s"]) + "," + error("e1_mm") +
+           "," + error("e2_mm") + "," + error("e3_deg") + "," + cell(row["late_commands"]) + "," +
+           cell(row["safe_state_entries"]) + "," + cell(row["deadline_misses"]) + "," +
+           cell(row["ground_truth_missing"]) + "\n";
+  }
+  return out;
+}
+
+Report MakeFleetReport(const ReportInputs& in, const std::vector<RobotReport>& robots) {
+  const Plan& plan = in.plan;
+  const Session& session = plan.session;
+  Report r;
+  r.exit_code = app::ToInt(app::ExitCode::kOk);
+  for (const RobotReport& robot : robots) {
+    const int rc = robot.report.exit_code;
+    // The worst: interrupted over failed over ok.
+    if (rc == app::ToInt(app::ExitCode::kInterrupted) ||
+        (rc != app::ToInt(app::ExitCode::kOk) && r.exit_code == app::ToInt(app::ExitCode::kOk))) {
+      r.exit_code = rc;
+    }
+    for (const std::string& line : robot.report.lines) {
+      r.lines.push_back(RobotName(robot.robot_id) + ": " + line);
+    }
+  }
+  nlohmann::json& j = r.summary;
+  j = nlohmann::json::object();
+  nlohmann::json ids = nlohmann::json::array();
+  for (const RobotReport& robot : robots) ids.push_back(robot.robot_id);
+  j["session"] = {
+      {"name", session.name},
+      {"file", in.session_file.string()},
+      {"pacing", std::string(ToString(session.pacing))},
+      {"domain", session.domain_id},
+      {"robots", ids},
+      {"fleet_mode", std::string(ToString(session.fleet_mode))},
+      {"profiles", plan.profiles_file.string()},
+      {"security", session.dds_security.empty() ? nlohmann::json(nullptr)
+                                                : nlohmann::json(session.dds_security.string())}};
+  if (session.recorder_enabled) {
+    j["recording"] = (plan.out_dir / (session.name + ".mcap")).string();
+  }
+  double robot_time_s = 0;
+  for (const RobotReport& robot : robots) {
+    robot_time_s += robot.report.summary.value("duration_s", 0.0);
+  }
+  j["runner"] = {{"kind", "dds-session"},
+                 {"wall_time_s", in.wall_s},
+                 {"cpu_s", in.cpu_s},
+                 {"robot_time_s", robot_time_s},
+                 {"end", std::string(ToString(in.end))}};
+  j["fleet"] = nlohmann::json::array();
+  for (const RobotReport& robot : robots) j["fleet"].push_back(FleetRow(robot));
+  nlohmann::json dds = nlohmann::json::object();
+  for (const char* key : {"ground_truth_expected", "ground_truth_received", "ground_truth_missing",
+                          "late_commands", "safe_state_entries", "deadline_misses"}) {
+    std::uint64_t sum = 0;
+    for (const RobotReport& robot : robots) {
+      const nlohmann::json& d = robot.report.summary.value("dds", nlohmann::json::object());
+      if (d.contains(key) && d[key].is_number()) sum += d[key].get<std::uint64_t>();
+    }
+    dds[key] = sum;
+  }
+  j["dds"] = dds;
+  j["processes"] = ProcessesJson(in);
+  j["faults"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < in.faults.size(); ++k) j["faults"].push_back(FaultJson(in, k));
+  return r;
+}
+
 std::string FinalLine(const Plan& plan, const scoring::JoinResult& join, double wall_s, bool ok) {
   const double last_t = join.rows.empty() ? 0.0 : join.rows.back().t;
   return plan.session.name + ": " + (ok ? "done" : "FAILED") + ": " +

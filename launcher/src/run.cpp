@@ -78,8 +78,12 @@ void PrepareOutputs(const Plan& plan, const fs::path& session_file) {
   const fs::path& dir = plan.out_dir;
   fs::create_directories(dir);
   for (const char* stale : {"samples.csv", "summary.json", "plant.stats.json",
-                            "controller.stats.json", "recorder.stats.json"}) {
+                            "controller.stats.json", "recorder.stats.json", "fleet.csv"}) {
     fs::remove(dir / stale);
+  }
+  for (const PlannedRobot& robot : plan.robots) {
+    fs::create_directories(robot.dir);
+    for (const char* stale : {"samples.csv", "summary.json"}) fs::remove(robot.dir / stale);
   }
   for (std::size_t i = 0; i < plan.processes.size(); ++i) {
     const PlannedProcess& p = plan.processes[i];
@@ -153,6 +157,7 @@ int WriteOutputs(const Plan& plan, const Report& report) {
 // folder. `exit_code` is not kOk when the run cannot start (the message is said).
 struct Prepared {
   scenario::Scenario scenario;
+  std::vector<scenario::Scenario> robot_scenarios;  // a fleet: by Plan::robots index
   std::unique_ptr<dds::ParticipantFactory> factory;
   Plan plan;
   int exit_code{app::ToInt(app::ExitCode::kOk)};
@@ -169,6 +174,15 @@ Prepared Prepare(const RunOptions& o) {
   try {
     session = ApplyOverrides(LoadSession(o.session_file), o.overrides);
     r.scenario = scenario::LoadScenario(session.scenario.string(), ScenarioOverrides(session));
+    for (const RobotSpec& robot : session.robots) {
+      const Session one = RobotSession(session, robot);
+      try {
+        r.robot_scenarios.push_back(
+            scenario::LoadScenario(one.scenario.string(), ScenarioOverrides(one)));
+      } catch (const std::exception& e) {
+        throw std::runtime_error(RobotName(robot.robot_id) + ": " + e.what());
+      }
+    }
   } catch (const std::exception& e) {
     return fail(app::ExitCode::kBadInput, "bad session: " + std::string(e.what()));
   }
@@ -188,9 +202,13 @@ Prepared Prepare(const RunOptions& o) {
                     e.what());
   }
   try {
-    r.plan = MakePlan(
-        session, {o.out_dir, r.factory->profiles().file, r.scenario.duration_s, r.scenario.Steps(),
-                  DefaultExecutableLookup(o.bin_dir, o.compiled_executables)});
+    PlanInputs inputs{o.out_dir, r.factory->profiles().file, r.scenario.duration_s,
+                      r.scenario.Steps(),
+                      DefaultExecutableLookup(o.bin_dir, o.compiled_executables)};
+    for (const scenario::Scenario& sc : r.robot_scenarios) {
+      inputs.robots.emplace_back(sc.duration_s, sc.Steps());
+    }
+    r.plan = MakePlan(session, inputs);
   } catch (const PlanError& e) {
     return fail(app::ExitCode::kBadInput, e.what());
   }
@@ -209,6 +227,116 @@ Prepared Prepare(const RunOptions& o) {
   return r;
 }
 
+// The processes' stats files (each one's last attempt) and the failed attempts' (by fault).
+std::vector<nlohmann::json> StatsOf(const Plan& plan, const Supervisor& supervisor) {
+  std::vector<nlohmann::json> stats;
+  for (std::size_t i = 0; i < plan.processes.size(); ++i) {
+    const ProcessOutcome& out = supervisor.outcomes()[i];
+    stats.push_back(
+        ReadStats(out.stats_file.empty() ? plan.processes[i].stats_file : out.stats_file));
+  }
+  return stats;
+}
+std::vector<nlohmann::json> FaultStatsOf(const Supervisor& supervisor) {
+  std::vector<nlohmann::json> fault_stats;
+  for (const Fault& f : supervisor.faults()) {
+    // A stopped process's stats file is its attempt's final one, read with the others.
+    fault_stats.push_back(f.kind == Fault::Kind::kDied ? ReadStats(f.stats_file) : nullptr);
+  }
+  return fault_stats;
+}
+
+// A fleet's end: each robot's samples.csv finished and its summary.json from its own processes
+// (RobotPlan), then the fleet's summary.json and fleet.csv.
+int FinishFleet(const RunOptions& o, const Prepared& run, Collector& collector,
+                const Supervisor& supervisor, double wall_s) {
+  const Plan& plan = run.plan;
+  const std::vector<nlohmann::json> stats = StatsOf(plan, supervisor);
+  const std::vector<nlohmann::json> fault_stats = FaultStatsOf(supervisor);
+  const auto gt_counts = collector.ground_truth_counts();
+  const auto cs_counts = collector.controller_state_counts();
+  const double cpu_s = app::ProcessCpuSeconds().total();
+  std::vector<RobotReport> robots;
+  bool samples_ok = true;
+  int rc = app::ToInt(app::ExitCode::kOk);
+  for (std::size_t k = 0; k < plan.robots.size(); ++k) {
+    const PlannedRobot& robot = plan.robots[k];
+    const scenario::Scenario& scenario = run.robot_scenarios.at(k);
+    std::vector<std::size_t> indices;
+    const Plan one = RobotPlan(plan, k, &indices);
+    std::vector<ProcessOutcome> outcomes;
+    std::vector<nlohmann::json> one_stats;
+    for (std::size_t i : indices) {
+      outcomes.push_back(supervisor.outcomes()[i]);
+      one_stats.push_back(stats[i]);
+    }
+    std::vector<nlohmann::json> one_fault_stats;
+    std::vector<Fault> faults =
+        RobotFaults(supervisor.faults(), indices, fault_stats, &one_fault_stats);
+    scoring::JoinResult join;
+    try {
+      join = collector.FinishJoin(robot.spec.robot_id);
+      if (std::ifstream csv(robot.dir / "samples.csv"); csv) join.rows = metrics::ReadCsv(csv);
+    } catch (const std::exception& e) {
+      Say(e.what());
+      samples_ok = false;
+    }
+    Report report = MakeReport(
+        {one, o.session_file, scenario.name, scoring::SummaryOptionsFor(scenario.plant),
+         scenario.plant.sensor.source == model::ErrorSource::kPotentiometer, supervisor.end(),
+         outcomes, one_stats, join, collector.health(robot.spec.robot_id), gt_counts, cs_counts,
+         wall_s, cpu_s, o.quiet, std::move(faults), std::move(one_fault_stats)});
+    std::ofstream out(robot.dir / "summary.json");
+    out << report.summary.dump(2) << "\n";
+    if (!out) {
+      Say("cannot write " + (robot.dir / "summary.json").string());
+      rc = app::ToInt(app::ExitCode::kError);
+    }
+    if (!o.quiet || report.exit_code != app::ToInt(app::ExitCode::kOk)) {
+      Say(RobotName(robot.spec.robot_id) + ": " +
+          FinalLine(one, join, wall_s, report.exit_code == app::ToInt(app::ExitCode::kOk)));
+    }
+    robots.push_back({robot.spec.robot_id, scenario.name, robot.dir, std::move(report)});
+  }
+  const scoring::JoinResult no_join;
+  const std::map<std::string, HealthView> no_health;
+  const Report fleet = MakeFleetReport({plan,
+                                        o.session_file,
+                                        "",
+                                        {},
+                                        false,
+                                        supervisor.end(),
+                                        supervisor.outcomes(),
+                                        stats,
+                                        no_join,
+                                        no_health,
+                                        gt_counts,
+                                        cs_counts,
+                                        wall_s,
+                                        cpu_s,
+                                        o.quiet,
+                                        supervisor.faults(),
+                                        fault_stats},
+                                       robots);
+  for (const auto& line : fleet.lines) Say(line);
+  const int written = WriteOutputs(plan, fleet);
+  std::ofstream table(plan.out_dir / "fleet.csv");
+  table << FleetCsv(fleet.summary["fleet"]);
+  if (!table) {
+    Say("cannot write " + (plan.out_dir / "fleet.csv").string());
+    rc = app::ToInt(app::ExitCode::kError);
+  }
+  if (rc == app::ToInt(app::ExitCode::kOk)) rc = written;
+  if (!samples_ok && rc == app::ToInt(app::ExitCode::kOk)) rc = app::ToInt(app::ExitCode::kError);
+  const bool ok = rc == app::ToInt(app::ExitCode::kOk);
+  if (!o.quiet || !ok) {
+    Say(plan.session.name + ": " + (ok ? "done" : "FAILED") + ": " +
+        std::to_string(plan.robots.size()) + " robots in " + FormatDouble(wall_s) + " s; wrote " +
+        plan.out_dir.string() + " (fleet.csv, robot-<id>/)");
+  }
+  return rc;
+}
+
 }  // namespace
 
 int RunSession(const RunOptions& o) {
@@ -221,11 +349,18 @@ int RunSession(const RunOptions& o) {
   // The launcher's readers exist before any process starts, so no sample is written before.
   std::unique_ptr<Collector> collector;
   try {
-    collector = std::make_unique<Collector>(
-        *run.factory,
-        plan.session.pacing == Pacing::kLockstep ? dds::QosVariant::kLockstep
-                                                 : dds::QosVariant::kDefault,
-        plan.session.robot_id, plan.out_dir / "samples.csv", plan.last_seq);
+    std::vector<CollectedRobot> robots;
+    for (const PlannedRobot& r : plan.robots) {
+      robots.push_back({r.spec.robot_id, r.dir / "samples.csv", r.last_seq});
+    }
+    if (robots.empty()) {
+      robots.push_back({plan.session.robot_id, plan.out_dir / "samples.csv", plan.last_seq});
+    }
+    collector = std::make_unique<Collector>(*run.factory,
+                                            plan.session.pacing == Pacing::kLockstep
+                                                ? dds::QosVariant::kLockstep
+                                                : dds::QosVariant::kDefault,
+                                            std::move(robots));
   } catch (const std::exception& e) {
     Say("cannot create the launcher's DDS readers: " + std::string(e.what()));
     return app::ToInt(app::ExitCode::kError);
@@ -237,13 +372,16 @@ int RunSession(const RunOptions& o) {
   Supervise(supervisor, *collector, plan, o.quiet);
   if (supervisor.end() == End::kPlantFinished && plan.truth != TruthSource::kNone) {
     const auto drain_end = Clock::now() + kDrainAfterPlant;
-    while (collector->ground_truth_count() < plan.last_seq + 1 && Clock::now() < drain_end) {
+    while (!collector->complete() && Clock::now() < drain_end) {
       std::this_thread::sleep_for(10ms);
     }
   }
   const double wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!o.quiet) PrintProgress(*collector, plan.duration_s);
 
+  if (plan.session.fleet()) {
+    return FinishFleet(o, run, *collector, supervisor, wall_s);
+  }
   const auto health = collector->health();
   const auto gt_counts = collector->ground_truth_counts();
   const auto cs_counts = collector->controller_state_counts();
@@ -259,17 +397,8 @@ int RunSession(const RunOptions& o) {
     samples_ok = false;
   }
   collector.reset();
-  std::vector<nlohmann::json> stats;
-  for (std::size_t i = 0; i < plan.processes.size(); ++i) {
-    const ProcessOutcome& out = supervisor.outcomes()[i];
-    stats.push_back(
-        ReadStats(out.stats_file.empty() ? plan.processes[i].stats_file : out.stats_file));
-  }
-  std::vector<nlohmann::json> fault_stats;
-  for (const Fault& f : supervisor.faults()) {
-    // A stopped process's stats file is its attempt's final one, read above.
-    fault_stats.push_back(f.kind == Fault::Kind::kDied ? ReadStats(f.stats_file) : nullptr);
-  }
+  const std::vector<nlohmann::json> stats = StatsOf(plan, supervisor);
+  const std::vector<nlohmann::json> fault_stats = FaultStatsOf(supervisor);
   const Report report = MakeReport(
       {plan, o.session_file, scenario.name, scoring::SummaryOptionsFor(scenario.plant),
        scenario.plant.sensor.source == model::ErrorSource::kPotentiometer, supervisor.end(),

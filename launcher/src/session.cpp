@@ -65,11 +65,12 @@ std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpe
   // --min-truth-readers 1: the plant starts only once the launcher's wmr/ground_truth reader has
   // matched, so no sample is written before anyone keeps it (the topic is VOLATILE).
   // --min-sensor-readers: the controller's and the recorder's wmr/sensor readers too, so that
-  // no reader depends on TRANSIENT_LOCAL history for the first samples.
+  // no reader depends on TRANSIENT_LOCAL history for the first samples (in a fleet every
+  // robot's controller reads every robot's samples and keeps its own).
   a.insert(a.end(), {"--duration", FormatDouble(c.duration_s), "--startup-timeout",
                      FormatDouble(c.session.startup_timeout_s), "--min-truth-readers",
                      std::to_string(1 + c.extra_readers), "--min-sensor-readers",
-                     std::to_string(1 + c.extra_readers)});
+                     std::to_string(c.controllers + c.extra_readers)});
   if (c.session.pacing == Pacing::kRealtime) {
     a.insert(a.end(), {"--command-timeout-cycles", std::to_string(c.session.command_timeout_cycles),
                        "--stall-hold-cycles", std::to_string(c.session.stall_hold_cycles)});
@@ -309,7 +310,81 @@ std::uint64_t Bounded(MapReader& map, const std::string& key, std::uint64_t fall
   return v;
 }
 
+// Takes `set:` off each entry of `robots:` (as TakeLists does for the components).
+std::vector<std::vector<std::string>> TakeRobotSets(YAML::Node& root, const std::string& file) {
+  std::vector<std::vector<std::string>> sets;
+  if (!root.IsMap()) return sets;
+  YAML::Node robots = root["robots"];
+  if (!robots.IsSequence()) return sets;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    YAML::Node r = robots[i];
+    if (!r.IsMap()) {
+      sets.emplace_back();
+      continue;
+    }
+    const std::string where = file + ": robots[" + std::to_string(i) + "].set";
+    sets.push_back(StringList(r["set"], where));
+    for (const auto& v : sets.back()) {
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw ConfigError(where + ": '" + v + "': expected key.path=value");
+      }
+    }
+    r.remove("set");
+  }
+  return sets;
+}
+
+// robots: [{robot_id, scenario, set}, ...] and fleet_mode (launcher/README.md "Several robots").
+void ReadRobots(MapReader& top, const std::vector<std::vector<std::string>>& sets, Session& s) {
+  if (top.Has("robot_id")) {
+    top.Fail("robot_id", "is for a one-robot session; with robots: each entry has its robot_id");
+  }
+  std::vector<MapReader> entries = top.MapList("robots");
+  if (entries.empty()) top.Fail("robots", "= []: name at least one robot");
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    MapReader& m = entries[i];
+    RobotSpec r;
+    if (!m.Has("robot_id")) m.Fail("robot_id", "missing (required): the robot's DDS key, 0..65535");
+    r.robot_id = static_cast<std::uint16_t>(Bounded(m, "robot_id", 0, 65535));
+    for (const RobotSpec& other : s.robots) {
+      if (other.robot_id == r.robot_id) {
+        m.Fail("robot_id",
+               "= " + std::to_string(r.robot_id) + ": named twice (robot ids are keys)");
+      }
+    }
+    r.scenario = s.scenario;
+    if (m.Has("scenario")) {
+      // Already relative to the file that names it (LoadSession's file keys).
+      r.scenario = fs::path(m.String("scenario")).lexically_normal();
+      std::error_code ec;
+      if (!fs::is_regular_file(r.scenario, ec)) {
+        m.Fail("scenario", "= '" + r.scenario.string() + "': no such file");
+      }
+    }
+    if (i < sets.size()) r.set = sets[i];
+    m.Finish();
+    s.robots.push_back(std::move(r));
+  }
+  top.Choice("fleet_mode", {"process-per-robot"}, "process-per-robot");
+  s.fleet_mode = FleetMode::kProcessPerRobot;
+}
+
 }  // namespace
+
+std::string_view ToString(FleetMode) noexcept { return "process-per-robot"; }
+
+std::string RobotName(std::uint16_t robot_id) { return "robot-" + std::to_string(robot_id); }
+
+Session RobotSession(const Session& fleet, const RobotSpec& r) {
+  Session s = fleet;
+  s.robots.clear();
+  s.robot_id = r.robot_id;
+  s.scenario = r.scenario;
+  s.plant.set.insert(s.plant.set.end(), r.set.begin(), r.set.end());
+  s.controller.set.insert(s.controller.set.end(), r.set.begin(), r.set.end());
+  return s;
+}
 
 std::span<const KindRow> KindTable() noexcept { return kKinds; }
 
@@ -383,6 +458,7 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
   ComponentSpec plant_lists = TakeLists(components, "plant", f);
   ComponentSpec controller_lists = TakeLists(components, "controller", f);
   ComponentSpec recorder_lists = TakeLists(components, "recorder", f);
+  std::vector<std::vector<std::string>> robot_sets = TakeRobotSets(root, f);
 
   MapReader top(root, f);
   s.name = top.String("name");
@@ -419,6 +495,7 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
     rt.Finish();
   }
   if (top.Has("command_gate")) s.command_gate = ReadCommandGate(top.Map("command_gate"));
+  if (top.Has("robots")) ReadRobots(top, robot_sets, s);
 
   MapReader comps = top.Map("components");
   s.plant = plant_lists;
@@ -442,6 +519,19 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
           "= '" + spec->kind + "': needs pacing: realtime (the board has its own 10 ms clock)");
     }
   }
+  if (s.fleet()) {
+    for (const auto& [name, spec] :
+         {std::pair<std::string, const ComponentSpec*>{"plant", &s.plant},
+          {"controller", &s.controller}}) {
+      if (spec->kind != "sim") {
+        comps.Fail(name + ".kind", "= '" + spec->kind +
+                                       "': a session with robots: runs kind sim only (one "
+                                       "wmr-plant and one wmr-controller per robot)");
+      }
+    }
+  } else if (top.Has("fleet_mode")) {
+    top.Fail("fleet_mode", "is for a session with robots:");
+  }
   comps.Finish();
   top.Finish();
   return s;
@@ -449,13 +539,14 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
 
 Session LoadSession(const fs::path& file) {
   // scenario and dds_profiles are relative to the file that names them (a base file's to it).
-  const YAML::Node root =
-      config::LoadYamlWithBase(file.string(), {"scenario", "dds_profiles", "dds_security"});
+  const YAML::Node root = config::LoadYamlWithBase(
+      file.string(), {"scenario", "dds_profiles", "dds_security", "robots[].scenario"});
   return ReadSession(root, file);
 }
 
 Session LoadSessionFromString(std::string_view yaml, const fs::path& file) {
-  return ReadSession(config::ParseYamlWithBase(yaml, file.string(), {"scenario", "dds_profiles"}),
+  return ReadSession(config::ParseYamlWithBase(yaml, file.string(),
+                                               {"scenario", "dds_profiles", "robots[].scenario"}),
                      file);
 }
 
@@ -512,6 +603,18 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
   n["components"]["recorder"]["args"] = YAML::Node(YAML::NodeType::Sequence);
   for (const auto& v : s.recorder.args) n["components"]["recorder"]["args"].push_back(v);
   n["components"]["recorder"]["restart"] = RestartYaml(s.recorder.restart);
+  if (s.fleet()) {
+    n.remove("robot_id");
+    n["fleet_mode"] = std::string{ToString(s.fleet_mode)};
+    for (const RobotSpec& r : s.robots) {
+      YAML::Node m;
+      m["robot_id"] = r.robot_id;
+      m["scenario"] = fs::absolute(r.scenario).lexically_normal().string();
+      m["set"] = YAML::Node(YAML::NodeType::Sequence);
+      for (const auto& v : r.set) m["set"].push_back(v);
+      n["robots"].push_back(m);
+    }
+  }
   return n;
 }
 

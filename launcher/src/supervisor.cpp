@@ -155,6 +155,15 @@ bool Supervisor::Reap(std::size_t i) {
   return o.status.has_value();
 }
 
+bool Supervisor::EndersFinished() const {
+  for (std::size_t i = 0; i < plan_.processes.size(); ++i) {
+    if (!plan_.processes[i].ends_session) continue;
+    const ProcessOutcome& o = outcomes_[i];
+    if (!o.started || !o.status || !o.status->ok()) return false;
+  }
+  return true;
+}
+
 void Supervisor::StartNext(Clock::time_point now) {
   if (port_until_) {
     // The previous process makes the port the next one opens.
@@ -219,12 +228,16 @@ void Supervisor::Watch(Clock::time_point now) {
       stopped_[i].reset();
     }
     const app::ExitStatus& st = *outcomes_[i].status;
-    if (i == plan_.ender && st.ok()) {
-      BeginStop(End::kPlantFinished, "", now);
-      return;
+    const bool ender = plan_.processes[i].ends_session;  // a fleet has one per robot
+    if (ender && st.ok()) {
+      if (EndersFinished()) {
+        BeginStop(End::kPlantFinished, "", now);
+        return;
+      }
+      continue;
     }
     // A clean exit of another process before the ender finished is not a fault (it is done).
-    if ((i == plan_.ender || !st.ok()) && !OnDeath(i, now)) return;
+    if ((ender || !st.ok()) && !OnDeath(i, now)) return;
   }
   if (now >= watchdog_at_) {
     std::string failure = "watchdog: the session ran past its wall-clock bound of " +
@@ -244,7 +257,7 @@ bool Supervisor::OnDeath(std::size_t i, Clock::time_point now) {
   const PlannedProcess& p = plan_.processes[i];
   ProcessOutcome& o = outcomes_[i];
   const app::ExitStatus st = *o.status;
-  const bool is_ender = i == plan_.ender;
+  const bool is_ender = p.ends_session;
   const RestartPolicy& policy = p.restart;
   Fault& f = NewFault(Fault::Kind::kDied, i, now);
   f.status = st;

@@ -361,5 +361,79 @@ TEST(PlanTest, Errors) {
   EXPECT_THROW(ApplyOverrides(session, o), config::ConfigError);
 }
 
+// sessions/fleet-3-lockstep.yaml: three robots, each with its plant and its controller, spelt
+// out from the session file (robot 2: two overrides; robot 3: the fixed-torch scenario).
+TEST(PlanTest, FleetOneProcessPairPerRobot) {
+  const Session s = Load("fleet-3-lockstep.yaml");
+  PlanInputs in{kOut, kProfiles, 30, 3000, Lookup()};
+  in.robots = {{30, 3000}, {30, 3000}, {20, 2000}};  // robot 3 shorter: the run's is the longest
+  const Plan plan = MakePlan(s, in);
+  ASSERT_EQ(Names(plan),
+            (std::vector<std::string>{"recorder", "robot-1/controller", "robot-2/controller",
+                                      "robot-3/controller", "robot-1/plant", "robot-2/plant",
+                                      "robot-3/plant"}));
+  EXPECT_EQ(plan.duration_s, 30);
+  EXPECT_EQ(plan.last_seq, 3000u);
+  ASSERT_EQ(plan.robots.size(), 3u);
+  EXPECT_EQ(plan.robots[2].dir, fs::path(kOut) / "robot-3");
+  const std::string sat = Scenario("paper-controllable-sat.yaml");
+  const std::string fixed = Scenario("paper-fixed-sat.yaml");
+  // Every controller reads every robot's wmr/sensor: each plant waits for 3 of them + the recorder.
+  EXPECT_EQ(plan.processes[5].argv, (Argv{"/opt/wmr/bin/wmr-plant",
+                                          "--scenario",
+                                          sat,
+                                          "--set",
+                                          "disturbance.seed=7",
+                                          "--set",
+                                          "initial.phi_deg=12",
+                                          "--pacing",
+                                          "lockstep",
+                                          "--robot-id",
+                                          "2",
+                                          "--domain",
+                                          "0",
+                                          "--profiles",
+                                          kProfiles,
+                                          "--stats-file",
+                                          kOut + "/robot-2/plant.stats.json",
+                                          "--duration",
+                                          "30",
+                                          "--startup-timeout",
+                                          "10",
+                                          "--min-truth-readers",
+                                          "2",
+                                          "--min-sensor-readers",
+                                          "4"}));
+  EXPECT_EQ(plan.processes[3].argv,
+            (Argv{"/opt/wmr/bin/wmr-controller", "--scenario", fixed, "--set", "disturbance.seed=3",
+                  "--pacing", "lockstep", "--robot-id", "3", "--domain", "0", "--profiles",
+                  kProfiles, "--stats-file", kOut + "/robot-3/controller.stats.json",
+                  "--startup-timeout", "10", "--min-state-readers", "2"}));
+  EXPECT_EQ(plan.processes[6].argv[std::find(plan.processes[6].argv.begin(),
+                                             plan.processes[6].argv.end(), "--duration") -
+                                   plan.processes[6].argv.begin() + 1],
+            "20");
+  EXPECT_EQ(plan.processes[4].log, fs::path(kOut) / "robot-1/plant.log");
+  for (std::size_t i = 0; i < plan.processes.size(); ++i) {
+    EXPECT_EQ(plan.processes[i].ends_session, i >= 4) << plan.processes[i].name;
+  }
+  // A restart keeps the robot's command and folder.
+  const PlannedProcess again = RestartOf(plan, 2, 1);
+  EXPECT_EQ(again.log, fs::path(kOut) / "robot-2/controller.restart1.log");
+  EXPECT_EQ(std::count(again.argv.begin(), again.argv.end(), "disturbance.seed=7"), 1);
+
+  // Robot 2 alone: the recorder, its controller, its plant; its own duration and last seq.
+  std::vector<std::size_t> indices;
+  const Plan two = RobotPlan(plan, 1, &indices);
+  EXPECT_EQ(indices, (std::vector<std::size_t>{0, 2, 5}));
+  EXPECT_EQ(Names(two),
+            (std::vector<std::string>{"recorder", "robot-2/controller", "robot-2/plant"}));
+  EXPECT_EQ(two.ender, 2u);
+  EXPECT_EQ(two.session.robot_id, 2);
+  const Plan three = RobotPlan(plan, 2, nullptr);
+  EXPECT_EQ(three.last_seq, 2000u);
+  EXPECT_EQ(three.session.scenario, fs::path(fixed));
+}
+
 }  // namespace
 }  // namespace wmr::launcher

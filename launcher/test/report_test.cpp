@@ -322,5 +322,59 @@ TEST(ReportTest, RealRobotHasNoGroundTruth) {
   EXPECT_NE(r.lines[0].find("a real robot publishes no wmr/ground_truth"), std::string::npos);
 }
 
+// A fleet's faults per robot: those of its processes only, renumbered as in its RobotPlan, with
+// the others running at the time that are its own.
+TEST(ReportTest, RobotFaultsAreRenumbered) {
+  Fault a;  // the recorder (0) died; 1..4 running
+  a.process = 0;
+  a.running = {1, 2, 3, 4};
+  Fault b;  // robot 2's controller (2) died; 0, 1, 3, 4 running
+  b.process = 2;
+  b.running = {0, 1, 3, 4};
+  Fault c;  // robot 1's plant (3)
+  c.process = 3;
+  const std::vector<nlohmann::json> stats{{{"n", "a"}}, {{"n", "b"}}, nullptr};
+  std::vector<nlohmann::json> mine;
+  // Robot 2 is processes 0 (recorder), 2 (controller), 4 (plant) of the whole plan.
+  const std::vector<Fault> f = RobotFaults({a, b, c}, {0, 2, 4}, stats, &mine);
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0].process, 0u);
+  EXPECT_EQ(f[0].running, (std::vector<std::size_t>{1, 2}));
+  EXPECT_EQ(f[1].process, 1u);
+  EXPECT_EQ(f[1].running, (std::vector<std::size_t>{0, 2}));
+  EXPECT_EQ(mine, (std::vector<nlohmann::json>{{{"n", "a"}}, {{"n", "b"}}}));
+}
+
+// The fleet table: one row per robot from its summary.json, the CSV cells from those rows.
+TEST(ReportTest, FleetTableFromEachRobotsSummary) {
+  RobotReport one{1, "paper-controllable-sat", "/out/robot-1", {}};
+  one.report.summary = {
+      {"samples", 3001},
+      {"convergence_time_s", 4.25},
+      {"max_abs_error_after_convergence", {{"e1_mm", 0.125}, {"e2_mm", 0.5}, {"e3_deg", 0.25}}},
+      {"dds",
+       {{"late_commands", 3},
+        {"safe_state_entries", 1},
+        {"deadline_misses", 0},
+        {"ground_truth_missing", 0}}}};
+  RobotReport two{7, "paper-fixed-sat", "/out/robot-7", {}};
+  two.report.exit_code = 1;
+  two.report.summary = {{"samples", 12},
+                        {"convergence_time_s", nullptr},
+                        {"max_abs_error_after_convergence", nullptr},
+                        {"dds", {{"late_commands", 0}, {"safe_state_entries", 0}}}};
+  const nlohmann::json rows = {FleetRow(one), FleetRow(two)};
+  EXPECT_EQ(rows[0]["robot_id"], 1);
+  EXPECT_EQ(rows[0]["ok"], true);
+  EXPECT_EQ(rows[1]["ok"], false);
+  EXPECT_EQ(rows[1]["deadline_misses"], nullptr);  // not in its summary: not made up
+  EXPECT_EQ(FleetCsv(rows),
+            "robot_id,scenario_name,ok,samples,convergence_time_s,e1_after_convergence_mm,"
+            "e2_after_convergence_mm,e3_after_convergence_deg,late_commands,safe_state_entries,"
+            "deadline_misses,ground_truth_missing\n"
+            "1,paper-controllable-sat,true,3001,4.25,0.125,0.5,0.25,3,1,0,0\n"
+            "7,paper-fixed-sat,false,12,,,,,0,0,,\n");
+}
+
 }  // namespace
 }  // namespace wmr::launcher

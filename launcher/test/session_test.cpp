@@ -479,3 +479,98 @@ TEST(ShippedSessionsTest, EveryFileInSessionsLoads) {
 
 }  // namespace
 }  // namespace wmr::launcher
+
+namespace wmr::launcher {
+namespace {
+
+// robots: (launcher/README.md "Several robots"): each robot's id, scenario and set:.
+class FleetSessionTest : public SessionTest {
+ protected:
+  std::string Fleet(const std::string& robots, const std::string& plant_kind = "sim") const {
+    return "name: fleet\nscenario: " + Scenario() +
+           "\npacing: lockstep\n"
+           "components:\n"
+           "  plant: {kind: " +
+           plant_kind +
+           ", set: [disturbance.enabled=false]}\n"
+           "  controller: {kind: sim}\n"
+           "robots:\n" +
+           robots;
+  }
+  // The error of a fleet session file with these robots (and plant kind).
+  std::string FleetError(const std::string& robots, const std::string& plant_kind = "sim") {
+    return ErrorOf(Write("bad.yaml", Fleet(robots, plant_kind)));
+  }
+};
+
+TEST_F(FleetSessionTest, RobotsWithTheirOwnScenarioAndOverrides) {
+  fs::copy_file(Scenario(), dir_ / "other.yaml");
+  const Session s =
+      LoadSession(Write("fleet.yaml", Fleet("  - robot_id: 4\n"
+                                            "  - {robot_id: 9, set: [a.b=1, c=2]}\n"
+                                            "  - {robot_id: 2, scenario: other.yaml}\n")));
+  ASSERT_TRUE(s.fleet());
+  ASSERT_EQ(s.robots.size(), 3U);
+  EXPECT_EQ(s.robots[0].robot_id, 4);
+  EXPECT_EQ(s.robots[0].scenario, s.scenario);
+  EXPECT_TRUE(s.robots[0].set.empty());
+  EXPECT_EQ(s.robots[1].robot_id, 9);
+  EXPECT_EQ(s.robots[1].set, (std::vector<std::string>{"a.b=1", "c=2"}));
+  EXPECT_EQ(s.robots[2].scenario, (dir_ / "other.yaml").lexically_normal());  // file-relative
+  EXPECT_EQ(s.fleet_mode, FleetMode::kProcessPerRobot);
+
+  // Robot 9 runs as robot 9, its set: after the component's.
+  const Session nine = RobotSession(s, s.robots[1]);
+  EXPECT_FALSE(nine.fleet());
+  EXPECT_EQ(nine.robot_id, 9);
+  EXPECT_EQ(nine.plant.set,
+            (std::vector<std::string>{"disturbance.enabled=false", "a.b=1", "c=2"}));
+  EXPECT_EQ(nine.controller.set, (std::vector<std::string>{"a.b=1", "c=2"}));
+
+  // session.yaml reads back to the same robots.
+  const Session again = LoadSession(Write("again.yaml", YAML::Dump(ToYaml(s, 3))));
+  ASSERT_EQ(again.robots.size(), 3U);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(again.robots[i].robot_id, s.robots[i].robot_id);
+    EXPECT_EQ(again.robots[i].scenario, fs::absolute(s.robots[i].scenario).lexically_normal());
+    EXPECT_EQ(again.robots[i].set, s.robots[i].set);
+  }
+}
+
+TEST_F(FleetSessionTest, BadRobotsAreErrorsNamingTheEntry) {
+  const auto has = [](const std::string& error, const std::string& part) {
+    return error.find(part) != std::string::npos;
+  };
+  std::string e = FleetError("  - robot_id: 1\n  - robot_id: 1\n");
+  EXPECT_TRUE(has(e, "robots[1].robot_id: = 1: named twice")) << e;
+  e = FleetError("  - {scenario: x.yaml}\n");
+  EXPECT_TRUE(has(e, "robots[0].robot_id") && has(e, "missing")) << e;
+  e = FleetError("  - {robot_id: 1, scenario: nowhere.yaml}\n");
+  EXPECT_TRUE(has(e, "robots[0].scenario") && has(e, "nowhere.yaml': no such file")) << e;
+  e = FleetError("  - {robot_id: 1, set: [novalue]}\n");
+  EXPECT_TRUE(has(e, "robots[0].set: 'novalue': expected key.path=value")) << e;
+  e = FleetError("  - {robot_id: 1, seam: 3}\n");
+  EXPECT_TRUE(has(e, "unknown key(s): robots[0].seam")) << e;
+  e = FleetError("  - {robot_id: 70000}\n");
+  EXPECT_TRUE(has(e, "robots[0].robot_id") && has(e, "65535")) << e;
+  e = FleetError("  []\n");
+  EXPECT_TRUE(has(e, "robots") && has(e, "at least one robot")) << e;
+  e = ErrorOf(Write("both.yaml", Fleet("  - robot_id: 1\n") + "robot_id: 2\n"));
+  EXPECT_TRUE(has(e, "robot_id") && has(e, "each entry has its robot_id")) << e;
+  e = ErrorOf(Write("mode.yaml", Fleet("  - robot_id: 1\n") + "fleet_mode: instances\n"));
+  EXPECT_TRUE(has(e, "fleet_mode") && has(e, "process-per-robot")) << e;
+  e = ErrorOf(Write("single.yaml", Good() + "fleet_mode: process-per-robot\n"));
+  EXPECT_TRUE(has(e, "fleet_mode") && has(e, "is for a session with robots:")) << e;
+}
+
+TEST_F(FleetSessionTest, AFleetRunsTheSimKindsOnly) {
+  std::string text = Fleet("  - robot_id: 1\n", "serial-emulated");
+  text.replace(text.find("pacing: lockstep"), 16, "pacing: realtime");  // the serial kinds' pacing
+  const std::string e = ErrorOf(Write("serial.yaml", text));
+  EXPECT_NE(e.find("plant.kind: = 'serial-emulated': a session with robots: runs kind sim only"),
+            std::string::npos)
+      << e;
+}
+
+}  // namespace
+}  // namespace wmr::launcher

@@ -500,5 +500,48 @@ TEST_F(SupervisorTest, QuietSaysFailuresOnly) {
   EXPECT_NE(said_[0].find("exit code 2 (bad configuration or usage)"), std::string::npos);
 }
 
+// A fleet of two robots (sessions/fleet-3-lockstep.yaml's first two, no recorder): controllers
+// 0, 1, plants 2, 3. The run ends when both plants have finished, not at the first.
+TEST_F(SupervisorTest, FleetEndsWhenEveryPlantHasFinished) {
+  Session s = LoadSession(fs::path(WMR_SOURCE_DIR) / "sessions/fleet-3-lockstep.yaml");
+  s.recorder_enabled = false;
+  s.robots.resize(2);
+  PlanInputs in{kOut, "/etc/wmr/loopback.xml", 30, 3000, Lookup()};
+  in.robots = {{30, 3000}, {20, 2000}};
+  Make(MakePlan(s, in));
+  PollAt(0s);
+  EXPECT_EQ(host_->started_order,
+            (std::vector<std::string>{"robot-1/controller", "robot-2/controller", "robot-1/plant",
+                                      "robot-2/plant"}));
+  host_->Exit(3, 0);  // robot 2's shorter run is done
+  EXPECT_FALSE(PollAt(2s));
+  EXPECT_TRUE(sup_->faults().empty());
+  for (std::size_t i : {0, 1, 2}) EXPECT_TRUE(host_->children[i].signals.empty()) << i;
+  host_->Exit(2, 0);
+  PollAt(3s);
+  EXPECT_EQ(sup_->end(), End::kPlantFinished);
+  EXPECT_EQ(host_->children[0].signals, (std::vector<int>{SIGTERM}));
+  EXPECT_EQ(host_->children[1].signals, (std::vector<int>{SIGTERM}));
+  EXPECT_TRUE(PollAt(3s + 10ms));
+}
+
+// One robot's plant failing ends the whole fleet's run, naming it.
+TEST_F(SupervisorTest, FleetPlantFailureEndsTheRun) {
+  Session s = LoadSession(fs::path(WMR_SOURCE_DIR) / "sessions/fleet-3-lockstep.yaml");
+  s.recorder_enabled = false;
+  PlanInputs in{kOut, "/etc/wmr/loopback.xml", 30, 3000, Lookup()};
+  in.robots = {{30, 3000}, {30, 3000}, {30, 3000}};
+  Make(MakePlan(s, in));
+  PollAt(0s);
+  host_->Exit(4, 4);  // robot-2/plant: a peer lost
+  PollAt(1s);
+  EXPECT_EQ(sup_->end(), End::kFailed);
+  EXPECT_EQ(sup_->failure().rfind("robot-2/plant (/opt/wmr/bin/wmr-plant) failed: exit code 4", 0),
+            0u)
+      << sup_->failure();
+  ASSERT_EQ(sup_->faults().size(), 1u);
+  EXPECT_EQ(sup_->faults()[0].process, 4u);
+}
+
 }  // namespace
 }  // namespace wmr::launcher

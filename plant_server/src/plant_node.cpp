@@ -157,6 +157,8 @@ class PlantNode {
   }
 
   void OnRefused(const gate::Offered& c, gate::Verdict verdict) {
+    // Another robot's command is a fleet's ordinary traffic on the shared topic: counted only.
+    if (verdict == gate::Verdict::kWrongRobot) return;
     WarnThrottled("refused a command (%s): seq %llu from writer %s (newest sample %llu)",
                   gate::Name(verdict), static_cast<unsigned long long>(c.seq),
                   gate::ToString(c.writer).c_str(),

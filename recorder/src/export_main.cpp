@@ -78,6 +78,7 @@ struct ExportOptions {
   bool summary = false;
   bool allow_incomplete = false;
   std::uint16_t robot_id = 1;
+  bool each_robot = false;
 };
 
 void AddOptions(CLI::App& app, ExportOptions& o) {
@@ -101,7 +102,11 @@ void AddOptions(CLI::App& app, ExportOptions& o) {
                  "--summary: the scenario of the run, for the path's joints (SummaryOptionsFor)");
   app.add_option("--set", o.overrides, "--summary: scenario overrides, as the run had them")
       ->take_all();
-  app.add_option("--robot-id", o.robot_id, "--summary: the robot whose samples to join");
+  auto* robot_opt =
+      app.add_option("--robot-id", o.robot_id, "--summary: the robot whose samples to join");
+  app.add_flag("--each-robot", o.each_robot,
+               "--summary: every robot of the recording (a fleet), each in DIR/robot-<id>/")
+      ->excludes(robot_opt);
   app.add_flag("--allow-incomplete", o.allow_incomplete,
                "accept a file without footer (recorder killed): use its complete chunks");
 }
@@ -115,6 +120,7 @@ void CheckOptions(const ExportOptions& o) {
     throw CLI::ValidationError("--topics/--exclude", "apply to --compare only");
   }
   if (o.summary && o.out.empty()) throw CLI::RequiredError("--out (with --summary)");
+  if (o.each_robot && !o.summary) throw CLI::ValidationError("--each-robot", "needs --summary");
 }
 
 // --compare: loads the other recording and compares.
@@ -148,6 +154,25 @@ int ExportTopicCsv(const wmr::recorder::LoadedRecording& rec, const ExportOption
 }
 
 // --summary: DIR/samples.csv and DIR/summary.json, as the session launcher writes them.
+int ExportSummary(const wmr::recorder::LoadedRecording& rec, const ExportOptions& o);
+
+// --summary --each-robot: the same for every robot of the recording, in DIR/robot-<id>/.
+int ExportEachRobot(const wmr::recorder::LoadedRecording& rec, const ExportOptions& o) {
+  const std::vector<std::uint16_t> robots = wmr::recorder::RecordedRobots(rec);
+  if (robots.empty()) {
+    std::cerr << "wmr-export: " << o.file << ": no wmr/ground_truth sample of any robot\n";
+    return kExitBadInput;
+  }
+  for (const std::uint16_t id : robots) {
+    ExportOptions one = o;
+    one.each_robot = false;
+    one.robot_id = id;
+    one.out = (std::filesystem::path(o.out) / ("robot-" + std::to_string(id))).string();
+    if (const int rc = ExportSummary(rec, one); rc != kExitOk) return rc;
+  }
+  return kExitOk;
+}
+
 int ExportSummary(const wmr::recorder::LoadedRecording& rec, const ExportOptions& o) {
   wmr::metrics::SummaryOptions options;
   nlohmann::json scenario_json = nullptr;
@@ -162,6 +187,7 @@ int ExportSummary(const wmr::recorder::LoadedRecording& rec, const ExportOptions
   j["runner"] = {
       {"kind", "recording"}, {"file", o.file}, {"complete", rec.recording.report.complete}};
   j["dds"] = wmr::recorder::JoinCountsJson(join);
+  j["robot_id"] = o.robot_id;
   const std::filesystem::path dir(o.out);
   std::filesystem::create_directories(dir);
   std::ofstream csv(dir / "samples.csv");
@@ -204,7 +230,8 @@ int Main(int argc, char** argv) {
   }
   if (!o.compare_file.empty()) return CompareWith(rec, o);
   try {
-    return o.summary ? ExportSummary(rec, o) : ExportTopicCsv(rec, o);
+    return o.summary ? (o.each_robot ? ExportEachRobot(rec, o) : ExportSummary(rec, o))
+                     : ExportTopicCsv(rec, o);
   } catch (const wmr::recorder::RecordingError& e) {
     std::cerr << "wmr-export: " << e.what() << "\n";
     return kExitBadInput;

@@ -125,7 +125,8 @@ class Subscription {
   bool stopped_ = false;
   std::atomic<bool> ready_{false};
   SeqTracker seq_;
-  std::uint32_t counter_ = 0;  // MCAP sequence for types without seq
+  std::uint32_t counter_ = 0;                           // MCAP sequence for types without seq
+  std::map<std::uint16_t, std::uint64_t> received_of_;  // types without seq: samples per robot
   std::atomic<std::uint64_t> queue_overflows_{0};
   std::atomic<std::uint64_t> serialize_failures_{0};
 };
@@ -188,7 +189,9 @@ class TypedSubscription final : public Subscription {
         seq_.Add(sample_.robot_id(), sample_.seq());
         item.sequence = static_cast<std::uint32_t>(sample_.seq());
       } else {
-        seq_.Add(sample_.robot_id(), counter_);  // received count only: no gaps possible
+        // The robot's received count only: no gaps possible (counted per robot, as a fleet's
+        // robots share the topic).
+        seq_.Add(sample_.robot_id(), received_of_[sample_.robot_id()]++);
         item.sequence = counter_++;
       }
       if constexpr (std::is_same_v<T, msg::Health>) item.trigger = HealthTrigger(sample_);

@@ -185,6 +185,16 @@ scoring::JoinResult JoinRecordedSamples(const LoadedRecording& r, std::uint16_t 
   return scoring::JoinSamples(truth, states, last_seq.value_or(last));
 }
 
+std::vector<std::uint16_t> RecordedRobots(const LoadedRecording& r) {
+  std::vector<std::uint16_t> ids;
+  if (r.FindChannel(msg::kGroundTruthTopic) == nullptr) return ids;
+  for (const auto& g : DecodeTopic<msg::GroundTruth>(r, msg::kGroundTruthTopic)) {
+    if (std::find(ids.begin(), ids.end(), g.robot_id()) == ids.end()) ids.push_back(g.robot_id());
+  }
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
 std::vector<const mcap::Message*> SelectReplayWindow(
     const mcap::Recording& r, const std::function<bool(std::uint16_t channel_id)>& accepts,
     mcap::Timestamp start_ns, mcap::Timestamp window_ns) {

@@ -31,6 +31,7 @@ target_compile_definitions(wmr_dds PRIVATE
   WMR_DDS_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config/dds")
 install(FILES ${PROJECT_SOURCE_DIR}/config/dds/loopback.xml ${PROJECT_SOURCE_DIR}/config/dds/shm.xml
               ${PROJECT_SOURCE_DIR}/config/dds/datasharing.xml
+              ${PROJECT_SOURCE_DIR}/config/dds/loopback-fleet.xml
         DESTINATION share/wmr_hil/dds)
 
 if(BUILD_TESTING)

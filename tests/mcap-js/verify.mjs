@@ -18,7 +18,8 @@
 // min, max, duplicates, first_log_time, last_log_time, log_time_inversions}. A complete lockstep
 // recording holds distinct == messages == max + 1. log_time_inversions: in log-time order (file
 // order among equal times, as wmr-replay publishes), how many messages have a lower seq than the
-// one before them; a recording whose replay keeps each topic's order has 0.
+// one before them; a recording whose replay keeps each topic's order has 0. seq_per_robot: the
+// same per "topic@robot_id" (robot_id decoded from the payload too): a fleet's robots one by one.
 
 import { readFile } from "node:fs/promises";
 
@@ -48,6 +49,13 @@ function payloadSeq(data) {
   return view.getBigUint64(4 + 8, littleEndian);
 }
 
+// robot_id, the key of every wmr.idl sample: the first uint16 of the CDR body.
+function payloadRobot(data) {
+  const view = new DataView(data.buffer, data.byteOffset, data.byteLength);
+  const littleEndian = (view.getUint16(0, false) & 0x0001) === 1;
+  return view.getUint16(4, littleEndian);
+}
+
 const WITH_SEQ = process.argv.includes("--seq");
 
 class Tally {
@@ -57,6 +65,7 @@ class Tally {
     this.seqs = new Map();  // topic -> Map(seq -> count)
     this.spans = new Map();  // topic -> {first, last} log time
     this.order = new Map();  // topic -> [[logTime, seq], ...] in file order
+    this.byRobot = undefined;  // --seq: the same per "topic@robot_id" (a fleet's robots)
     this.perTopic = new Map();
     this.first = undefined;
     this.last = undefined;
@@ -71,6 +80,10 @@ class Tally {
     this.messages += 1;
     if (topic !== "wmr/health" && data !== undefined) {
       const seq = payloadSeq(data);
+      if (seq !== undefined && this.withSeq) {
+        if (this.byRobot === undefined) this.byRobot = new Tally(false);
+        this.byRobot.message(topic + "@" + payloadRobot(data), logTime, data);
+      }
       if (seq !== undefined) {
         if (!this.seqs.has(topic)) this.seqs.set(topic, new Map());
         const m = this.seqs.get(topic);
@@ -89,7 +102,10 @@ class Tally {
   }
   toJson(complete, schemas, channels) {
     const out = this.baseJson(complete, schemas, channels);
-    if (this.withSeq) out.seq_per_topic = this.seqJson();
+    if (this.withSeq) {
+      out.seq_per_topic = this.seqJson();
+      out.seq_per_robot = this.byRobot === undefined ? {} : this.byRobot.seqJson();
+    }
     return out;
   }
   seqJson() {

@@ -173,6 +173,19 @@ std::string CanonicalName(const std::filesystem::path& path) {
 YAML::Node ResolveBase(YAML::Node node, const std::filesystem::path& path,
                        const std::vector<std::string>& file_keys, std::vector<std::string>& chain) {
   for (const std::string& key : file_keys) {
+    // "list[].key": `key` of every map in the list `list` (a session's robots[].scenario).
+    if (const std::size_t each = key.find("[]."); each != std::string::npos) {
+      YAML::Node list = node[key.substr(0, each)];
+      const std::string sub = key.substr(each + 3);
+      for (std::size_t i = 0; list && list.IsSequence() && i < list.size(); ++i) {
+        YAML::Node item = list[i];
+        if (item.IsMap() && item[sub] && item[sub].IsScalar() &&
+            std::filesystem::path(item[sub].Scalar()).is_relative()) {
+          item[sub] = (path.parent_path() / item[sub].Scalar()).lexically_normal().string();
+        }
+      }
+      continue;
+    }
     if (node[key] && node[key].IsScalar() &&
         std::filesystem::path(node[key].Scalar()).is_relative()) {
       node[key] = (path.parent_path() / node[key].Scalar()).lexically_normal().string();

@@ -224,5 +224,26 @@ TEST(YamlText, ParseWithBaseResolvesAgainstTheNamedFile) {
       ConfigError);
 }
 
+// "list[].key": the key of every map in a list, relative to the file that holds the list (a
+// base file's entries to the base file), absolute names and other entries left alone.
+TEST(YamlText, FileKeysInAListOfMaps) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "list_keys";
+  std::filesystem::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "base.yaml") << "robots: [{id: 1, scenario: s1.yaml}]\n";
+  const YAML::Node from_base = ParseYamlWithBase(
+      "base: sub/base.yaml\n", (dir / "top.yaml").string(), {"robots[].scenario"});
+  EXPECT_EQ(from_base["robots"][0]["scenario"].as<std::string>(),
+            (dir / "sub" / "s1.yaml").string());
+  const YAML::Node own = ParseYamlWithBase(
+      "base: sub/base.yaml\nrobots: [{id: 2, scenario: s2.yaml}, {id: 3}, 4, "
+      "{id: 5, scenario: /abs/s5.yaml}]\n",
+      (dir / "top.yaml").string(), {"robots[].scenario"});
+  ASSERT_EQ(own["robots"].size(), 4u);  // a list replaces the base's
+  EXPECT_EQ(own["robots"][0]["scenario"].as<std::string>(), (dir / "s2.yaml").string());
+  EXPECT_FALSE(own["robots"][1]["scenario"]);
+  EXPECT_EQ(own["robots"][2].as<int>(), 4);
+  EXPECT_EQ(own["robots"][3]["scenario"].as<std::string>(), "/abs/s5.yaml");
+}
+
 }  // namespace
 }  // namespace wmr::config

@@ -49,6 +49,15 @@ struct PlannedProcess {
   RestartPolicy restart{};           // its component's components.<c>.restart
   unsigned attempt{0};               // 0: the first start; n: the n-th restart (RestartOf)
   std::size_t row_process{0};        // its index in its kind's KindRow::processes
+  std::optional<std::uint16_t> robot;  // a fleet's plant or controller: the robot it serves
+};
+
+// One robot of a fleet plan: what its plant runs (its scenario's duration, with the session's).
+struct PlannedRobot {
+  RobotSpec spec;
+  double duration_s{0};
+  std::uint64_t last_seq{0};
+  std::filesystem::path dir;  // DIR/robot-<id>: its processes' files, samples.csv, summary.json
 };
 
 struct Plan {
@@ -62,7 +71,15 @@ struct Plan {
   std::vector<PlannedProcess> processes;       // in start order: recorder, controller, plant
   std::vector<std::string> notes;              // what the console says before the start
   std::size_t ender{0};                        // index of the process that ends the run
+  // A fleet (session.robots): every robot's plant ends the run (the run ends when all have);
+  // duration_s and last_seq above are the longest robot's.
+  std::vector<PlannedRobot> robots;
 };
+
+// The plan of robot `robot_index` of a fleet alone: its processes (and the recorder), its
+// session (RobotSession), duration, last seq and folder: what its own summary.json reports.
+// `indices` gets each process's index in `plan.processes`.
+Plan RobotPlan(const Plan& plan, std::size_t robot_index, std::vector<std::size_t>* indices);
 
 // An error in the plan (a kind without a command, no executable, a session that never ends):
 // the launcher reports it and exits ExitCode::kBadInput before anything starts.
@@ -82,6 +99,8 @@ struct PlanInputs {
   double duration_s{0};       // the scenario's (with the session's duration_s applied)
   std::uint64_t last_seq{0};  // scenario.Steps()
   ExecutableLookup find_executable;
+  // A fleet: (duration_s, last_seq) of each robot's scenario, in session.robots' order.
+  std::vector<std::pair<double, std::uint64_t>> robots{};
 };
 
 // The plan. Throws PlanError.

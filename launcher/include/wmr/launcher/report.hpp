@@ -57,6 +57,33 @@ std::string FinalLine(const Plan& plan, const scoring::JoinResult& join, double 
 // kept running), and the same in sentences (`consequences`).
 nlohmann::json FaultJson(const ReportInputs& inputs, std::size_t k);
 
+// A fleet (Plan::robots): robot k's report is MakeReport over RobotPlan(plan, k) with its
+// processes' outcomes and stats, its join, its health and its faults (RobotFaults); the fleet's
+// is made from those.
+struct RobotReport {
+  std::uint16_t robot_id{1};
+  std::string scenario_name;
+  std::filesystem::path dir;  // where its samples.csv and summary.json are
+  Report report;
+};
+
+// The faults of the processes `indices` (a RobotPlan's, by index in the whole plan), renumbered
+// as in that plan (Fault::process, Fault::running), with their failed attempts' stats.
+std::vector<Fault> RobotFaults(const std::vector<Fault>& faults,
+                               const std::vector<std::size_t>& indices,
+                               const std::vector<nlohmann::json>& fault_stats,
+                               std::vector<nlohmann::json>* robot_fault_stats);
+
+// The fleet's summary.json: the session, the runner, every process, every fault (`all`: the
+// whole plan, its outcomes, stats and faults; its join and health are not used), the counters
+// summed over the robots, and `fleet`: one row per robot (FleetRow). Exit code: the worst of the
+// robots'. Console lines: each robot's, prefixed "robot-<id>: ".
+Report MakeFleetReport(const ReportInputs& all, const std::vector<RobotReport>& robots);
+// One row of the fleet table from a robot's summary.json.
+nlohmann::json FleetRow(const RobotReport& robot);
+// fleet.csv: a header and one line per row of summary.json `fleet`.
+std::string FleetCsv(const nlohmann::json& fleet);
+
 // With the potentiometer sensor (40) the convergence of what the controller sees, e2 and e3
 // (summary.json convergence_observable).
 nlohmann::json ObservableConvergence(const std::vector<metrics::SampleRow>& rows,

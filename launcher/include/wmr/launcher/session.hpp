@@ -45,6 +45,18 @@ struct ComponentSpec {
   RestartPolicy restart{};
 };
 
+// One robot of a fleet session (`robots:`, launcher/README.md "Several robots"): its DDS key, its
+// scenario and its scenario overrides. Its plant and its controller are its own processes.
+struct RobotSpec {
+  std::uint16_t robot_id{1};
+  std::filesystem::path scenario;  // the session's scenario unless the entry names one
+  std::vector<std::string> set;    // --set of this robot's plant and controller (after theirs)
+};
+
+// How a fleet's robots are served: one wmr-plant and one wmr-controller per robot.
+enum class FleetMode { kProcessPerRobot };
+std::string_view ToString(FleetMode mode) noexcept;  // "process-per-robot"
+
 struct Session {
   std::filesystem::path file;  // the session file as given
   std::string name;
@@ -70,7 +82,17 @@ struct Session {
   // components.recorder: {enabled: true} starts wmr-record, writing DIR/<name>.mcap.
   bool recorder_enabled{false};
   ComponentSpec recorder{"mcap", {}, {}};
+  // robots: several robots in one session (empty: one robot, robot_id and scenario above).
+  std::vector<RobotSpec> robots;
+  FleetMode fleet_mode{FleetMode::kProcessPerRobot};
+  bool fleet() const noexcept { return !robots.empty(); }
 };
+
+// The session robot `r` of a fleet runs as: its robot_id and scenario, and its set: appended to
+// the plant's and the controller's.
+Session RobotSession(const Session& fleet, const RobotSpec& r);
+// "robot-<id>": the robot's folder in the output folder and the prefix of its processes' names.
+std::string RobotName(std::uint16_t robot_id);
 
 // Reads a session file (strict: unknown keys, a bad pacing, a scenario file that does not exist
 // are errors naming the file, the key and the value). A session may start with `base: FILE`.
@@ -79,7 +101,7 @@ Session LoadSession(const std::filesystem::path& file);
 // exist): its relative paths resolve against that file's folder.
 Session LoadSessionFromString(std::string_view yaml, const std::filesystem::path& file);
 // The same from a tree loaded by config::LoadYamlWithBase(file, {"scenario", "dds_profiles",
-// "dds_security"}).
+// "dds_security", "robots[].scenario"}).
 Session ReadSession(const YAML::Node& root, const std::filesystem::path& file);
 
 // The session as it will run (absolute paths, every default spelt out), loadable again by
@@ -99,6 +121,7 @@ struct LaunchContext {
   int extra_readers{0};  // readers besides the launcher's that must match first (the recorder)
   std::filesystem::path port{};  // serial kinds: the device or the emulator's pty link (resolved)
   unsigned attempt{0};  // 0: the first start; n: the n-th restart (the recorder's file name)
+  int controllers{1};   // wmr/sensor readers of the controllers: one per robot of a fleet
 };
 
 using ArgsBuilder = std::vector<std::string> (*)(const LaunchContext& context,

@@ -138,6 +138,8 @@ class Supervisor {
   // Process i has ended (not the ender's clean exit): a fault, restarted or ending the run.
   // False when the run stops.
   bool OnDeath(std::size_t i, Clock::time_point now);
+  // Every process that owns robot time (one plant, or a fleet's plants) has exited cleanly.
+  bool EndersFinished() const;
   bool Restart(std::size_t i, Clock::time_point now);  // false when the run stops
   void WatchStopped(std::size_t i, Clock::time_point now);
   Fault& NewFault(Fault::Kind kind, std::size_t i, Clock::time_point now);

@@ -63,6 +63,8 @@ std::size_t WriteTopicCsv(const LoadedRecording& r, std::string_view topic, std:
 // default the highest ground-truth seq recorded.
 scoring::JoinResult JoinRecordedSamples(const LoadedRecording& r, std::uint16_t robot_id,
                                         std::optional<std::uint64_t> last_seq = {});
+// The robot ids of the wmr/ground_truth samples of a recording, ascending (a fleet's robots).
+std::vector<std::uint16_t> RecordedRobots(const LoadedRecording& r);
 
 // The messages a replay publishes, by ascending log time (file order among equal times): those of
 // the channels `accepts` takes whose log time, relative to the earliest message of the recording

@@ -43,7 +43,8 @@ YAML::Node DeepMerge(const YAML::Node& base, const YAML::Node& over);
 /// Loads a YAML file; when its top level has `base: FILE`, that file (relative to this one) is
 /// loaded the same way and this file's keys are merged over it. Cycles are an error.
 /// Top-level keys named in `file_keys` hold file names; a relative one is made relative to the
-/// file that names it, so a base file can point at files beside itself.
+/// file that names it, so a base file can point at files beside itself. A file key
+/// "list[].key" names the `key` of every map in the top-level list `list`.
 YAML::Node LoadYamlWithBase(const std::string& path,
                             const std::vector<std::string>& file_keys = {});
 /// The same for text held in memory, read as if it were the file `path` (which need not exist):
