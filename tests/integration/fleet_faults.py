@@ -1,6 +1,6 @@
 """A fleet in real time (sessions/fleet-3-realtime.yaml: three robots, one wmr-plant and one
-wmr-controller each): SIGKILL of robot 2's controller at robot time >= FAULT_AT_S. Robot 2's
-plant goes to its safe state within command_timeout_cycles + 2 of its own published cycles and
+wmr-controller each): SIGKILL of robot 2's controller at robot time >= FAULT_AT_S of a DURATION_S
+session. Robot 2's plant goes to its safe state within command_timeout_cycles + 2 of its own published cycles and
 tracks again once the launcher has restarted its controller; robots 1 and 3 see nothing: no
 safe-state entry, and their errors stay within the paper's tolerance (0.5 mm, 0.5 deg) from the
 fault to the end of the session, as they were before it. The recording holds every robot's
@@ -17,8 +17,8 @@ from wmrtest import SOURCE, check, main, read_json
 
 DOMAIN = 81
 THRESHOLD = 5  # realtime.command_timeout_cycles of the session
-FAULT_AT_S = 6.0
-DURATION_S = 14
+FAULT_AT_S = 5.0
+DURATION_S = 20
 VICTIM = 2
 OTHERS = (1, 3)
 
@@ -57,6 +57,9 @@ def test(tmp):
     check(faults[0]["plant_cycle"] is not None, f"the fault has no plant cycle: {faults[0]}")
     fault_t = faults[0]["plant_cycle"] * 0.01
     out = hil.out
+    f = faults[0]
+    print(f"launcher: robot-{VICTIM}/controller died at t={f['session_time_s']:.2f} s, restarted "
+          f"at t={f.get('restarted_at_s', float('nan')):.2f} s (session time)")
 
     victim = read_json(out / f"robot-{VICTIM}" / "plant.stats.json")
     entry = first_entry_after(victim, fault_ns)
