@@ -9,7 +9,9 @@ Per N, from the processes' own stats files: CPU time per robot-cycle of each kin
 plants' and the controllers' summed over the robots, divided by the robot-cycles the plants ran;
 the recorder's and the launcher's likewise), the loop latency p50/p99 (sensor written -> command
 received, each plant's histogram; the table shows the worst robot's), late commands, safe-state
-entries and the recorder's loss (DDS lost + rejected + queue overflows + seq gaps).
+entries and the recorder's loss (DDS lost + rejected + queue overflows + seq gaps on the cyclic
+topics; wmr/health's losses apart). The sessions use sessions/fleet-3-realtime.yaml's profiles
+(config/dds/loopback-fleet.xml).
 
 Usage: bench/fleet_scale.py [--build build] [--robots 1,2,4,8] [--duration 10] [--domain 82]
 """
@@ -23,6 +25,7 @@ import time
 from pathlib import Path
 
 SOURCE = Path(__file__).resolve().parent.parent
+CYCLIC = ("wmr/sensor", "wmr/command", "wmr/ground_truth", "wmr/controller_state")
 
 
 def session_file(tmp, n, duration):
@@ -68,9 +71,11 @@ def one_run(build, tmp, n, duration, domain):
     rec = read(out / "recorder.stats.json") or {}
     row["cpu"]["recorder"] = rec.get("cpu_s", 0.0)
     row["cpu"]["launcher"] = (fleet.get("runner") or {}).get("cpu_s", 0.0)
-    row["recorder_loss"] = sum(int(rec.get(f"total.{k}", 0)) for k in
+    # On the four cyclic topics (wmr/health is KEEP_LAST and may drop a sample by design).
+    row["recorder_loss"] = sum(int(rec.get(f"{t}.{k}", 0)) for t in CYCLIC for k in
                                ("dds_samples_lost", "dds_samples_rejected", "queue_overflows",
                                 "seq_gaps")) if rec else None
+    row["health_lost"] = int(rec.get("wmr/health.dds_samples_lost", 0)) if rec else None
     if r.returncode != 0:
         row["error"] = r.stderr.strip().splitlines()[-1:] or ["?"]
     return row
@@ -98,7 +103,7 @@ def main():
     print(f"real time, {a.duration:g} s of robot time per N, recorder on, process-per-robot")
     print(f"{'N':>3} {'rc':>3} {'robot-cycles':>12} {'plant us/rc':>11} {'ctrl us/rc':>10} "
           f"{'rec us/rc':>9} {'hil us/rc':>9} {'lat p50 us':>10} {'lat p99 us':>10} {'late':>5} "
-          f"{'late %':>6} {'safe':>4} {'rec loss':>8} {'wall s':>6}")
+          f"{'late %':>6} {'safe':>4} {'rec loss':>8} {'health lost':>11} {'wall s':>6}")
     for r in rows:
         c = max(r["cycles"], 1)
         per = {k: v / c * 1e6 for k, v in r["cpu"].items()}
@@ -106,9 +111,12 @@ def main():
               f"{per['controller']:>10.1f} {per['recorder']:>9.1f} {per['launcher']:>9.1f} "
               f"{r['p50_us']:>10.0f} {r['p99_us']:>10.0f} {r['late']:>5} "
               f"{100.0 * r['late'] / c:>6.2f} {r['safe']:>4} {str(r['recorder_loss']):>8} "
+              f"{str(r['health_lost']):>11} "
               f"{r['wall_s']:>6.1f}" + (f"  ({r['error'][0]})" if "error" in r else ""))
-    print("us/rc: CPU microseconds per robot-cycle (all of that kind of process together); "
-          "lat: the worst robot's plant loop latency percentile")
+    print("us/rc: CPU microseconds per robot-cycle (all of that kind of process together, start-up "
+          "and discovery included); lat: the worst robot's plant loop latency percentile; rec "
+          "loss: the recorder's DDS losses, rejections, queue overflows and seq gaps on the four "
+          "cyclic topics")
     print(f"load average after: {Path('/proc/loadavg').read_text().split()[:3]}")
 
 
