@@ -293,8 +293,10 @@ int FinishFleet(const RunOptions& o, const Prepared& run, Collector& collector,
       rc = app::ToInt(app::ExitCode::kError);
     }
     if (!o.quiet || report.exit_code != app::ToInt(app::ExitCode::kOk)) {
+      Plan shown = one;  // the line names the robot's folder
+      shown.out_dir = robot.dir;
       Say(RobotName(robot.spec.robot_id) + ": " +
-          FinalLine(one, join, wall_s, report.exit_code == app::ToInt(app::ExitCode::kOk)));
+          FinalLine(shown, join, wall_s, report.exit_code == app::ToInt(app::ExitCode::kOk)));
     }
     robots.push_back({robot.spec.robot_id, scenario.name, robot.dir, std::move(report)});
   }
@@ -331,7 +333,8 @@ int FinishFleet(const RunOptions& o, const Prepared& run, Collector& collector,
   const bool ok = rc == app::ToInt(app::ExitCode::kOk);
   if (!o.quiet || !ok) {
     Say(plan.session.name + ": " + (ok ? "done" : "FAILED") + ": " +
-        std::to_string(plan.robots.size()) + " robots in " + FormatDouble(wall_s) + " s; wrote " +
+        std::to_string(plan.robots.size()) + " robots in " +
+        FormatDouble(static_cast<double>(static_cast<long long>(wall_s * 10)) / 10) + " s; wrote " +
         plan.out_dir.string() + " (fleet.csv, robot-<id>/)");
   }
   return rc;
