@@ -33,6 +33,18 @@ bool SameComponent(const ComponentSpec& a, const ComponentSpec& b) {
   return a.kind == b.kind && a.set == b.set && a.args == b.args && a.port == b.port;
 }
 
+// A fleet's robots (session.yaml writes their scenarios absolute, as the top-level one).
+bool SameRobots(const Session& a, const Session& b) {
+  if (a.robots.size() != b.robots.size() || a.fleet_mode != b.fleet_mode) return false;
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    if (a.robots[i].robot_id != b.robots[i].robot_id || a.robots[i].set != b.robots[i].set ||
+        fs::absolute(a.robots[i].scenario).lexically_normal() != b.robots[i].scenario) {
+      return false;
+    }
+  }
+  return true;
+}
+
 // What DIR/session.yaml must give back: every field (the duration as the one in force).
 bool SameSession(const Session& a, const Session& b, double duration_s) {
   return a.name == b.name && a.description == b.description && a.scenario == b.scenario &&
@@ -41,7 +53,7 @@ bool SameSession(const Session& a, const Session& b, double duration_s) {
          a.startup_timeout_s == b.startup_timeout_s && a.watchdog_s == b.watchdog_s &&
          a.command_timeout_cycles == b.command_timeout_cycles && SameComponent(a.plant, b.plant) &&
          SameComponent(a.controller, b.controller) && a.recorder_enabled == b.recorder_enabled &&
-         a.recorder.args == b.recorder.args;
+         a.recorder.args == b.recorder.args && SameRobots(a, b);
 }
 
 }  // namespace
@@ -55,15 +67,22 @@ WMR_FUZZ_TARGET(wmr::config::ConfigError) {
       session.scenario.string(), wmr::launcher::ScenarioOverrides(session));
   (void)wmr::scenario::LoadScenario(session.scenario.string(), session.controller.set);
   const double duration_s = scenario.duration_s;
+  wmr::launcher::PlanInputs inputs{"/nonexistent/fuzz-out", "/nonexistent/profiles.xml", duration_s,
+                                   scenario.Steps(),
+                                   [](std::string_view name, std::vector<fs::path>* looked_in) {
+                                     fs::path p = fs::path("/nonexistent/bin") / name;
+                                     if (looked_in != nullptr) looked_in->push_back(p);
+                                     return p;
+                                   }};
+  for (const wmr::launcher::RobotSpec& r : session.robots) {  // a fleet: each robot's scenario
+    const Session one = wmr::launcher::RobotSession(session, r);
+    const wmr::scenario::Scenario s =
+        wmr::scenario::LoadScenario(one.scenario.string(), wmr::launcher::ScenarioOverrides(one));
+    inputs.robots.emplace_back(s.duration_s, s.Steps());
+  }
   wmr::launcher::Plan plan;
   try {
-    plan = wmr::launcher::MakePlan(
-        session, {"/nonexistent/fuzz-out", "/nonexistent/profiles.xml", duration_s,
-                  scenario.Steps(), [](std::string_view name, std::vector<fs::path>* looked_in) {
-                    fs::path p = fs::path("/nonexistent/bin") / name;
-                    if (looked_in != nullptr) looked_in->push_back(p);
-                    return p;
-                  }});
+    plan = wmr::launcher::MakePlan(session, inputs);
   } catch (const wmr::launcher::PlanError&) {
     return;
   }
