@@ -76,8 +76,14 @@ def test(tmp):
               else float(row["convergence_time_s"]) == conv,
               f"fleet.csv robot {rid}: convergence {row['convergence_time_s']} != {conv}")
         check(int(row["samples"]) == ROWS and row["ok"] == "true", f"fleet.csv robot {rid}: {row}")
-        check(s["processes"][f"robot-{rid}/plant"]["command"].count(str(rid)) >= 1,
-              f"robot {rid}'s plant was not started for it")
+        # Each process kept its own robot's samples: the controller answered ROWS samples (not
+        # the others' too), the plant's gate accepted ROWS commands, refused the others' robots'
+        # by their robot_id and never took another writer's for its own.
+        ctrl = read_json(mine / "controller.stats.json")
+        gate = read_json(mine / "plant.stats.json")["command_gate"]["commands"]
+        check(ctrl["cycles"] == ROWS, f"robot {rid}'s controller answered {ctrl['cycles']} samples")
+        check(gate["accepted"] == ROWS and gate["other_writer"] == 0 and
+              gate["wrong_robot"] > 0, f"robot {rid}'s command gate: {gate}")
         print(f"robot {rid}: {ROWS} rows identical to wmr-sim's ({scenario.name} {overrides}); "
               f"convergence {s['convergence_time_s']} s")
     check(len(trajectories) == 3, "two robots have the same trajectory: the overrides did not apply")
