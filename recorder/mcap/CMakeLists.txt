@@ -7,6 +7,10 @@ pkg_check_modules(WMR_LZ4 REQUIRED IMPORTED_TARGET liblz4)
 add_library(wmr_mcap
   src/compression.cc
   src/crc32.cc
+  src/doctor.cc
+  src/info.cc
+  src/recover.cc
+  src/salvage.cc
   src/serialization.cc
   src/file_io.cc
   src/memory_sink.cc
@@ -17,6 +21,11 @@ target_include_directories(wmr_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(wmr_mcap PUBLIC cxx_std_20)
 target_link_libraries(wmr_mcap PRIVATE PkgConfig::WMR_ZSTD PkgConfig::WMR_LZ4 wmr::build_options)
+
+# wmr-mcap doctor | recover | info: a thin shell over Diagnose, Recover and Inspect (no DDS).
+add_executable(wmr-mcap tool/wmr_mcap_main.cc)
+target_link_libraries(wmr-mcap PRIVATE wmr::mcap wmr::app CLI11::CLI11
+                      nlohmann_json::nlohmann_json wmr::build_options)
 
 if(BUILD_TESTING)
   add_subdirectory(test)

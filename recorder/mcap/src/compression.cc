@@ -3,6 +3,7 @@
 #include <lz4frame.h>
 #include <zstd.h>
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -213,6 +214,69 @@ void Decompress(std::string_view compression, std::span<const std::byte> in,
     return;
   }
   ChunkError(chunk_offset, "unsupported compression \"" + std::string(compression) + "\"");
+}
+
+bool DecompressPrefix(std::string_view compression, std::span<const std::byte> in,
+                      std::size_t max_bytes, std::vector<std::byte>& out) {
+  constexpr std::size_t kStep = 128 * 1024;
+  out.clear();
+  if (compression.empty()) {
+    const std::size_t n = std::min(in.size(), max_bytes);
+    out.assign(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(n));
+    return n == in.size();
+  }
+  // Grows `out` by one step (never past max_bytes); false when it is already full.
+  std::size_t produced = 0;
+  const auto grow = [&]() {
+    if (out.size() >= max_bytes) return false;
+    out.resize(std::min(max_bytes, out.size() + kStep));
+    return true;
+  };
+  bool finished = false;
+  if (compression == "zstd") {
+    ZSTD_DCtx* ctx = ThreadZstdContext();
+    ZSTD_DCtx_reset(ctx, ZSTD_reset_session_only);
+    ZSTD_inBuffer input{in.data(), in.size(), 0};
+    while (true) {
+      if (produced == out.size() && !grow()) break;
+      ZSTD_outBuffer output{out.data(), out.size(), produced};
+      const std::size_t taken = input.pos;
+      const std::size_t hint = ZSTD_decompressStream(ctx, &output, &input);
+      const bool progress = output.pos > produced || input.pos > taken;
+      produced = output.pos;
+      if (ZSTD_isError(hint)) break;
+      if (hint == 0) {
+        finished = true;
+        break;
+      }
+      // Nothing taken, nothing made, room left: this prefix holds no more whole block.
+      if (!progress && produced < out.size()) break;
+    }
+  } else if (compression == "lz4") {
+    LZ4F_dctx* raw = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) {
+      throw std::bad_alloc();
+    }
+    std::unique_ptr<LZ4F_dctx, Lz4DecompressionContextDeleter> ctx(raw);
+    std::size_t in_pos = 0;
+    while (true) {
+      if (produced == out.size() && !grow()) break;
+      std::size_t in_n = in.size() - in_pos;
+      std::size_t out_n = out.size() - produced;
+      const std::size_t hint = LZ4F_decompress(ctx.get(), out.data() + produced, &out_n,
+                                               in.data() + in_pos, &in_n, nullptr);
+      if (LZ4F_isError(hint)) break;
+      in_pos += in_n;
+      produced += out_n;
+      if (hint == 0) {
+        finished = true;
+        break;
+      }
+      if (in_n == 0 && out_n == 0 && produced < out.size()) break;
+    }
+  }
+  out.resize(produced);
+  return finished;
 }
 
 }  // namespace detail

@@ -24,4 +24,13 @@ void Decompress(std::string_view compression, std::span<const std::byte> in,
                 std::size_t uncompressed_size, std::uint64_t chunk_offset,
                 std::vector<std::byte>& out);
 
+// Decompresses as much of `in` as can be decoded: `in` may be a frame of `compression` cut anywhere
+// (a recorder killed mid-write). Replaces `out` with the bytes of every block that is whole in
+// `in`, at most `max_bytes` of them, and returns true only when the frame's end was reached. A
+// corrupt block ends the output early (everything before it is kept). Output grows as it is
+// decoded, so a corrupted size field does not make it allocate. An unknown compression gives
+// nothing.
+bool DecompressPrefix(std::string_view compression, std::span<const std::byte> in,
+                      std::size_t max_bytes, std::vector<std::byte>& out);
+
 }  // namespace wmr::mcap::detail

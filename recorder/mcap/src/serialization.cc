@@ -1,5 +1,7 @@
 #include "serialization.h"
 
+#include <cstdio>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -41,6 +43,26 @@ void PutU16U64Map(std::vector<std::byte>& out, const std::map<std::uint16_t, std
     PutU16(out, key);
     PutU64(out, value);
   }
+}
+
+std::string RecordName(std::uint8_t opcode) {
+  static constexpr const char* kNames[] = {
+      "invalid",          "Header",     "Footer",        "Schema",         "Channel",
+      "Message",          "Chunk",      "Message Index", "Chunk Index",    "Attachment",
+      "Attachment Index", "Statistics", "Metadata",      "Metadata Index", "Summary Offset",
+      "Data End"};
+  if (opcode < std::size(kNames)) {
+    return kNames[opcode];
+  }
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "opcode 0x%02X", opcode);
+  return buf;
+}
+
+std::string Hex32(std::uint32_t value) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%08X", value);
+  return buf;
 }
 
 void Cursor::Fail(std::string_view problem) const {

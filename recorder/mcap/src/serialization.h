@@ -62,6 +62,21 @@ inline void EndRecord(std::vector<std::byte>& out, std::size_t length_at) {
   PatchU64(out, length_at, out.size() - length_at - 8);
 }
 
+// The spec's name of a record type ("Chunk", "Message Index", ...; "opcode 0x1F" if unknown).
+std::string RecordName(std::uint8_t opcode);
+
+// Little-endian uint64 at `at` (the caller checked the bounds).
+inline std::uint64_t LoadLe64(std::span<const std::byte> b, std::size_t at) {
+  std::uint64_t v = 0;
+  for (std::size_t i = 0; i < 8; ++i) {
+    v |= static_cast<std::uint64_t>(b[at + i]) << (8 * i);
+  }
+  return v;
+}
+
+// "0x1234ABCD"
+std::string Hex32(std::uint32_t value);
+
 // ---- reading: a bounds-checked cursor over a span ----
 
 // Every read checks the remaining length first and throws McapError naming `what_` and the

@@ -5,6 +5,14 @@ wmr_add_gtest(wmr_mcap_test LABEL unit
           robustness_test.cc
           sample_recording.cc
   LIBS wmr::mcap)
+
+# wmr-mcap's core: Diagnose (doctor), Recover, Inspect (info), in process.
+wmr_add_gtest(wmr_mcap_repair_test LABEL unit
+  SOURCES cut_cases.cc
+          doctor_test.cc
+          recover_test.cc
+          sample_recording.cc
+  LIBS wmr::mcap)
 # The robustness test patches raw records with the library's internal encoders.
 target_include_directories(wmr_mcap_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 
@@ -28,8 +36,31 @@ foreach(compression IN ITEMS none zstd lz4)
                      -DCOMPRESSION=${compression}
                      -DENDING=${ending}
                      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}
+                     -DINFO=$<TARGET_FILE:wmr-mcap>
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/js_crosscheck.cmake)
     set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED mcap_js LABELS integration
                                             TIMEOUT 120)
   endforeach()
 endforeach()
+
+# wmr-mcap recover against @mcap/core: every cut of the sample's last chunk (and a few in its
+# header and summary), recovered in process, read by the independent reader in one node run.
+add_executable(wmr-mcap-cutcheck cutcheck_main.cc cut_cases.cc sample_recording.cc)
+target_link_libraries(wmr-mcap-cutcheck PRIVATE wmr::mcap wmr::build_options)
+add_test(NAME mcap_js_recover_every_cut
+         COMMAND ${CMAKE_COMMAND}
+                 -DCUTCHECK=$<TARGET_FILE:wmr-mcap-cutcheck>
+                 -DVERIFY=${mcap_js_dir}/verify_many.mjs
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mcap_js_recover_every_cut
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/recover_crosscheck.cmake)
+set_tests_properties(mcap_js_recover_every_cut PROPERTIES FIXTURES_REQUIRED mcap_js
+                                                          LABELS integration TIMEOUT 120)
+
+# The wmr-mcap shell: exit codes, messages, OUT == FILE refused (cli_test.cmake).
+add_test(NAME wmr_mcap_cli
+         COMMAND ${CMAKE_COMMAND}
+                 -DTOOL=$<TARGET_FILE:wmr-mcap>
+                 -DSELFTEST=$<TARGET_FILE:wmr-mcap-selftest>
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/wmr_mcap_cli
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
+set_tests_properties(wmr_mcap_cli PROPERTIES LABELS integration TIMEOUT 60)

@@ -1,7 +1,8 @@
 # cmake -DSELFTEST=... -DVERIFY=.../verify.mjs -DCOMPRESSION=zstd -DENDING=closed -DWORK_DIR=...
 #       -P js_crosscheck.cmake
 # Writes a recording with wmr-mcap-selftest, reads it with @mcap/core (verify.mjs) and requires
-# both to describe it identically (JSON equality, key order aside).
+# both to describe it identically (JSON equality, key order aside). With -DINFO=.../wmr-mcap, also
+# requires `wmr-mcap info --json` to give the same counts, times and names as @mcap/core.
 foreach(var SELFTEST VERIFY COMPRESSION ENDING WORK_DIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "js_crosscheck.cmake: -D${var}=... is required")
@@ -28,3 +29,30 @@ if(NOT equal)
                       "  wrote: ${expected}\n  read:  ${actual}")
 endif()
 message(STATUS "@mcap/core agrees on ${file}: ${actual}")
+
+if(DEFINED INFO)
+  execute_process(COMMAND ${INFO} info --json ${file}
+                  OUTPUT_VARIABLE info ERROR_VARIABLE info_err RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "wmr-mcap info failed (${rc}) on ${file}: ${info_err}")
+  endif()
+  foreach(key complete schemas channels messages messages_per_topic first_log_time last_log_time
+              metadata_names)
+    string(JSON ours GET "${info}" ${key})
+    string(JSON theirs GET "${actual}" ${key})
+    string(JSON ours_type TYPE "${info}" ${key})
+    if(ours_type STREQUAL "OBJECT" OR ours_type STREQUAL "ARRAY")
+      string(JSON same EQUAL "${ours}" "${theirs}")
+    else()
+      set(same OFF)
+      if("${ours}" STREQUAL "${theirs}")
+        set(same ON)
+      endif()
+    endif()
+    if(NOT same)
+      message(FATAL_ERROR "wmr-mcap info and @mcap/core differ on ${key} of ${file}\n"
+                          "  info:       ${ours}\n  @mcap/core: ${theirs}")
+    endif()
+  endforeach()
+  message(STATUS "wmr-mcap info agrees with @mcap/core on ${file}")
+endif()
