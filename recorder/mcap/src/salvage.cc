@@ -112,14 +112,28 @@ class Scanner {
 
   Salvage Run() {
     s_.file_bytes = file_.size();
-    if (file_.size() < kMagic.size() ||
-        std::memcmp(file_.data(), kMagic.data(), kMagic.size()) != 0) {
-      throw McapError(file_.size() < kMagic.size()
-                          ? "not an MCAP file: only " + Str(file_.size()) +
-                                " bytes, shorter than the magic"
-                          : "not an MCAP file: the first 8 bytes are not the MCAP magic");
+    if (file_.size() < kMagic.size()) {
+      throw McapError("not an MCAP file: only " + Str(file_.size()) +
+                      " bytes, shorter than the magic");
     }
     const auto footer = FooterOffset(file_);
+    if (std::memcmp(file_.data(), kMagic.data(), kMagic.size()) != 0) {
+      // A damaged opening magic in a file that is otherwise MCAP: a Footer and closing magic at
+      // the end, or a Header record right after the 8 bytes.
+      const bool header_follows =
+          file_.size() >= kMagic.size() + kRecordPrefixBytes &&
+          file_[kMagic.size()] == std::byte{static_cast<std::uint8_t>(Opcode::kHeader)} &&
+          LoadLe64(file_, kMagic.size() + 1) <= file_.size() - kMagic.size() - kRecordPrefixBytes;
+      if (!footer && !header_follows) {
+        throw McapError("not an MCAP file: the first 8 bytes are not the MCAP magic");
+      }
+      s_.notes.push_back(RecoveryLoss{0, "magic",
+                                      "the first 8 bytes are not the MCAP magic, but " +
+                                          std::string(footer ? "the file ends with a Footer and "
+                                                               "the magic"
+                                                             : "a Header record follows them") +
+                                          ": read as MCAP"});
+    }
     s_.footer_found = footer.has_value();
     std::size_t end = footer ? *footer : file_.size();
     if (!footer) {
@@ -426,8 +440,10 @@ class Scanner {
            "the file ends " + Str(content.size()) + " bytes into its " +
                Str(kRecordPrefixBytes + h->records_at + h->records_size) + "-byte record (" + name +
                "): " + Str(data.size()) + " of its " + Str(h->uncompressed_size) +
-               " uncompressed bytes could be decoded, kept the " + Str(c.messages.size()) +
-               " whole messages in them; the rest (" + Str(h->uncompressed_size - read) +
+               " uncompressed bytes " +
+               (h->compression.empty() ? "are there" : "could be decoded") + ", kept the " +
+               Str(c.messages.size()) + " whole messages in them; the rest (" +
+               Str(h->uncompressed_size - read) +
                " bytes, message count unknown: its Message Index is gone) is lost" +
                (h->compression.empty()
                     ? ""
@@ -446,9 +462,31 @@ class Scanner {
   }
 
   // Schemas and channels repeated in the summary, for those whose data-section record was lost.
+  // A summary whose CRC verifies also wins over a data-section copy that differs from it (those
+  // records have no CRC of their own: a flipped byte there would rename a topic).
   void ReadSummaryCopies(std::size_t footer) {
     const std::uint64_t summary_start = LoadLe64(file_, footer + kRecordPrefixBytes);
     if (summary_start == 0 || summary_start >= footer) return;
+    const std::size_t crc_end = footer + kRecordPrefixBytes + 8 + 8;
+    std::uint32_t stored = 0;  // the Footer's summary_crc, just after its two offsets
+    for (std::size_t i = 0; i < 4; ++i) {
+      stored |= std::to_integer<std::uint32_t>(file_[crc_end + i]) << (8 * i);
+    }
+    const bool verified =
+        stored != 0 &&
+        Crc32(file_.subspan(static_cast<std::size_t>(summary_start),
+                            crc_end - static_cast<std::size_t>(summary_start))) == stored;
+    const auto adopt = [&](auto& map, auto record, std::size_t at, const char* what) {
+      const auto [it, inserted] = map.try_emplace(record.id, record);
+      if (!inserted && verified && !(it->second == record)) {
+        s_.notes.push_back(RecoveryLoss{
+            at, what,
+            std::string("the data section's ") + what + " " + Str(record.id) +
+                " differs from this copy in the summary, whose CRC verifies: the summary's is "
+                "written"});
+        it->second = std::move(record);
+      }
+    };
     std::size_t pos = static_cast<std::size_t>(summary_start);
     while (pos < footer) {
       const std::size_t left = footer - pos;
@@ -467,7 +505,7 @@ class Scanner {
           s.encoding = c.String();
           const auto d = c.Bytes32();
           s.data.assign(d.begin(), d.end());
-          if (s.id != 0) s_.schemas.try_emplace(s.id, std::move(s));
+          if (s.id != 0) adopt(s_.schemas, std::move(s), pos, "Schema");
         } else if (opcode == Opcode::kChannel) {
           Cursor c(content, pos + kRecordPrefixBytes, "Channel record");
           Channel ch;
@@ -476,7 +514,7 @@ class Scanner {
           ch.topic = c.String();
           ch.message_encoding = c.String();
           ch.metadata = c.StringMap();
-          s_.channels.try_emplace(ch.id, std::move(ch));
+          adopt(s_.channels, std::move(ch), pos, "Channel");
         }
       } catch (const McapError&) {
         return;

@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cut_cases.h"
@@ -296,6 +299,68 @@ TEST(Info, CutFileIsIncompleteAndSaysWhy) {
   EXPECT_NE(info.problems.front().find("at byte " + std::to_string(ci.chunk_start_offset)),
             std::string::npos)
       << info.problems.front();
+}
+
+}  // namespace
+}  // namespace wmr::mcap
+
+namespace wmr::mcap {
+namespace {
+
+// The message as a reader sees it, by topic rather than channel id.
+struct Seen {
+  std::string topic;
+  Message message;
+  bool operator<(const Seen& o) const {
+    return std::tie(topic, message.sequence, message.log_time, message.data) <
+           std::tie(o.topic, o.message.sequence, o.message.log_time, o.message.data);
+  }
+  bool operator==(const Seen& o) const { return topic == o.topic && message == o.message; }
+};
+
+std::vector<Seen> ByTopic(const Recording& r) {
+  std::map<std::uint16_t, std::string> topics;
+  for (const Channel& c : r.channels) topics[c.id] = c.topic;
+  std::vector<Seen> out;
+  for (Message m : r.messages) {
+    const std::string topic = topics.at(m.channel_id);
+    m.channel_id = 0;
+    out.push_back(Seen{topic, std::move(m)});
+  }
+  return out;
+}
+
+TEST(Recover, EveryFlippedByteGivesACompleteFileWithOnlyOriginalMessages) {
+  for (const Compression compression : {Compression::kNone, Compression::kZstd}) {
+    SampleSpec spec;
+    spec.options.compression = compression;
+    spec.options.chunk_size_bytes = 450;
+    spec.messages = 45;
+    const SampleRecording sample = WriteSample(spec);
+    auto original = ByTopic(McapReader().ReadAll(sample.bytes));
+    std::sort(original.begin(), original.end());
+    std::vector<std::byte> bytes = sample.bytes;
+    std::size_t lossless = 0;
+    for (std::size_t i = 0; i < bytes.size(); ++i) {
+      bytes[i] ^= std::byte{0x08};
+      MemorySink sink;
+      RecoveryReport report;
+      ASSERT_NO_THROW(report = Recover(bytes, sink)) << "byte " << i;
+      const ReadResult read = McapReader().TryReadAll(sink.bytes());
+      ASSERT_TRUE(read.recording.has_value()) << "byte " << i << ": " << read.error;
+      ASSERT_TRUE(read.recording->report.complete) << "byte " << i;
+      auto kept = ByTopic(*read.recording);
+      std::sort(kept.begin(), kept.end());
+      // Never a message that was not written (a changed payload, time or topic).
+      ASSERT_TRUE(std::includes(original.begin(), original.end(), kept.begin(), kept.end()))
+          << "byte " << i << " (" << CompressionName(compression) << ") kept a message that was "
+          << "not in the original";
+      lossless += kept.size() == original.size() ? 1 : 0;
+      bytes[i] ^= std::byte{0x08};
+    }
+    // Flips outside the chunks' records (indexes, summary, headers) lose nothing.
+    EXPECT_GT(lossless, bytes.size() / 4);
+  }
 }
 
 }  // namespace
