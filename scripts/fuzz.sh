@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Fuzzes every libFuzzer target of wmr-hil for a bounded time each (tools/fuzz/README.md).
 #
-#   scripts/fuzz.sh [SECONDS] [TARGET...]      (default: 30 s each; targets: all four)
+#   scripts/fuzz.sh [SECONDS] [TARGET...]      (default: 30 s each; targets: all five)
 #
 # Targets: serial_decoder (the board link decoder), scenario (the scenario reader and --set),
-# session (the session reader), recording (the MCAP reader and what the tools do with a file).
+# session (the session reader), recording (the MCAP reader and what the tools do with a file),
+# mcap_repair (wmr-mcap's doctor, recover and info).
 # Configures its own clang build (WMR_FUZZ_BUILD_DIR, default <repo>/build-fuzz) with
 # -DWMR_FUZZ=ON (-fsanitize=fuzzer,address,undefined on every wmr-hil library), builds the
 # targets, then runs each from its committed seeds; what it finds is kept in
@@ -21,7 +22,7 @@ if ! [[ "${seconds}" =~ ^[0-9]+$ ]] || [ "${seconds}" -lt 1 ]; then
   exit 64
 fi
 shift $(($# > 0 ? 1 : 0))
-all_targets=(serial_decoder scenario session recording)
+all_targets=(serial_decoder scenario session recording mcap_repair)
 targets=("$@")
 if [ "${#targets[@]}" -eq 0 ]; then targets=("${all_targets[@]}"); fi
 

@@ -6,9 +6,8 @@
 // crash, a hang, an allocation beyond -malloc_limit_mb or a sanitizer report is a bug.
 //
 // Properties checked beyond that: the three reader entry points (Read with a visitor, ReadAll,
-// TryReadAll) agree; wmr-mcap's doctor, recover and info hold their contracts (CheckRepairTools); a
-// file that is complete reads to its end; a recording is the same as itself (--compare) and its
-// commands are identical to themselves (swap mode).
+// TryReadAll) agree; a file that is complete reads to its end; a recording is the same as
+// itself (--compare) and its commands are identical to themselves (swap mode).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -20,11 +19,7 @@
 #include <string>
 
 #include "fuzz_target.hpp"
-#include "wmr/mcap/byte_sink.h"
-#include "wmr/mcap/doctor.h"
-#include "wmr/mcap/info.h"
 #include "wmr/mcap/reader.h"
-#include "wmr/mcap/recover.h"
 #include "wmr/metrics/samples.hpp"
 #include "wmr/metrics/summary.hpp"
 #include "wmr/recorder/command_compare.hpp"
@@ -102,37 +97,9 @@ void SwapInput(const recorder::LoadedRecording& r, std::uint16_t robot_id) {
 
 }  // namespace
 
-// wmr-mcap doctor, recover and info: doctor never throws and a file it finds no error in reads
-// complete; recover throws only for input that is not MCAP, and what it writes reads complete,
-// holds the messages it says it kept (all of them when doctor found no error) and has no error
-// by doctor; info counts at least what recover kept.
-void CheckRepairTools(std::span<const std::byte> file) {
-  const mcap::DoctorReport doctor = mcap::Diagnose(file);
-  const mcap::ReadResult read = mcap::McapReader().TryReadAll(file);
-  if (doctor.errors() == 0 && doctor.findings_dropped == 0) {
-    FUZZ_CHECK(read.recording.has_value() && read.recording->report.complete);
-  }
-  mcap::MemorySink sink;
-  mcap::RecoveryReport recovered;
-  try {
-    recovered = mcap::Recover(file, sink);
-  } catch (const mcap::McapError&) {
-    return;  // not MCAP
-  }
-  const mcap::ReadResult again = mcap::McapReader().TryReadAll(sink.bytes());
-  FUZZ_CHECK(again.recording.has_value() && again.recording->report.complete);
-  FUZZ_CHECK(again.recording->messages.size() == recovered.messages_kept);
-  if (doctor.errors() == 0 && doctor.findings_dropped == 0) {
-    FUZZ_CHECK(recovered.messages_kept == read.recording->messages.size());
-  }
-  FUZZ_CHECK(mcap::Diagnose(sink.bytes()).errors() == 0);
-  FUZZ_CHECK(mcap::Inspect(file).messages >= recovered.messages_kept);
-}
-
 WMR_FUZZ_TARGET(recorder::RecordingError) {
   const std::span<const std::byte> file = std::as_bytes(bytes);
   CheckReaderEntryPoints(file);
-  CheckRepairTools(file);
 
   // As the tools open a file: without --allow-incomplete a file without footer is refused.
   bool complete = false;

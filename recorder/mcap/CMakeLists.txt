@@ -27,6 +27,15 @@ add_executable(wmr-mcap tool/wmr_mcap_main.cc)
 target_link_libraries(wmr-mcap PRIVATE wmr::mcap wmr::app CLI11::CLI11
                       nlohmann_json::nlohmann_json wmr::build_options)
 
+# doctor, recover and info under libFuzzer (scripts/fuzz.sh mcap_repair) and their corpus replay
+# (unit test mcap_repair_fuzz_corpus_replay), on the recording target's seeds.
+set(wmr_recording_corpus ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/corpus)
+wmr_add_fuzz_target(NAME mcap_repair SOURCE fuzz/repair_fuzz.cc
+  LIBS wmr::mcap
+  ACCEPT ${wmr_recording_corpus}/valid
+  CORPUS ${wmr_recording_corpus}/damaged
+  OPTIONS -max_len=16384 -malloc_limit_mb=256 -dict=${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/mcap.dict)
+
 if(BUILD_TESTING)
   add_subdirectory(test)
 endif()
