@@ -345,7 +345,11 @@ TEST(Recover, EveryFlippedByteGivesACompleteFileWithOnlyOriginalMessages) {
       bytes[i] ^= std::byte{0x08};
       MemorySink sink;
       RecoveryReport report;
-      ASSERT_NO_THROW(report = Recover(bytes, sink)) << "byte " << i;
+      // Uncompressed output: what is kept is the point here, and zstd's per-call context
+      // (megabytes) would dominate the test's time.
+      RecoverOptions options;
+      options.compression = Compression::kNone;
+      ASSERT_NO_THROW(report = Recover(bytes, sink, options)) << "byte " << i;
       const ReadResult read = McapReader().TryReadAll(sink.bytes());
       ASSERT_TRUE(read.recording.has_value()) << "byte " << i << ": " << read.error;
       ASSERT_TRUE(read.recording->report.complete) << "byte " << i;
