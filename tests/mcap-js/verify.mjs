@@ -4,8 +4,8 @@
 // Reads an MCAP file with the official TypeScript implementation (@mcap/core), as a check of
 // recorder/mcap that shares no code with it, and prints one JSON object on stdout:
 //   {complete, schemas, channels, messages, messages_per_topic, first_log_time, last_log_time,
-//    metadata_names, metadata}
-// metadata: every Metadata record in file order, as {name, values: {key: value}}.
+//    metadata_names}
+// With --metadata, also metadata: every Metadata record in file order, as {name, values}.
 // Times are uint64 nanoseconds as decimal strings (they do not fit a JSON double); "0" when there
 // are no messages. A complete file (closing magic present) is read with McapIndexedReader, and its
 // data-section and summary CRCs are recomputed here; any other file with McapStreamReader, which
@@ -49,6 +49,7 @@ function payloadSeq(data) {
 }
 
 const WITH_SEQ = process.argv.includes("--seq");
+const WITH_METADATA = process.argv.includes("--metadata");
 
 class Tally {
   constructor(withSeq) {
@@ -128,7 +129,7 @@ class Tally {
       first_log_time: String(this.first ?? 0n),
       last_log_time: String(this.last ?? 0n),
       metadata_names: this.metadataNames,
-      metadata: this.metadata,
+      ...(WITH_METADATA ? { metadata: this.metadata } : {}),
     };
   }
 }
@@ -207,9 +208,9 @@ function readStream(bytes, decompressHandlers) {
 }
 
 async function main() {
-  const file = process.argv.slice(2).filter((a) => a !== "--seq")[0];
+  const file = process.argv.slice(2).filter((a) => a !== "--seq" && a !== "--metadata")[0];
   if (file === undefined) {
-    process.stderr.write("usage: node verify.mjs FILE.mcap\n");
+    process.stderr.write("usage: node verify.mjs [--seq] [--metadata] FILE.mcap\n");
     process.exit(2);
   }
   const bytes = new Uint8Array(await readFile(file));

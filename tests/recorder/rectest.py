@@ -101,7 +101,8 @@ def verify_js_many(paths):
     check(r.returncode == 0, f"tests/mcap-js/setup.sh failed: {r.stderr}")
     infos = []
     for path in paths:
-        r = run(["node", str(MCAP_JS / "verify.mjs"), "--seq", str(path)], timeout=60)
+        r = run(["node", str(MCAP_JS / "verify.mjs"), "--seq", "--metadata", str(path)],
+                timeout=60)
         check(r.returncode == 0, f"verify.mjs failed on {path}: {r.stderr}")
         infos.append(json.loads(r.stdout))
     return infos
