@@ -6,7 +6,10 @@
 #    wmr_recorder_flood publishing SensorSamples on loopback, stepping the rate up for the
 #    lockstep (RELIABLE, KEEP_LAST 1000) and the real-time (BEST_EFFORT, KEEP_LAST 1) QoS until
 #    the recorder loses a message (received/written < published, or a loss counter > 0).
-#    Each step: a fresh recorder, then ~1 s of samples (at most 60000). Bounded: ~30 s in all.
+#    Each step: a fresh recorder, then ~1 s of samples (at most 60000). Bounded: ~90 s in all.
+#    The same steps with a bare subscriber (wmr_recorder_flood bare: the recorder's reader
+#    profile, take and count, nothing else) in place of the recorder, in the same run: what DDS
+#    itself delivers without loss, the ceiling for any recorder.
 # 2. The limit: the same payload bytes written to a file on the same disk, no DDS, no encoding.
 # 3. The recorder's CPU share during a 20 s real-time paper session (wmr-hil run), from
 #    /proc/<pid>/stat utime+stime over its wall time.
@@ -24,7 +27,7 @@ HIL=$BUILD/launcher/wmr-hil
 for exe in "$RECORD" "$FLOOD" "$HIL"; do
   [[ -x $exe ]] || { echo "recorder_bench: $exe not built" >&2; exit 2; }
 done
-FLOOD_BUDGET_S=${WMR_BENCH_FLOOD_BUDGET_S:-30}
+FLOOD_BUDGET_S=${WMR_BENCH_FLOOD_BUDGET_S:-90}
 STEP_S=1
 MAX_STEP_COUNT=60000
 
@@ -33,14 +36,20 @@ echo "machine: $(nproc) CPUs, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f
 echo "output folder: $OUT ($(df -hT "$OUT" | awk 'NR==2 {print $2 " on " $1}'))"
 echo
 
-# One step: a fresh recorder, the flood, then SIGTERM. Prints one line; exit 1 if anything lost.
-flood_step() {  # pacing rate(0 = as fast as possible)
-  local pacing=$1 rate=$2 count
+# One step: a fresh recorder (or bare subscriber), the flood, then SIGTERM. Prints one line;
+# exit 1 if anything lost.
+flood_step() {  # pacing rate(0 = as fast as possible) [sink: recorder | bare]
+  local pacing=$1 rate=$2 sink=${3:-recorder} count
   if [[ $rate == 0 ]]; then count=$MAX_STEP_COUNT; else count=$(( rate * STEP_S )); fi
   (( count > MAX_STEP_COUNT )) && count=$MAX_STEP_COUNT
   rm -f "$OUT/flood.mcap" "$OUT/flood.json"
-  "$RECORD" --domain "$DOMAIN" --pacing "$pacing" --topics wmr/sensor --out "$OUT/flood.mcap" \
-    --stats-file "$OUT/flood.json" 2>"$OUT/flood-record.log" &
+  if [[ $sink == bare ]]; then
+    "$FLOOD" bare --domain "$DOMAIN" --pacing "$pacing" >"$OUT/flood-bare.json" \
+      2>"$OUT/flood-record.log" &
+  else
+    "$RECORD" --domain "$DOMAIN" --pacing "$pacing" --topics wmr/sensor --out "$OUT/flood.mcap" \
+      --stats-file "$OUT/flood.json" 2>"$OUT/flood-record.log" &
+  fi
   local rec=$!
   local pub
   if ! pub=$(timeout 30 "$FLOOD" flood --domain "$DOMAIN" --pacing "$pacing" --rate "$rate" \
@@ -52,11 +61,23 @@ flood_step() {  # pacing rate(0 = as fast as possible)
   fi
   sleep 0.5  # best effort: nothing left in flight; reliable: acknowledged already
   kill -TERM "$rec"
-  wait "$rec" || { echo "  wmr-record failed: $(tail -2 "$OUT/flood-record.log")"; return 1; }
-  python3 - "$pub" "$OUT/flood.json" "$OUT/flood.mcap" "$OUT/steps.jsonl" <<'PY'
+  wait "$rec" || { echo "  $sink failed: $(tail -2 "$OUT/flood-record.log")"; return 1; }
+  if [[ $sink == bare ]]; then
+    python3 - "$OUT/flood-bare.json" "$OUT/flood.json" <<'PY'
+import json, sys
+b = json.load(open(sys.argv[1]))
+# The recorder's stats names, so one judge reads both.
+json.dump({f"wmr/sensor.{k}": str(v) for k, v in b.items()} |
+          {"wmr/sensor.written": str(b["received"]), "queue.high_water": "-"},
+          open(sys.argv[2], "w"))
+PY
+    : >"$OUT/flood.mcap"
+  fi
+  python3 - "$pub" "$OUT/flood.json" "$OUT/flood.mcap" "$OUT/steps.jsonl" "$sink" <<'PY'
 import json, os, sys
 pub = json.loads(sys.argv[1])
 st = json.load(open(sys.argv[2]))
+sink = sys.argv[5]
 g = lambda k: int(st.get(f"wmr/sensor.{k}", "0"))
 lost = {k: g(k) for k in ("dds_samples_lost", "dds_samples_rejected", "queue_overflows",
                           "seq_gaps", "seq_backwards")}
@@ -72,29 +93,38 @@ rate = pub["rate_msg_s"]
 mb_s = rate * pub["payload_bytes"] / 1e6
 file_mb = os.path.getsize(sys.argv[3]) / 1e6
 target = "max" if pub["target_rate_msg_s"] == 0 else f"{pub['target_rate_msg_s']:.0f}"
-print(f"  {pub['pacing']:8s} target {target:>6s}/s: published {pub['published']:6d} in "
+print(f"  {sink:8s} {pub['pacing']:8s} target {target:>6s}/s: published {pub['published']:6d} in "
       f"{pub['elapsed_s']:.2f} s = {rate:8.0f} msg/s {mb_s:6.2f} MB/s; recorded {written:6d}; "
       f"{'no loss' if clean else 'LOSS ' + json.dumps({k: v for k, v in lost.items() if v})}; "
       f"file {file_mb:.2f} MB, queue high water {st.get('queue.high_water')}")
 with open(sys.argv[4], "a") as f:
-    f.write(json.dumps({"pacing": pub["pacing"], "target": pub["target_rate_msg_s"],
+    f.write(json.dumps({"sink": sink, "pacing": pub["pacing"], "target": pub["target_rate_msg_s"],
                         "rate_msg_s": rate, "mb_s": mb_s, "published": pub["published"],
                         "written": written, "clean": clean, "lost": lost,
                         "payload_bytes": pub["payload_bytes"]}) + "\n")
-sys.exit(0 if clean else 1)
+# Clean but the publisher fell short of its target (flow control, or a saturated host): a
+# higher target would measure the same, so the stepping stops (exit 2).
+saturated = pub["target_rate_msg_s"] == 0 or rate < 0.8 * pub["target_rate_msg_s"]
+sys.exit(1 if not clean else 2 if saturated else 0)
 PY
 }
 
 echo "1. zero-loss recording throughput, wmr/sensor (SensorSample), ${STEP_S} s per step"
 rm -f "$OUT/steps.jsonl"
 start=$SECONDS
+# Recorder and bare subscriber alternate per QoS, each stepping up until its first loss (or until
+# the publisher cannot reach the target), so both see the machine in the same state. Each
+# (sink, QoS) has a quarter of the budget.
 for pacing in lockstep realtime; do
-  for rate in 2000 5000 7000 10000 20000 50000 0; do
-    if (( SECONDS - start > FLOOD_BUDGET_S )); then
-      echo "  (time budget of ${FLOOD_BUDGET_S} s spent: no more steps)"
-      break 2
-    fi
-    flood_step "$pacing" "$rate" || break
+  for sink in recorder bare; do
+    sink_start=$SECONDS
+    for rate in 2000 5000 7000 10000 14000 20000 35000 50000 0; do
+      if (( SECONDS - sink_start > FLOOD_BUDGET_S / 4 )); then
+        echo "  ($sink $pacing: its $(( FLOOD_BUDGET_S / 4 )) s of the time budget spent)"
+        break
+      fi
+      flood_step "$pacing" "$rate" "$sink" || break  # lost something, or saturated
+    done
   done
 done
 echo "  ($(( SECONDS - start )) s)"
@@ -102,14 +132,23 @@ python3 - "$OUT/steps.jsonl" <<'PY'
 import json, sys
 steps = [json.loads(l) for l in open(sys.argv[1])]
 for pacing in ("lockstep", "realtime"):
-    clean = [s for s in steps if s["pacing"] == pacing and s["clean"]]
-    lossy = [s for s in steps if s["pacing"] == pacing and not s["clean"]]
-    if clean:
-        best = max(clean, key=lambda s: s["rate_msg_s"])
-        print(f"  {pacing}: highest rate with zero loss {best['rate_msg_s']:.0f} msg/s = "
-              f"{best['mb_s']:.2f} MB/s of payload ({best['payload_bytes']} B per message)"
+    best = {}
+    for sink in ("recorder", "bare"):
+        mine = [s for s in steps if s["pacing"] == pacing and s.get("sink") == sink]
+        clean = [s for s in mine if s["clean"]]
+        lossy = [s for s in mine if not s["clean"]]
+        if not clean:
+            print(f"  {pacing} {sink}: no step without loss")
+            continue
+        b = max(clean, key=lambda s: s["rate_msg_s"])
+        best[sink] = b["rate_msg_s"]
+        print(f"  {pacing} {sink}: highest rate with zero loss {b['rate_msg_s']:.0f} msg/s = "
+              f"{b['mb_s']:.2f} MB/s of payload ({b['payload_bytes']} B per message)"
               + (f"; first loss at {lossy[0]['rate_msg_s']:.0f} msg/s" if lossy else
-                 "; no step lost anything"))
+                 "; no step lost anything (the publisher or the steps ran out: a lower bound)"))
+    if "recorder" in best and "bare" in best:
+        print(f"  {pacing}: recorder / bare subscriber = {best['recorder'] / best['bare']:.2f} "
+              "(goal >= 0.8)")
 PY
 echo
 

@@ -2,6 +2,9 @@
 //   wmr_recorder_flood flood --domain N --pacing P --rate R --count N
 //       publishes N SensorSamples at R per second (0: as fast as Write returns) on loopback DDS,
 //       after the recorder's reader matched; prints what it published and how fast, as JSON.
+//   wmr_recorder_flood bare --domain N --pacing P [--duration S]
+//       the DDS baseline: a plain subscriber of wmr/sensor with the recorder's reader profile that
+//       only takes and counts (no serialization, queue or file), until SIGTERM; counts as JSON.
 //   wmr_recorder_flood disk --out FILE --count N
 //       the limit: the same N payloads (serialized before the clock starts) written to FILE with
 //       no DDS and no encoding, 1 MiB writes, fdatasync every second and at the end; JSON.
@@ -11,15 +14,19 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 
+#include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/recorder/messages.hpp"
 
@@ -97,6 +104,57 @@ int Flood(std::uint32_t domain, const std::string& pacing, double rate, std::uin
   return failed == 0 ? 0 : 1;
 }
 
+// What a subscriber that does nothing but take can receive: the ceiling for any recorder.
+int Bare(std::uint32_t domain, const std::string& pacing, double duration_s) {
+  wmr::app::StopSignal stop;
+  wmr::dds::ParticipantOptions po;
+  po.domain_id = domain;
+  wmr::dds::ParticipantFactory factory(po);
+  wmr::dds::Node node(factory);
+  const auto variant =
+      pacing == "lockstep" ? wmr::dds::QosVariant::kLockstep : wmr::dds::QosVariant::kDefault;
+  std::mutex mutex;
+  std::uint64_t received = 0, gaps = 0, backwards = 0;
+  std::optional<std::uint64_t> last;
+  wmr::dds::Reader<wmr::msg::SensorSample> reader;
+  wmr::msg::SensorSample sample;
+  // Takes on the listener thread, as wmr-record does (try_lock: see record_main.cpp).
+  auto drain = [&] {
+    std::unique_lock lock(mutex, std::try_to_lock);
+    if (!lock.owns_lock()) return;
+    while (reader.Take(sample)) {
+      ++received;
+      if (last && sample.seq() > *last + 1) gaps += sample.seq() - *last - 1;
+      if (last && sample.seq() <= *last) ++backwards;
+      last = sample.seq();
+    }
+  };
+  std::atomic<bool> ready{false};
+  reader = node.CreateReader<wmr::msg::SensorSample>(variant, {}, [&] {
+    if (ready.load()) drain();
+  });
+  ready = true;
+  std::fprintf(stderr, "wmr_recorder_flood bare: subscribed\n");
+  const auto t0 = Clock::now();
+  while (!stop.WaitFor(std::chrono::milliseconds(100))) {
+    drain();
+    if (duration_s > 0 && Clock::now() - t0 >= duration<double>(duration_s)) break;
+  }
+  {
+    std::lock_guard lock(mutex);
+    while (reader.Take(sample)) ++received;
+  }
+  const auto c = reader.status().counts();
+  nlohmann::json j = {{"received", received},
+                      {"seq_gaps", gaps},
+                      {"seq_backwards", backwards},
+                      {"dds_samples_lost", c.samples_lost},
+                      {"dds_samples_rejected", c.samples_rejected}};
+  std::printf("%s\n", j.dump().c_str());
+  std::fflush(stdout);
+  return 0;
+}
+
 int Disk(const std::string& out, std::uint64_t count) {
   std::vector<std::byte> bytes;
   std::size_t payload = 0;
@@ -161,13 +219,20 @@ int main(int argc, char** argv) {
   flood->add_option("--count", count, "messages to publish");
   flood->add_option("--wait-readers", wait_readers, "readers to wait for (10 s)");
   flood->add_option("--settle", settle_s, "seconds between the match and the first sample");
+  double bare_duration_s = 0;
+  auto* bare = app.add_subcommand("bare", "a plain subscriber that takes and counts");
+  bare->add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  bare->add_option("--pacing", pacing, "QoS profiles")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  bare->add_option("--duration", bare_duration_s, "stop after this many seconds (0: SIGTERM)");
   auto* disk = app.add_subcommand("disk", "write the same payloads to a file, no DDS");
   disk->add_option("--out", out, "the file")->required();
   disk->add_option("--count", count, "messages to write");
   CLI11_PARSE(app, argc, argv);
   try {
-    return flood->parsed() ? Flood(domain, pacing, rate, count, wait_readers, settle_s)
-                           : Disk(out, count);
+    if (flood->parsed()) return Flood(domain, pacing, rate, count, wait_readers, settle_s);
+    if (bare->parsed()) return Bare(domain, pacing, bare_duration_s);
+    return Disk(out, count);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wmr_recorder_flood: %s\n", e.what());
     return 2;
