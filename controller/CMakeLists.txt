@@ -4,6 +4,6 @@ add_subdirectory(config)
 
 if(WMR_BUILD_DDS)
   add_executable(wmr-controller src/main.cpp src/controller_node.cpp)
-  target_link_libraries(wmr-controller PRIVATE wmr::scenario wmr::codec wmr::dds wmr::app
+  target_link_libraries(wmr-controller PRIVATE wmr::scenario wmr::codec wmr::parameter_codec wmr::dds wmr::app
                                                nlohmann_json::nlohmann_json wmr::build_options)
 endif()

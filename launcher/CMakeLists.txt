@@ -16,21 +16,24 @@ add_library(wmr::launcher_core ALIAS wmr_launcher_core)
 target_include_directories(wmr_launcher_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(wmr_launcher_core PUBLIC wmr::config wmr::metrics wmr::idl wmr::app wmr::gate
-                      PRIVATE wmr::build_options)
+                      wmr::controller_config PRIVATE wmr::build_options)
 
 # The run: the launcher's participant, the report and RunSession, their composition.
 add_library(wmr_launcher
   include/wmr/launcher/collector.hpp
   include/wmr/launcher/report.hpp
   include/wmr/launcher/run.hpp
+  include/wmr/launcher/set.hpp
   src/collector.cpp
   src/report.cpp
-  src/run.cpp)
+  src/run.cpp
+  src/set.cpp)
 add_library(wmr::launcher ALIAS wmr_launcher)
 target_include_directories(wmr_launcher PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(wmr_launcher PUBLIC wmr::launcher_core wmr::dds wmr::scenario wmr::sample_join
-                      nlohmann_json::nlohmann_json PRIVATE wmr::app wmr::build_options)
+                      nlohmann_json::nlohmann_json
+                      PRIVATE wmr::app wmr::parameter_codec wmr::build_options)
 
 add_executable(wmr-hil src/main.cpp)
 target_link_libraries(wmr-hil PRIVATE wmr::launcher CLI11::CLI11 wmr::build_options)

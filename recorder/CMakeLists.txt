@@ -57,7 +57,8 @@ target_compile_definitions(wmr-plot PRIVATE
   WMR_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/plot_samples.gp")
 
 add_executable(wmr-replay src/replay_main.cpp)
-target_link_libraries(wmr-replay PRIVATE wmr::recorder_io wmr::app wmr::build_options)
+target_link_libraries(wmr-replay PRIVATE wmr::recorder_io wmr::parameter_codec wmr::app
+                                         wmr::build_options)
 
 # Reading a recording under libFuzzer (scripts/fuzz.sh) and its corpus replayed as a unit test
 # (cmake/Fuzz.cmake; fuzz/README.md): the MCAP reader and what the tools do with an opened file.

@@ -70,8 +70,12 @@ set_tests_properties(it_security_lockstep_matches_sim PROPERTIES FIXTURES_REQUIR
 wmr_add_integration_test(it_security_intruders security_intruders.py)
 set_tests_properties(it_security_intruders PROPERTIES SKIP_RETURN_CODE 77)
 wmr_add_integration_test(it_security_bad_pki security_bad_pki.py)
+# Live parameter tuning (issue 15): domains 160-163.
+wmr_add_integration_test(it_params_lockstep_matches_sim params_lockstep_matches_sim.py)
+wmr_add_integration_test(it_params_realtime_set params_realtime_set.py)
 
 # Real-time (wall-clock paced) sessions: a host stall can trip their thresholds, so CI may rerun
 # each of them once, by name, and says so (scripts/test.sh). Every other test runs exactly once.
 set_property(TEST it_kill_controller it_realtime_session it_host_stall it_security_intruders
+             it_params_realtime_set
              APPEND PROPERTY LABELS realtime)

@@ -264,5 +264,48 @@
       </qos>
     </data_reader>
 
+    <!-- wmr/parameter_request (issue 15): live parameter changes for a running process. RELIABLE,
+         KEEP_LAST 32 per (robot, process), TRANSIENT_LOCAL: a request written before the
+         controller's reader matched (discovery is per endpoint) still reaches it, and a controller
+         restarted while its requester lives gets that requester's requests again. wmr-hil set
+         exits after its answer, so nothing it sent outlives it (idl/README.md). -->
+    <data_writer profile_name="wmr_parameter_request_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="wmr_parameter_request_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- wmr/parameter_answer: applied / scheduled / rejected, per request. RELIABLE, KEEP_LAST 32
+         per (robot, process), TRANSIENT_LOCAL: a monitor or recorder that joins late still gets
+         the last 32 answers, i.e. which changes are in force. -->
+    <data_writer profile_name="wmr_parameter_answer_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="wmr_parameter_answer_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
   </profiles>
 </dds>

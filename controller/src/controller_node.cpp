@@ -12,6 +12,7 @@
 #include "wmr/app/log.hpp"
 #include "wmr/app/process_cpu.hpp"
 #include "wmr/codec/codec.hpp"
+#include "wmr/codec/parameter.hpp"
 #include "wmr/control/controller_config.hpp"
 #include "wmr/dds/health_reporter.hpp"
 #include "wmr/dds/node.hpp"
@@ -37,6 +38,9 @@ msg::ControllerState ToStateMsg(const ControllerOutput& out, const model::Measur
   return s;
 }
 
+// The process name parameter requests are addressed to (and answers come from).
+constexpr std::string_view kProcessName = "wmr-controller";
+
 class ControllerNode {
  public:
   ControllerNode(const ControllerNodeOptions& o, app::StopSignal& stop)
@@ -44,6 +48,7 @@ class ControllerNode {
         stop_(stop),
         robot_(scenario::ControllerSliceOf(o.scenario).nominal_robot),
         controller_(o.scenario.controller, robot_),
+        schedule_(o.scenario.controller),
         factory_(o.dds,
                  [](std::string_view line) {
                    WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
@@ -53,6 +58,18 @@ class ControllerNode {
     // matched, so it must exist only when this controller is about to listen.
     state_ = node_.CreateWriter<msg::ControllerState>(o.qos);
     health_ = dds::HealthReporter(node_, "wmr-controller", o.robot_id);
+    // Live parameters (issue 15): the same QoS in both pacings (idl/README.md). The listener
+    // only wakes this thread, which takes requests between updates.
+    answers_ = node_.CreateWriter<msg::ParameterAnswer>();
+    requests_ = node_.CreateReader<msg::ParameterRequest>(dds::QosVariant::kDefault, {},
+                                                          [this] { Wake(); });
+    for (const control::ParameterChange& c : o.scheduled_changes) {
+      const ChangeOutcome outcome = schedule_.Submit(c, std::nullopt);
+      if (outcome.state == ChangeState::kRejected) {
+        throw std::runtime_error("scheduled change " + FormatScheduledChange(c) + ": " +
+                                 outcome.verdict.message);
+      }
+    }
   }
 
   int Run() {
@@ -118,11 +135,20 @@ class ControllerNode {
   // Answers every sample there is. False when a reply could not be written (lockstep: a reader
   // of wmr/command or wmr/controller_state stopped acknowledging), which ends the process.
   bool ServeSamples() {
+    ServeRequests();
     msg::SensorSample sample;
     while (sensor_.Take(sample)) {
       if (sample.robot_id() != o_.robot_id) continue;
       const model::Measurement m = codec::ToMeasurement(sample);
+      // The cycle boundary: changes due at this sample take effect before its update, never
+      // inside one.
+      outcomes_.clear();
+      if (schedule_.DueBefore(m.seq, outcomes_)) {
+        controller_ = SlidingModeController(schedule_.params(), robot_);
+      }
+      for (const ChangeOutcome& outcome : outcomes_) Answer(outcome, m.t_s);
       const ControllerOutput out = controller_.Update(m, memory_);
+      last_updated_ = m.seq;
       if (out.status != Status::kOk) {
         invalid_.fetch_add(1);
         const auto now = std::chrono::steady_clock::now();
@@ -150,6 +176,40 @@ class ControllerNode {
     return true;
   }
 
+  // Takes every parameter request there is: refused ones are answered at once, valid ones are
+  // answered "scheduled" and held by the schedule until their sample.
+  void ServeRequests() {
+    msg::ParameterRequest request;
+    while (requests_.Take(request)) {
+      if (request.robot_id() != o_.robot_id || request.process().to_string() != kProcessName) {
+        continue;
+      }
+      Answer(schedule_.Submit(codec::ToParameterChange(request), last_updated_), 0.0);
+    }
+  }
+
+  void Answer(const ChangeOutcome& outcome, double t_s) {
+    const char* what = outcome.state == ChangeState::kApplied     ? "applied"
+                       : outcome.state == ChangeState::kScheduled ? "scheduled"
+                                                                  : "rejected";
+    (outcome.state == ChangeState::kRejected ? changes_rejected_ : changes_applied_) +=
+        outcome.state == ChangeState::kScheduled ? 0 : 1;
+    if (outcome.state == ChangeState::kRejected) {
+      WMR_LOG_WARN("parameter request %llu rejected (%s): %s",
+                   static_cast<unsigned long long>(outcome.request_id),
+                   ProblemName(outcome.verdict.problem), outcome.verdict.message.c_str());
+    } else {
+      WMR_LOG_INFO("parameter request %llu %s at seq %llu",
+                   static_cast<unsigned long long>(outcome.request_id), what,
+                   static_cast<unsigned long long>(outcome.seq));
+    }
+    if (!answers_.Write(codec::ToParameterAnswerMsg(outcome, o_.robot_id, kProcessName, t_s,
+                                                    dds::MonotonicNowNs()))) {
+      WMR_LOG_WARN("could not write the answer to parameter request %llu",
+                   static_cast<unsigned long long>(outcome.request_id));
+    }
+  }
+
   void PublishHealth(msg::ProcessState state, const std::string& message) {
     codec::HealthFigures f;
     f.cycles = cycles_.load();
@@ -171,6 +231,8 @@ class ControllerNode {
           {"cycles", cycles_.load()},
           {"invalid_measurements", invalid_.load()},
           {"write_failures", write_failures_.load()},
+          {"parameter_changes_applied", changes_applied_},
+          {"parameter_changes_rejected", changes_rejected_},
           {"cpu_s", app::ProcessCpuSeconds().total()},
           {"deadline_misses", deadline_misses_.load()},
           {"liveliness_lost", have_sensor ? sensor_.status().counts().writers_lost : 0},
@@ -185,17 +247,24 @@ class ControllerNode {
   app::StopSignal& stop_;
   model::RobotModel robot_;
   SlidingModeController controller_;
+  control::ParameterSchedule schedule_;  // this thread only, like controller_
   dds::ParticipantFactory factory_;
   dds::Node node_;
   dds::Writer<msg::Command> command_;
   dds::Writer<msg::ControllerState> state_;
   dds::HealthReporter health_;
   dds::Reader<msg::SensorSample> sensor_;
+  dds::Writer<msg::ParameterAnswer> answers_;
+  dds::Reader<msg::ParameterRequest> requests_;
 
   std::mutex wake_mutex_;  // guards woken_; the listener may run on several Fast DDS threads
   std::condition_variable wake_cv_;
   bool woken_{false};
-  ControllerMemory memory_;  // this thread only
+  ControllerMemory memory_;                    // this thread only
+  std::optional<std::uint64_t> last_updated_;  // seq of the last sample updated
+  std::vector<ChangeOutcome> outcomes_;
+  std::uint64_t changes_applied_{0};
+  std::uint64_t changes_rejected_{0};
   std::atomic<std::uint64_t> write_failures_{0};
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> invalid_{0};

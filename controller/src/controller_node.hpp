@@ -5,8 +5,10 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "wmr/app/stop_signal.hpp"
+#include "wmr/control/parameter_change.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/dds/topic_traits.hpp"
 #include "wmr/scenario/scenario.hpp"
@@ -21,6 +23,8 @@ struct ControllerNodeOptions {
   int min_state_readers{0};  ///< wait for this many wmr/controller_state readers first
   double startup_timeout_s{10.0};
   std::string stats_file;
+  /// --change: applied before the update of their seq (validated already; a bad one throws).
+  std::vector<control::ParameterChange> scheduled_changes;
 };
 
 /// Runs until a stop is requested. Returns the exit code (0, or 3 if the state readers never

@@ -22,6 +22,12 @@ int main(int argc, char** argv) {
   cli_app.add_option("--min-state-readers", options.min_state_readers,
                      "wait for this many wmr/controller_state readers before answering (the "
                      "session launcher asks for 1)");
+  std::vector<std::string> changes;
+  cli_app
+      .add_option("--change", changes,
+                  "SEQ:name=value[,name=value...]: change live parameters before the update of "
+                  "sample SEQ (controller/README.md, \"Live parameters\"); repeatable")
+      ->take_all();
   if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-controller",
                                     app::ToInt(app::ExitCode::kBadInput)))
     return *code;
@@ -29,6 +35,14 @@ int main(int argc, char** argv) {
     options.scenario = scenario::LoadScenario(cli.scenario, cli.overrides);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("bad scenario: %s", e.what());
+    return app::ToInt(app::ExitCode::kBadInput);
+  }
+  // Scheduled changes are part of the configuration: checked here, as the scenario is.
+  try {
+    options.scheduled_changes =
+        control::CheckedScheduledChanges(changes, options.scenario.controller);
+  } catch (const std::exception& e) {
+    WMR_LOG_ERROR("bad --change: %s", e.what());
     return app::ToInt(app::ExitCode::kBadInput);
   }
   options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;

@@ -6,6 +6,7 @@
 
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/launcher/run.hpp"
+#include "wmr/launcher/set.hpp"
 
 namespace {
 
@@ -42,11 +43,36 @@ int Main(int argc, char** argv) {
       ->take_all();
   run->add_option("--bin-dir", bin_dir,
                   "folder holding wmr-plant, wmr-controller, ... (default: the build tree)");
+  wmr::launcher::SetOptions so;
+  CLI::App* set = app.add_subcommand(
+      "set", "change live parameters of a running wmr-controller and print its answer");
+  set->add_option("SESSION_OR_DOMAIN", so.target,
+                  "the running session's file (its domain, robot, profiles) or a DDS domain id")
+      ->required();
+  set->add_option("ASSIGNMENTS", so.assignments,
+                  "name=value ..., e.g. controller.gains.k1=2.0 controller.switching=sgn "
+                  "(applied together or not at all)")
+      ->required();
+  std::uint64_t at_seq = 0;
+  std::uint16_t robot = 1;
+  auto* at_seq_opt = set->add_option("--at-seq", at_seq,
+                                     "apply before the update of this sample (default: the next)");
+  auto* robot_opt = set->add_option("--robot", robot, "robot id (default: the session's, else 1)");
+  set->add_option("--profiles", so.profiles, "Fast DDS XML profiles file (default: the session's)");
+  set->add_option("--timeout", so.timeout_s,
+                  "seconds to wait for the controller, then for the answer")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return wmr::app::ToInt(rc == 0 ? wmr::app::ExitCode::kOk : wmr::app::ExitCode::kBadInput);
+  }
+  if (set->parsed()) {
+    if (*at_seq_opt) so.at_seq = at_seq;
+    if (*robot_opt) so.robot_id = robot;
+    return wmr::launcher::RunSet(so);
   }
   o.session_file = session;
   o.out_dir = out;

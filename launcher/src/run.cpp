@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "wmr/app/process_cpu.hpp"
+#include "wmr/control/parameter_change.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/launcher/collector.hpp"
 #include "wmr/launcher/plan.hpp"
@@ -169,6 +170,10 @@ Prepared Prepare(const RunOptions& o) {
   try {
     session = ApplyOverrides(LoadSession(o.session_file), o.overrides);
     r.scenario = scenario::LoadScenario(session.scenario.string(), ScenarioOverrides(session));
+    // The values, against the controller's parameters (wmr-controller checks them again).
+    control::CheckedScheduledChanges(
+        session.scheduled_changes,
+        scenario::LoadScenario(session.scenario.string(), session.controller.set).controller);
   } catch (const std::exception& e) {
     return fail(app::ExitCode::kBadInput, "bad session: " + std::string(e.what()));
   }

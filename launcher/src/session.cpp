@@ -1,5 +1,6 @@
 #include "wmr/launcher/session.hpp"
 
+#include "wmr/control/parameter_change.hpp"
 #include "wmr/gate/command_gate.hpp"
 
 #include <unistd.h>
@@ -81,6 +82,9 @@ std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpe
 
 std::vector<std::string> SimControllerArgs(const LaunchContext& c, const ComponentSpec& spec) {
   std::vector<std::string> a = CommonArgs(c, spec);
+  for (const std::string& change : c.session.scheduled_changes) {
+    a.insert(a.end(), {"--change", change});
+  }
   // --min-state-readers 1: the controller answers only once the launcher's
   // wmr/controller_state reader has matched (s1, s2 of the first samples would be lost).
   a.insert(a.end(), {"--startup-timeout", FormatDouble(c.session.startup_timeout_s),
@@ -383,6 +387,19 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
   ComponentSpec plant_lists = TakeLists(components, "plant", f);
   ComponentSpec controller_lists = TakeLists(components, "controller", f);
   ComponentSpec recorder_lists = TakeLists(components, "recorder", f);
+  // scheduled_changes: ["SEQ:name=value,...", ...] (issue 15), the form of wmr-controller's
+  // --change; the syntax is checked here, the values against the scenario in RunSession.
+  if (root.IsMap() && root["scheduled_changes"]) {
+    s.scheduled_changes = StringList(root["scheduled_changes"], f + ": scheduled_changes");
+    for (const std::string& c : s.scheduled_changes) {
+      try {
+        control::ParseScheduledChange(c);
+      } catch (const ConfigError& e) {
+        throw ConfigError(f + ": scheduled_changes: " + e.what());
+      }
+    }
+    root.remove("scheduled_changes");
+  }
 
   MapReader top(root, f);
   s.name = top.String("name");
@@ -441,6 +458,10 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
           name + ".kind",
           "= '" + spec->kind + "': needs pacing: realtime (the board has its own 10 ms clock)");
     }
+  }
+  if (!s.scheduled_changes.empty() && s.controller.kind != "sim") {
+    top.Fail("scheduled_changes", "need components.controller.kind: sim (wmr-controller); '" +
+                                      s.controller.kind + "' takes no parameter changes");
   }
   comps.Finish();
   top.Finish();
@@ -506,6 +527,7 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
     m["restart"] = RestartYaml(c.restart);
     return m;
   };
+  for (const std::string& c : s.scheduled_changes) n["scheduled_changes"].push_back(c);
   n["components"]["plant"] = component(s.plant);
   n["components"]["controller"] = component(s.controller);
   n["components"]["recorder"]["enabled"] = s.recorder_enabled;

@@ -176,6 +176,15 @@ int ExportSummary(const wmr::recorder::LoadedRecording& rec, const ExportOptions
               << join.controller_state_missing << " controller-state samples missing)";
   }
   std::cerr << "\n";
+  // The live parameter changes (issue 15) beside the samples, when the recording has any.
+  const auto applied = wmr::recorder::AppliedParameterChanges(rec, o.robot_id);
+  if (!applied.empty()) {
+    std::ofstream changes(dir / "parameter_changes.csv");
+    wmr::recorder::WriteParameterChangesCsv(applied, changes);
+    if (!changes) throw std::runtime_error("cannot write into " + o.out);
+    std::cerr << "wmr-export: " << applied.size() << " applied parameter changes -> "
+              << (dir / "parameter_changes.csv") << "\n";
+  }
   return kExitOk;
 }
 

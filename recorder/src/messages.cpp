@@ -87,6 +87,8 @@ WMR_RECORDER_INSTANTIATE(msg::Command)
 WMR_RECORDER_INSTANTIATE(msg::GroundTruth)
 WMR_RECORDER_INSTANTIATE(msg::ControllerState)
 WMR_RECORDER_INSTANTIATE(msg::Health)
+WMR_RECORDER_INSTANTIATE(msg::ParameterRequest)
+WMR_RECORDER_INSTANTIATE(msg::ParameterAnswer)
 #undef WMR_RECORDER_INSTANTIATE
 
 }  // namespace wmr::recorder

@@ -3,10 +3,13 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "wmr/app/child_process.hpp"
 #include "wmr/app/exit_code.hpp"
@@ -34,15 +37,43 @@ std::filesystem::path FindScript(const char* argv0) {
                            WMR_PLOT_SCRIPT);
 }
 
+// DIR/parameter_changes.gp: a dashed vertical line and a label at the time of each applied
+// parameter change, for the script to load on the time-axis figures.
+void WriteChangeMarks(const std::vector<wmr::msg::ParameterAnswer>& applied,
+                      const std::filesystem::path& file) {
+  std::ofstream gp(file);
+  int n = 0;
+  for (const auto& a : applied) {
+    ++n;
+    std::string label = a.message().to_string();
+    // "controller.gains.k1=2,controller.gains.q1=3" -> "k1=2,q1=3"; no quote can end the string.
+    for (const std::string prefix : {"controller.gains.", "controller."}) {
+      for (std::size_t at; (at = label.find(prefix)) != std::string::npos;)
+        label.erase(at, prefix.size());
+    }
+    std::erase(label, '"');
+    std::erase(label, '\\');
+    char t[64];
+    std::snprintf(t, sizeof t, "%.17g", a.applied_t_s());
+    gp << "set arrow " << n << " from first " << t << ", graph 0 to first " << t
+       << ", graph 1 nohead dt 2 lw 1.5 lc rgb \"dark-violet\" front\n";
+    gp << "set label " << n << " \"" << label << " (seq " << a.applied_seq() << ")\" at first " << t
+       << ", graph 0.98 rotate by 90 right offset -0.6,0 font \",9\" tc rgb \"dark-violet\" "
+          "front\n";
+  }
+  if (!gp) throw std::runtime_error("cannot write " + file.string());
+}
+
 int RunGnuplot(const std::filesystem::path& script, const std::filesystem::path& dir,
-               const std::string& title) {
+               const std::string& title, bool with_changes) {
   // Quotes in the names would end gnuplot's string literals.
   for (const std::string& s : {dir.string(), title}) {
     if (s.find('\'') != std::string::npos) {
       throw std::runtime_error("a folder or title with ' cannot be passed to gnuplot: " + s);
     }
   }
-  const std::string expr = "dir='" + dir.string() + "'; title='" + title + "'";
+  std::string expr = "dir='" + dir.string() + "'; title='" + title + "'";
+  if (with_changes) expr += "; changes='" + (dir / "parameter_changes.gp").string() + "'";
   wmr::app::ChildOptions options;
   options.search_path = true;
   options.own_process_group = false;  // a Ctrl-C stops gnuplot with wmr-plot
@@ -77,6 +108,7 @@ int Main(int argc, char** argv) {
   const std::filesystem::path dir(out);
   std::filesystem::create_directories(dir);
   std::vector<wmr::metrics::SampleRow> rows;
+  std::vector<wmr::msg::ParameterAnswer> applied;
   try {
     if (std::filesystem::path(input).extension() == ".csv") {
       std::ifstream in(input);
@@ -87,9 +119,10 @@ int Main(int argc, char** argv) {
         throw wmr::recorder::RecordingError(input + ": not a samples.csv: " + e.what());
       }
     } else {
-      rows = wmr::recorder::JoinRecordedSamples(
-                 wmr::recorder::LoadRecording(input, allow_incomplete), robot_id)
-                 .rows;
+      const wmr::recorder::LoadedRecording rec =
+          wmr::recorder::LoadRecording(input, allow_incomplete);
+      rows = wmr::recorder::JoinRecordedSamples(rec, robot_id).rows;
+      applied = wmr::recorder::AppliedParameterChanges(rec, robot_id);
     }
   } catch (const wmr::recorder::RecordingError& e) {
     std::cerr << "wmr-plot: " << e.what() << "\n";
@@ -100,14 +133,22 @@ int Main(int argc, char** argv) {
     wmr::metrics::WriteCsv(csv, rows);
     if (!csv) throw std::runtime_error("cannot write " + (dir / "samples.csv").string());
   }
+  if (!applied.empty()) {
+    std::ofstream csv(dir / "parameter_changes.csv");
+    wmr::recorder::WriteParameterChangesCsv(applied, csv);
+    WriteChangeMarks(applied, dir / "parameter_changes.gp");
+  }
   const std::filesystem::path script = FindScript(argv[0]);
   const int rc =
-      RunGnuplot(script, dir, title.empty() ? std::filesystem::path(input).stem().string() : title);
+      RunGnuplot(script, dir, title.empty() ? std::filesystem::path(input).stem().string() : title,
+                 !applied.empty());
   if (rc != 0) {
     std::cerr << "wmr-plot: gnuplot " << script << " failed (exit " << rc << ")\n";
     return kExitError;
   }
-  std::cerr << "wmr-plot: " << rows.size() << " samples; figures in " << dir << "\n";
+  std::cerr << "wmr-plot: " << rows.size() << " samples";
+  if (!applied.empty()) std::cerr << ", " << applied.size() << " parameter changes marked";
+  std::cerr << "; figures in " << dir << "\n";
   return kExitOk;
 }
 

@@ -374,6 +374,8 @@ std::vector<std::unique_ptr<Subscription>> Subscribe(const RecordOptions& o, dds
   MaybeSubscribe<msg::GroundTruth>(filter, node, variant, queue, subs);
   MaybeSubscribe<msg::ControllerState>(filter, node, variant, queue, subs);
   MaybeSubscribe<msg::Health>(filter, node, variant, queue, subs);
+  MaybeSubscribe<msg::ParameterRequest>(filter, node, variant, queue, subs);  // issue 15
+  MaybeSubscribe<msg::ParameterAnswer>(filter, node, variant, queue, subs);
   return subs;
 }
 

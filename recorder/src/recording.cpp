@@ -1,6 +1,7 @@
 #include "wmr/recorder/recording.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <ostream>
 #include <system_error>
 
@@ -31,6 +32,14 @@ template <>
 MessageType TypeTag<msg::Health>() {
   return MessageType::kHealth;
 }
+template <>
+MessageType TypeTag<msg::ParameterRequest>() {
+  return MessageType::kParameterRequest;
+}
+template <>
+MessageType TypeTag<msg::ParameterAnswer>() {
+  return MessageType::kParameterAnswer;
+}
 
 template <class T>
 std::size_t WriteCsvOf(const LoadedRecording& r, std::string_view topic, std::ostream& out) {
@@ -48,6 +57,8 @@ std::optional<MessageType> MessageTypeFromName(std::string_view name) {
   if (name == TypeName<msg::GroundTruth>()) return MessageType::kGroundTruth;
   if (name == TypeName<msg::ControllerState>()) return MessageType::kControllerState;
   if (name == TypeName<msg::Health>()) return MessageType::kHealth;
+  if (name == TypeName<msg::ParameterRequest>()) return MessageType::kParameterRequest;
+  if (name == TypeName<msg::ParameterAnswer>()) return MessageType::kParameterAnswer;
   return std::nullopt;
 }
 
@@ -135,6 +146,8 @@ template std::vector<msg::Command> DecodeTopic(const LoadedRecording&, std::stri
 template std::vector<msg::GroundTruth> DecodeTopic(const LoadedRecording&, std::string_view);
 template std::vector<msg::ControllerState> DecodeTopic(const LoadedRecording&, std::string_view);
 template std::vector<msg::Health> DecodeTopic(const LoadedRecording&, std::string_view);
+template std::vector<msg::ParameterRequest> DecodeTopic(const LoadedRecording&, std::string_view);
+template std::vector<msg::ParameterAnswer> DecodeTopic(const LoadedRecording&, std::string_view);
 
 std::size_t WriteTopicCsv(const LoadedRecording& r, std::string_view topic, std::ostream& out) {
   const mcap::Channel* channel = r.FindChannel(topic);
@@ -160,6 +173,10 @@ std::size_t WriteTopicCsv(const LoadedRecording& r, std::string_view topic, std:
       return WriteCsvOf<msg::ControllerState>(r, topic, out);
     case MessageType::kHealth:
       return WriteCsvOf<msg::Health>(r, topic, out);
+    case MessageType::kParameterRequest:
+      return WriteCsvOf<msg::ParameterRequest>(r, topic, out);
+    case MessageType::kParameterAnswer:
+      return WriteCsvOf<msg::ParameterAnswer>(r, topic, out);
   }
   return 0;
 }
@@ -202,6 +219,31 @@ std::vector<const mcap::Message*> SelectReplayWindow(
   std::stable_sort(selected.begin(), selected.end(),
                    [](const auto* a, const auto* b) { return a->log_time < b->log_time; });
   return selected;
+}
+
+std::vector<msg::ParameterAnswer> AppliedParameterChanges(const LoadedRecording& r,
+                                                          std::uint16_t robot_id) {
+  std::vector<msg::ParameterAnswer> out;
+  if (r.FindChannel(msg::kParameterAnswerTopic) == nullptr) return out;
+  for (msg::ParameterAnswer& a : DecodeTopic<msg::ParameterAnswer>(r, msg::kParameterAnswerTopic)) {
+    if (a.robot_id() == robot_id && a.outcome() == msg::PARAMETER_APPLIED) {
+      out.push_back(std::move(a));
+    }
+  }
+  return out;
+}
+
+void WriteParameterChangesCsv(const std::vector<msg::ParameterAnswer>& applied, std::ostream& out) {
+  out << "t_s,seq,request_id,process,change\n";
+  for (const msg::ParameterAnswer& a : applied) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, a.applied_t_s());
+    std::string change;  // quoted: it holds commas; a quote is doubled
+    for (const char c : a.message().to_string())
+      change += c == '"' ? std::string("\"\"") : std::string(1, c);
+    out << std::string_view(buf, static_cast<std::size_t>(r.ptr - buf)) << ',' << a.applied_seq()
+        << ',' << a.request_id() << ',' << a.process().to_string() << ",\"" << change << "\"\n";
+  }
 }
 
 nlohmann::json JoinCountsJson(const scoring::JoinResult& join) {

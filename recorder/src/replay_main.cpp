@@ -20,7 +20,10 @@
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
+#include "wmr/codec/parameter.hpp"
+#include "wmr/config/yaml_reader.hpp"
 #include "wmr/dds/node.hpp"
+#include "wmr/dds/stamp.hpp"
 #include "wmr/recorder/command_compare.hpp"
 #include "wmr/recorder/recording.hpp"
 #include "wmr/recorder/topic_filter.hpp"
@@ -63,6 +66,7 @@ struct ReplayOptions {
   double startup_timeout_s = 10.0;
   bool allow_incomplete = false;
   bool swap_controller = false;
+  bool skip_parameter_changes = false;
   std::string report;
   double reply_timeout_s = 2.0;
   std::uint16_t robot_id = 1;
@@ -107,6 +111,10 @@ std::unique_ptr<Publisher> MakePublisher(MessageType type, dds::Node& node, dds:
       return std::make_unique<TypedPublisher<msg::ControllerState>>(node, v);
     case MessageType::kHealth:
       return std::make_unique<TypedPublisher<msg::Health>>(node, dds::QosVariant::kDefault);
+    case MessageType::kParameterRequest:
+      return std::make_unique<TypedPublisher<msg::ParameterRequest>>(node, v);
+    case MessageType::kParameterAnswer:
+      return std::make_unique<TypedPublisher<msg::ParameterAnswer>>(node, v);
   }
   return nullptr;
 }
@@ -279,6 +287,9 @@ int Replay(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& 
 struct SwapInput {
   std::vector<msg::SensorSample> sensors;
   std::map<std::uint64_t, msg::Command> recorded;
+  // The recorded controller's applied live parameter changes (issue 15), each as a change at the
+  // seq it was applied at, whatever seq (or none) its request gave.
+  std::vector<control::ParameterChange> changes;
 };
 
 // kExitOk, or kExitBadInput with the reason on stderr.
@@ -297,6 +308,18 @@ int LoadSwapInput(const ReplayOptions& o, const LoadedRecording& rec, SwapInput&
   }
   std::stable_sort(in.sensors.begin(), in.sensors.end(),
                    [](const auto& a, const auto& b) { return a.seq() < b.seq(); });
+  if (!o.skip_parameter_changes) {
+    for (const msg::ParameterAnswer& a : AppliedParameterChanges(rec, o.robot_id)) {
+      try {
+        in.changes.push_back(control::ParseScheduledChange(std::to_string(a.applied_seq()) + ":" +
+                                                           a.message().to_string()));
+      } catch (const config::ConfigError& e) {
+        std::cerr << "wmr-replay: an applied parameter change in " << o.file
+                  << " cannot be re-sent: " << e.what() << "\n";
+        return kExitBadInput;
+      }
+    }
+  }
   if (in.sensors.empty()) {
     std::cerr << "wmr-replay: no wmr/sensor sample of robot " << o.robot_id << "\n";
     return kExitBadInput;
@@ -376,6 +399,7 @@ int ReportSwap(const ReplayOptions& o, const SwapInput& in, const SwapRun& run,
   j["recording"] = o.file;
   j["sensor_samples_fed"] = in.sensors.size();
   j["reply_timeouts"] = run.timeouts;
+  j["parameter_changes_resent"] = in.changes.size();
   j["wall_time_s"] = run.wall_time_s;
   j["interrupted"] = stop.requested();
   PrintComparison(cmp);
@@ -388,6 +412,53 @@ int ReportSwap(const ReplayOptions& o, const SwapInput& in, const SwapRun& run,
     }
   }
   return cmp.identical() && !stop.requested() ? kExitOk : kExitDivergent;
+}
+
+// Sends the recorded changes to the live controller, each for the seq it was applied at, and
+// waits until every one is answered "scheduled" (false, the reason on stderr, if not in time).
+bool SendParameterChanges(const ReplayOptions& o, std::vector<control::ParameterChange> changes,
+                          dds::Node& node, app::StopSignal& stop) {
+  dds::Writer<msg::ParameterRequest> requests = node.CreateWriter<msg::ParameterRequest>();
+  dds::Reader<msg::ParameterAnswer> answers = node.CreateReader<msg::ParameterAnswer>();
+  const auto timeout = milliseconds(static_cast<std::int64_t>(o.startup_timeout_s * 1e3));
+  if (!answers.WaitForMatched(1, timeout)) {
+    std::cerr << "wmr-replay: the controller writes no wmr/parameter_answer (needed to re-send "
+              << changes.size() << " parameter changes)\n";
+    return false;
+  }
+  std::map<std::uint64_t, bool> waiting;  // request id -> scheduled
+  std::uint64_t id = static_cast<std::uint64_t>(dds::MonotonicNowNs()) << 8;
+  for (control::ParameterChange& c : changes) {
+    c.request_id = ++id;
+    waiting[c.request_id] = false;
+    requests.Write(
+        codec::ToParameterRequestMsg(c, o.robot_id, "wmr-controller", dds::MonotonicNowNs()));
+  }
+  std::size_t scheduled = 0;
+  const auto deadline = Clock::now() + timeout;
+  msg::ParameterAnswer a;
+  while (scheduled < changes.size() && Clock::now() < deadline && !stop.requested()) {
+    answers.WaitForData(milliseconds(50));
+    while (answers.Take(a)) {
+      const auto it = waiting.find(a.request_id());
+      if (it == waiting.end() || it->second) continue;
+      if (a.outcome() != msg::PARAMETER_SCHEDULED) {
+        std::cerr << "wmr-replay: the controller refused a recorded parameter change: "
+                  << codec::ReasonName(a.reason()) << ": " << a.message().to_string() << "\n";
+        return false;
+      }
+      it->second = true;
+      ++scheduled;
+    }
+  }
+  if (scheduled < changes.size()) {
+    std::cerr << "wmr-replay: " << scheduled << " of " << changes.size()
+              << " parameter changes scheduled by the controller in time\n";
+    return false;
+  }
+  std::fprintf(stderr, "wmr-replay: swap: %zu recorded parameter changes re-sent at their seq\n",
+               changes.size());
+  return true;
 }
 
 int SwapController(const ReplayOptions& o, const LoadedRecording& rec, app::StopSignal& stop) {
@@ -407,6 +478,9 @@ int SwapController(const ReplayOptions& o, const LoadedRecording& rec, app::Stop
     std::cerr << "wmr-replay: no controller on domain " << o.domain << " after "
               << o.startup_timeout_s << " s (wmr/sensor readers " << sensor.status().matched()
               << ", wmr/command writers " << command.status().matched() << ")\n";
+    return kExitNoController;
+  }
+  if (!in.changes.empty() && !SendParameterChanges(o, in.changes, node, stop)) {
     return kExitNoController;
   }
   if (o.paused) WaitWhilePaused(stop);
@@ -438,6 +512,8 @@ void AddOptions(CLI::App& cli, ReplayOptions& o, std::string& log_level) {
   cli.add_flag("--swap-controller", o.swap_controller,
                "lockstep comparison against a live controller (see --report)");
   cli.add_option("--report", o.report, "swap mode: write the comparison here as JSON");
+  cli.add_flag("--skip-parameter-changes", o.skip_parameter_changes,
+               "swap mode: do not re-send the recording's applied live parameter changes");
   cli.add_option("--reply-timeout", o.reply_timeout_s,
                  "swap mode: seconds to wait for the command answering one sample")
       ->check(CLI::PositiveNumber);

@@ -20,6 +20,7 @@ struct SimOptions {
   std::string scenario_path;
   std::string out_dir;
   std::vector<std::string> overrides;
+  std::vector<std::string> changes;
   bool quiet = false;
 };
 
@@ -29,6 +30,10 @@ void AddOptions(CLI::App& app, SimOptions& o) {
   app.add_option("--set", o.overrides,
                  "override a scenario key, e.g. --set controller.gains.k1=0.6")
       ->take_all();
+  app.add_option("--change", o.changes,
+                 "SEQ:name=value[,name=value...]: change live controller parameters before the "
+                 "update of cycle SEQ, as wmr-controller --change does; repeatable")
+      ->take_all();
   app.add_flag("-q,--quiet", o.quiet, "print nothing but errors");
 }
 
@@ -37,6 +42,7 @@ nlohmann::json ScenarioJson(const wmr::scenario::Scenario& scenario, const SimOp
   return {{"name", scenario.name},
           {"file", o.scenario_path},
           {"overrides", o.overrides},
+          {"changes", o.changes},
           {"law", wmr::control::LawName(scenario.controller.law)},
           {"switching", wmr::control::SwitchingName(scenario.controller.switching)},
           {"printed_variant", scenario.controller.printed_variant},
@@ -107,9 +113,16 @@ int Main(int argc, char** argv) {
     std::cerr << "wmr-sim: bad scenario: " << e.what() << "\n";
     return wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
   }
+  std::vector<wmr::control::ParameterChange> changes;
+  try {
+    changes = wmr::control::CheckedScheduledChanges(o.changes, scenario.controller);
+  } catch (const std::exception& e) {
+    std::cerr << "wmr-sim: bad --change: " << e.what() << "\n";
+    return wmr::app::ToInt(wmr::app::ExitCode::kBadInput);
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
-  const wmr::sim::RunResult result = wmr::sim::Run(scenario);
+  const wmr::sim::RunResult result = wmr::sim::Run(scenario, changes);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -16,13 +16,17 @@ namespace {
 // row. The same calls in the same order as a plain for-loop, so the rows are bit-exact.
 class SimCycle final : public loop::CycleComponent {
  public:
-  SimCycle(const scenario::Scenario& s, RunResult& result)
+  SimCycle(const scenario::Scenario& s, const std::vector<control::ParameterChange>& changes,
+           RunResult& result)
       : s_(s),
         steps_(s.Steps()),
         plant_(s.plant),
         slice_(scenario::ControllerSliceOf(s)),
         controller_(slice_.params, slice_.nominal_robot),
-        result_(result) {}
+        schedule_(slice_.params),
+        result_(result) {
+    for (const control::ParameterChange& c : changes) schedule_.Submit(c, std::nullopt);
+  }
 
   loop::CycleResult Read(const loop::CycleInfo&) override {
     truth_ = plant_.Truth();
@@ -31,6 +35,10 @@ class SimCycle final : public loop::CycleComponent {
   }
 
   loop::CycleResult Update(const loop::CycleInfo&) override {
+    // The cycle boundary, as in wmr-controller: due changes before this sample's update.
+    if (schedule_.DueBefore(measurement_.seq, result_.applied_changes)) {
+      controller_ = control::SlidingModeController(schedule_.params(), slice_.nominal_robot);
+    }
     out_ = controller_.Update(measurement_, memory_);
     return loop::CycleResult::kContinue;
   }
@@ -56,7 +64,8 @@ class SimCycle final : public loop::CycleComponent {
   const std::uint64_t steps_;
   plant::PlantSimulator plant_;
   const scenario::ControllerSlice slice_;
-  const control::SlidingModeController controller_;
+  control::SlidingModeController controller_;
+  control::ParameterSchedule schedule_;
   control::ControllerMemory memory_;
   RunResult& result_;
   plant::GroundTruth truth_;
@@ -66,10 +75,10 @@ class SimCycle final : public loop::CycleComponent {
 
 }  // namespace
 
-RunResult Run(const scenario::Scenario& s) {
+RunResult Run(const scenario::Scenario& s, const std::vector<control::ParameterChange>& changes) {
   RunResult result;
   result.rows.reserve(s.Steps() + 1);
-  SimCycle cycle(s, result);
+  SimCycle cycle(s, changes, result);
   // As fast as possible: virtual time, one period per cycle, nothing skipped. The plant is
   // integrated with control_period_s itself; the executor's period only labels the slots.
   loop::AsFastAsPossiblePacer pacer;

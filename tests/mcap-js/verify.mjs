@@ -12,7 +12,7 @@
 // message on stderr for any error.
 //
 // With --seq, also seq_per_topic: for each topic whose messages carry a CDR payload that starts with
-// `uint16 robot_id; uint64 seq` (every wmr.idl type but Health), the seq decoded from the payload
+// `uint16 robot_id; uint64 seq` (every wmr.idl type but Health and the parameter topics), the seq decoded from the payload
 // itself (not the MCAP record's sequence field, which the recorder fills): {messages, distinct,
 // min, max, duplicates, first_log_time, last_log_time, log_time_inversions}. A complete lockstep
 // recording holds distinct == messages == max + 1. log_time_inversions: in log-time order (file
@@ -49,6 +49,9 @@ function payloadSeq(data) {
 
 const WITH_SEQ = process.argv.includes("--seq");
 
+// Topics whose type has no seq after robot_id (Health; the live parameter topics of issue 15).
+const NO_SEQ_TOPICS = new Set(["wmr/health", "wmr/parameter_request", "wmr/parameter_answer"]);
+
 class Tally {
   constructor(withSeq) {
     this.withSeq = withSeq;
@@ -63,7 +66,7 @@ class Tally {
   }
   message(topic, logTime, data) {
     this.messages += 1;
-    if (topic !== "wmr/health" && data !== undefined) {
+    if (!NO_SEQ_TOPICS.has(topic) && data !== undefined) {
       const seq = payloadSeq(data);
       if (seq !== undefined) {
         if (!this.seqs.has(topic)) this.seqs.set(topic, new Map());

@@ -14,7 +14,7 @@ def test(tmp):
     stats = read_json(tmp / "record.json")
     print("recorder:", {k: v for k, v in stats.items() if v not in ("0", "1") and "." in k})
     check(js["complete"] is True, "the closed recording is not complete")
-    check(js["schemas"] == 5 and js["channels"] == 5, f"schemas/channels: {js}")
+    check(js["schemas"] == 7 and js["channels"] == 7, f"schemas/channels: {js}")
     per = js["messages_per_topic"]
     for topic in ("wmr/sensor", "wmr/command", "wmr/ground_truth", "wmr/controller_state"):
         check(per.get(topic) == CYCLES, f"{topic}: {per.get(topic)} messages, expected {CYCLES}")

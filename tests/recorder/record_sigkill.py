@@ -44,7 +44,7 @@ def test(tmp):
     js = verify_js(out)
     print("verify.mjs:", js)
     check(js["complete"] is False, "a killed recording claims to be complete")
-    check(js["schemas"] == 5 and js["channels"] == 5, f"schemas/channels: {js}")
+    check(js["schemas"] == 7 and js["channels"] == 7, f"schemas/channels: {js}")
 
     r = run([binary("wmr-export"), str(out), "--topic", "wmr/ground_truth"], 30)
     check(r.returncode == 2 and "incomplete" in r.stderr,

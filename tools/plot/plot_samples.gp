@@ -1,5 +1,7 @@
 # Draws the paper's figures from a samples.csv (columns of sim/README.md) as PNG files.
 # Usage: gnuplot -e "dir='RUN_DIR'; title='NAME'" tools/plot/plot_samples.gp
+# With changes='FILE.gp' (wmr-plot writes DIR/parameter_changes.gp from a recording's applied live
+# parameter changes, issue 15), every time-axis figure gets a dashed line and a label at each.
 # Column numbers: 1 t, 2 x, 3 y, 4 phi, 5 xw, 6 yw, 7 l, 8 v, 9 w, 10 w_rw, 11 w_lw, 12 e1, 13 e2,
 # 14 e3, 15 s1, 16 s2, 17 tau_r, 18 tau_l, 19 ldot, 20 v_weld.
 if (!exists("dir")) dir = "."
@@ -10,6 +12,7 @@ set terminal pngcairo size 1000,600 enhanced font "DejaVu Sans,11"
 set grid
 set key top right
 deg = 180.0 / pi
+if (exists("changes")) load changes
 
 do for [span in "5 20 0"] {
   suffix = (span eq "0") ? "full" : span . "s"
@@ -64,6 +67,8 @@ set title title . ": torch length"
 set ylabel "l [mm]"
 plot csv every ::1 using 1:($7*1000) with lines lw 2 title "torch length l"
 
+unset arrow
+unset label
 set output dir . "/path.png"
 set title title . ": path in the plane"
 set xlabel "x [m]"

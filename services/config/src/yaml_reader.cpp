@@ -225,8 +225,8 @@ MapReader::MapReader(YAML::Node node, std::string file, std::string prefix)
 
 std::string MapReader::Where(const std::string& key) const { return file_ + ": " + prefix_ + key; }
 
-void MapReader::Fail(const std::string& key, const std::string& what) const {
-  throw ConfigError(Where(key) + ": " + what);
+void MapReader::Fail(const std::string& key, const std::string& what, ConfigProblem problem) const {
+  throw ConfigError(Where(key) + ": " + what, problem);
 }
 
 bool MapReader::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
@@ -244,9 +244,11 @@ double MapReader::Number(const std::string& key) {
   const YAML::Node n = Get(key);
   double v = 0.0;
   if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) {
-    Fail(key, "= " + Show(n) + ": not a number");
+    Fail(key, "= " + Show(n) + ": not a number", ConfigProblem::kWrongType);
   }
-  if (!std::isfinite(v)) Fail(key, "= " + Show(n) + ": must be a finite number");
+  if (!std::isfinite(v)) {
+    Fail(key, "= " + Show(n) + ": must be a finite number", ConfigProblem::kNotFinite);
+  }
   return v;
 }
 
@@ -260,7 +262,7 @@ double MapReader::Number(const std::string& key, double fallback) {
 
 double MapReader::Positive(const std::string& key) {
   const double v = Number(key);
-  if (!(v > 0.0)) Fail(key, "= " + Show(node_[key]) + ": must be > 0");
+  if (!(v > 0.0)) Fail(key, "= " + Show(node_[key]) + ": must be > 0", ConfigProblem::kOutOfRange);
   return v;
 }
 
@@ -274,7 +276,7 @@ double MapReader::Positive(const std::string& key, double fallback) {
 
 double MapReader::NonNegative(const std::string& key) {
   const double v = Number(key);
-  if (v < 0.0) Fail(key, "= " + Show(node_[key]) + ": must be >= 0");
+  if (v < 0.0) Fail(key, "= " + Show(node_[key]) + ": must be >= 0", ConfigProblem::kOutOfRange);
   return v;
 }
 
@@ -308,14 +310,14 @@ bool MapReader::Bool(const std::string& key, bool fallback) {
   const YAML::Node n = Get(key);
   bool v = false;
   if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
-    Fail(key, "= " + Show(n) + ": must be true or false");
+    Fail(key, "= " + Show(n) + ": must be true or false", ConfigProblem::kWrongType);
   }
   return v;
 }
 
 std::string MapReader::String(const std::string& key) {
   const YAML::Node n = Get(key);
-  if (!n.IsScalar()) Fail(key, "= " + Show(n) + ": must be a string");
+  if (!n.IsScalar()) Fail(key, "= " + Show(n) + ": must be a string", ConfigProblem::kWrongType);
   return n.Scalar();
 }
 
@@ -336,7 +338,7 @@ std::string MapReader::Choice(const std::string& key, const std::vector<std::str
   for (const auto& c : choices) {
     if (v == c) return v;
   }
-  Fail(key, "= '" + v + "': must be one of " + list);
+  Fail(key, "= '" + v + "': must be one of " + list, ConfigProblem::kOutOfRange);
 }
 
 std::vector<double> MapReader::Numbers(const std::string& key, std::size_t n) {
@@ -357,7 +359,7 @@ std::vector<double> MapReader::Numbers(const std::string& key, std::size_t n) {
 
 MapReader MapReader::Map(const std::string& key) {
   const YAML::Node n = Get(key);
-  if (!n.IsMap()) Fail(key, "= " + Show(n) + ": must be a map of keys");
+  if (!n.IsMap()) Fail(key, "= " + Show(n) + ": must be a map of keys", ConfigProblem::kWrongType);
   return MapReader(n, file_, prefix_ + key + ".");
 }
 
@@ -383,7 +385,9 @@ void MapReader::Finish() const {
     const std::string k = kv.first.Scalar();
     if (!used_->count(k)) unknown += (unknown.empty() ? "" : ", ") + prefix_ + k;
   }
-  if (!unknown.empty()) throw ConfigError(file_ + ": unknown key(s): " + unknown);
+  if (!unknown.empty()) {
+    throw ConfigError(file_ + ": unknown key(s): " + unknown, ConfigProblem::kUnknownKey);
+  }
 }
 
 }  // namespace wmr::config

@@ -12,6 +12,8 @@ inline constexpr std::string_view kCommandTopic = "wmr/command";
 inline constexpr std::string_view kGroundTruthTopic = "wmr/ground_truth";
 inline constexpr std::string_view kControllerStateTopic = "wmr/controller_state";
 inline constexpr std::string_view kHealthTopic = "wmr/health";
+inline constexpr std::string_view kParameterRequestTopic = "wmr/parameter_request";
+inline constexpr std::string_view kParameterAnswerTopic = "wmr/parameter_answer";
 
 // The participant profile every wmr-hil process uses.
 inline constexpr std::string_view kParticipantProfile = "wmr_participant";

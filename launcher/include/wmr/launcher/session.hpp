@@ -65,6 +65,9 @@ struct Session {
   // KEY=VALUE settings for --command-gate of wmr-plant and wmr-serial-bridge (robot role).
   std::vector<std::string> command_gate;
   std::optional<double> watchdog_s;  // empty: WatchdogSeconds()'s formula
+  // scheduled_changes: live parameter changes at a seq, "SEQ:name=value[,...]" (issue 15),
+  // passed to wmr-controller as --change.
+  std::vector<std::string> scheduled_changes;
   ComponentSpec plant{"sim", {}, {}};
   ComponentSpec controller{"sim", {}, {}};
   // components.recorder: {enabled: true} starts wmr-record, writing DIR/<name>.mcap.

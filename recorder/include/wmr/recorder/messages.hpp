@@ -17,10 +17,11 @@
 
 namespace wmr::recorder {
 
-// The five wmr-hil topics, in the order the recorder creates its channels.
-inline constexpr std::string_view kAllTopics[] = {msg::kSensorTopic, msg::kCommandTopic,
-                                                  msg::kGroundTruthTopic,
-                                                  msg::kControllerStateTopic, msg::kHealthTopic};
+// The wmr-hil topics, in the order the recorder creates its channels.
+inline constexpr std::string_view kAllTopics[] = {
+    msg::kSensorTopic,          msg::kCommandTopic, msg::kGroundTruthTopic,
+    msg::kControllerStateTopic, msg::kHealthTopic,  msg::kParameterRequestTopic,
+    msg::kParameterAnswerTopic};
 
 // "wmr::msg::SensorSample" and the like: the generated TopicDataType's name, used as the MCAP
 // schema name and the channel's "type" metadata.
@@ -133,6 +134,41 @@ void VisitFields(const msg::Health& m, F&& f) {
   f("liveliness_lost", m.liveliness_lost());
   f("jitter_p50_us", m.jitter_p50_us());
   f("jitter_max_us", m.jitter_max_us());
+  f("message", m.message());
+}
+
+// The assignments as one text, "name=value;name=value" (the CSV's one column for the sequence).
+inline std::string JoinAssignments(const msg::ParameterRequest& m) {
+  std::string out;
+  for (const auto& a : m.values()) {
+    if (!out.empty()) out += ';';
+    out += a.name().to_string() + "=" + a.value().to_string();
+  }
+  return out;
+}
+
+template <class F>
+void VisitFields(const msg::ParameterRequest& m, F&& f) {
+  f("robot_id", m.robot_id());
+  f("process", m.process());
+  f("request_id", m.request_id());
+  f("stamp_ns", m.stamp_ns());
+  f("has_apply_seq", m.has_apply_seq());
+  f("apply_seq", m.apply_seq());
+  f("values", JoinAssignments(m));
+}
+
+template <class F>
+void VisitFields(const msg::ParameterAnswer& m, F&& f) {
+  f("robot_id", m.robot_id());
+  f("process", m.process());
+  f("request_id", m.request_id());
+  f("stamp_ns", m.stamp_ns());
+  f("outcome", m.outcome());
+  f("reason", m.reason());
+  f("applied_seq", m.applied_seq());
+  f("applied_t_s", m.applied_t_s());
+  f("name", m.name());
   f("message", m.message());
 }
 

@@ -27,7 +27,15 @@ class RecordingError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class MessageType { kSensorSample, kCommand, kGroundTruth, kControllerState, kHealth };
+enum class MessageType {
+  kSensorSample,
+  kCommand,
+  kGroundTruth,
+  kControllerState,
+  kHealth,
+  kParameterRequest,
+  kParameterAnswer
+};
 
 // From the schema name (wmr::msg::SensorSample, ...); empty for a schema that is not ours.
 std::optional<MessageType> MessageTypeFromName(std::string_view schema_name);
@@ -70,6 +78,13 @@ scoring::JoinResult JoinRecordedSamples(const LoadedRecording& r, std::uint16_t 
 std::vector<const mcap::Message*> SelectReplayWindow(
     const mcap::Recording& r, const std::function<bool(std::uint16_t channel_id)>& accepts,
     mcap::Timestamp start_ns, mcap::Timestamp window_ns);
+
+// The applied parameter changes (wmr/parameter_answer, outcome APPLIED) of `robot_id`, in file
+// order; none when the recording has no such channel (recorded before issue 15).
+std::vector<msg::ParameterAnswer> AppliedParameterChanges(const LoadedRecording& r,
+                                                          std::uint16_t robot_id);
+// parameter_changes.csv: t_s,seq,request_id,process,change (one row per applied change).
+void WriteParameterChangesCsv(const std::vector<msg::ParameterAnswer>& applied, std::ostream& out);
 
 // The join's counts, the "dds" object of summary.json: ground_truth_received,
 // ground_truth_missing, ground_truth_duplicates and controller_state_missing.

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "wmr/control/parameter_change.hpp"
 #include "wmr/metrics/samples.hpp"
 #include "wmr/scenario/scenario.hpp"
 
@@ -14,9 +15,13 @@ struct RunResult {
   std::vector<metrics::SampleRow> rows;  ///< Steps() + 1 rows, t = 0 .. duration
   std::uint64_t rejected_commands{0};
   std::uint64_t invalid_measurements{0};
+  std::vector<control::ChangeOutcome> applied_changes;  ///< in the order applied
 };
 
 /// Runs the scenario in-process as fast as the CPU allows: Measure -> Update -> Advance.
-RunResult Run(const scenario::Scenario& scenario);
+/// `changes` (CheckedScheduledChanges) apply before the update of their cycle, as in
+/// wmr-controller, so a lockstep session with the same changes gives the same rows.
+RunResult Run(const scenario::Scenario& scenario,
+              const std::vector<control::ParameterChange>& changes = {});
 
 }  // namespace wmr::sim

@@ -15,10 +15,25 @@
 
 namespace wmr::config {
 
+/// What kind of problem a ConfigError is, for a program that answers it (a live parameter
+/// request, issue 15) rather than print it. kOther: anything not below (a bad file, a cycle...).
+enum class ConfigProblem : std::uint8_t {
+  kOther,
+  kUnknownKey,  ///< a key nobody reads
+  kWrongType,   ///< not a number, not true/false, a map where a value belongs...
+  kNotFinite,   ///< a number that is NaN or infinite
+  kOutOfRange,  ///< a number outside its range, a name outside its choices
+};
+
 /// A configuration problem a user can fix: "<file>: <key> = <value>: <what is wrong>".
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ConfigError(const std::string& what, ConfigProblem problem = ConfigProblem::kOther)
+      : std::runtime_error(what), problem_(problem) {}
+  ConfigProblem problem() const noexcept { return problem_; }
+
+ private:
+  ConfigProblem problem_;
 };
 
 /// Loads a YAML file; throws ConfigError if it cannot be read or parsed, is not a regular file
@@ -83,7 +98,8 @@ class MapReader {
 
   /// "<file>: <prefix><key>" for messages.
   std::string Where(const std::string& key) const;
-  [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
+  [[noreturn]] void Fail(const std::string& key, const std::string& what,
+                         ConfigProblem problem = ConfigProblem::kOther) const;
   const std::string& file() const { return file_; }
 
  private:

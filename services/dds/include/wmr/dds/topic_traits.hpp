@@ -56,6 +56,21 @@ struct TopicTraits<msg::Health> {
   static constexpr bool kHasLockstepVariant = false;
 };
 
+template <>
+struct TopicTraits<msg::ParameterRequest> {
+  using PubSubType = msg::ParameterRequestPubSubType;
+  static constexpr std::string_view kTopic = msg::kParameterRequestTopic;
+  static constexpr std::string_view kProfileStem = "wmr_parameter_request";
+  static constexpr bool kHasLockstepVariant = false;
+};
+template <>
+struct TopicTraits<msg::ParameterAnswer> {
+  using PubSubType = msg::ParameterAnswerPubSubType;
+  static constexpr std::string_view kTopic = msg::kParameterAnswerTopic;
+  static constexpr std::string_view kProfileStem = "wmr_parameter_answer";
+  static constexpr bool kHasLockstepVariant = false;
+};
+
 // "wmr_sensor_lockstep_writer" and the like.
 template <class T>
 std::string ProfileName(EndpointRole role, QosVariant variant = QosVariant::kDefault) {

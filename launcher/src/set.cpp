@@ -1,0 +1,140 @@
+#include "wmr/launcher/set.hpp"
+
+#include <charconv>
+#include <cstdio>
+#include <iostream>
+#include <random>
+#include <sstream>
+
+#include "wmr/app/exit_code.hpp"
+#include "wmr/codec/parameter.hpp"
+#include "wmr/dds/node.hpp"
+#include "wmr/dds/stamp.hpp"
+#include "wmr/launcher/session.hpp"
+
+namespace wmr::launcher {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int Fail(app::ExitCode code, const std::string& line) {
+  std::cerr << "wmr-hil set: " << line << "\n";
+  return app::ToInt(code);
+}
+
+// A request id no other requester of this host picks by chance: 64 random bits, never 0 (the
+// answers to a controller's own scheduled changes carry 0).
+std::uint64_t NewRequestId() {
+  std::random_device rd;
+  std::uint64_t id = 0;
+  while (id == 0) id = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  return id;
+}
+
+}  // namespace
+
+std::string DescribeAnswer(const msg::ParameterAnswer& a) {
+  std::ostringstream out;
+  out << codec::OutcomeName(a.outcome());
+  switch (a.outcome()) {
+    case msg::PARAMETER_APPLIED:
+      out << " at seq " << a.applied_seq() << " (t = " << FormatDouble(a.applied_t_s()) << " s)";
+      break;
+    case msg::PARAMETER_SCHEDULED:
+      out << " for seq " << a.applied_seq();
+      break;
+    case msg::PARAMETER_REJECTED:
+      out << " (" << codec::ReasonName(a.reason()) << "): " << a.message().to_string();
+      break;
+  }
+  out << " [" << a.process().to_string() << ", robot " << a.robot_id() << ", request "
+      << a.request_id() << "]";
+  return out.str();
+}
+
+int RunSet(const SetOptions& o) {
+  control::ParameterChange change;
+  for (const std::string& text : o.assignments) {
+    control::ParameterAssignment a;
+    const control::ParameterVerdict v = control::ParseAssignment(text, a);
+    if (!v.ok()) return Fail(app::ExitCode::kBadInput, v.message);
+    change.assignments.push_back(a);
+  }
+  if (change.assignments.empty()) return Fail(app::ExitCode::kBadInput, "no name=value given");
+  change.at_seq = o.at_seq;
+  change.request_id = NewRequestId();
+
+  dds::ParticipantOptions po;
+  std::uint16_t robot_id = 1;
+  std::uint32_t domain = 0;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(o.target, ec)) {
+    Session s;
+    try {
+      s = LoadSession(o.target);
+    } catch (const std::exception& e) {
+      return Fail(app::ExitCode::kBadInput, std::string("bad session: ") + e.what());
+    }
+    robot_id = s.robot_id;
+    domain = s.domain_id;
+    po.profiles_file = s.dds_profiles;
+    po.security_dir = s.dds_security;
+    po.security_identity = "launcher";
+  } else {
+    const char* first = o.target.data();
+    const char* last = first + o.target.size();
+    const auto [end, err] = std::from_chars(first, last, domain);
+    if (o.target.empty() || err != std::errc{} || end != last || domain > 232) {
+      return Fail(app::ExitCode::kBadInput,
+                  "'" + o.target + "' is neither a session file nor a DDS domain id (0..232)");
+    }
+  }
+  if (o.robot_id) robot_id = *o.robot_id;
+  if (!o.profiles.empty()) po.profiles_file = o.profiles;
+  po.domain_id = domain;
+
+  msg::ParameterRequest request;
+  try {
+    request = codec::ToParameterRequestMsg(change, robot_id, o.process, dds::MonotonicNowNs());
+  } catch (const std::invalid_argument& e) {
+    return Fail(app::ExitCode::kBadInput, e.what());
+  }
+  dds::ParticipantFactory factory(po);
+  dds::Node node(factory);
+  auto answers = node.CreateReader<msg::ParameterAnswer>();
+  auto requests = node.CreateWriter<msg::ParameterRequest>();
+  const auto timeout = std::chrono::milliseconds(static_cast<long>(o.timeout_s * 1e3));
+  // A controller is there when its answer writer matched ours. The request is TRANSIENT_LOCAL:
+  // if the controller's request reader matches a moment later, it still gets it.
+  if (!answers.WaitForMatched(1, timeout)) {
+    return Fail(app::ExitCode::kMissingPeer,
+                "no " + o.process + " on domain " + std::to_string(domain) + " after " +
+                    FormatDouble(o.timeout_s) + " s (nothing wrote wmr/parameter_answer)");
+  }
+  if (!requests.Write(request)) {
+    return Fail(app::ExitCode::kError, "could not write wmr/parameter_request");
+  }
+  const Clock::time_point deadline = Clock::now() + timeout;
+  bool scheduled = false;
+  while (Clock::now() < deadline) {
+    answers.WaitForData(std::chrono::milliseconds(100));
+    msg::ParameterAnswer a;
+    while (answers.Take(a)) {
+      if (a.request_id() != change.request_id || a.robot_id() != robot_id ||
+          a.process().to_string() != o.process) {
+        continue;
+      }
+      std::cout << DescribeAnswer(a) << "\n" << std::flush;
+      if (a.outcome() == msg::PARAMETER_APPLIED) return app::ToInt(app::ExitCode::kOk);
+      if (a.outcome() == msg::PARAMETER_REJECTED) return app::ToInt(app::ExitCode::kBadInput);
+      scheduled = true;
+    }
+  }
+  return Fail(app::ExitCode::kMissingPeer,
+              std::string(scheduled ? "scheduled but not applied" : "no answer") + " within " +
+                  FormatDouble(o.timeout_s) + " s (request " + std::to_string(change.request_id) +
+                  " to " + o.process + ", robot " + std::to_string(robot_id) + ", domain " +
+                  std::to_string(domain) + ")");
+}
+
+}  // namespace wmr::launcher

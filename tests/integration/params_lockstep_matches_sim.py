@@ -1,0 +1,56 @@
+"""A lockstep session with a scheduled live parameter change (issue 15: the session's
+scheduled_changes, passed to wmr-controller as --change) gives wmr-sim's trajectory with the same
+--change, byte for byte; both differ from the run without the change from the change's seq on and
+not before; and the recording holds the controller's "applied" answer at that seq."""
+import csv
+import io
+
+from wmrtest import SOURCE, binary, check, check_same_samples, main, run
+
+DOMAIN = 160
+SEQ = 300
+CHANGE = f"{SEQ}:controller.gains.k1=4.0,controller.gains.q1=3"
+SCENARIO = str(SOURCE / "scenarios/paper-controllable-sat.yaml")
+
+
+def sim(tmp, name, extra):
+    out = tmp / name
+    r = run([binary("wmr-sim"), SCENARIO, "--set", "duration_s=20", "--out", str(out), "-q"]
+            + extra, timeout=60)
+    check(r.returncode == 0, f"wmr-sim {extra}: {r.stderr}")
+    return (out / "samples.csv").read_text().splitlines()
+
+
+def test(tmp):
+    session = tmp / "params-lockstep.yaml"
+    session.write_text(
+        f"base: {SOURCE / 'sessions/paper-controllable-sat-lockstep.yaml'}\n"
+        "name: params-lockstep\n"
+        f"scheduled_changes: ['{CHANGE}']\n")
+    dds = tmp / "dds"
+    r = run([binary("wmr-hil"), "run", str(session), "--out", str(dds), "--domain", str(DOMAIN),
+             "--duration", "20", "--quiet"], timeout=170)
+    check(r.returncode == 0, f"wmr-hil failed ({r.returncode}): {r.stderr[-2000:]}")
+
+    changed = sim(tmp, "sim", ["--change", CHANGE])
+    plain = sim(tmp, "plain", [])
+    check_same_samples(tmp / "sim/samples.csv", dds / "samples.csv", 2001)
+    # Line 0 is the header; line k + 1 is seq k. The change applies before the update of SEQ.
+    first = next((i for i, (a, b) in enumerate(zip(plain, changed)) if a != b), None)
+    check(first == SEQ + 1, f"first row changed by the change: seq {None if first is None else first - 1}, want {SEQ}")
+
+    r = run([binary("wmr-export"), str(dds / "params-lockstep.mcap"), "--topic",
+             "wmr/parameter_answer"], timeout=60)
+    check(r.returncode == 0, f"wmr-export: {r.stderr}")
+    answers = list(csv.DictReader(io.StringIO(r.stdout)))
+    print("recorded answers:", answers)
+    check(len(answers) == 1, f"{len(answers)} answers recorded, want 1")
+    a = answers[0]
+    check(a["outcome"] == "1" and a["applied_seq"] == str(SEQ) and a["request_id"] == "0"
+          and a["message"] == CHANGE.split(":", 1)[1], f"answer: {a}")
+    check(float(a["applied_t_s"]) == SEQ * 0.01, f"applied_t_s {a['applied_t_s']}")
+    print(f"2001 rows identical to wmr-sim --change {CHANGE}; the change shows from seq {SEQ}")
+
+
+if __name__ == "__main__":
+    main(test)
