@@ -59,6 +59,10 @@ int Main(int argc, char** argv) {
                                      "apply before the update of this sample (default: the next)");
   auto* robot_opt = set->add_option("--robot", robot, "robot id (default: the session's, else 1)");
   set->add_option("--profiles", so.profiles, "Fast DDS XML profiles file (default: the session's)");
+  int readers = 1;
+  auto* readers_opt = set->add_option(
+      "--readers", readers,
+      "wmr/parameter_request readers to wait for (default: 1, with a session 2 if it records)");
   set->add_option("--timeout", so.timeout_s,
                   "seconds to wait for the controller, then for the answer")
       ->check(CLI::PositiveNumber)
@@ -72,6 +76,7 @@ int Main(int argc, char** argv) {
   if (set->parsed()) {
     if (*at_seq_opt) so.at_seq = at_seq;
     if (*robot_opt) so.robot_id = robot;
+    if (*readers_opt) so.readers = readers;
     return wmr::launcher::RunSet(so);
   }
   o.session_file = session;

@@ -67,6 +67,7 @@ int RunSet(const SetOptions& o) {
   dds::ParticipantOptions po;
   std::uint16_t robot_id = 1;
   std::uint32_t domain = 0;
+  int readers = 1;
   std::error_code ec;
   if (std::filesystem::is_regular_file(o.target, ec)) {
     Session s;
@@ -80,6 +81,7 @@ int RunSet(const SetOptions& o) {
     po.profiles_file = s.dds_profiles;
     po.security_dir = s.dds_security;
     po.security_identity = "launcher";
+    readers = s.recorder_enabled ? 2 : 1;
   } else {
     const char* first = o.target.data();
     const char* last = first + o.target.size();
@@ -90,6 +92,7 @@ int RunSet(const SetOptions& o) {
     }
   }
   if (o.robot_id) robot_id = *o.robot_id;
+  if (o.readers) readers = *o.readers;
   if (!o.profiles.empty()) po.profiles_file = o.profiles;
   po.domain_id = domain;
 
@@ -104,12 +107,18 @@ int RunSet(const SetOptions& o) {
   auto answers = node.CreateReader<msg::ParameterAnswer>();
   auto requests = node.CreateWriter<msg::ParameterRequest>();
   const auto timeout = std::chrono::milliseconds(static_cast<long>(o.timeout_s * 1e3));
-  // A controller is there when its answer writer matched ours. The request is TRANSIENT_LOCAL:
-  // if the controller's request reader matches a moment later, it still gets it.
-  if (!answers.WaitForMatched(1, timeout)) {
+  // A controller is there when its answer writer matched ours, and every expected reader of
+  // the request (the controller's, the recorder's) has matched: this process exits once it has
+  // its answer, and its TRANSIENT_LOCAL history goes with it.
+  if (!dds::WaitUntil(
+          [&] { return answers.status().matched() >= 1 && requests.status().matched() >= readers; },
+          timeout)) {
     return Fail(app::ExitCode::kMissingPeer,
                 "no " + o.process + " on domain " + std::to_string(domain) + " after " +
-                    FormatDouble(o.timeout_s) + " s (nothing wrote wmr/parameter_answer)");
+                    FormatDouble(o.timeout_s) + " s (wmr/parameter_answer writers " +
+                    std::to_string(answers.status().matched()) + " of 1, wmr/parameter_request " +
+                    "readers " + std::to_string(requests.status().matched()) + " of " +
+                    std::to_string(readers) + ")");
   }
   if (!requests.Write(request)) {
     return Fail(app::ExitCode::kError, "could not write wmr/parameter_request");

@@ -11,6 +11,7 @@ import io
 import json
 import re
 import subprocess
+import time
 
 from wmrtest import SOURCE, binary, check, main, run
 
@@ -18,8 +19,8 @@ DOMAIN = 161  # the session; 162, 163 the swapped controllers
 SCENARIO = str(SOURCE / "scenarios/paper-controllable-sat.yaml")
 
 
-def hil_set(*args, timeout_s=20):
-    r = run([binary("wmr-hil"), "set", str(DOMAIN), *args, "--timeout", str(timeout_s)],
+def hil_set(session, *args, timeout_s=20):
+    r = run([binary("wmr-hil"), "set", str(session), *args, "--timeout", str(timeout_s)],
             timeout=timeout_s * 2 + 10)
     print(f"set {' '.join(args)} -> {r.returncode}: {r.stdout.strip()} {r.stderr.strip()}")
     return r
@@ -48,6 +49,10 @@ def test(tmp):
          "--out", str(out), "--domain", str(DOMAIN), "--duration", "15", "--quiet"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
+        for _ in range(100):  # written before the processes start
+            if (out / "session.yaml").exists():
+                break
+            time.sleep(0.1)
         rejected = [(["controller.gains.k1=abc"], "wrong type"),
                     (["controller.gains.k1=-1"], "out of range"),
                     (["controller.gains.k3=nan"], "not finite"),
@@ -56,10 +61,11 @@ def test(tmp):
                     (["controller.switching=smooth"], "out of range"),
                     (["--at-seq", "2", "controller.gains.k1=1"], "too late")]
         for args, reason in rejected:
-            r = hil_set(*args)
+            # The session's own DIR/session.yaml: its domain, and its recorder to wait for.
+            r = hil_set(out / "session.yaml", *args)
             check(r.returncode == 2, f"{args}: exit {r.returncode}, want 2 (rejected)")
             check(f"rejected ({reason})" in r.stdout, f"{args}: not '{reason}': {r.stdout}")
-        r = hil_set("controller.gains.k1=4.0", "controller.gains.q1=3")
+        r = hil_set(DOMAIN, "--readers", "2", "controller.gains.k1=4.0", "controller.gains.q1=3")
         check(r.returncode == 0, f"good change: exit {r.returncode}: {r.stdout} {r.stderr}")
         m = re.search(r"applied at seq (\d+)", r.stdout)
         check(m is not None, f"no 'applied at seq' in {r.stdout!r}")

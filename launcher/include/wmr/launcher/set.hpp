@@ -23,6 +23,10 @@ struct SetOptions {
   std::filesystem::path profiles;         ///< overrides the session's dds_profiles
   std::string process{"wmr-controller"};  ///< the process the request is for
   double timeout_s{10.0};                 ///< for the controller to appear, then for the answer
+  /// wmr/parameter_request readers to wait for before writing: the controller's, and the
+  /// recorder's when the session records (so the request is in the recording). Default: 1, or
+  /// with a session file 1 + components.recorder.enabled.
+  std::optional<int> readers;
 };
 
 /// The line printed for an answer: "applied at seq 1200 (t = 12 s): request 7", "rejected (out of
