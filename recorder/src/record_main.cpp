@@ -293,7 +293,11 @@ class OutputFiles {
 
  private:
   bool NeedSplit() const {
-    if (o_.split_bytes > 0 && writer_->bytes_written() >= o_.split_bytes) return true;
+    // Message bytes only: the file's own start (every schema holds all of wmr.idl, 7 of them
+    // since issue 15: 68 KB) would otherwise split a file per message below that size.
+    if (o_.split_bytes > 0 && writer_->bytes_written() - start_bytes_ >= o_.split_bytes) {
+      return true;
+    }
     return o_.split_seconds > 0 && Clock::now() - opened_ >= duration<double>(o_.split_seconds);
   }
 
@@ -341,6 +345,7 @@ class OutputFiles {
     session["file_index"] = std::to_string(index_);
     writer_->WriteMetadata("wmr.recorder.session", session);
     writer_->CloseChunk();  // flushes: the header, schemas and channels are durable now
+    start_bytes_ = writer_->bytes_written();
     opened_ = Clock::now();
   }
 
@@ -354,6 +359,7 @@ class OutputFiles {
   std::unique_ptr<mcap::McapWriter> writer_;
   std::vector<std::uint16_t> channel_ids_;
   Clock::time_point opened_;
+  std::uint64_t start_bytes_ = 0;  // bytes_written() once the file's start was written
 };
 
 template <class T>

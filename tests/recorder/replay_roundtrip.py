@@ -20,6 +20,7 @@ DOMAIN_SESSION = 176
 DOMAIN_REPLAY = 177
 SESSION = "paper-controllable-sat-lockstep"
 CYCLIC = ("wmr/command", "wmr/controller_state", "wmr/ground_truth", "wmr/sensor")
+PARAMETER_TOPICS = ("wmr/parameter_answer", "wmr/parameter_request")  # issue 15
 CYCLES = 1001  # seq 0..1000 for 10 s at 10 ms
 
 
@@ -89,8 +90,12 @@ def test(tmp):
     check(r.returncode == 0, f"wmr-export --compare exit {r.returncode}: {r.stdout}{r.stderr}")
     cmp = json.loads(report.read_text())
     check(cmp["same"] is True and cmp["excluded"] == ["wmr/health"], f"report: {cmp}")
-    check(sorted(cmp["topics"]) == list(CYCLIC), f"topics compared: {sorted(cmp['topics'])}")
+    check(sorted(cmp["topics"]) == sorted(CYCLIC + PARAMETER_TOPICS),
+          f"topics compared: {sorted(cmp['topics'])}")
     for topic, t in cmp["topics"].items():
+        if topic in PARAMETER_TOPICS:  # recorded channels, no change made in this session
+            check(t["messages_a"] == 0 and t["messages_b"] == 0, f"{topic}: {t}")
+            continue
         n = written_a[topic]
         check(n == CYCLES and t["messages_a"] == n and t["messages_b"] == n and
               t["identical"] == n, f"{topic}: {t} (want {CYCLES} identical)")
