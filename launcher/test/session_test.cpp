@@ -158,6 +158,43 @@ TEST_F(SessionTest, CommandGateSettingsArePassedToThePlantAndCheckedAtLoad) {
   EXPECT_NE(e.find("command_gate.window_samples"), std::string::npos) << e;
 }
 
+// scheduled_changes (issue 15): passed to wmr-controller as --change, kept by ToYaml, the syntax
+// checked at load, and only for a controller that is wmr-controller.
+TEST_F(SessionTest, ScheduledChangesGoToTheControllerAndAreCheckedAtLoad) {
+  const std::string changes =
+      "scheduled_changes: ['300:controller.gains.k1=4.0,controller.gains.q1=3', "
+      "'900:controller.switching=sgn']\n";
+  const Session s = LoadSession(Write("c.yaml", Good() + changes));
+  EXPECT_EQ(s.scheduled_changes,
+            (std::vector<std::string>{"300:controller.gains.k1=4.0,controller.gains.q1=3",
+                                      "900:controller.switching=sgn"}));
+  const KindRow* controller = FindKind("controller", "sim");
+  ASSERT_NE(controller, nullptr);
+  LaunchContext ctx{s, "/p/loopback.xml", 2.5, "/out/controller.stats.json"};
+  const std::vector<std::string> args = controller->processes[0].make_args(ctx, s.controller);
+  const auto at = std::find(args.begin(), args.end(), "--change");
+  ASSERT_NE(at, args.end());
+  ASSERT_LT(at + 3, args.end());
+  EXPECT_EQ(at[1], s.scheduled_changes[0]);
+  EXPECT_EQ(at[2], "--change");
+  EXPECT_EQ(at[3], s.scheduled_changes[1]);
+  std::ofstream(dir_ / "resolved.yaml") << ToYaml(s, 2.5);
+  EXPECT_EQ(LoadSession(dir_ / "resolved.yaml").scheduled_changes, s.scheduled_changes);
+  EXPECT_TRUE(LoadSession(Write("none.yaml", Good())).scheduled_changes.empty());
+
+  std::string e =
+      ErrorOf(Write("b.yaml", Good() + "scheduled_changes: ['x:controller.gains.k1=2']\n"));
+  EXPECT_NE(e.find("scheduled_changes"), std::string::npos) << e;
+  EXPECT_NE(e.find("'x' is not a seq"), std::string::npos) << e;
+  e = ErrorOf(Write("d.yaml", Good() + "scheduled_changes: ['10:controller.gains.k1']\n"));
+  EXPECT_NE(e.find("expected name=value"), std::string::npos) << e;
+  std::string none = Good() + changes;
+  none.replace(none.find("controller: {kind: sim}"), 23, "controller: {kind: none}");
+  e = ErrorOf(Write("n.yaml", none));
+  EXPECT_NE(e.find("scheduled_changes: need components.controller.kind: sim"), std::string::npos)
+      << e;
+}
+
 TEST_F(SessionTest, UnknownKeyIsAnErrorNamingIt) {
   std::string text = Good() + "pacnig: lockstep\n";
   EXPECT_NE(ErrorOf(Write("a.yaml", text)).find("unknown key(s): pacnig"), std::string::npos)

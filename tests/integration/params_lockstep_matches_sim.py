@@ -21,7 +21,29 @@ def sim(tmp, name, extra):
     return (out / "samples.csv").read_text().splitlines()
 
 
+def bad_inputs(tmp):
+    """What is wrong is named, before anything runs or after the timeout, with the exit code."""
+    cases = [
+        (["wmr-hil", "set", str(DOMAIN), "controller.gains.k1", "--timeout", "1"], 2,
+         "expected name=value"),
+        (["wmr-hil", "set", "no-such-session.yaml", "controller.gains.k1=2"], 2,
+         "neither a session file nor a DDS domain id"),
+        (["wmr-hil", "set", str(DOMAIN), "controller.gains.k1=2", "--timeout", "1"], 3,
+         f"no wmr-controller on domain {DOMAIN} after 1 s"),
+        (["wmr-sim", SCENARIO, "--out", str(tmp / "bad"), "--change", "5:controller.gains.k1=-2"],
+         2, "controller.gains.k1: = '-2': must be >= 0"),
+        (["wmr-controller", "--scenario", SCENARIO, "--domain", str(DOMAIN), "--change",
+          "5:controller.law=fixed-torch"], 2, "controller.law is not a live parameter"),
+    ]
+    for args, code, text in cases:
+        r = run([binary(args[0])] + args[1:], timeout=60)
+        print(f"{' '.join(args[:4])} ... -> {r.returncode}: {(r.stdout + r.stderr).strip()[-200:]}")
+        check(r.returncode == code and text in r.stdout + r.stderr,
+              f"{args}: exit {r.returncode} (want {code}), '{text}' not in {r.stdout + r.stderr}")
+
+
 def test(tmp):
+    bad_inputs(tmp)
     session = tmp / "params-lockstep.yaml"
     session.write_text(
         f"base: {SOURCE / 'sessions/paper-controllable-sat-lockstep.yaml'}\n"

@@ -44,9 +44,11 @@ def swap(tmp, mcap, domain, extra, name):
 
 def test(tmp):
     out = tmp / "rt"
+    # 40 s of robot time: each `wmr-hil set` is a new participant (discovery included), and the
+    # eight of them must all find the controller still running on a loaded 2-core host.
     session = subprocess.Popen(
         [binary("wmr-hil"), "run", str(SOURCE / "sessions/paper-controllable-sat-realtime.yaml"),
-         "--out", str(out), "--domain", str(DOMAIN), "--duration", "15", "--quiet"],
+         "--out", str(out), "--domain", str(DOMAIN), "--duration", "40", "--quiet"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         for _ in range(100):  # written before the processes start

@@ -50,6 +50,12 @@ std::string Describe(const ParameterChange& change) {
   return out;
 }
 
+// How messages name a change: "request 12" (from the topic) or "scheduled change" (id 0).
+std::string SourceOf(const ParameterChange& change) {
+  return change.request_id != 0 ? "request " + std::to_string(change.request_id)
+                                : std::string("scheduled change");
+}
+
 ParameterVerdict Refuse(ParameterProblem problem, std::string name, std::string message) {
   return {problem, std::move(name), std::move(message)};
 }
@@ -259,7 +265,7 @@ ChangeOutcome ParameterSchedule::Submit(const ParameterChange& change,
                                         std::optional<std::uint64_t> last_updated) {
   ChangeOutcome outcome;
   outcome.request_id = change.request_id;
-  const std::string source = "request " + std::to_string(change.request_id);
+  const std::string source = SourceOf(change);
   if (change.at_seq && last_updated && *change.at_seq <= *last_updated) {
     outcome.verdict = Refuse(ParameterProblem::kTooLate, "",
                              source + ": seq " + std::to_string(*change.at_seq) +
@@ -294,8 +300,7 @@ bool ParameterSchedule::DueBefore(std::uint64_t seq, std::vector<ChangeOutcome>&
   for (const ParameterChange& c : due) {
     ChangeOutcome outcome;
     outcome.request_id = c.request_id;
-    outcome.verdict = ApplyAssignments(params_, c.assignments,
-                                       "request " + std::to_string(c.request_id), params_);
+    outcome.verdict = ApplyAssignments(params_, c.assignments, SourceOf(c), params_);
     if (outcome.verdict.ok()) {
       outcome.verdict.message = Describe(c);
       outcome.state = ChangeState::kApplied;
