@@ -20,16 +20,18 @@
 # Roles (what a component may publish / subscribe; every other topic is denied):
 #   plant, bridge-robot     publish wmr/sensor, wmr/ground_truth, wmr/health; subscribe wmr/command
 #   controller, bridge-controller
-#                           publish wmr/command, wmr/controller_state, wmr/health; subscribe wmr/sensor
+#                           publish wmr/command, wmr/controller_state, wmr/health,
+#                           wmr/parameter_answer; subscribe wmr/sensor, wmr/parameter_request
 #   board                   (wmr-board-sim --publish-truth) publish wmr/ground_truth, wmr/health
 #   recorder                publish wmr/health; subscribe every topic
-#   launcher                (wmr-hil's collector) subscribe wmr/ground_truth, wmr/controller_state, wmr/health
+#   launcher                (wmr-hil's collector) subscribe wmr/ground_truth, wmr/controller_state, wmr/health;
+#                           (wmr-hil set) publish wmr/parameter_request, subscribe wmr/parameter_answer
 #   observer                subscribe every topic, publish nothing
 #   latency                 (wmr-latency, a bench tool: never in a production PKI) publish and
 #                           subscribe wmr/sensor, wmr/command and wmr/latency/*
 #   replay                  (wmr-replay, which plays a recording back: it writes commands, so
 #                           never in a PKI of a real robot) publish every wmr/ topic, subscribe
-#                           wmr/command
+#                           wmr/command and wmr/parameter_answer (swap mode re-sends changes)
 # A component's role is its name unless given as NAME:ROLE (e.g. intruder:observer).
 set -euo pipefail
 
@@ -164,23 +166,24 @@ role_rules() { # role -> the <publish>/<subscribe> elements
       echo "<publish>$(topics_xml wmr/sensor wmr/ground_truth wmr/health)</publish>"
       echo "<subscribe>$(topics_xml wmr/command)</subscribe>" ;;
     controller | bridge-controller)
-      echo "<publish>$(topics_xml wmr/command wmr/controller_state wmr/health)</publish>"
-      echo "<subscribe>$(topics_xml wmr/sensor)</subscribe>" ;;
+      echo "<publish>$(topics_xml wmr/command wmr/controller_state wmr/health wmr/parameter_answer)</publish>"
+      echo "<subscribe>$(topics_xml wmr/sensor wmr/parameter_request)</subscribe>" ;;
     board)
       echo "<publish>$(topics_xml wmr/ground_truth wmr/health)</publish>" ;;
     recorder)
       echo "<publish>$(topics_xml wmr/health)</publish>"
       echo "<subscribe>$(topics_xml '*')</subscribe>" ;;
     launcher)
-      echo "<subscribe>$(topics_xml wmr/ground_truth wmr/controller_state wmr/health)</subscribe>" ;;
+      echo "<publish>$(topics_xml wmr/parameter_request)</publish>"
+      echo "<subscribe>$(topics_xml wmr/ground_truth wmr/controller_state wmr/health wmr/parameter_answer)</subscribe>" ;;
     observer)
       echo "<subscribe>$(topics_xml '*')</subscribe>" ;;
     latency)
       echo "<publish>$(topics_xml wmr/sensor wmr/command 'wmr/latency/*')</publish>"
       echo "<subscribe>$(topics_xml wmr/sensor wmr/command 'wmr/latency/*')</subscribe>" ;;
     replay)
-      echo "<publish>$(topics_xml wmr/sensor wmr/command wmr/ground_truth wmr/controller_state wmr/health)</publish>"
-      echo "<subscribe>$(topics_xml wmr/command)</subscribe>" ;;
+      echo "<publish>$(topics_xml wmr/sensor wmr/command wmr/ground_truth wmr/controller_state wmr/health wmr/parameter_request wmr/parameter_answer)</publish>"
+      echo "<subscribe>$(topics_xml wmr/command wmr/parameter_answer)</subscribe>" ;;
     *) return 1 ;;
   esac
 }
