@@ -20,23 +20,25 @@
 # Roles (what a component may publish / subscribe; every other topic is denied):
 #   plant, bridge-robot     publish wmr/sensor, wmr/ground_truth, wmr/health; subscribe wmr/command
 #   controller, bridge-controller
-#                           publish wmr/command, wmr/controller_state, wmr/health; subscribe wmr/sensor
+#                           publish wmr/command, wmr/controller_state, wmr/health,
+#                           wmr/parameter_answer; subscribe wmr/sensor, wmr/parameter_request
 #   board                   (wmr-board-sim --publish-truth) publish wmr/ground_truth, wmr/health
 #   recorder                publish wmr/health, wmr/recorder/status; subscribe every topic
-#   launcher                (wmr-hil's collector, wmr-hil recorder) subscribe wmr/ground_truth,
-#                           wmr/controller_state, wmr/health, wmr/recorder/status; publish
-#                           wmr/recorder/request
+#   launcher                (wmr-hil's collector, wmr-hil recorder, wmr-hil set) subscribe
+#                           wmr/ground_truth, wmr/controller_state, wmr/health,
+#                           wmr/recorder/status, wmr/parameter_answer; publish
+#                           wmr/recorder/request, wmr/parameter_request
 #   observer                subscribe every topic, publish nothing
 #   latency                 (wmr-latency, a bench tool: never in a production PKI) publish and
 #                           subscribe wmr/sensor, wmr/command and wmr/latency/*
 #   replay                  (wmr-replay, which plays a recording back: it writes commands, so
 #                           never in a PKI of a real robot) publish every wmr/ topic, subscribe
-#                           wmr/command
+#                           wmr/command and wmr/parameter_answer (swap mode re-sends changes)
 # A component's role is its name unless given as NAME:ROLE (e.g. intruder:observer).
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-usage() { sed -n '2,35p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,37p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() {
   echo "make-pki.sh: $*" >&2
   exit 2
@@ -166,24 +168,24 @@ role_rules() { # role -> the <publish>/<subscribe> elements
       echo "<publish>$(topics_xml wmr/sensor wmr/ground_truth wmr/health)</publish>"
       echo "<subscribe>$(topics_xml wmr/command)</subscribe>" ;;
     controller | bridge-controller)
-      echo "<publish>$(topics_xml wmr/command wmr/controller_state wmr/health)</publish>"
-      echo "<subscribe>$(topics_xml wmr/sensor)</subscribe>" ;;
+      echo "<publish>$(topics_xml wmr/command wmr/controller_state wmr/health wmr/parameter_answer)</publish>"
+      echo "<subscribe>$(topics_xml wmr/sensor wmr/parameter_request)</subscribe>" ;;
     board)
       echo "<publish>$(topics_xml wmr/ground_truth wmr/health)</publish>" ;;
     recorder)
       echo "<publish>$(topics_xml wmr/health wmr/recorder/status)</publish>"
       echo "<subscribe>$(topics_xml '*')</subscribe>" ;;
     launcher)
-      echo "<publish>$(topics_xml wmr/recorder/request)</publish>"
-      echo "<subscribe>$(topics_xml wmr/ground_truth wmr/controller_state wmr/health wmr/recorder/status)</subscribe>" ;;
+      echo "<publish>$(topics_xml wmr/recorder/request wmr/parameter_request)</publish>"
+      echo "<subscribe>$(topics_xml wmr/ground_truth wmr/controller_state wmr/health wmr/recorder/status wmr/parameter_answer)</subscribe>" ;;
     observer)
       echo "<subscribe>$(topics_xml '*')</subscribe>" ;;
     latency)
       echo "<publish>$(topics_xml wmr/sensor wmr/command 'wmr/latency/*')</publish>"
       echo "<subscribe>$(topics_xml wmr/sensor wmr/command 'wmr/latency/*')</subscribe>" ;;
     replay)
-      echo "<publish>$(topics_xml wmr/sensor wmr/command wmr/ground_truth wmr/controller_state wmr/health)</publish>"
-      echo "<subscribe>$(topics_xml wmr/command)</subscribe>" ;;
+      echo "<publish>$(topics_xml wmr/sensor wmr/command wmr/ground_truth wmr/controller_state wmr/health wmr/parameter_request wmr/parameter_answer)</publish>"
+      echo "<subscribe>$(topics_xml wmr/command wmr/parameter_answer)</subscribe>" ;;
     *) return 1 ;;
   esac
 }

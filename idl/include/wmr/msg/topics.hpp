@@ -14,6 +14,8 @@ inline constexpr std::string_view kControllerStateTopic = "wmr/controller_state"
 inline constexpr std::string_view kHealthTopic = "wmr/health";
 inline constexpr std::string_view kRecorderRequestTopic = "wmr/recorder/request";
 inline constexpr std::string_view kRecorderStatusTopic = "wmr/recorder/status";
+inline constexpr std::string_view kParameterRequestTopic = "wmr/parameter_request";
+inline constexpr std::string_view kParameterAnswerTopic = "wmr/parameter_answer";
 
 // The participant profile every wmr-hil process uses.
 inline constexpr std::string_view kParticipantProfile = "wmr_participant";
