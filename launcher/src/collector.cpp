@@ -1,6 +1,24 @@
 #include "wmr/launcher/collector.hpp"
 
+#include <cstring>
+
 namespace wmr::launcher {
+
+std::string_view ToString(msg::ProcessState state) noexcept {
+  switch (state) {
+    case msg::STARTING:
+      return "STARTING";
+    case msg::RUNNING:
+      return "RUNNING";
+    case msg::SAFE_STATE:
+      return "SAFE_STATE";
+    case msg::STOPPING:
+      return "STOPPING";
+    case msg::FAULT:
+      return "FAULT";
+  }
+  return "?";
+}
 
 Collector::Collector(const dds::ParticipantFactory& factory, dds::QosVariant variant,
                      std::uint16_t robot_id, std::filesystem::path samples_csv,
@@ -14,8 +32,9 @@ Collector::Collector(const dds::ParticipantFactory& factory, dds::QosVariant var
   gt_reader_ = node_->CreateReader<msg::GroundTruth>(variant, {}, [this] { OnGroundTruth(); });
   cs_reader_ =
       node_->CreateReader<msg::ControllerState>(variant, {}, [this] { OnControllerState(); });
-  health_reader_ =
-      node_->CreateReader<msg::Health>(dds::QosVariant::kDefault, {}, [this] { OnHealth(); });
+  health_reader_ = node_->CreateReader<msg::Health>(
+      dds::QosVariant::kDefault, [this](const dds::EndpointEvent& e) { OnHealthEvent(e); },
+      [this] { OnHealth(); });
   {
     std::lock_guard lock(mutex_);
     ready_ = true;
@@ -63,7 +82,8 @@ void Collector::OnHealth() {
   std::lock_guard lock(mutex_);
   if (!ready_) return;
   msg::Health h;
-  while (health_reader_.Take(h)) {
+  eprosima::fastdds::dds::SampleInfo info;
+  while (health_reader_.Take(h, &info)) {
     if (h.robot_id() != robot_id_) continue;
     HealthView& v = health_[std::string(h.process())];
     v.state = h.state();
@@ -71,7 +91,54 @@ void Collector::OnHealth() {
     v.deadline_misses = h.deadline_misses();
     v.late_samples = h.late_samples();
     v.message = std::string(h.message());
+    v.overruns = h.overruns();
+    v.liveliness_lost = h.liveliness_lost();
+    v.jitter_p50_us = h.jitter_p50_us();
+    v.jitter_max_us = h.jitter_max_us();
+    v.stamp_ns = h.stamp_ns();
+    ++v.samples;
+    // The publication handle is the writer's GUID (prefix, then entity id), as in the events.
+    std::array<std::uint8_t, 16> guid{};
+    std::memcpy(guid.data(), info.publication_handle.value, guid.size());
+    health_writer_of_[std::string(h.process())] = guid;
   }
+}
+
+// A Fast DDS thread: only events_mutex_ (the listener of OnHealth may hold mutex_ meanwhile).
+void Collector::OnHealthEvent(const dds::EndpointEvent& e) {
+  if (!e.has_remote) return;
+  std::string why;
+  if (e.kind == dds::EndpointEventKind::kLivelinessChanged && e.change > 0) {
+    why = "its wmr/health writer's liveliness was lost (no assertion within the 3 s lease)";
+  } else if (e.kind == dds::EndpointEventKind::kMatched && e.change < 0) {
+    why = "its wmr/health writer went away (unmatched) without a STOPPING or FAULT report";
+  } else {
+    return;
+  }
+  std::lock_guard lock(events_mutex_);
+  lost_writers_.emplace(e.remote, why);
+}
+
+ExternalStatus Collector::Status(const std::string& health_name) {
+  std::lock_guard lock(mutex_);
+  const auto it = health_.find(health_name);
+  if (it == health_.end()) return {};
+  const HealthView& v = it->second;
+  if (v.state == msg::STOPPING) return {ExternalStatus::State::kStopped, v.message};
+  if (v.state == msg::FAULT) {
+    return {ExternalStatus::State::kFailed,
+            "it reported FAULT on wmr/health" + (v.message.empty() ? "" : ": " + v.message)};
+  }
+  const auto writer = health_writer_of_.find(health_name);
+  std::lock_guard events(events_mutex_);
+  if (writer != health_writer_of_.end()) {
+    if (const auto lost = lost_writers_.find(writer->second); lost != lost_writers_.end()) {
+      return {ExternalStatus::State::kLost,
+              lost->second + "; its last health: " + std::string(ToString(v.state)) + ", " +
+                  std::to_string(v.cycles) + " cycles"};
+    }
+  }
+  return {ExternalStatus::State::kAlive, v.message};
 }
 
 Progress Collector::progress() const {

@@ -61,6 +61,35 @@ void SetAttempt(const Plan& plan, const ProcessRow& row, unsigned attempt, Plann
   p.argv.insert(p.argv.end(), rest.begin(), rest.end());
 }
 
+// A component of kind external: a planned process that is never started.
+PlannedProcess ExternalProcess(const Plan& plan, const std::string& component,
+                               const ComponentSpec& spec, const KindRow& row) {
+  PlannedProcess p;
+  p.name = component;
+  p.component = component;
+  p.kind = spec.kind;
+  p.external = true;
+  p.participant = false;  // on its own host
+  p.health_name = spec.health_name.empty() ? std::string{row.health_name} : spec.health_name;
+  p.ends_session = component == "plant";
+  p.restart = spec.restart;
+  const KindRow* like = FindKind(component, row.external_like);
+  if (like != nullptr && like->processes.size() == 1) {
+    const ProcessRow& process = like->processes[0];
+    const LaunchContext context{plan.session,
+                                plan.profiles_file,
+                                plan.duration_s,
+                                {},
+                                plan.session.recorder_enabled ? 1 : 0,
+                                {},
+                                0};
+    p.suggested_command = {std::string{process.executable}};
+    const auto rest = process.make_args(context, spec);
+    p.suggested_command.insert(p.suggested_command.end(), rest.begin(), rest.end());
+  }
+  return p;
+}
+
 }  // namespace
 
 PlannedProcess RestartOf(const Plan& plan, std::size_t index, unsigned attempt) {
@@ -95,6 +124,19 @@ Plan MakePlan(const Session& session, const PlanInputs& in) {
                       "' has no command");
     }
     if (component == "plant") plan.truth = row->truth;
+    if (row->external) {
+      plan.processes.push_back(ExternalProcess(plan, component, *spec, *row));
+      const PlannedProcess& p = plan.processes.back();
+      std::string cmd;
+      for (const auto& a : p.suggested_command) cmd += (cmd.empty() ? "" : " ") + a;
+      plan.notes.push_back(
+          "note: components." + component + " is kind: external: not started here; waiting up to " +
+          FormatDouble(session.startup_timeout_s) +
+          " s (startup_timeout_s) for its wmr/health as '" + p.health_name + "' on domain " +
+          std::to_string(session.domain_id) + "; start it on its host as: " + cmd +
+          " (--profiles: that host's profiles file)");
+      continue;
+    }
     if (row->processes.empty()) {
       plan.notes.push_back(
           "note: components." + component + " is kind: " + spec->kind + ": not started" +
@@ -125,6 +167,7 @@ Plan MakePlan(const Session& session, const PlanInputs& in) {
       p.ends_session = process.ends_session;
       p.restart = spec->restart;
       p.row_process = r;
+      p.participant = process.participant;
       SetAttempt(plan, process, 0, p);
       plan.processes.push_back(std::move(p));
     }
@@ -137,6 +180,38 @@ Plan MakePlan(const Session& session, const PlanInputs& in) {
     throw PlanError("bad session: components.plant is not started: the session would never end");
   }
   return plan;
+}
+
+ParticipantCount CountHostParticipants(const Plan& plan) {
+  ParticipantCount c;
+  c.total = 1 + kToolParticipants;
+  c.detail = "launcher 1";
+  for (const PlannedProcess& p : plan.processes) {
+    if (!p.participant) continue;
+    ++c.total;
+    c.detail += ", " + p.name + " 1";
+  }
+  c.detail += ", tools " + std::to_string(kToolParticipants) + " (kept free)";
+  return c;
+}
+
+void CheckParticipantLimit(const Plan& plan, std::optional<std::uint32_t> limit,
+                           const fs::path& profiles_file) {
+  if (!limit) return;
+  const ParticipantCount c = CountHostParticipants(plan);
+  if (c.total <= *limit) return;
+  throw PlanError(
+      "too many DDS participants for this host: the session would create " +
+      std::to_string(c.total) + " on domain " + std::to_string(plan.session.domain_id) + " (" +
+      c.detail + "), more than the " + std::to_string(*limit) + " the profiles file " +
+      profiles_file.string() +
+      " allows (its UDPv4 transport's maxInitialPeersRange: with unicast discovery to initial "
+      "peers, participants past that many on one host never discover each other, and the "
+      "session would stall without an error). Ways past it: a profiles file (dds_profiles:, "
+      "--profiles) whose transport has a larger maxInitialPeersRange (config/dds/loopback.xml "
+      "says how), or discovery through a Fast DDS Discovery Server (docs/TWO-HOSTS.md), which has "
+      "no such limit; or fewer processes on this host (kind external for a component run "
+      "elsewhere)");
 }
 
 ExecutableLookup DefaultExecutableLookup(fs::path bin_dir,

@@ -26,6 +26,20 @@ std::uint64_t SumStat(const nlohmann::json& processes, const std::string& key) {
   return sum;
 }
 
+// One process's last wmr/health, every figure it carries.
+nlohmann::json HealthFigures(const HealthView& h) {
+  return {{"state", std::string{ToString(h.state)}},
+          {"cycles", h.cycles},
+          {"deadline_misses", h.deadline_misses},
+          {"late_samples", h.late_samples},
+          {"overruns", h.overruns},
+          {"liveliness_lost", h.liveliness_lost},
+          {"jitter_p50_us", h.jitter_p50_us},
+          {"jitter_max_us", h.jitter_max_us},
+          {"samples", h.samples},
+          {"message", h.message}};
+}
+
 // summary.json processes: every planned process; command, exit and stats for the started ones.
 nlohmann::json ProcessesJson(const ReportInputs& in) {
   const Plan& plan = in.plan;
@@ -41,6 +55,20 @@ nlohmann::json ProcessesJson(const ReportInputs& in) {
     if (!o.started) continue;
     const PlannedProcess& pp = plan.processes[i];
     nlohmann::json& p = processes[pp.name];
+    if (pp.external) {
+      // Not started here: no command, exit code, log or stats file; what it said on wmr/health.
+      p["external"] = true;
+      p["health_name"] = pp.health_name;
+      p["suggested_command"] = pp.suggested_command;
+      p["seen_after_s"] =
+          o.external_seen_s ? nlohmann::json(*o.external_seen_s) : nlohmann::json(nullptr);
+      p["state"] = std::string{ToString(o.external.state)};
+      p["detail"] = o.external.detail;
+      const auto h = in.health.find(pp.health_name);
+      p["health"] = h == in.health.end() ? nlohmann::json(nullptr) : HealthFigures(h->second);
+      p["stats"] = nullptr;
+      continue;
+    }
     p["command"] = pp.argv;
     p["log"] = (o.log.empty() ? pp.log : o.log).string();
     p["restarts"] = o.restarts;
@@ -58,10 +86,7 @@ nlohmann::json ProcessesJson(const ReportInputs& in) {
 nlohmann::json HealthJson(const std::map<std::string, HealthView>& health) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [name, h] : health) {
-    j[name] = {{"cycles", h.cycles},
-               {"deadline_misses", h.deadline_misses},
-               {"late_samples", h.late_samples},
-               {"message", h.message}};
+    j[name] = HealthFigures(h);
   }
   return j;
 }
@@ -80,6 +105,16 @@ nlohmann::json DdsJson(const ReportInputs& in, const nlohmann::json& processes) 
     health_deadline += h.deadline_misses;
     health_late += h.late_samples;
   }
+  // External components write no stats file here: their deadline misses come from their health.
+  std::uint64_t external_deadline = 0;
+  nlohmann::json external_from_health = nlohmann::json::array();
+  for (const PlannedProcess& p : in.plan.processes) {
+    if (!p.external) continue;
+    external_from_health.push_back(p.name);
+    if (const auto h = in.health.find(p.health_name); h != in.health.end()) {
+      external_deadline += h->second.deadline_misses;
+    }
+  }
   const dds::EndpointCounts& gt = in.ground_truth_counts;
   const dds::EndpointCounts& cs = in.controller_state_counts;
   return {{"ground_truth_expected", in.plan.last_seq + 1},
@@ -89,10 +124,12 @@ nlohmann::json DdsJson(const ReportInputs& in, const nlohmann::json& processes) 
           {"ground_truth_late", join.ground_truth_late},
           {"controller_state_received", join.rows.size() - join.controller_state_missing},
           {"controller_state_missing", join.controller_state_missing},
-          {"deadline_misses", have_stats ? SumStat(processes, "deadline_misses") : health_deadline},
+          {"deadline_misses", have_stats ? SumStat(processes, "deadline_misses") + external_deadline
+                                         : health_deadline},
           {"late_commands", have_stats ? SumStat(processes, "late_commands") : health_late},
           {"safe_state_entries", SumStat(processes, "safe_state_entries")},
           {"counters_from", have_stats ? "stats-files" : "health"},
+          {"external_counters_from_health", external_from_health},
           {"launcher_readers",
            {{"ground_truth_samples_lost", gt.samples_lost},
             {"ground_truth_samples_rejected", gt.samples_rejected},
@@ -168,6 +205,14 @@ nlohmann::json FaultJson(const ReportInputs& in, std::size_t k) {
                                     : nlohmann::json(nullptr);
     j["stats"] = k < in.fault_stats.size() ? in.fault_stats[k] : nlohmann::json(nullptr);
     what = pp.name + " died (" + f.status.Describe(true) + ")";
+    if (pp.external) {
+      const ExternalStatus& ext = in.outcomes.at(f.process).external;
+      j["external"] = true;
+      j["external_detail"] = ext.detail;
+      what = pp.name + " (kind external) " +
+             (ext.state == ExternalStatus::State::kLost ? "was lost" : "reported FAULT") + " (" +
+             ext.detail + ")";
+    }
   } else {
     j["signal"] = app::SignalName(f.stop_signal);
     what = pp.name + " was stopped by " + app::SignalName(f.stop_signal);

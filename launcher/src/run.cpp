@@ -13,6 +13,7 @@
 
 #include "wmr/app/process_cpu.hpp"
 #include "wmr/dds/participant_factory.hpp"
+#include "wmr/dds/participant_limit.hpp"
 #include "wmr/launcher/collector.hpp"
 #include "wmr/launcher/plan.hpp"
 #include "wmr/launcher/report.hpp"
@@ -191,6 +192,7 @@ Prepared Prepare(const RunOptions& o) {
     r.plan = MakePlan(
         session, {o.out_dir, r.factory->profiles().file, r.scenario.duration_s, r.scenario.Steps(),
                   DefaultExecutableLookup(o.bin_dir, o.compiled_executables)});
+    CheckParticipantLimit(r.plan, dds::ParticipantLimit(*r.factory), r.factory->profiles().file);
   } catch (const PlanError& e) {
     return fail(app::ExitCode::kBadInput, e.what());
   }
@@ -234,6 +236,7 @@ int RunSession(const RunOptions& o) {
   SignalGuard signals;
   ChildProcessHost host(plan.processes.size());
   Supervisor supervisor(plan, host, t0, &Say, o.quiet);
+  supervisor.WatchExternal(collector.get());  // kind external: seen through wmr/health
   Supervise(supervisor, *collector, plan, o.quiet);
   if (supervisor.end() == End::kPlantFinished && plan.truth != TruthSource::kNone) {
     const auto drain_end = Clock::now() + kDrainAfterPlant;

@@ -174,18 +174,18 @@ constexpr std::array<ProcessRow, 2> kPlantSerialEmulated{{
 constexpr std::array<ProcessRow, 1> kPlantSerial{
     {{"bridge", "wmr-serial-bridge", &RobotSerialBridgeArgs, false, true}}};
 constexpr std::array<ProcessRow, 2> kControllerSerialEmulated{{
-    {"board", "wmr-board-sim", &ControllerBoardArgs, true, false},
+    {"board", "wmr-board-sim", &ControllerBoardArgs, true, false, false},
     {"bridge", "wmr-serial-bridge", &ControllerBridgeArgs},
 }};
 constexpr std::array<ProcessRow, 1> kControllerSerial{
     {{"bridge", "wmr-serial-bridge", &ControllerBridgeArgs}}};
 // The board's PIC firmware in gpsim (firmware/): wmr-board-gpsim takes wmr-board-sim's arguments.
 constexpr std::array<ProcessRow, 2> kControllerSerialGpsim{{
-    {"board", "wmr-board-gpsim", &ControllerBoardArgs, true, false},
+    {"board", "wmr-board-gpsim", &ControllerBoardArgs, true, false, false},
     {"bridge", "wmr-serial-bridge", &ControllerBridgeArgs},
 }};
 
-constexpr std::array<KindRow, 9> kKinds{{
+constexpr std::array<KindRow, 11> kKinds{{
     {"recorder", "mcap", kRecorderMcap},
     {"plant", "sim", kPlantSim, TruthSource::kSimulator},
     {"plant", "serial-emulated", kPlantSerialEmulated, TruthSource::kEmulator, true},
@@ -195,6 +195,9 @@ constexpr std::array<KindRow, 9> kKinds{{
     {"controller", "serial", kControllerSerial, TruthSource::kNotPlant, true},
     {"controller", "serial-gpsim", kControllerSerialGpsim, TruthSource::kNotPlant, true},
     {"controller", "none", {}},
+    // Started on another host; the launcher waits for its wmr/health and supervises it.
+    {"plant", "external", {}, TruthSource::kSimulator, false, true, "wmr-plant", "sim"},
+    {"controller", "external", {}, TruthSource::kNotPlant, false, true, "wmr-controller", "sim"},
 }};
 
 std::vector<std::string> KindList(std::string_view component) {
@@ -255,6 +258,12 @@ RestartPolicy ReadRestart(MapReader& component, const std::string& name, const K
     m.Finish();
     return r;
   }
+  if (row != nullptr && row->external) {
+    component.Fail("restart",
+                   "policy: on-failure: kind external is started on its own host, not by the "
+                   "launcher, so the launcher cannot restart it: restart it there (a lost external "
+                   "component ends the session as a dead local one does); use policy: never");
+  }
   if (name == "plant") {
     component.Fail("restart",
                    "policy: on-failure: the plant cannot be restarted: it owns robot time (a new "
@@ -297,6 +306,18 @@ void ReadKind(MapReader& components, const std::string& name, ComponentSpec& spe
     spec.port = port;
   } else if (spec.kind == "serial") {
     c.Fail("port", "missing (required for kind: serial): the serial device, e.g. /dev/ttyUSB0");
+  }
+  if (c.Has("health_name")) {
+    const std::string health = c.String("health_name");
+    if (row == nullptr || !row->external) {
+      c.Fail("health_name", "= '" + health + "': only kind external takes a health_name");
+    }
+    if (health.empty() || health.size() > 64) {
+      c.Fail("health_name", "= '" + health +
+                                "': must be the 1..64-character process name it publishes on "
+                                "wmr/health (Health.process), e.g. wmr-controller");
+    }
+    spec.health_name = health;
   }
   spec.restart = ReadRestart(c, name, row);
   c.Finish();
@@ -503,6 +524,7 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
     m["args"] = YAML::Node(YAML::NodeType::Sequence);
     for (const auto& v : c.args) m["args"].push_back(v);
     if (!c.port.empty()) m["port"] = c.port.string();
+    if (!c.health_name.empty()) m["health_name"] = c.health_name;
     m["restart"] = RestartYaml(c.restart);
     return m;
   };

@@ -60,6 +60,22 @@ std::string_view ToString(Fault::Action a) noexcept {
   return "?";
 }
 
+std::string_view ToString(ExternalStatus::State s) noexcept {
+  switch (s) {
+    case ExternalStatus::State::kUnseen:
+      return "unseen";
+    case ExternalStatus::State::kAlive:
+      return "alive";
+    case ExternalStatus::State::kStopped:
+      return "stopped";
+    case ExternalStatus::State::kFailed:
+      return "failed";
+    case ExternalStatus::State::kLost:
+      return "lost";
+  }
+  return "?";
+}
+
 std::string_view ToString(End e) noexcept {
   switch (e) {
     case End::kPlantFinished:
@@ -109,7 +125,34 @@ std::string Supervisor::Meaning(const app::ExitStatus& st) const {
   return st.Describe(/*with_meaning=*/true);
 }
 
+std::string Supervisor::Who(std::size_t i) const {
+  const PlannedProcess& p = plan_.processes[i];
+  if (p.external) return p.name + " (kind external, wmr/health '" + p.health_name + "')";
+  return p.name + " (pid " + std::to_string(outcomes_[i].pid) + ", " + p.argv[0] + ")";
+}
+
+std::optional<app::ExitStatus> Supervisor::PollExternal(std::size_t i) {
+  ProcessOutcome& o = outcomes_[i];
+  if (external_ == nullptr) return std::nullopt;
+  o.external = external_->Status(plan_.processes[i].health_name);
+  switch (o.external.state) {
+    case ExternalStatus::State::kStopped:
+      return app::ExitStatus{false, app::ToInt(app::ExitCode::kOk)};
+    case ExternalStatus::State::kFailed:
+      return app::ExitStatus{false, app::ToInt(app::ExitCode::kError)};
+    case ExternalStatus::State::kLost:
+      return app::ExitStatus{false, app::ToInt(app::ExitCode::kPeerLost)};
+    case ExternalStatus::State::kUnseen:
+    case ExternalStatus::State::kAlive:
+      break;
+  }
+  return std::nullopt;
+}
+
 std::string Supervisor::Tail(std::size_t i) {
+  if (plan_.processes[i].external) {
+    return "no log here: kind external runs on its own host (see its log there)";
+  }
   std::string out = "last lines of " + plan_.processes[i].log.string() + ":";
   const auto lines = host_.LogTail(i, kLogTailLines);
   if (lines.empty()) out += " (empty)";
@@ -151,11 +194,44 @@ Fault& Supervisor::NewFault(Fault::Kind kind, std::size_t i, Clock::time_point n
 bool Supervisor::Reap(std::size_t i) {
   ProcessOutcome& o = outcomes_[i];
   if (!o.started) return true;
+  if (plan_.processes[i].external) {
+    if (!o.status) o.status = PollExternal(i);
+    return o.status.has_value();
+  }
   if (!o.status) o.status = host_.Poll(i);
   return o.status.has_value();
 }
 
 void Supervisor::StartNext(Clock::time_point now) {
+  if (external_until_) {
+    // The previous process is external: the next starts once its health is seen.
+    const std::size_t k = next_ - 1;
+    const PlannedProcess& p = plan_.processes[k];
+    ProcessOutcome& o = outcomes_[k];
+    if (external_ != nullptr) o.external = external_->Status(p.health_name);
+    if (o.external.state == ExternalStatus::State::kUnseen) {
+      if (now < *external_until_) return;
+      o.status = app::ExitStatus{false, app::ToInt(app::ExitCode::kMissingPeer)};
+      BeginStop(End::kFailed,
+                Who(k) + " never appeared: no wmr/health sample with process '" + p.health_name +
+                    "' and robot_id " + std::to_string(plan_.session.robot_id) + " on domain " +
+                    std::to_string(plan_.session.domain_id) + " within " +
+                    FormatDouble(plan_.session.startup_timeout_s) +
+                    " s (startup_timeout_s). The launcher does not start a component of kind "
+                    "external: is it running on its host, on this domain and robot_id, with a "
+                    "profiles file that discovers this host's participants (dds_profiles; "
+                    "docs/TWO-HOSTS.md), and is its health_name right?",
+                now);
+      return;
+    }
+    external_until_.reset();
+    o.external_seen_s = SessionSeconds(now);
+    if (!quiet_) {
+      say_(Who(k) + ": its health is there after " +
+           FormatDouble(std::round(*o.external_seen_s * 100) / 100) +
+           " s; starting the next process");
+    }
+  }
   if (port_until_) {
     // The previous process makes the port the next one opens.
     const std::size_t k = next_ - 1;
@@ -176,6 +252,17 @@ void Supervisor::StartNext(Clock::time_point now) {
   while (next_ < plan_.processes.size()) {
     const std::size_t k = next_++;
     const PlannedProcess& p = plan_.processes[k];
+    if (p.external) {
+      outcomes_[k].started = true;
+      seen_running_[k] = now;
+      external_until_ = now + std::chrono::duration_cast<Clock::duration>(
+                                  std::chrono::duration<double>(plan_.session.startup_timeout_s));
+      if (!quiet_) {
+        say_("waiting for " + Who(k) + ": not started here (up to " +
+             FormatDouble(plan_.session.startup_timeout_s) + " s, startup_timeout_s)");
+      }
+      return;
+    }
     int pid = 0;
     try {
       pid = host_.Start(k, p);
@@ -210,7 +297,7 @@ void Supervisor::Watch(Clock::time_point now) {
       continue;
     }
     if (!Reap(i)) {
-      WatchStopped(i, now);
+      if (!plan_.processes[i].external) WatchStopped(i, now);
       if (!stopped_[i]) seen_running_[i] = now;
       continue;
     }
@@ -233,7 +320,9 @@ void Supervisor::Watch(Clock::time_point now) {
                           " + 30, or watchdog_s): stopping every process";
     for (std::size_t i = 0; i < plan_.processes.size(); ++i) {
       if (!Reap(i)) {
-        failure += "\n  " + plan_.processes[i].name + " still running; " + Tail(i);
+        failure += "\n  " + plan_.processes[i].name +
+                   (plan_.processes[i].external ? " (external) still alive" : " still running") +
+                   "; " + Tail(i);
       }
     }
     BeginStop(End::kWatchdog, failure, now);
@@ -248,7 +337,7 @@ bool Supervisor::OnDeath(std::size_t i, Clock::time_point now) {
   const RestartPolicy& policy = p.restart;
   Fault& f = NewFault(Fault::Kind::kDied, i, now);
   f.status = st;
-  const std::string who = p.name + " (pid " + std::to_string(o.pid) + ", " + p.argv[0] + ")";
+  const std::string who = Who(i);
   if (!is_ender && policy.when == RestartPolicy::When::kOnFailure &&
       o.restarts < policy.max_restarts) {
     const std::uint32_t n = o.restarts + 1;
@@ -263,9 +352,17 @@ bool Supervisor::OnDeath(std::size_t i, Clock::time_point now) {
     return true;
   }
   const std::string& ender = plan_.processes[plan_.ender].component;
-  std::string failure = p.name + " (" + p.argv[0] + ") " +
-                        (is_ender ? "failed" : "ended before the " + ender + " finished") + ": " +
-                        Meaning(st);
+  std::string failure;
+  if (p.external) {
+    const bool lost = o.external.state == ExternalStatus::State::kLost;
+    failure = Who(i) + " " + (lost ? "was lost" : "reported FAULT") +
+              (is_ender ? "" : " before the " + ender + " finished") + " " + When(f) + ": " +
+              (o.external.detail.empty() ? Meaning(st) : o.external.detail);
+  } else {
+    failure = p.name + " (" + p.argv[0] + ") " +
+              (is_ender ? "failed" : "ended before the " + ender + " finished") + ": " +
+              Meaning(st);
+  }
   if (is_ender && plan_.session.controller.kind == "none") {
     failure += "; the controller is kind: none, so nothing answered wmr/sensor";
   }
@@ -273,6 +370,8 @@ bool Supervisor::OnDeath(std::size_t i, Clock::time_point now) {
   if (is_ender) {
     f.detail = "stopped every process: the " + ender +
                " owns robot time and is never restarted, so the session ends";
+  } else if (p.external) {
+    f.detail = "stopped every process: kind external is not restarted by the launcher";
   } else if (policy.when == RestartPolicy::When::kNever) {
     f.detail = "stopped every process: restart: never";
   } else {
@@ -352,7 +451,7 @@ void Supervisor::BeginStop(End end, std::string failure, Clock::time_point now) 
   // Every process still running (the controller runs until told): SIGTERM to all at once; a
   // stopped one is continued first, or it could not act on the SIGTERM.
   for (std::size_t i = 0; i < plan_.processes.size(); ++i) {
-    if (Reap(i)) continue;
+    if (plan_.processes[i].external || Reap(i)) continue;  // not ours to stop
     if (host_.StoppedBy(i) != 0) host_.Signal(i, SIGCONT);
     host_.Signal(i, SIGTERM);
   }
@@ -362,7 +461,9 @@ void Supervisor::BeginStop(End end, std::string failure, Clock::time_point now) 
 
 void Supervisor::PollStopping(Clock::time_point now) {
   bool running = false;
-  for (std::size_t i = 0; i < plan_.processes.size(); ++i) running = !Reap(i) || running;
+  for (std::size_t i = 0; i < plan_.processes.size(); ++i) {
+    if (!plan_.processes[i].external) running = !Reap(i) || running;
+  }
   if (!running) {
     phase_ = Phase::kDone;
     return;
@@ -371,7 +472,7 @@ void Supervisor::PollStopping(Clock::time_point now) {
   kill_sent_ = true;
   const auto grace_s = std::chrono::duration_cast<std::chrono::seconds>(stop_grace_).count();
   for (std::size_t i = 0; i < plan_.processes.size(); ++i) {
-    if (Reap(i)) continue;
+    if (plan_.processes[i].external || Reap(i)) continue;
     outcomes_[i].killed_after_grace = true;
     host_.Signal(i, SIGKILL);
     say_(plan_.processes[i].name + " did not stop within " + std::to_string(grace_s) +

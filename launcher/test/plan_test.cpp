@@ -337,6 +337,96 @@ TEST(PlanTest, SecurityGoesToEveryProcessWithAParticipant) {
   fs::remove_all(pki);
 }
 
+// Kind external: nothing started for it, its executable not looked for; the plant's command line
+// as with a local controller (it waits for the same peers); the command to start it elsewhere.
+TEST(PlanTest, ExternalControllerIsPlannedButNotStarted) {
+  Session session = Load("paper-controllable-sat-lockstep.yaml");
+  session.controller.kind = "external";
+  session.domain_id = 66;
+  Session local = session;
+  local.controller.kind = "sim";
+  // No wmr-controller anywhere: an external one needs none here.
+  const Plan plan = PlanOf(session, 140, 14000, Lookup("wmr-controller"));
+  ASSERT_EQ(Names(plan), (std::vector<std::string>{"recorder", "controller", "plant"}));
+  const PlannedProcess& c = plan.processes[1];
+  EXPECT_TRUE(c.external);
+  EXPECT_FALSE(c.participant);
+  EXPECT_TRUE(c.argv.empty());
+  EXPECT_TRUE(c.executable.empty());
+  EXPECT_FALSE(c.ends_session);
+  EXPECT_EQ(c.health_name, "wmr-controller");
+  EXPECT_EQ(plan.ender, 2u);
+  // The plant and the recorder get what they get with a local controller.
+  const Plan with_local = PlanOf(local, 140, 14000);
+  EXPECT_EQ(plan.processes[2].argv, with_local.processes[2].argv);
+  EXPECT_EQ(plan.processes[0].argv, with_local.processes[0].argv);
+  // The hint: the local controller's command line, without its stats file.
+  Argv hint = with_local.processes[1].argv;
+  hint[0] = "wmr-controller";
+  const auto stats = std::find(hint.begin(), hint.end(), "--stats-file");
+  ASSERT_NE(stats, hint.end());
+  hint.erase(stats, stats + 2);
+  EXPECT_EQ(c.suggested_command, hint);
+  EXPECT_NE(std::find(hint.begin(), hint.end(), "66"), hint.end());
+  ASSERT_EQ(plan.notes.size(), 1u);
+  EXPECT_NE(plan.notes[0].find("components.controller is kind: external: not started here; "
+                               "waiting up to 10 s (startup_timeout_s) for its wmr/health as "
+                               "'wmr-controller' on domain 66; start it on its host as: "
+                               "wmr-controller --scenario "),
+            std::string::npos)
+      << plan.notes[0];
+
+  session.controller.health_name = "bench-pc";
+  EXPECT_EQ(PlanOf(session, 140, 14000).processes[1].health_name, "bench-pc");
+  // An external plant ends the session (its STOPPING on wmr/health) and publishes the truth.
+  Session ext_plant = local;
+  ext_plant.plant.kind = "external";
+  const Plan p2 = PlanOf(ext_plant, 140, 14000, Lookup("wmr-plant"));
+  EXPECT_EQ(Names(p2), (std::vector<std::string>{"recorder", "controller", "plant"}));
+  EXPECT_TRUE(p2.processes[2].external);
+  EXPECT_TRUE(p2.processes[2].ends_session);
+  EXPECT_EQ(p2.processes[2].health_name, "wmr-plant");
+  EXPECT_EQ(p2.ender, 2u);
+  EXPECT_EQ(p2.truth, TruthSource::kSimulator);
+}
+
+// The participants a session creates on this host against the profile's initial-peers limit.
+TEST(PlanTest, ParticipantCountAndLimit) {
+  Session session = Load("paper-controllable-sat-lockstep.yaml");  // recorder on
+  const Plan plan = PlanOf(session, 140, 14000);
+  // launcher + recorder + controller + plant + kToolParticipants.
+  const ParticipantCount count = CountHostParticipants(plan);
+  EXPECT_EQ(count.total, 4 + kToolParticipants);
+  EXPECT_EQ(count.detail, "launcher 1, recorder 1, controller 1, plant 1, tools 2 (kept free)");
+  EXPECT_NO_THROW(CheckParticipantLimit(plan, 32, kProfiles));
+  EXPECT_NO_THROW(CheckParticipantLimit(plan, 6, kProfiles));             // exactly full
+  EXPECT_NO_THROW(CheckParticipantLimit(plan, std::nullopt, kProfiles));  // no such limit
+  try {
+    CheckParticipantLimit(plan, 5, kProfiles);
+    FAIL() << "6 participants passed a limit of 5";
+  } catch (const PlanError& e) {
+    const std::string m = e.what();
+    for (const char* part :
+         {"the session would create 6 on domain 0 (launcher 1, recorder 1, controller 1, plant 1, "
+          "tools 2 (kept free)), more than the 5 the profiles file /etc/wmr/loopback.xml allows",
+          "maxInitialPeersRange", "larger maxInitialPeersRange", "Discovery Server",
+          "docs/TWO-HOSTS.md"}) {
+      EXPECT_NE(m.find(part), std::string::npos) << part << "\n" << m;
+    }
+  }
+  // An external component is not on this host; a controller-role board emulator has no
+  // participant (its bridge has).
+  session.controller.kind = "external";
+  EXPECT_EQ(CountHostParticipants(PlanOf(session, 140, 14000)).total, 3 + kToolParticipants);
+  Session hil = Load("hil-controller-emulated.yaml");
+  const Plan hil_plan = PlanOf(hil, 10, 1000);
+  std::size_t with_participant = 0;
+  for (const auto& p : hil_plan.processes) with_participant += p.participant ? 1 : 0;
+  EXPECT_EQ(Names(hil_plan).size() - with_participant, 1u);  // controller.board
+  EXPECT_FALSE(hil_plan.processes[hil_plan.processes.size() - 3].participant)
+      << hil_plan.processes[hil_plan.processes.size() - 3].name;
+}
+
 TEST(PlanTest, Errors) {
   Session session = Load("paper-controllable-sat-lockstep.yaml");
   try {

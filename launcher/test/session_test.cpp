@@ -283,6 +283,56 @@ TEST_F(SessionTest, BadRestartPolicyIsAnErrorNamingTheKey) {
   EXPECT_EQ(error_with("plant: {kind: sim, restart: {policy: never}}"), "(no error)");
 }
 
+// Kind external (launcher/README.md): started on another host, watched through wmr/health.
+TEST_F(SessionTest, ExternalKindTakesAHealthNameAndNoRestart) {
+  const auto with = [this](const std::string& controller_line) {
+    std::string text = Good();
+    const std::string old = "controller: {kind: sim}";
+    text.replace(text.find(old), old.size(), controller_line);
+    return Write("external.yaml", text);
+  };
+  const Session plain = LoadSession(with("controller: {kind: external}"));
+  EXPECT_EQ(plain.controller.kind, "external");
+  EXPECT_EQ(plain.controller.health_name, "");  // the kind's default, below
+  const KindRow* row = FindKind("controller", "external");
+  ASSERT_NE(row, nullptr);
+  EXPECT_TRUE(row->external);
+  EXPECT_TRUE(row->processes.empty());
+  EXPECT_EQ(row->health_name, "wmr-controller");
+  ASSERT_NE(FindKind("plant", "external"), nullptr);
+  EXPECT_EQ(FindKind("plant", "external")->health_name, "wmr-plant");
+  EXPECT_EQ(FindKind("plant", "external")->truth, TruthSource::kSimulator);
+
+  const Session named =
+      LoadSession(with("controller: {kind: external, health_name: rt-pc-controller}"));
+  EXPECT_EQ(named.controller.health_name, "rt-pc-controller");
+  // session.yaml keeps it.
+  const Session again = ReadSession(ToYaml(named, 2.5), dir_ / "again.yaml");
+  EXPECT_EQ(again.controller.kind, "external");
+  EXPECT_EQ(again.controller.health_name, "rt-pc-controller");
+  EXPECT_EQ(ErrorOf(with("controller: {kind: external, restart: {policy: never}}")), "(no error)");
+
+  const std::pair<std::string, std::string> errors[] = {
+      {"controller: {kind: external, restart: {policy: on-failure}}",
+       "external.yaml: components.controller.restart: policy: on-failure: kind external is "
+       "started on its own host, not by the launcher, so the launcher cannot restart it"},
+      {"controller: {kind: sim, health_name: x}",
+       "external.yaml: components.controller.health_name: = 'x': only kind external takes a "
+       "health_name"},
+      {"controller: {kind: external, health_name: ''}",
+       "components.controller.health_name: = '': must be the 1..64-character process name"},
+      {"controller: {kind: external, port: /dev/ttyUSB0}",
+       "components.controller.port: = '/dev/ttyUSB0': only the serial kinds take a port"},
+      {"controller: {kind: remote}",
+       "must be one of sim, serial-emulated, serial, serial-gpsim, "
+       "none, external"},
+  };
+  for (const auto& [line, expected] : errors) {
+    const std::string e = ErrorOf(with(line));
+    EXPECT_NE(e.find(expected), std::string::npos) << line << "\n" << e;
+  }
+}
+
 TEST_F(SessionTest, RecorderStartsFirstAndWritesTheSessionsMcap) {
   std::string text = Good();
   text.replace(text.find("enabled: false"), 14, "enabled: true");

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -498,6 +499,143 @@ TEST_F(SupervisorTest, QuietSaysFailuresOnly) {
   PollAt(1s);
   ASSERT_EQ(said_.size(), 1u);
   EXPECT_NE(said_[0].find("exit code 2 (bad configuration or usage)"), std::string::npos);
+}
+
+// What wmr/health says of the external components, as the test sets it.
+class FakeMonitor final : public ExternalMonitor {
+ public:
+  ExternalStatus Status(const std::string& health_name) override {
+    asked.insert(health_name);
+    const auto it = states.find(health_name);
+    return it == states.end() ? ExternalStatus{} : it->second;
+  }
+  std::map<std::string, ExternalStatus> states;
+  std::set<std::string> asked;
+};
+
+// SilPlan with the controller of kind external: controller (0, not started), plant (1).
+Plan ExternalControllerPlan() {
+  Session s =
+      LoadSession(fs::path(WMR_SOURCE_DIR) / "sessions/paper-controllable-sat-lockstep.yaml");
+  s.recorder_enabled = false;
+  s.controller.kind = "external";
+  s.domain_id = 67;
+  return PlanOf(s, 140);
+}
+
+TEST_F(SupervisorTest, ExternalIsWaitedForThenThePlantStarts) {
+  Make(ExternalControllerPlan());
+  FakeMonitor monitor;
+  sup_->WatchExternal(&monitor);
+  EXPECT_FALSE(PollAt(0s));
+  EXPECT_TRUE(host_->started_order.empty());  // nothing started for it, the plant waits
+  EXPECT_TRUE(Said("waiting for controller (kind external, wmr/health 'wmr-controller')"))
+      << AllSaid();
+  PollAt(3s);
+  EXPECT_TRUE(host_->started_order.empty());
+  monitor.states["wmr-controller"] = {ExternalStatus::State::kAlive, ""};
+  PollAt(4s);
+  EXPECT_EQ(host_->started_order, (std::vector<std::string>{"plant"}));
+  EXPECT_TRUE(Said("its health is there after 4 s; starting the next process")) << AllSaid();
+  PollAt(20s);
+  host_->Exit(1, 0);
+  PollAt(21s);
+  EXPECT_EQ(sup_->end(), End::kPlantFinished);
+  EXPECT_TRUE(PollAt(21s + 10ms));  // done: the external one is not ours to stop
+  EXPECT_TRUE(host_->children[0].signals.empty());
+  EXPECT_FALSE(sup_->outcomes()[0].status.has_value());  // still alive
+  ASSERT_TRUE(sup_->outcomes()[0].external_seen_s.has_value());
+  EXPECT_EQ(*sup_->outcomes()[0].external_seen_s, 4.0);
+  EXPECT_EQ(sup_->outcomes()[0].external.state, ExternalStatus::State::kAlive);
+  EXPECT_TRUE(sup_->faults().empty());
+}
+
+TEST_F(SupervisorTest, ExternalNeverSeenFailsAfterTheStartupTimeout) {
+  Make(ExternalControllerPlan());
+  FakeMonitor monitor;
+  sup_->WatchExternal(&monitor);
+  PollAt(0s);
+  EXPECT_FALSE(PollAt(9s));
+  PollAt(10s);  // startup_timeout_s: 10
+  EXPECT_EQ(sup_->end(), End::kFailed);
+  EXPECT_TRUE(host_->started_order.empty());
+  EXPECT_EQ(sup_->failure().rfind(
+                "controller (kind external, wmr/health 'wmr-controller') never appeared: no "
+                "wmr/health sample with process 'wmr-controller' and robot_id 1 on domain 67 "
+                "within 10 s (startup_timeout_s).",
+                0),
+            0u)
+      << sup_->failure();
+  EXPECT_TRUE(PollAt(10s + 10ms));
+  EXPECT_EQ(sup_->outcomes()[0].status->code, 3);
+}
+
+// A lost external component is a fault like a dead local one: it ends the session.
+TEST_F(SupervisorTest, ExternalLostIsAFaultThatEndsTheSession) {
+  Make(ExternalControllerPlan());
+  FakeMonitor monitor;
+  monitor.states["wmr-controller"] = {ExternalStatus::State::kAlive, ""};
+  sup_->WatchExternal(&monitor);
+  PollAt(0s);    // waits for its health from now on
+  PollAt(10ms);  // seen: the plant starts
+  EXPECT_EQ(host_->started_order, (std::vector<std::string>{"plant"}));
+  sup_->SetPlantCycle(512);
+  PollAt(5s);
+  monitor.states["wmr-controller"] = {ExternalStatus::State::kLost,
+                                      "its wmr/health writer's liveliness was lost"};
+  PollAt(6s);
+  EXPECT_EQ(sup_->end(), End::kFailed);
+  EXPECT_EQ(sup_->failure(),
+            "controller (kind external, wmr/health 'wmr-controller') was lost before the plant "
+            "finished at t=6.00 s (plant cycle 512): its wmr/health writer's liveliness was lost; "
+            "no log here: kind external runs on its own host (see its log there)");
+  ASSERT_EQ(sup_->faults().size(), 1u);
+  const Fault& f = sup_->faults()[0];
+  EXPECT_EQ(f.kind, Fault::Kind::kDied);
+  EXPECT_EQ(f.status.code, 4);  // a peer was lost
+  EXPECT_EQ(f.action, Fault::Action::kEndedSession);
+  EXPECT_EQ(f.detail, "stopped every process: kind external is not restarted by the launcher");
+  EXPECT_EQ(host_->children[1].signals, (std::vector<int>{SIGTERM}));
+  EXPECT_TRUE(PollAt(6s + 10ms));
+}
+
+TEST_F(SupervisorTest, ExternalStoppingCleanlyIsNotAFault) {
+  Make(ExternalControllerPlan());
+  FakeMonitor monitor;
+  monitor.states["wmr-controller"] = {ExternalStatus::State::kAlive, ""};
+  sup_->WatchExternal(&monitor);
+  PollAt(0s);
+  monitor.states["wmr-controller"] = {ExternalStatus::State::kStopped, "stopped by signal"};
+  PollAt(1s);
+  EXPECT_TRUE(sup_->faults().empty());
+  EXPECT_FALSE(sup_->done());
+  monitor.states["wmr-controller"] = {ExternalStatus::State::kFailed, "later"};
+  host_->Exit(1, 0);
+  PollAt(2s);
+  EXPECT_EQ(sup_->end(), End::kPlantFinished);
+  EXPECT_TRUE(sup_->outcomes()[0].status->ok());  // its first word stands
+}
+
+// An external plant ends the session by its STOPPING health, fails it by FAULT.
+TEST_F(SupervisorTest, ExternalPlantEndsTheSession) {
+  for (const auto state : {ExternalStatus::State::kStopped, ExternalStatus::State::kFailed}) {
+    Session s =
+        LoadSession(fs::path(WMR_SOURCE_DIR) / "sessions/paper-controllable-sat-lockstep.yaml");
+    s.recorder_enabled = false;
+    s.plant.kind = "external";
+    Make(PlanOf(s, 140));
+    FakeMonitor monitor;
+    monitor.states["wmr-plant"] = {ExternalStatus::State::kAlive, ""};
+    sup_->WatchExternal(&monitor);
+    PollAt(0s);
+    EXPECT_EQ(host_->started_order, (std::vector<std::string>{"controller"}));
+    monitor.states["wmr-plant"] = {state, "plant detail"};
+    PollAt(3s);
+    EXPECT_EQ(sup_->end(),
+              state == ExternalStatus::State::kStopped ? End::kPlantFinished : End::kFailed);
+    EXPECT_EQ(host_->children[0].signals, (std::vector<int>{SIGTERM}));
+    EXPECT_TRUE(PollAt(3s + 10ms));
+  }
 }
 
 }  // namespace

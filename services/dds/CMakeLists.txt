@@ -11,6 +11,7 @@ add_library(wmr_dds
   include/wmr/dds/health_reporter.hpp
   include/wmr/dds/node.hpp
   include/wmr/dds/participant_factory.hpp
+  include/wmr/dds/participant_limit.hpp
   include/wmr/dds/participant_watch.hpp
   include/wmr/dds/profiles.hpp
   include/wmr/dds/stamp.hpp
@@ -20,6 +21,7 @@ add_library(wmr_dds
   src/health_reporter.cpp
   src/node.cpp
   src/participant_factory.cpp
+  src/participant_limit.cpp
   src/participant_watch.cpp
   src/profiles.cpp)
 add_library(wmr::dds ALIAS wmr_dds)

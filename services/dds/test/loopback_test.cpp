@@ -28,6 +28,7 @@
 #include "samples.hpp"
 #include "test_support.hpp"
 #include "wmr/dds/node.hpp"
+#include "wmr/dds/participant_limit.hpp"
 
 namespace wmr::dds {
 namespace {
@@ -111,6 +112,24 @@ class AnnouncedLocators : public fdds::DomainParticipantListener {
 // transports the proxies carry 192.0.2.2). Its multicast half is weak: in 2.9.1 the proxy of a
 // same-host participant came with no multicast locator even when that participant listened on
 // 239.255.0.1, so multicast is caught by ParticipantQosIsLoopbackOnly and the socket test instead.
+// The limit the launcher checks a session against (CheckParticipantLimit): the profile file's own
+// maxInitialPeersRange, read here from the XML text rather than from Fast DDS.
+TEST_F(LoopbackTest, ParticipantLimitIsTheProfilesInitialPeersRange) {
+  ParticipantFactory factory(testing::IsolatedOptions());
+  std::ifstream xml(factory.profiles().file);
+  std::stringstream text;
+  text << xml.rdbuf();
+  const std::string body = text.str();
+  const std::string tag = "<maxInitialPeersRange>";
+  const std::size_t at = body.find(tag);
+  ASSERT_NE(at, std::string::npos) << factory.profiles().file;
+  const std::uint32_t in_file =
+      static_cast<std::uint32_t>(std::stoul(body.substr(at + tag.size())));
+  EXPECT_EQ(in_file, 32U);
+  ASSERT_TRUE(ParticipantLimit(factory).has_value());
+  EXPECT_EQ(*ParticipantLimit(factory), in_file);
+}
+
 TEST_F(LoopbackTest, AnnouncedLocatorsAreLoopbackOnly) {
   ParticipantFactory factory(testing::IsolatedOptions());
   Node observed(factory);

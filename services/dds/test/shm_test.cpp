@@ -19,6 +19,7 @@
 #include "samples.hpp"
 #include "test_support.hpp"
 #include "wmr/dds/node.hpp"
+#include "wmr/dds/participant_limit.hpp"
 
 namespace wmr::dds {
 namespace {
@@ -60,6 +61,8 @@ TEST(ShmTest, SamplesFlowOverSharedMemoryWithoutSockets) {
   options.profiles_file = FindShippedProfilesFile("shm.xml");
   ParticipantFactory factory(testing::IsolatedOptions(options));
   EXPECT_EQ(factory.profiles().source, ProfileSource::kExplicit);
+  // SHM discovery announces to every participant of the host: no initial-peers limit.
+  EXPECT_FALSE(ParticipantLimit(factory).has_value());
   Node a(factory);
   Node b(factory);
 

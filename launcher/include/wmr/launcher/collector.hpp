@@ -7,6 +7,7 @@
 // length (holding every sample grew it by 143 MB in a one-hour soak); and it keeps the last
 // wmr/health of every process.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -20,6 +21,7 @@
 
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/participant_factory.hpp"
+#include "wmr/launcher/supervisor.hpp"
 #include "wmr/msg/wmr.h"
 #include "wmr/scoring/sample_join.hpp"
 
@@ -31,7 +33,16 @@ struct HealthView {
   std::uint64_t deadline_misses{0};
   std::uint64_t late_samples{0};
   std::string message;
+  // The rest of Health, for the summary of a component of kind external.
+  std::uint64_t overruns{0};
+  std::uint64_t liveliness_lost{0};
+  double jitter_p50_us{0};
+  double jitter_max_us{0};
+  std::int64_t stamp_ns{0};
+  std::uint64_t samples{0};  // health samples received from it
 };
+// "STARTING", "RUNNING", "SAFE_STATE", "STOPPING", "FAULT".
+std::string_view ToString(msg::ProcessState state) noexcept;
 
 struct Progress {
   std::uint64_t ground_truth{0};
@@ -43,7 +54,7 @@ struct Progress {
   bool safe_state{false};  // any process reports SAFE_STATE, or the last ground truth says so
 };
 
-class Collector {
+class Collector final : public ExternalMonitor {
  public:
   // How far (in seqs) a ground-truth sample waits for its controller state, and a gap for its
   // sample, before the row is written without it: 10 s at 100 Hz.
@@ -54,13 +65,16 @@ class Collector {
   // is expected for seqs 0..last_seq. Throws std::runtime_error.
   Collector(const dds::ParticipantFactory& factory, dds::QosVariant variant, std::uint16_t robot_id,
             std::filesystem::path samples_csv, std::uint64_t last_seq);
-  ~Collector();
+  ~Collector() override;
   Collector(const Collector&) = delete;
   Collector& operator=(const Collector&) = delete;
 
   Progress progress() const;
   std::map<std::string, HealthView> health() const;
   std::uint64_t ground_truth_count() const;
+  // ExternalMonitor: what wmr/health says of the process `health_name` of this robot, and
+  // whether its health writer was lost (liveliness lost, or unmatched without STOPPING/FAULT).
+  ExternalStatus Status(const std::string& health_name) override;
   // After the processes have ended: writes the rows still waiting, closes samples.csv and
   // returns the join's counts (`rows` empty: they are in the file). Throws std::runtime_error
   // naming the file if it could not be written.
@@ -73,6 +87,7 @@ class Collector {
   void OnGroundTruth();
   void OnControllerState();
   void OnHealth();
+  void OnHealthEvent(const dds::EndpointEvent& event);
   void WriteRow(const metrics::SampleRow& row);
 
   std::uint16_t robot_id_;
@@ -85,6 +100,12 @@ class Collector {
   std::uint64_t cs_received_{0};
   scoring::StreamingJoin join_;
   std::map<std::string, HealthView> health_;
+  // By process name: the GUID of the health writer whose sample came last (samples' info).
+  std::map<std::string, std::array<std::uint8_t, 16>> health_writer_of_;
+  // Health writers that went not alive or unmatched, with why: filled by the reader's status
+  // callback under events_mutex_ only (it never takes mutex_), read under both.
+  mutable std::mutex events_mutex_;
+  std::map<std::array<std::uint8_t, 16>, std::string> lost_writers_;
   double last_t_s_{0};
   std::optional<std::uint64_t> last_seq_;
   bool last_safe_{false};

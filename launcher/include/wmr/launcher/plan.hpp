@@ -49,6 +49,14 @@ struct PlannedProcess {
   RestartPolicy restart{};           // its component's components.<c>.restart
   unsigned attempt{0};               // 0: the first start; n: the n-th restart (RestartOf)
   std::size_t row_process{0};        // its index in its kind's KindRow::processes
+  bool participant{true};            // it creates a DDS participant on this host
+  // Kind external: not started here (no executable, argv empty, no log or stats file); the
+  // launcher waits for the process that publishes wmr/health as `health_name` and watches it.
+  bool external{false};
+  std::string health_name{};
+  // External: the command line it would get from the launcher as kind `external_like` (without
+  // --stats-file), as a hint for starting it on its host; --profiles is this host's file.
+  std::vector<std::string> suggested_command{};
 };
 
 struct Plan {
@@ -91,6 +99,25 @@ Plan MakePlan(const Session& session, const PlanInputs& inputs);
 // its own log and stats file, DIR/<name>.restart<n>.log and .stats.json (the dead attempt's
 // files are kept), and for the recorder its own recording, DIR/<session>.restart<n>.mcap.
 PlannedProcess RestartOf(const Plan& plan, std::size_t index, unsigned attempt);
+
+// The DDS participants a run creates on this host: the launcher's own, one per planned process
+// that has one (external components run elsewhere: not counted), and kToolParticipants kept
+// for the tools a user may start beside it (wmr-hil recorder, wmr-replay, a monitor).
+inline constexpr std::size_t kToolParticipants = 2;
+struct ParticipantCount {
+  std::size_t total{0};
+  std::string detail;  // "launcher 1, recorder 1, controller 1, plant 1, tools 2"
+};
+ParticipantCount CountHostParticipants(const Plan& plan);
+
+// With unicast discovery to initial peers (the shipped loopback profile), a host holds at most
+// `limit` participants per domain (the transport's maxInitialPeersRange: participant ids
+// 0..limit-1 are the ports each participant announces itself to; two participants above it never
+// discover each other, silently). Throws PlanError naming the limit, the count and the ways past
+// it when the run would create more. `limit` empty (a Discovery Server client or multicast
+// profile): no such limit, nothing checked. `profiles_file` is named in the message.
+void CheckParticipantLimit(const Plan& plan, std::optional<std::uint32_t> limit,
+                           const std::filesystem::path& profiles_file);
 
 // FindExecutable with --bin-dir and the build-tree paths compiled into wmr-hil.
 ExecutableLookup DefaultExecutableLookup(std::filesystem::path bin_dir,

@@ -43,6 +43,9 @@ struct ComponentSpec {
   // (`serial-emulated`; empty: DIR/<component>.pty). Other kinds: must be empty.
   std::filesystem::path port{};
   RestartPolicy restart{};
+  // Kind external: the process name it publishes on wmr/health (Health.process); empty: the
+  // kind's default (KindRow::health_name). Other kinds: must be empty.
+  std::string health_name{};
 };
 
 struct Session {
@@ -116,6 +119,9 @@ struct ProcessRow {
   bool makes_port{false};
   // Its clean exit ends the session (the process that owns robot time). One per session.
   bool ends_session{false};
+  // It creates a DDS participant on this host (counted against the profile's participant limit,
+  // CheckParticipantLimit in plan.hpp); the controller-role board emulators have none.
+  bool participant{true};
 };
 
 // Who publishes wmr/ground_truth when this kind plays the plant.
@@ -134,6 +140,14 @@ struct KindRow {
   std::span<const ProcessRow> processes;  // empty: not started
   TruthSource truth{TruthSource::kNotPlant};
   bool serial{false};  // takes `port:`, realtime pacing only (a board has its own clock)
+  // Started elsewhere (another host): the launcher starts nothing, waits for the process that
+  // publishes wmr/health as `health_name` (ComponentSpec::health_name overrides it) and
+  // supervises it through that health and its liveliness (launcher/README.md, "external").
+  bool external{false};
+  std::string_view health_name{};
+  // The local kind whose command line the external process should be started with (shown in
+  // the console and summary.json as a hint; its --stats-file is left out).
+  std::string_view external_like{};
 };
 std::span<const KindRow> KindTable() noexcept;
 // The row of (component, kind); nullptr if there is none.

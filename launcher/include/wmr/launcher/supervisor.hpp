@@ -57,6 +57,31 @@ class ChildProcessHost final : public ProcessHost {
   std::vector<std::unique_ptr<app::ChildProcess>> children_;
 };
 
+// What the launcher knows of a component it did not start (kind external), from the process's
+// wmr/health: the samples it published and its health writer's liveliness.
+struct ExternalStatus {
+  enum class State {
+    kUnseen,   // no health sample of it yet
+    kAlive,    // its health arrived and its writer is alive
+    kStopped,  // it published STOPPING: it ended cleanly (an exit 0)
+    kFailed,   // it published FAULT (an exit 1)
+    kLost,     // its health writer's liveliness was lost, or the writer went away, unannounced
+  };
+  State state{State::kUnseen};
+  std::string detail{};  // the last health message, or how it was lost
+};
+// "unseen", "alive", "stopped", "failed", "lost" (summary.json processes.<p>.state).
+std::string_view ToString(ExternalStatus::State state) noexcept;
+
+// Where the supervisor asks about external components (the launcher's Collector). Called from
+// the supervisor's thread; must not block.
+class ExternalMonitor {
+ public:
+  virtual ~ExternalMonitor() = default;
+  // The process that publishes wmr/health as `health_name` (Health.process).
+  virtual ExternalStatus Status(const std::string& health_name) = 0;
+};
+
 enum class End { kPlantFinished, kFailed, kWatchdog, kInterrupted };
 // summary.json runner.end: "plant-finished", "process-failed", "watchdog", "interrupted".
 std::string_view ToString(End end) noexcept;
@@ -70,6 +95,9 @@ struct ProcessOutcome {
   unsigned restarts{0};         // how many times it was restarted (its last attempt's number)
   std::filesystem::path log{};  // the last attempt's (PlannedProcess::log for attempt 0)
   std::filesystem::path stats_file{};  // the last attempt's
+  // Kind external: when its health was first seen (session seconds), what was last known of it.
+  std::optional<double> external_seen_s{};
+  ExternalStatus external{};
 };
 
 // A process that died before the session ended (anything but the ender's clean exit, or a death
@@ -116,6 +144,9 @@ class Supervisor {
              std::function<void(const std::string&)> say, bool quiet,
              Clock::duration stop_grace = kStopGrace);
 
+  // Where external components' health is seen (plans with a kind external need one; without
+  // one such a component is never seen). Not owned; must outlive the supervisor.
+  void WatchExternal(ExternalMonitor* monitor) { external_ = monitor; }
   // A SIGINT/SIGTERM reached the launcher: stop everything, the run ends kInterrupted.
   void Interrupt(int signal);
   // The plant's last cycle the caller knows of (the newest ground-truth seq): stamped on the
@@ -148,6 +179,9 @@ class Supervisor {
   bool Reap(std::size_t i);  // polls i; true if it has ended
   std::string Tail(std::size_t i);
   std::string Meaning(const app::ExitStatus& status) const;
+  // An external process's state as an exit status: nullopt while alive or unseen.
+  std::optional<app::ExitStatus> PollExternal(std::size_t i);
+  std::string Who(std::size_t i) const;  // "controller (pid 12, /x/wmr-controller)"
 
   const Plan& plan_;
   ProcessHost& host_;
@@ -157,8 +191,10 @@ class Supervisor {
   Clock::time_point start_;
   Clock::time_point watchdog_at_;
   Phase phase_{Phase::kStarting};
-  std::size_t next_{0};                          // the next process to start
-  std::optional<Clock::time_point> port_until_;  // waiting for process next_ - 1's port
+  std::size_t next_{0};                              // the next process to start
+  std::optional<Clock::time_point> port_until_;      // waiting for process next_ - 1's port
+  std::optional<Clock::time_point> external_until_;  // waiting for external next_ - 1's health
+  ExternalMonitor* external_{nullptr};
   int interrupt_{0};
   Clock::time_point kill_at_{};
   bool kill_sent_{false};
