@@ -25,6 +25,11 @@ wmr_add_integration_test(it_loopback_only_netns loopback_only_netns.py)
 wmr_add_integration_test(it_bad_input_table bad_input_table.py)
 wmr_add_integration_test(it_host_stall host_stall.py)
 set_tests_properties(it_loopback_only_netns PROPERTIES FIXTURES_REQUIRED mcap_js SKIP_RETURN_CODE 77)
+# A session across two network namespaces through a Discovery Server, the controller kind
+# external (launcher/README.md, docs/TWO-HOSTS.md); domains 64-66, about 45 s.
+wmr_add_integration_test(it_external_controller_netns external_controller_netns.py)
+set_tests_properties(it_external_controller_netns PROPERTIES FIXTURES_REQUIRED mcap_js
+                     SKIP_RETURN_CODE 77 LABELS "integration;realtime" TIMEOUT 300)
 # One component's fault in the middle of a real-time wmr-hil session, and the launcher's own
 # SIGKILL (launcher/README.md, "Faults and restarts"): one case per test, domains 130-137, about
 # 16 s each. The bridge case needs the serial bridge and its emulator.

@@ -1,5 +1,6 @@
 #include "wmr/launcher/collector.hpp"
 
+#include <cstdio>
 #include <cstring>
 
 namespace wmr::launcher {
@@ -101,6 +102,7 @@ void Collector::OnHealth() {
     std::array<std::uint8_t, 16> guid{};
     std::memcpy(guid.data(), info.publication_handle.value, guid.size());
     health_writer_of_[std::string(h.process())] = guid;
+    health_received_[std::string(h.process())] = std::chrono::steady_clock::now();
   }
 }
 
@@ -129,13 +131,26 @@ ExternalStatus Collector::Status(const std::string& health_name) {
     return {ExternalStatus::State::kFailed,
             "it reported FAULT on wmr/health" + (v.message.empty() ? "" : ": " + v.message)};
   }
+  const std::string last = "; its last health: " + std::string(ToString(v.state)) + ", " +
+                           std::to_string(v.cycles) + " cycles";
+  const auto received = health_received_.find(health_name);
+  if (received != health_received_.end()) {
+    const auto silent = std::chrono::steady_clock::now() - received->second;
+    if (silent > kHealthSilence) {
+      char s[32];
+      std::snprintf(s, sizeof s, "%.1f", std::chrono::duration<double>(silent).count());
+      return {ExternalStatus::State::kLost,
+              std::string("no wmr/health from it for ") + s +
+                  " s (it publishes every 1 s; the topic's liveliness lease is 3 s): its process, "
+                  "its host or the network between went away" +
+                  last};
+    }
+  }
   const auto writer = health_writer_of_.find(health_name);
   std::lock_guard events(events_mutex_);
   if (writer != health_writer_of_.end()) {
     if (const auto lost = lost_writers_.find(writer->second); lost != lost_writers_.end()) {
-      return {ExternalStatus::State::kLost,
-              lost->second + "; its last health: " + std::string(ToString(v.state)) + ", " +
-                  std::to_string(v.cycles) + " cycles"};
+      return {ExternalStatus::State::kLost, lost->second + last};
     }
   }
   return {ExternalStatus::State::kAlive, v.message};

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -59,6 +60,11 @@ class Collector final : public ExternalMonitor {
   // How far (in seqs) a ground-truth sample waits for its controller state, and a gap for its
   // sample, before the row is written without it: 10 s at 100 Hz.
   static constexpr std::uint64_t kJoinWindow = 1000;
+  // An external component whose wmr/health has not arrived for this long is lost: it publishes
+  // every 1 s, and this is the topic's liveliness lease. (Fast DDS 2.9.1 reported no liveliness
+  // change of a SIGKILLed remote writer through a Discovery Server within 14 s: measured by
+  // tests/integration/external_controller_netns.py, so the silence is what is watched.)
+  static constexpr std::chrono::seconds kHealthSilence{3};
 
   // Creates the participant from `factory` and the three readers with the `variant` profiles
   // (the processes' variant); rows go to `samples_csv` (created with the first row), ground truth
@@ -102,6 +108,8 @@ class Collector final : public ExternalMonitor {
   std::map<std::string, HealthView> health_;
   // By process name: the GUID of the health writer whose sample came last (samples' info).
   std::map<std::string, std::array<std::uint8_t, 16>> health_writer_of_;
+  // By process name: when its last health sample arrived (this host's steady clock).
+  std::map<std::string, std::chrono::steady_clock::time_point> health_received_;
   // Health writers that went not alive or unmatched, with why: filled by the reader's status
   // callback under events_mutex_ only (it never takes mutex_), read under both.
   mutable std::mutex events_mutex_;
