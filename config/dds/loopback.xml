@@ -16,7 +16,9 @@
     only, so nothing can be sent or received on another interface.
   - Discovery is unicast to 127.0.0.1: initialPeersList names 127.0.0.1 (Fast DDS expands it to
     the unicast ports of participant ids 0..maxInitialPeersRange-1; 32 allows 32 participants per
-    domain on this host) and metatrafficUnicastLocatorList pins the participant's own discovery
+    domain on this host: wmr-hil counts a session's participants and refuses one over this
+    limit, launcher/README.md "How many participants a host holds"; raise it here in a copy of
+    this file, or use a Discovery Server, docs/TWO-HOSTS.md) and metatrafficUnicastLocatorList pins the participant's own discovery
     locator. metatrafficMulticastLocatorList is left EMPTY on purpose: when a unicast metatraffic
     locator is given, 2.9.1 adds no multicast locator (verified by
     LoopbackTest.ParticipantQosIsLoopbackOnly and .UdpSocketsAreBoundToLoopbackOnly in
