@@ -211,7 +211,8 @@ def test(tmp):
         check(enters == plant["safe_state_entries"] and resumes == enters,
               f"the plant stayed in its safe state: {events}")
         check(s["convergence_time_s"] is not None and s["convergence_time_s"] < 3.0,
-              f"did not converge like the local session: {s['convergence_time_s']}")
+              f"did not converge like the local session: {s['convergence_time_s']} (safe-state "
+              f"events {events}, late commands {plant['late_commands']})")
         rt_latency = plant.get("loop_latency_us")
         rt_safe, rt_late = plant["safe_state_entries"], plant["late_commands"]
 
