@@ -395,6 +395,7 @@ class PlantNode {
     slept_run_ = 0;
     if (on_time) {
       late_run_ = 0;
+      ++on_time_run_;
       last_fresh_ = k;
       slept_at_last_fresh_ = counters_.slept_cycles;
     } else if (!have_command_) {
@@ -409,15 +410,19 @@ class PlantNode {
     } else {
       ++counters_.late_commands;
       ++late_run_;
+      on_time_run_ = 0;
     }
   }
 
   // Update: the safe state (entered after command_timeout_cycles late cycles in a row or on lost
-  // liveliness, left on the first command on time) and one period of the plant.
+  // liveliness, left on the first command on time from a live controller, or after
+  // command_timeout_cycles of them in a row when Fast DDS never reports its liveliness back) and
+  // one period of the plant.
   void UpdateSlot() {
     const std::uint64_t k = slot_k_;
     const bool on_time = slot_on_time_;
     const bool alive = ControllerAlive();
+    const bool was_safe = safe_;  // a slot that enters the safe state does not leave it too
     if (!safe_ && have_command_ && slept_run_ > o_.stall_hold_cycles) {
       EnterSafeState("the plant slept through " + std::to_string(slept_run_) +
                      " slots (a stall of this process): the held command is integrated for " +
@@ -426,7 +431,17 @@ class PlantNode {
       EnterSafeState(late_run_ >= o_.command_timeout_cycles
                          ? "no fresh command for " + std::to_string(late_run_) + " cycles"
                          : "the controller's liveliness was lost");
-    } else if (safe_ && on_time && alive) {
+    } else if (was_safe && on_time && !alive && LivelinessStale()) {
+      // Fresh commands, answering this plant's samples cycle after cycle, are the controller's
+      // life: a liveliness loss that Fast DDS never reports back (seen through a Discovery
+      // Server, docs/TWO-HOSTS.md) must not hold the robot stopped for good.
+      forgiven_losses_ = command_.status().counts().writers_lost;
+      WMR_LOG_WARN(
+          "the controller's liveliness was not reported back, but it answered %d samples "
+          "in a row: taken as alive",
+          on_time_run_);
+    }
+    if (was_safe && on_time && ControllerAlive()) {
       safe_ = false;
       WMR_LOG_INFO("controller answers again at sample %llu: tracking resumes",
                    static_cast<unsigned long long>(k));
@@ -451,9 +466,16 @@ class PlantNode {
     return loop::CycleResult::kContinue;
   }
 
+  // A matched command writer whose liveliness is not lost: every loss Fast DDS reported was
+  // followed by a recovery, or by command_timeout_cycles fresh commands in a row since
+  // (LivelinessStale).
   bool ControllerAlive() const {
     const dds::EndpointCounts c = command_.status().counts();
-    return c.matched > 0 && c.writers_recovered > c.writers_lost;
+    return c.matched > 0 &&
+           (c.writers_recovered > c.writers_lost || c.writers_lost <= forgiven_losses_);
+  }
+  bool LivelinessStale() const {
+    return on_time_run_ >= static_cast<int>(o_.command_timeout_cycles);
   }
 
   void EnterSafeState(const std::string& why) {
@@ -595,6 +617,8 @@ class PlantNode {
   std::int64_t sensor_written_rt_ns_[kStampRing]{};
   metrics::LatencyHistogram loop_latency_;  // fixed memory, no allocation in the loop
   int late_run_{0};
+  int on_time_run_{0};                // fresh commands in a row (reset by a late one)
+  std::uint64_t forgiven_losses_{0};  // liveliness losses answered by fresh commands since
   int slept_run_{0};        // slots in a row slept through (no sample published), up to this one
   double run_wall_s_{0.0};  // wall time of the cycles, start-up and discovery excluded
   std::optional<std::uint64_t> last_fresh_;  // the last sample whose command came on time
