@@ -330,7 +330,8 @@ class PlantNode {
    public:
     explicit RealTimeCycle(PlantNode& n) : n_(n) {}
 
-    loop::CycleResult Read(const loop::CycleInfo&) override {
+    loop::CycleResult Read(const loop::CycleInfo& info) override {
+      n_.pending_skipped_ = info.skipped;
       n_.ReadSlot(/*sample_published=*/true);
       return loop::CycleResult::kContinue;
     }
@@ -340,6 +341,7 @@ class PlantNode {
     }
     loop::CycleResult Write(const loop::CycleInfo& info) override {
       if (n_.WriteSlot() == loop::CycleResult::kStop) return loop::CycleResult::kStop;
+      n_.pending_skipped_ = 0;  // from here on the slept slots count themselves (slept_run_)
       for (std::uint64_t j = 0; j < info.skipped; ++j) {
         n_.ReadSlot(/*sample_published=*/false);
         n_.UpdateSlot();
@@ -423,11 +425,17 @@ class PlantNode {
     const bool on_time = slot_on_time_;
     const bool alive = ControllerAlive();
     const bool was_safe = safe_;  // a slot that enters the safe state does not leave it too
+    // This process was stopped (host stall, SIGSTOP): Fast DDS's lease timers, stopped with it,
+    // report the controller's liveliness lost on resume. The stall rule judges that stall (its
+    // slots are being caught up), not the liveliness: it_fault_plant_stop saw the loss win the
+    // race in 1 of 3 runs and enter the safe state for the wrong reason, 25 slots early.
+    const bool own_stall = pending_skipped_ > 0 || slept_run_ > 0;
     if (!safe_ && have_command_ && slept_run_ > o_.stall_hold_cycles) {
       EnterSafeState("the plant slept through " + std::to_string(slept_run_) +
                      " slots (a stall of this process): the held command is integrated for " +
                      std::to_string(o_.stall_hold_cycles) + " of them at most");
-    } else if (!safe_ && (late_run_ >= o_.command_timeout_cycles || (have_command_ && !alive))) {
+    } else if (!safe_ && (late_run_ >= o_.command_timeout_cycles ||
+                          (have_command_ && !alive && !own_stall))) {
       EnterSafeState(late_run_ >= o_.command_timeout_cycles
                          ? "no fresh command for " + std::to_string(late_run_) + " cycles"
                          : "the controller's liveliness was lost");
@@ -618,6 +626,7 @@ class PlantNode {
   metrics::LatencyHistogram loop_latency_;  // fixed memory, no allocation in the loop
   int late_run_{0};
   int on_time_run_{0};                // fresh commands in a row (reset by a late one)
+  std::uint64_t pending_skipped_{0};  // real time: slots the current cycle's wake-up skipped
   std::uint64_t forgiven_losses_{0};  // liveliness losses answered by fresh commands since
   int slept_run_{0};        // slots in a row slept through (no sample published), up to this one
   double run_wall_s_{0.0};  // wall time of the cycles, start-up and discovery excluded
