@@ -1,6 +1,5 @@
 #include "wmr/launcher/set.hpp"
 
-#include <charconv>
 #include <cstdio>
 #include <iostream>
 #include <random>
@@ -11,6 +10,7 @@
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
 #include "wmr/launcher/session.hpp"
+#include "wmr/launcher/tool_target.hpp"
 
 namespace wmr::launcher {
 namespace {
@@ -64,33 +64,19 @@ int RunSet(const SetOptions& o) {
   change.at_seq = o.at_seq;
   change.request_id = NewRequestId();
 
-  dds::ParticipantOptions po;
-  std::uint16_t robot_id = 1;
-  std::uint32_t domain = 0;
-  int readers = 1;
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(o.target, ec)) {
-    Session s;
-    try {
-      s = LoadSession(o.target);
-    } catch (const std::exception& e) {
-      return Fail(app::ExitCode::kBadInput, std::string("bad session: ") + e.what());
-    }
-    robot_id = s.robot_id;
-    domain = s.domain_id;
-    po.profiles_file = s.dds_profiles;
-    po.security_dir = s.dds_security;
-    po.security_identity = "launcher";
-    readers = s.recorder_enabled ? 2 : 1;
-  } else {
-    const char* first = o.target.data();
-    const char* last = first + o.target.size();
-    const auto [end, err] = std::from_chars(first, last, domain);
-    if (o.target.empty() || err != std::errc{} || end != last || domain > 232) {
-      return Fail(app::ExitCode::kBadInput,
-                  "'" + o.target + "' is neither a session file nor a DDS domain id (0..232)");
-    }
+  ToolTarget target;
+  try {
+    target = ResolveToolTarget(o.target);
+  } catch (const std::exception& e) {
+    return Fail(app::ExitCode::kBadInput, e.what());
   }
+  dds::ParticipantOptions po;
+  std::uint16_t robot_id = target.robot_id;
+  const std::uint32_t domain = target.domain_id;
+  int readers = target.recorder_enabled ? 2 : 1;
+  po.profiles_file = target.dds_profiles;
+  po.security_dir = target.dds_security;
+  po.security_identity = "launcher";
   if (o.robot_id) robot_id = *o.robot_id;
   if (o.readers) readers = *o.readers;
   if (!o.profiles.empty()) po.profiles_file = o.profiles;

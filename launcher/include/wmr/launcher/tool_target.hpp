@@ -12,11 +12,14 @@ struct ToolTarget {
   std::uint32_t domain_id = 0;
   std::filesystem::path dds_profiles;  // empty: the shipped loopback profile
   std::filesystem::path dds_security;  // empty: off
+  std::uint16_t robot_id = 1;          // the session's, else 1
+  bool recorder_enabled = false;       // the session records (a tool may wait for its reader)
 };
 
-// "42": domain 42; anything else: a session file (LoadSession), its domain_id, dds_profiles and
-// dds_security. Throws std::runtime_error (config::ConfigError for a bad session) naming the
-// argument: a number out of 0..232, a file that does not exist.
+// A session file (LoadSession): its domain_id, dds_profiles, dds_security, robot_id and whether
+// it records; else a domain id "0".."232" with the shipped loopback profile. Throws
+// std::runtime_error whose message says what is wrong: "bad session: ..." for a session that does
+// not load, "'X' is neither a session file nor a DDS domain id (0..232)" otherwise.
 ToolTarget ResolveToolTarget(const std::string& session_or_domain);
 
 }  // namespace wmr::launcher
