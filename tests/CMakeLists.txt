@@ -25,6 +25,11 @@ wmr_add_integration_test(it_loopback_only_netns loopback_only_netns.py)
 wmr_add_integration_test(it_bad_input_table bad_input_table.py)
 wmr_add_integration_test(it_host_stall host_stall.py)
 set_tests_properties(it_loopback_only_netns PROPERTIES FIXTURES_REQUIRED mcap_js SKIP_RETURN_CODE 77)
+# A session across two network namespaces through a Discovery Server, the controller kind
+# external (launcher/README.md, docs/TWO-HOSTS.md); domains 64-66, about 45 s.
+wmr_add_integration_test(it_external_controller_netns external_controller_netns.py)
+set_tests_properties(it_external_controller_netns PROPERTIES FIXTURES_REQUIRED mcap_js
+                     SKIP_RETURN_CODE 77 LABELS "integration;realtime" TIMEOUT 300)
 # One component's fault in the middle of a real-time wmr-hil session, and the launcher's own
 # SIGKILL (launcher/README.md, "Faults and restarts"): one case per test, domains 130-137, about
 # 16 s each. The bridge case needs the serial bridge and its emulator.
@@ -70,10 +75,14 @@ set_tests_properties(it_security_lockstep_matches_sim PROPERTIES FIXTURES_REQUIR
 wmr_add_integration_test(it_security_intruders security_intruders.py)
 set_tests_properties(it_security_intruders PROPERTIES SKIP_RETURN_CODE 77)
 wmr_add_integration_test(it_security_bad_pki security_bad_pki.py)
+# Live parameter tuning (issue 15): domains 160-163.
+wmr_add_integration_test(it_params_lockstep_matches_sim params_lockstep_matches_sim.py)
+wmr_add_integration_test(it_params_realtime_set params_realtime_set.py)
 
 # Real-time (wall-clock paced) sessions: a host stall can trip their thresholds, so CI may rerun
 # each of them once, by name, and says so (scripts/test.sh). Every other test runs exactly once.
 set_property(TEST it_kill_controller it_realtime_session it_host_stall it_security_intruders
+             it_params_realtime_set
              APPEND PROPERTY LABELS realtime)
 
 # Several robots in one session (launcher/README.md "Several robots"), domains 80-81: three

@@ -7,6 +7,7 @@
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/launcher/recorder_client.hpp"
 #include "wmr/launcher/run.hpp"
+#include "wmr/launcher/set.hpp"
 #include "wmr/launcher/tool_target.hpp"
 
 namespace {
@@ -58,6 +59,30 @@ int Main(int argc, char** argv) {
   recorder->add_option("--reason", rec.reason, "free text, kept in the file with the request");
   recorder->add_option("--timeout", rec_timeout, "seconds to wait for the recorder and its answer")
       ->check(CLI::Range(0.1, 600.0));
+  wmr::launcher::SetOptions so;
+  CLI::App* set = app.add_subcommand(
+      "set", "change live parameters of a running wmr-controller and print its answer");
+  set->add_option("SESSION_OR_DOMAIN", so.target,
+                  "the running session's file (its domain, robot, profiles) or a DDS domain id")
+      ->required();
+  set->add_option("ASSIGNMENTS", so.assignments,
+                  "name=value ..., e.g. controller.gains.k1=2.0 controller.switching=sgn "
+                  "(applied together or not at all)")
+      ->required();
+  std::uint64_t at_seq = 0;
+  std::uint16_t robot = 1;
+  auto* at_seq_opt = set->add_option("--at-seq", at_seq,
+                                     "apply before the update of this sample (default: the next)");
+  auto* robot_opt = set->add_option("--robot", robot, "robot id (default: the session's, else 1)");
+  set->add_option("--profiles", so.profiles, "Fast DDS XML profiles file (default: the session's)");
+  int readers = 1;
+  auto* readers_opt = set->add_option(
+      "--readers", readers,
+      "wmr/parameter_request readers to wait for (default: 1, with a session 2 if it records)");
+  set->add_option("--timeout", so.timeout_s,
+                  "seconds to wait for the controller, then for the answer")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -73,6 +98,12 @@ int Main(int argc, char** argv) {
     }
     rec.timeout = std::chrono::milliseconds(static_cast<long long>(rec_timeout * 1e3));
     return wmr::launcher::SendRecorderRequest(rec, std::cout, std::cerr);
+  }
+  if (set->parsed()) {
+    if (*at_seq_opt) so.at_seq = at_seq;
+    if (*robot_opt) so.robot_id = robot;
+    if (*readers_opt) so.readers = readers;
+    return wmr::launcher::RunSet(so);
   }
   o.session_file = session;
   o.out_dir = out;

@@ -12,7 +12,9 @@
 #include <thread>
 
 #include "wmr/app/process_cpu.hpp"
+#include "wmr/control/parameter_change.hpp"
 #include "wmr/dds/participant_factory.hpp"
+#include "wmr/dds/participant_limit.hpp"
 #include "wmr/launcher/collector.hpp"
 #include "wmr/launcher/plan.hpp"
 #include "wmr/launcher/report.hpp"
@@ -174,11 +176,18 @@ Prepared Prepare(const RunOptions& o) {
   try {
     session = ApplyOverrides(LoadSession(o.session_file), o.overrides);
     r.scenario = scenario::LoadScenario(session.scenario.string(), ScenarioOverrides(session));
+    // The values, against the controller's parameters (wmr-controller checks them again).
+    control::CheckedScheduledChanges(
+        session.scheduled_changes,
+        scenario::LoadScenario(session.scenario.string(), session.controller.set).controller);
     for (const RobotSpec& robot : session.robots) {
       const Session one = RobotSession(session, robot);
       try {
         r.robot_scenarios.push_back(
             scenario::LoadScenario(one.scenario.string(), ScenarioOverrides(one)));
+        control::CheckedScheduledChanges(
+            one.scheduled_changes,
+            scenario::LoadScenario(one.scenario.string(), one.controller.set).controller);
       } catch (const std::exception& e) {
         throw std::runtime_error(RobotName(robot.robot_id) + ": " + e.what());
       }
@@ -209,6 +218,7 @@ Prepared Prepare(const RunOptions& o) {
       inputs.robots.emplace_back(sc.duration_s, sc.Steps());
     }
     r.plan = MakePlan(session, inputs);
+    CheckParticipantLimit(r.plan, dds::ParticipantLimit(*r.factory), r.factory->profiles().file);
   } catch (const PlanError& e) {
     return fail(app::ExitCode::kBadInput, e.what());
   }
@@ -372,6 +382,7 @@ int RunSession(const RunOptions& o) {
   SignalGuard signals;
   ChildProcessHost host(plan.processes.size());
   Supervisor supervisor(plan, host, t0, &Say, o.quiet);
+  supervisor.WatchExternal(collector.get());  // kind external: seen through wmr/health
   Supervise(supervisor, *collector, plan, o.quiet);
   if (supervisor.end() == End::kPlantFinished && plan.truth != TruthSource::kNone) {
     const auto drain_end = Clock::now() + kDrainAfterPlant;

@@ -1,5 +1,6 @@
 #include "wmr/launcher/session.hpp"
 
+#include "wmr/control/parameter_change.hpp"
 #include "wmr/gate/command_gate.hpp"
 
 #include <unistd.h>
@@ -82,6 +83,9 @@ std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpe
 
 std::vector<std::string> SimControllerArgs(const LaunchContext& c, const ComponentSpec& spec) {
   std::vector<std::string> a = CommonArgs(c, spec);
+  for (const std::string& change : c.session.scheduled_changes) {
+    a.insert(a.end(), {"--change", change});
+  }
   // --min-state-readers 1: the controller answers only once the launcher's
   // wmr/controller_state reader has matched (s1, s2 of the first samples would be lost).
   a.insert(a.end(), {"--startup-timeout", FormatDouble(c.session.startup_timeout_s),
@@ -175,18 +179,18 @@ constexpr std::array<ProcessRow, 2> kPlantSerialEmulated{{
 constexpr std::array<ProcessRow, 1> kPlantSerial{
     {{"bridge", "wmr-serial-bridge", &RobotSerialBridgeArgs, false, true}}};
 constexpr std::array<ProcessRow, 2> kControllerSerialEmulated{{
-    {"board", "wmr-board-sim", &ControllerBoardArgs, true, false},
+    {"board", "wmr-board-sim", &ControllerBoardArgs, true, false, false},
     {"bridge", "wmr-serial-bridge", &ControllerBridgeArgs},
 }};
 constexpr std::array<ProcessRow, 1> kControllerSerial{
     {{"bridge", "wmr-serial-bridge", &ControllerBridgeArgs}}};
 // The board's PIC firmware in gpsim (firmware/): wmr-board-gpsim takes wmr-board-sim's arguments.
 constexpr std::array<ProcessRow, 2> kControllerSerialGpsim{{
-    {"board", "wmr-board-gpsim", &ControllerBoardArgs, true, false},
+    {"board", "wmr-board-gpsim", &ControllerBoardArgs, true, false, false},
     {"bridge", "wmr-serial-bridge", &ControllerBridgeArgs},
 }};
 
-constexpr std::array<KindRow, 9> kKinds{{
+constexpr std::array<KindRow, 11> kKinds{{
     {"recorder", "mcap", kRecorderMcap},
     {"plant", "sim", kPlantSim, TruthSource::kSimulator},
     {"plant", "serial-emulated", kPlantSerialEmulated, TruthSource::kEmulator, true},
@@ -196,6 +200,9 @@ constexpr std::array<KindRow, 9> kKinds{{
     {"controller", "serial", kControllerSerial, TruthSource::kNotPlant, true},
     {"controller", "serial-gpsim", kControllerSerialGpsim, TruthSource::kNotPlant, true},
     {"controller", "none", {}},
+    // Started on another host; the launcher waits for its wmr/health and supervises it.
+    {"plant", "external", {}, TruthSource::kSimulator, false, true, "wmr-plant", "sim"},
+    {"controller", "external", {}, TruthSource::kNotPlant, false, true, "wmr-controller", "sim"},
 }};
 
 std::vector<std::string> KindList(std::string_view component) {
@@ -256,6 +263,12 @@ RestartPolicy ReadRestart(MapReader& component, const std::string& name, const K
     m.Finish();
     return r;
   }
+  if (row != nullptr && row->external) {
+    component.Fail("restart",
+                   "policy: on-failure: kind external is started on its own host, not by the "
+                   "launcher, so the launcher cannot restart it: restart it there (a lost external "
+                   "component ends the session as a dead local one does); use policy: never");
+  }
   if (name == "plant") {
     component.Fail("restart",
                    "policy: on-failure: the plant cannot be restarted: it owns robot time (a new "
@@ -298,6 +311,18 @@ void ReadKind(MapReader& components, const std::string& name, ComponentSpec& spe
     spec.port = port;
   } else if (spec.kind == "serial") {
     c.Fail("port", "missing (required for kind: serial): the serial device, e.g. /dev/ttyUSB0");
+  }
+  if (c.Has("health_name")) {
+    const std::string health = c.String("health_name");
+    if (row == nullptr || !row->external) {
+      c.Fail("health_name", "= '" + health + "': only kind external takes a health_name");
+    }
+    if (health.empty() || health.size() > 64) {
+      c.Fail("health_name", "= '" + health +
+                                "': must be the 1..64-character process name it publishes on "
+                                "wmr/health (Health.process), e.g. wmr-controller");
+    }
+    spec.health_name = health;
   }
   spec.restart = ReadRestart(c, name, row);
   c.Finish();
@@ -459,6 +484,19 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
   ComponentSpec controller_lists = TakeLists(components, "controller", f);
   ComponentSpec recorder_lists = TakeLists(components, "recorder", f);
   std::vector<std::vector<std::string>> robot_sets = TakeRobotSets(root, f);
+  // scheduled_changes: ["SEQ:name=value,...", ...] (issue 15), the form of wmr-controller's
+  // --change; the syntax is checked here, the values against the scenario in RunSession.
+  if (root.IsMap() && root["scheduled_changes"]) {
+    s.scheduled_changes = StringList(root["scheduled_changes"], f + ": scheduled_changes");
+    for (const std::string& c : s.scheduled_changes) {
+      try {
+        control::ParseScheduledChange(c);
+      } catch (const ConfigError& e) {
+        throw ConfigError(f + ": scheduled_changes: " + e.what());
+      }
+    }
+    root.remove("scheduled_changes");
+  }
 
   MapReader top(root, f);
   s.name = top.String("name");
@@ -532,6 +570,10 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
   } else if (top.Has("fleet_mode")) {
     top.Fail("fleet_mode", "is for a session with robots:");
   }
+  if (!s.scheduled_changes.empty() && s.controller.kind != "sim") {
+    top.Fail("scheduled_changes", "need components.controller.kind: sim (wmr-controller); '" +
+                                      s.controller.kind + "' takes no parameter changes");
+  }
   comps.Finish();
   top.Finish();
   return s;
@@ -594,9 +636,11 @@ YAML::Node ToYaml(const Session& s, double effective_duration_s) {
     m["args"] = YAML::Node(YAML::NodeType::Sequence);
     for (const auto& v : c.args) m["args"].push_back(v);
     if (!c.port.empty()) m["port"] = c.port.string();
+    if (!c.health_name.empty()) m["health_name"] = c.health_name;
     m["restart"] = RestartYaml(c.restart);
     return m;
   };
+  for (const std::string& c : s.scheduled_changes) n["scheduled_changes"].push_back(c);
   n["components"]["plant"] = component(s.plant);
   n["components"]["controller"] = component(s.controller);
   n["components"]["recorder"]["enabled"] = s.recorder_enabled;

@@ -158,6 +158,43 @@ TEST_F(SessionTest, CommandGateSettingsArePassedToThePlantAndCheckedAtLoad) {
   EXPECT_NE(e.find("command_gate.window_samples"), std::string::npos) << e;
 }
 
+// scheduled_changes (issue 15): passed to wmr-controller as --change, kept by ToYaml, the syntax
+// checked at load, and only for a controller that is wmr-controller.
+TEST_F(SessionTest, ScheduledChangesGoToTheControllerAndAreCheckedAtLoad) {
+  const std::string changes =
+      "scheduled_changes: ['300:controller.gains.k1=4.0,controller.gains.q1=3', "
+      "'900:controller.switching=sgn']\n";
+  const Session s = LoadSession(Write("c.yaml", Good() + changes));
+  EXPECT_EQ(s.scheduled_changes,
+            (std::vector<std::string>{"300:controller.gains.k1=4.0,controller.gains.q1=3",
+                                      "900:controller.switching=sgn"}));
+  const KindRow* controller = FindKind("controller", "sim");
+  ASSERT_NE(controller, nullptr);
+  LaunchContext ctx{s, "/p/loopback.xml", 2.5, "/out/controller.stats.json"};
+  const std::vector<std::string> args = controller->processes[0].make_args(ctx, s.controller);
+  const auto at = std::find(args.begin(), args.end(), "--change");
+  ASSERT_NE(at, args.end());
+  ASSERT_LT(at + 3, args.end());
+  EXPECT_EQ(at[1], s.scheduled_changes[0]);
+  EXPECT_EQ(at[2], "--change");
+  EXPECT_EQ(at[3], s.scheduled_changes[1]);
+  std::ofstream(dir_ / "resolved.yaml") << ToYaml(s, 2.5);
+  EXPECT_EQ(LoadSession(dir_ / "resolved.yaml").scheduled_changes, s.scheduled_changes);
+  EXPECT_TRUE(LoadSession(Write("none.yaml", Good())).scheduled_changes.empty());
+
+  std::string e =
+      ErrorOf(Write("b.yaml", Good() + "scheduled_changes: ['x:controller.gains.k1=2']\n"));
+  EXPECT_NE(e.find("scheduled_changes"), std::string::npos) << e;
+  EXPECT_NE(e.find("'x' is not a seq"), std::string::npos) << e;
+  e = ErrorOf(Write("d.yaml", Good() + "scheduled_changes: ['10:controller.gains.k1']\n"));
+  EXPECT_NE(e.find("expected name=value"), std::string::npos) << e;
+  std::string none = Good() + changes;
+  none.replace(none.find("controller: {kind: sim}"), 23, "controller: {kind: none}");
+  e = ErrorOf(Write("n.yaml", none));
+  EXPECT_NE(e.find("scheduled_changes: need components.controller.kind: sim"), std::string::npos)
+      << e;
+}
+
 TEST_F(SessionTest, UnknownKeyIsAnErrorNamingIt) {
   std::string text = Good() + "pacnig: lockstep\n";
   EXPECT_NE(ErrorOf(Write("a.yaml", text)).find("unknown key(s): pacnig"), std::string::npos)
@@ -281,6 +318,56 @@ TEST_F(SessionTest, BadRestartPolicyIsAnErrorNamingTheKey) {
     EXPECT_NE(e.find(expected), std::string::npos) << line << "\n" << e;
   }
   EXPECT_EQ(error_with("plant: {kind: sim, restart: {policy: never}}"), "(no error)");
+}
+
+// Kind external (launcher/README.md): started on another host, watched through wmr/health.
+TEST_F(SessionTest, ExternalKindTakesAHealthNameAndNoRestart) {
+  const auto with = [this](const std::string& controller_line) {
+    std::string text = Good();
+    const std::string old = "controller: {kind: sim}";
+    text.replace(text.find(old), old.size(), controller_line);
+    return Write("external.yaml", text);
+  };
+  const Session plain = LoadSession(with("controller: {kind: external}"));
+  EXPECT_EQ(plain.controller.kind, "external");
+  EXPECT_EQ(plain.controller.health_name, "");  // the kind's default, below
+  const KindRow* row = FindKind("controller", "external");
+  ASSERT_NE(row, nullptr);
+  EXPECT_TRUE(row->external);
+  EXPECT_TRUE(row->processes.empty());
+  EXPECT_EQ(row->health_name, "wmr-controller");
+  ASSERT_NE(FindKind("plant", "external"), nullptr);
+  EXPECT_EQ(FindKind("plant", "external")->health_name, "wmr-plant");
+  EXPECT_EQ(FindKind("plant", "external")->truth, TruthSource::kSimulator);
+
+  const Session named =
+      LoadSession(with("controller: {kind: external, health_name: rt-pc-controller}"));
+  EXPECT_EQ(named.controller.health_name, "rt-pc-controller");
+  // session.yaml keeps it.
+  const Session again = ReadSession(ToYaml(named, 2.5), dir_ / "again.yaml");
+  EXPECT_EQ(again.controller.kind, "external");
+  EXPECT_EQ(again.controller.health_name, "rt-pc-controller");
+  EXPECT_EQ(ErrorOf(with("controller: {kind: external, restart: {policy: never}}")), "(no error)");
+
+  const std::pair<std::string, std::string> errors[] = {
+      {"controller: {kind: external, restart: {policy: on-failure}}",
+       "external.yaml: components.controller.restart: policy: on-failure: kind external is "
+       "started on its own host, not by the launcher, so the launcher cannot restart it"},
+      {"controller: {kind: sim, health_name: x}",
+       "external.yaml: components.controller.health_name: = 'x': only kind external takes a "
+       "health_name"},
+      {"controller: {kind: external, health_name: ''}",
+       "components.controller.health_name: = '': must be the 1..64-character process name"},
+      {"controller: {kind: external, port: /dev/ttyUSB0}",
+       "components.controller.port: = '/dev/ttyUSB0': only the serial kinds take a port"},
+      {"controller: {kind: remote}",
+       "must be one of sim, serial-emulated, serial, serial-gpsim, "
+       "none, external"},
+  };
+  for (const auto& [line, expected] : errors) {
+    const std::string e = ErrorOf(with(line));
+    EXPECT_NE(e.find(expected), std::string::npos) << line << "\n" << e;
+  }
 }
 
 TEST_F(SessionTest, RecorderStartsFirstAndWritesTheSessionsMcap) {

@@ -352,6 +352,7 @@ class McapFile {
     }
     writer_->WriteMetadata("wmr.recorder.session", session);
     writer_->CloseChunk();  // flushes: the header, schemas and channels are durable now
+    start_bytes_ = writer_->bytes_written();
   }
 
   void Write(const Item& item) {
@@ -371,7 +372,10 @@ class McapFile {
     writer_.reset();
     sink_.reset();
   }
-  std::uint64_t bytes_written() const { return writer_->bytes_written(); }
+  // Bytes written after the file's start (header, schemas, channels, session metadata): every
+  // schema holds all of wmr.idl, 7 of them since issue 15 (68 KB), which --split-bytes must not
+  // count or a small limit splits a file per message.
+  std::uint64_t bytes_after_start() const { return writer_->bytes_written() - start_bytes_; }
   const std::filesystem::path& path() const noexcept { return path_; }
 
  private:
@@ -379,6 +383,7 @@ class McapFile {
   std::unique_ptr<mcap::FileSink> sink_;
   std::unique_ptr<mcap::McapWriter> writer_;
   std::vector<std::uint16_t> channel_ids_;
+  std::uint64_t start_bytes_ = 0;
 };
 
 // "run.mcap" -> "run<suffix>.mcap".
@@ -571,7 +576,7 @@ class Writer final : public SnapshotSink<Item> {
   }
 
   bool NeedSplit() const {
-    if (o_.split_bytes > 0 && file_->bytes_written() >= o_.split_bytes) return true;
+    if (o_.split_bytes > 0 && file_->bytes_after_start() >= o_.split_bytes) return true;
     return o_.split_seconds > 0 && Clock::now() - opened_ >= duration<double>(o_.split_seconds);
   }
 
@@ -674,6 +679,8 @@ std::vector<std::unique_ptr<Subscription>> Subscribe(const RecordOptions& o, dds
   MaybeSubscribe<msg::GroundTruth>(filter, node, variant, queue, subs, o.name);
   MaybeSubscribe<msg::ControllerState>(filter, node, variant, queue, subs, o.name);
   MaybeSubscribe<msg::Health>(filter, node, variant, queue, subs, o.name);
+  MaybeSubscribe<msg::ParameterRequest>(filter, node, variant, queue, subs, o.name);  // issue 15
+  MaybeSubscribe<msg::ParameterAnswer>(filter, node, variant, queue, subs, o.name);
   return subs;
 }
 

@@ -4,8 +4,8 @@
 // Reads an MCAP file with the official TypeScript implementation (@mcap/core), as a check of
 // recorder/mcap that shares no code with it, and prints one JSON object on stdout:
 //   {complete, schemas, channels, messages, messages_per_topic, first_log_time, last_log_time,
-//    metadata_names, metadata}
-// metadata: every Metadata record in file order, as {name, values: {key: value}}.
+//    metadata_names}
+// With --metadata, also metadata: every Metadata record in file order, as {name, values}.
 // Times are uint64 nanoseconds as decimal strings (they do not fit a JSON double); "0" when there
 // are no messages. A complete file (closing magic present) is read with McapIndexedReader, and its
 // data-section and summary CRCs are recomputed here; any other file with McapStreamReader, which
@@ -13,7 +13,7 @@
 // message on stderr for any error.
 //
 // With --seq, also seq_per_topic: for each topic whose messages carry a CDR payload that starts with
-// `uint16 robot_id; uint64 seq` (every wmr.idl type but Health), the seq decoded from the payload
+// `uint16 robot_id; uint64 seq` (every wmr.idl type but Health and the parameter topics), the seq decoded from the payload
 // itself (not the MCAP record's sequence field, which the recorder fills): {messages, distinct,
 // min, max, duplicates, first_log_time, last_log_time, log_time_inversions}. A complete lockstep
 // recording holds distinct == messages == max + 1. log_time_inversions: in log-time order (file
@@ -57,6 +57,10 @@ function payloadRobot(data) {
 }
 
 const WITH_SEQ = process.argv.includes("--seq");
+const WITH_METADATA = process.argv.includes("--metadata");
+
+// Topics whose type has no seq after robot_id (Health; the live parameter topics of issue 15).
+const NO_SEQ_TOPICS = new Set(["wmr/health", "wmr/parameter_request", "wmr/parameter_answer"]);
 
 class Tally {
   constructor(withSeq) {
@@ -78,7 +82,7 @@ class Tally {
   }
   message(topic, logTime, data) {
     this.messages += 1;
-    if (topic !== "wmr/health" && data !== undefined) {
+    if (!NO_SEQ_TOPICS.has(topic) && data !== undefined) {
       const seq = payloadSeq(data);
       if (seq !== undefined && this.withSeq) {
         if (this.byRobot === undefined) this.byRobot = new Tally(false);
@@ -144,7 +148,7 @@ class Tally {
       first_log_time: String(this.first ?? 0n),
       last_log_time: String(this.last ?? 0n),
       metadata_names: this.metadataNames,
-      metadata: this.metadata,
+      ...(WITH_METADATA ? { metadata: this.metadata } : {}),
     };
   }
 }
@@ -223,9 +227,9 @@ function readStream(bytes, decompressHandlers) {
 }
 
 async function main() {
-  const file = process.argv.slice(2).filter((a) => a !== "--seq")[0];
+  const file = process.argv.slice(2).filter((a) => a !== "--seq" && a !== "--metadata")[0];
   if (file === undefined) {
-    process.stderr.write("usage: node verify.mjs FILE.mcap\n");
+    process.stderr.write("usage: node verify.mjs [--seq] [--metadata] FILE.mcap\n");
     process.exit(2);
   }
   const bytes = new Uint8Array(await readFile(file));

@@ -8,7 +8,9 @@
 // wmr/health of every process. A fleet's robots share the one participant and its readers: each
 // robot has its own join, its own samples.csv and its own health table.
 
+#include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +23,7 @@
 
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/participant_factory.hpp"
+#include "wmr/launcher/supervisor.hpp"
 #include "wmr/msg/wmr.h"
 #include "wmr/scoring/sample_join.hpp"
 
@@ -32,7 +35,16 @@ struct HealthView {
   std::uint64_t deadline_misses{0};
   std::uint64_t late_samples{0};
   std::string message;
+  // The rest of Health, for the summary of a component of kind external.
+  std::uint64_t overruns{0};
+  std::uint64_t liveliness_lost{0};
+  double jitter_p50_us{0};
+  double jitter_max_us{0};
+  std::int64_t stamp_ns{0};
+  std::uint64_t samples{0};  // health samples received from it
 };
+// "STARTING", "RUNNING", "SAFE_STATE", "STOPPING", "FAULT".
+std::string_view ToString(msg::ProcessState state) noexcept;
 
 struct Progress {
   std::uint64_t ground_truth{0};
@@ -51,11 +63,16 @@ struct CollectedRobot {
   std::uint64_t last_seq{0};          // ground truth expected for seqs 0..last_seq
 };
 
-class Collector {
+class Collector final : public ExternalMonitor {
  public:
   // How far (in seqs) a ground-truth sample waits for its controller state, and a gap for its
   // sample, before the row is written without it: 10 s at 100 Hz.
   static constexpr std::uint64_t kJoinWindow = 1000;
+  // An external component whose wmr/health has not arrived for this long is lost: it publishes
+  // every 1 s, and this is the topic's liveliness lease. (Fast DDS 2.9.1 reported no liveliness
+  // change of a SIGKILLed remote writer through a Discovery Server within 14 s: measured by
+  // tests/integration/external_controller_netns.py, so the silence is what is watched.)
+  static constexpr std::chrono::seconds kHealthSilence{3};
 
   // Creates the participant from `factory` and the three readers with the `variant` profiles
   // (the processes' variant); each robot's rows go to its samples_csv. Throws
@@ -65,7 +82,7 @@ class Collector {
   // One robot.
   Collector(const dds::ParticipantFactory& factory, dds::QosVariant variant, std::uint16_t robot_id,
             std::filesystem::path samples_csv, std::uint64_t last_seq);
-  ~Collector();
+  ~Collector() override;
   Collector(const Collector&) = delete;
   Collector& operator=(const Collector&) = delete;
 
@@ -78,6 +95,10 @@ class Collector {
   std::uint64_t ground_truth_count() const;  // over every robot
   // Whether every robot has all its ground truth (0..last_seq).
   bool complete() const;
+  // ExternalMonitor: what wmr/health says of the process `health_name` of the first robot, and
+  // whether its health writer was lost (liveliness lost, or unmatched without STOPPING/FAULT).
+  // (The plan refuses an external component in a fleet session.)
+  ExternalStatus Status(const std::string& health_name) override;
   // After the processes have ended: writes the rows still waiting, closes samples.csv and
   // returns the join's counts (`rows` empty: they are in the file). Throws std::runtime_error
   // naming the file if it could not be written.
@@ -101,6 +122,10 @@ class Collector {
     std::uint64_t cs_received{0};
     scoring::StreamingJoin join;
     std::map<std::string, HealthView> health;
+    // By process name: the GUID of the health writer whose sample came last (samples' info).
+    std::map<std::string, std::array<std::uint8_t, 16>> health_writer_of;
+    // By process name: when its last health sample arrived (this host's steady clock).
+    std::map<std::string, std::chrono::steady_clock::time_point> health_received;
     double last_t_s{0};
     std::optional<std::uint64_t> last_seq;
     bool last_safe{false};
@@ -108,11 +133,16 @@ class Collector {
   void OnGroundTruth();
   void OnControllerState();
   void OnHealth();
+  void OnHealthEvent(const dds::EndpointEvent& event);
   Table* Find(std::uint16_t robot_id) const;  // nullptr: not one of ours
 
   mutable std::mutex mutex_;
   bool ready_{false};  // the reader handles below are set (listeners may fire before)
   std::vector<std::unique_ptr<Table>> tables_;
+  // Health writers that went not alive or unmatched, with why: filled by the reader's status
+  // callback under events_mutex_ only (it never takes mutex_), read under both.
+  mutable std::mutex events_mutex_;
+  std::map<std::array<std::uint8_t, 16>, std::string> lost_writers_;
   std::unique_ptr<dds::Node> node_;
   dds::Reader<msg::GroundTruth> gt_reader_;
   dds::Reader<msg::ControllerState> cs_reader_;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "wmr/control/parameter_change.hpp"
 #include "wmr/metrics/samples.hpp"
 #include "wmr/scenario/scenario.hpp"
 
@@ -16,10 +17,14 @@ struct RunResult {
   std::vector<metrics::SampleRow> rows;  ///< Steps() + 1 rows, t = 0 .. duration
   std::uint64_t rejected_commands{0};
   std::uint64_t invalid_measurements{0};
+  std::vector<control::ChangeOutcome> applied_changes;  ///< in the order applied
 };
 
 /// Runs the scenario in-process as fast as the CPU allows: Measure -> Update -> Advance.
-RunResult Run(const scenario::Scenario& scenario);
+/// `changes` (CheckedScheduledChanges) apply before the update of their cycle, as in
+/// wmr-controller, so a lockstep session with the same changes gives the same rows.
+RunResult Run(const scenario::Scenario& scenario,
+              const std::vector<control::ParameterChange>& changes = {});
 
 /// The same into `result`, whose rows are reserved here (Steps() + 1; a caller that reserved as
 /// many already keeps its buffer, so the rows never move). When `rows_done` is given it is raised
@@ -27,6 +32,7 @@ RunResult Run(const scenario::Scenario& scenario);
 /// rows.data()[0, rows_done) while the run goes on (wmr-sim writes samples.csv that way). The rows
 /// are those of Run, bit for bit.
 void RunInto(const scenario::Scenario& scenario, RunResult& result,
-             std::atomic<std::size_t>* rows_done = nullptr);
+             std::atomic<std::size_t>* rows_done = nullptr,
+             const std::vector<control::ParameterChange>& changes = {});
 
 }  // namespace wmr::sim
