@@ -27,8 +27,11 @@ add_subdirectory(board)
 # The hardware boundary: SerialLink, its Boost.Asio implementation and the in-memory fake.
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+# link/src/custom_baud_linux.cpp alone includes <asm/termbits.h> (termios2), which clashes with
+# <termios.h>.
 add_library(wmr_serial_link STATIC link/src/serial_link.cpp link/src/asio_serial_link.cpp
-                                   link/src/fake_serial_link.cpp)
+                                   link/src/fake_serial_link.cpp link/src/baud_rate.cpp
+                                   link/src/custom_baud_linux.cpp)
 add_library(wmr::serial_link ALIAS wmr_serial_link)
 target_include_directories(wmr_serial_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/link/include)
 target_compile_features(wmr_serial_link PUBLIC cxx_std_20)

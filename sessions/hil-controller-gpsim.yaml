@@ -7,7 +7,9 @@
 # Only components.controller differs from hil-controller-emulated.yaml (kind: serial-gpsim). The
 # firmware bakes in the constants of the build's WMR_FIRMWARE_SCENARIO (this scenario by
 # default); wmr-board-gpsim refuses a session whose scenario gives others. The line runs at the
-# firmware's 113 636 baud (SPBRG = 10), in simulated time paced to the wall clock.
+# firmware's 250 000 baud (SPBRG = 4), in simulated time paced to the wall clock; the bridge opens
+# the pty at that rate too (--baud 250000: a custom rate, termios2 BOTHER; a pty ignores it, the
+# gpsim module times the line), as it would the real board's adapter.
 name: hil-controller-gpsim
 description: "Controllable torch, sat, potentiometers (40); the board's PIC firmware in gpsim behind a pty (serial bridge, controller role); real time"
 scenario: ../scenarios/paper-controllable-sat-potentiometer.yaml
@@ -19,5 +21,5 @@ duration_s: 15
 startup_timeout_s: 10
 components:
   plant: {kind: sim, set: [], args: []}
-  controller: {kind: serial-gpsim}   # pty link DIR/controller.pty
+  controller: {kind: serial-gpsim, args: [--baud, 250000]}   # pty link DIR/controller.pty
   recorder: {enabled: false}

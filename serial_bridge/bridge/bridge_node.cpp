@@ -30,6 +30,7 @@
 #include "wmr/loop/pacer.hpp"
 #include "wmr/metrics/latency_histogram.hpp"
 #include "wmr/serial/asio_serial_link.hpp"
+#include "wmr/serial/baud_rate.hpp"
 #include "wmr/serial/board_session.hpp"
 #include "wmr/serial/counters_json.hpp"
 
@@ -133,7 +134,7 @@ class BridgeNode {
     stop_.OnStop({});
     if (exit_reason_.empty()) exit_reason_ = "stopped by signal";
     Execute(session_.Stop(NowNs()));  // robot role: leave the robot stopped
-    return Finish(kBridgeExitOk);
+    return Finish(bad_rate_ ? kBridgeExitBadConfig : kBridgeExitOk);
   }
 
  private:
@@ -200,8 +201,20 @@ class BridgeNode {
     if (ServiceLink(link_, backoff_, nanoseconds(NowNs()), reopened, ec)) {
       if (reopened) {
         last_open_error_ = {};
+        if (const std::string d = link_.detail(); !d.empty() && d != last_open_detail_) {
+          WMR_LOG_INFO("%s open at %s", o_.port.c_str(), d.c_str());
+          last_open_detail_ = d;
+        }
         Execute(session_.OnLinkOpened(NowNs()));
       }
+    } else if (ec && ec.category() == BaudRateCategory()) {
+      // The device will refuse the rate again on every retry: a configuration error.
+      const std::string d = link_.detail();
+      WMR_LOG_ERROR("serial port %s: %s%s%s", o_.port.c_str(), ec.message().c_str(),
+                    d.empty() ? "" : " [", d.empty() ? "" : (d + "]").c_str());
+      exit_reason_ = "serial port " + o_.port + ": " + ec.message();
+      bad_rate_ = true;
+      stop_.Request();
     } else if (ec && ec != last_open_error_) {
       last_open_error_ = ec;
       WMR_LOG_WARN("cannot open %s: %s (retrying with backoff)", o_.port.c_str(),
@@ -467,6 +480,8 @@ class BridgeNode {
   SerialLink& link_;
   ReconnectBackoff backoff_;
   std::error_code last_open_error_;
+  std::string last_open_detail_;  // the link's detail() at the last open, logged when it changes
+  bool bad_rate_ = false;         // the device refused the baud rate: exit 2
   BoardSession session_;
   // Before the node: its command reader's listener fills it from Fast DDS's thread.
   dds::GoneWriters gone_writers_;

@@ -4,6 +4,7 @@
 #include "bridge_node.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
+#include "wmr/serial/baud_rate.hpp"
 #include "wmr/serial/board_session.hpp"
 
 int main(int argc, char** argv) {
@@ -22,7 +23,9 @@ int main(int argc, char** argv) {
   std::string role = "robot";
   double link_timeout_ms = 50.0;
   cli_app.add_option("--port", options.port, "serial device (or a symlink to a pty)")->required();
-  cli_app.add_option("--baud", options.baud_rate, "baud rate (8N1, raw)");
+  cli_app.add_option("--baud", options.baud_rate,
+                     "baud rate (8N1, raw; default 115200): a termios rate, or any other up to "
+                     "4000000 (e.g. 250000) through termios2 BOTHER; a pty ignores it");
   cli_app.add_flag("--wait-for-port", options.wait_for_port,
                    "wait (retrying) for a --port that does not exist yet, instead of failing");
   cli_app.add_option("--role", role, "robot or controller")
@@ -70,6 +73,10 @@ int main(int argc, char** argv) {
     serial::CheckLinkPeriod(options.scenario.control_period_s);
   } catch (const std::invalid_argument& e) {
     WMR_LOG_ERROR("bad scenario for the board link: %s", e.what());
+    return serial::kBridgeExitBadConfig;
+  }
+  if (const std::string why = serial::BaudRateProblem(options.baud_rate); !why.empty()) {
+    WMR_LOG_ERROR("bad --baud: %s", why.c_str());
     return serial::kBridgeExitBadConfig;
   }
   options.role = role == "robot" ? serial::Role::kRobot : serial::Role::kController;

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "wmr/serial/asio_serial_link.hpp"
+#include "wmr/serial/baud_rate.hpp"
 #include "wmr/serial/codec.h"
 #include "wmr/serial/fake_serial_link.hpp"
 #include "wmr/serial/stream_decoder.h"
@@ -192,6 +193,121 @@ TEST(AsioSerialLink, DeviceVanishesAndAnotherComesBack) {
   for (int i = 0; i < 20 && n == 0; ++i) n = link.Read(buf, milliseconds(20), ec);
   EXPECT_GT(n, 0u);
   unlink(link_path.c_str());
+}
+
+// The rate classes: Asio's termios B-rates are standard, anything else in range is custom
+// (termios2), 0 and above 4 000 000 are refused with a message naming the value.
+TEST(BaudRate, ClassifiesStandardCustomAndInvalidRates) {
+  for (unsigned b : {9600u, 57600u, 115200u, 230400u, 460800u, 500000u, 921600u, 4000000u}) {
+    EXPECT_EQ(ClassifyBaudRate(b), BaudRateKind::kStandard) << b;
+    EXPECT_EQ(BaudRateProblem(b), "");
+  }
+  // 250 000: the firmware's SPBRG 4; 1 500 000 has a termios B-rate but no Asio mapping.
+  for (unsigned b : {250000u, 113636u, 625000u, 1500000u, 2500000u, 1u, 3999999u}) {
+    EXPECT_EQ(ClassifyBaudRate(b), BaudRateKind::kCustom) << b;
+    EXPECT_EQ(BaudRateProblem(b), "");
+  }
+  for (unsigned b : {0u, 4000001u, 4294967295u}) {
+    EXPECT_EQ(ClassifyBaudRate(b), BaudRateKind::kInvalid) << b;
+    const std::string why = BaudRateProblem(b);
+    EXPECT_NE(why.find("baud rate " + std::to_string(b) + " is out of range"), std::string::npos)
+        << why;
+    EXPECT_NE(why.find("1..4000000"), std::string::npos) << why;
+  }
+  EXPECT_STREQ(ToString(BaudRateKind::kStandard), "standard");
+  EXPECT_STREQ(ToString(BaudRateKind::kCustom), "custom");
+  EXPECT_STREQ(ToString(BaudRateKind::kInvalid), "invalid");
+}
+
+TEST(BaudRate, AppliedWithinTwoPercent) {
+  EXPECT_TRUE(BaudRateApplied(250000, 250000));
+  EXPECT_TRUE(BaudRateApplied(250000, 245000));  // -2 %
+  EXPECT_TRUE(BaudRateApplied(250000, 255000));  // +2 %
+  EXPECT_FALSE(BaudRateApplied(250000, 244999));
+  EXPECT_FALSE(BaudRateApplied(250000, 255001));
+  EXPECT_FALSE(BaudRateApplied(250000, 0));  // a driver that reports nothing
+  EXPECT_FALSE(BaudRateApplied(0, 0));
+}
+
+TEST(BaudRate, ErrorsSayWhatFailedAndWhatToDo) {
+  const std::error_code refused = make_error_code(BaudRateErrc::kCustomRateRefused);
+  EXPECT_EQ(refused.category().name(), std::string("wmr-serial-baud"));
+  EXPECT_NE(refused.message().find("refused a custom"), std::string::npos);
+  EXPECT_NE(refused.message().find("termios2 BOTHER"), std::string::npos);
+  EXPECT_NE(refused.message().find("use a standard rate"), std::string::npos);
+  const std::error_code not_applied = make_error_code(BaudRateErrc::kCustomRateNotApplied);
+  EXPECT_NE(not_applied.message().find("did not apply"), std::string::npos);
+  EXPECT_NE(not_applied.message().find("2 %"), std::string::npos);
+  EXPECT_NE(make_error_code(BaudRateErrc::kInvalidRate).message().find("1..4000000"),
+            std::string::npos);
+  EXPECT_NE(refused, not_applied);
+}
+
+// Not a terminal (a pipe): the ioctl fails and the errno comes back with the error.
+TEST(BaudRate, ACustomRateOnANonTerminalIsRefusedWithItsErrno) {
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  unsigned applied = 1;
+  int os_error = 0;
+  EXPECT_EQ(ApplyCustomBaudRate(fds[1], 250000, applied, os_error),
+            make_error_code(BaudRateErrc::kCustomRateRefused));
+  EXPECT_EQ(os_error, ENOTTY);
+  EXPECT_EQ(applied, 0u);
+  EXPECT_FALSE(IsPseudoTerminal(fds[1]));
+  EXPECT_EQ(ApplyCustomBaudRate(fds[1], 0, applied, os_error),
+            make_error_code(BaudRateErrc::kInvalidRate));
+  close(fds[0]);
+  close(fds[1]);
+}
+
+// A pty stores any rate (and ignores it: no wire): 250 000 opens through termios2, the rate reads
+// back on another fd of the same terminal, bytes pass both ways; reopened at 115200 the B-rate
+// replaces BOTHER.
+TEST(AsioSerialLink, OpensAPtyAtACustomRateAndBackAtAStandardOne) {
+  TestPty pty;
+  {
+    AsioSerialLink link({.path = pty.path, .baud_rate = 250000});
+    ASSERT_FALSE(link.Open()) << link.detail();
+    EXPECT_EQ(link.state(), LinkState::kOpen);
+    EXPECT_NE(link.detail().find("250000 baud (custom, termios2 BOTHER)"), std::string::npos)
+        << link.detail();
+    EXPECT_NE(link.detail().find("pseudo-terminal"), std::string::npos) << link.detail();
+    EXPECT_TRUE(IsPseudoTerminal(pty.slave));
+    unsigned baud = 0;
+    int os_error = 0;
+    ASSERT_FALSE(ReadBaudRate(pty.slave, baud, os_error)) << os_error;
+    EXPECT_EQ(baud, 250000u);
+    const auto frame = HeartbeatFrame(3);
+    std::error_code ec;
+    EXPECT_EQ(link.Write(frame, ec), frame.size());
+    std::this_thread::sleep_for(milliseconds(20));
+    std::uint8_t rb[64];
+    EXPECT_EQ(read(pty.master, rb, sizeof rb), static_cast<ssize_t>(frame.size()));
+    ASSERT_EQ(write(pty.master, frame.data(), frame.size()), static_cast<ssize_t>(frame.size()));
+    std::vector<std::uint8_t> got;
+    for (int i = 0; i < 50 && got.size() < frame.size(); ++i) {
+      std::uint8_t buf[64];
+      const std::size_t n = link.Read(buf, milliseconds(20), ec);
+      ASSERT_FALSE(ec) << ec.message();
+      got.insert(got.end(), buf, buf + n);
+    }
+    EXPECT_EQ(got, std::vector<std::uint8_t>(frame.begin(), frame.end()));
+  }
+  AsioSerialLink link({.path = pty.path, .baud_rate = 115200});
+  ASSERT_FALSE(link.Open());
+  EXPECT_NE(link.detail().find("115200 baud (standard)"), std::string::npos) << link.detail();
+  unsigned baud = 0;
+  int os_error = 0;
+  ASSERT_FALSE(ReadBaudRate(pty.slave, baud, os_error));
+  EXPECT_EQ(baud, 115200u);
+}
+
+TEST(AsioSerialLink, AnInvalidRateFailsTheOpenWithoutTouchingThePort) {
+  TestPty pty;
+  AsioSerialLink link({.path = pty.path, .baud_rate = 0});
+  EXPECT_EQ(link.Open(), make_error_code(BaudRateErrc::kInvalidRate));
+  EXPECT_EQ(link.state(), LinkState::kDisconnected);
+  EXPECT_NE(link.detail().find("baud rate 0 is out of range"), std::string::npos) << link.detail();
 }
 
 }  // namespace

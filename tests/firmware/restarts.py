@@ -32,8 +32,10 @@ def test(tmp):
                                 stdout=open(tmp / f"gpsim{n}.log", "w"), stderr=subprocess.STDOUT)
 
     def bridge(n):
-        return subprocess.Popen([binary("wmr-serial-bridge"), "--port", port, "--role",
-                                 "controller", "--stats-file", str(tmp / f"bridge{n}.json")] +
+        # At the firmware's 250 000 baud: a custom rate (termios2 BOTHER), which a pty stores.
+        return subprocess.Popen([binary("wmr-serial-bridge"), "--port", port, "--baud", "250000",
+                                 "--role", "controller", "--stats-file",
+                                 str(tmp / f"bridge{n}.json")] +
                                 common, stderr=open(tmp / f"bridge{n}.log", "w"))
 
     procs = []
@@ -44,6 +46,12 @@ def test(tmp):
         observer = subprocess.Popen([binary("wmr-serial-truth-observer"), "--domain", DOMAIN,
                                      "--settle", "14", "--out", str(tmp / "truth.json")])
         procs.append(observer)
+        # A rate out of range is refused at start, naming it (exit 2, before any DDS wait).
+        bad = subprocess.run([binary("wmr-serial-bridge"), "--port", port, "--baud", "0",
+                              "--role", "controller"] + common, capture_output=True, text=True,
+                             timeout=30)
+        check(bad.returncode == 2 and "baud rate 0 is out of range" in bad.stderr,
+              f"--baud 0: exit {bad.returncode}, {bad.stderr[-500:]}")
         b1 = bridge(1)
         procs.append(b1)
         plant = subprocess.Popen([binary("wmr-plant")] + common +
@@ -98,6 +106,11 @@ def test(tmp):
     check(g2["turnaround_count"] >= 500, f"the restarted firmware answered only "
           f"{g2['turnaround_count']} SIM_SENSORs")
     check(g2["framing_errors"] == 0, "framing errors on the restarted firmware's line")
+    # Every open of the pty (bridge 1, bridge 2 and its reopen after gpsim's death) at 250 000.
+    for n in (1, 2):
+        log = (tmp / f"bridge{n}.log").read_text()
+        check("open at 250000 baud (custom, termios2 BOTHER); a pseudo-terminal" in log,
+              f"bridge {n} did not say it opened the pty at 250000 baud: {log[-2000:]}")
     check(m["e2_m"] < 0.5e-3 and m["e3_rad"] < 0.01, f"not converged after the restarts: {m}")
 
 

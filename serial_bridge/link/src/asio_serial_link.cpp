@@ -5,6 +5,8 @@
 #include <cstring>
 #include <utility>
 
+#include "wmr/serial/baud_rate.hpp"
+
 namespace wmr::serial {
 
 namespace asio = boost::asio;
@@ -18,8 +20,19 @@ std::error_code AsioSerialLink::Open() {
   Close();
   boost::system::error_code bec;
   // Asio's open() puts the terminal in raw mode (no echo, no line editing, no CR/LF mapping).
+  rate_detail_.clear();
+  const BaudRateKind kind = ClassifyBaudRate(options_.baud_rate);
+  if (kind == BaudRateKind::kInvalid) {
+    rate_detail_ = BaudRateProblem(options_.baud_rate);
+    state_ = LinkState::kDisconnected;
+    return make_error_code(BaudRateErrc::kInvalidRate);
+  }
   port_.open(options_.path, bec);
-  if (!bec) port_.set_option(asio::serial_port_base::baud_rate(options_.baud_rate), bec);
+  // Asio takes only the termios B-rates; a custom rate is set last, below, with termios2 (the
+  // options set here rewrite c_cflag through tcsetattr, which would drop BOTHER).
+  if (!bec && kind == BaudRateKind::kStandard) {
+    port_.set_option(asio::serial_port_base::baud_rate(options_.baud_rate), bec);
+  }
   if (!bec) port_.set_option(asio::serial_port_base::character_size(8), bec);
   if (!bec) {
     port_.set_option(asio::serial_port_base::parity(asio::serial_port_base::parity::none), bec);
@@ -38,6 +51,24 @@ std::error_code AsioSerialLink::Open() {
     state_ = LinkState::kDisconnected;
     return bec;
   }
+  const bool pty = IsPseudoTerminal(port_.native_handle());
+  if (kind == BaudRateKind::kCustom) {
+    unsigned applied = 0;
+    int os_error = 0;
+    if (const std::error_code ec =
+            ApplyCustomBaudRate(port_.native_handle(), options_.baud_rate, applied, os_error)) {
+      rate_detail_ = std::to_string(options_.baud_rate) + " baud (custom, termios2 BOTHER): " +
+                     (os_error != 0 ? std::string("ioctl: ") + std::strerror(os_error)
+                                    : "the driver reports " + std::to_string(applied) + " baud");
+      boost::system::error_code ignored;
+      port_.close(ignored);
+      state_ = LinkState::kDisconnected;
+      return ec;
+    }
+  }
+  rate_detail_ = std::to_string(options_.baud_rate) + " baud (" + ToString(kind) +
+                 (kind == BaudRateKind::kCustom ? ", termios2 BOTHER" : "") + ")" +
+                 (pty ? "; a pseudo-terminal: the rate is stored, not emulated" : "");
   state_ = LinkState::kOpen;
   return {};
 }

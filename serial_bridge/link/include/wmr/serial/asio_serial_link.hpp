@@ -1,6 +1,8 @@
 // SerialLink on a Boost.Asio serial_port: a real UART (USB adapter) or a pseudo-terminal.
 // Opened in raw mode (Asio's open() clears the termios processing flags), 8N1, no flow control,
-// at the given baud rate. The path is opened afresh on every Open(), so a symlink that now names
+// at the given baud rate: a termios B-rate through Asio, any other (e.g. 250 000, the firmware's)
+// through termios2 BOTHER on the native handle (baud_rate.hpp); a pseudo-terminal stores the
+// rate and ignores it. The path is opened afresh on every Open(), so a symlink that now names
 // another device (a board emulator restarted on a new pty, a re-enumerated USB adapter) is
 // followed.
 #pragma once
@@ -31,12 +33,16 @@ class AsioSerialLink final : public SerialLink {
                    std::error_code& ec) override;
   std::size_t Write(std::span<const std::uint8_t> bytes, std::error_code& ec) override;
   void Wake() override;
+  // What the last Open() did with the rate ("250000 baud (custom, termios2 BOTHER)", "; a
+  // pseudo-terminal ..."), or why it failed on it (the errno text, the rate read back).
+  std::string detail() const override { return rate_detail_; }
 
  private:
   void StartRead();
   void Fail(const std::error_code& ec);
 
   AsioSerialLinkOptions options_;
+  std::string rate_detail_;
   boost::asio::io_context io_;
   boost::asio::serial_port port_;
   LinkState state_ = LinkState::kClosed;

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 #include <system_error>
 
@@ -43,6 +44,10 @@ class SerialLink {
   // From any thread: makes a Read() in progress (or the next one) return at once, so the loop
   // can serve other input (a DDS sample) without waiting for its timeout.
   virtual void Wake() = 0;
+
+  // What the last Open() did beyond its error code, for the log ("250000 baud (custom, termios2
+  // BOTHER)", the errno of a refused rate); "" when there is nothing to say.
+  virtual std::string detail() const { return {}; }
 
   SerialLink() = default;
   SerialLink(const SerialLink&) = delete;
