@@ -5,12 +5,17 @@ same scenario and plant. From each session's ground truth (samples.csv, the plan
 the convergence time of e2, e3 (summary.json's convergence_observable) must agree within 0.2 s,
 and the largest |e2|, |e3| from 5 s on with the firmware must be within the emulated board's
 figures + 10 %, or + a tenth of the potentiometer's A/D count (3.9 um of e2, 1.0e-4 rad of e3)
-where that is larger. This floor is NOT the issue's criterion (+10 % without a floor), which is
-not met (issue 16 stays open; firmware/BENCHMARK.md): after 5 s both boards hold e2 below 1 um,
-a fraction of one count the controller can see, and there the firmware's slower answer (5.6 ms:
-250 000 baud, the law 3.2 ms, gpsim's lead pacing, against 0.2 ms for the emulator) makes a few
-more of the plant's commands late and moves the sub-count maximum: 1.25x with 9 against 3 late
-commands at load 1.3 on 2026-12-18, 1.5-25x under load 8-10. The firmware's run
+where that is larger. This floor is NOT the issue's criterion (+10 % without a floor), which
+cannot be asserted reliably (firmware/BENCHMARK.md, "Why max |e2| after 5 s differs"): every
+command of both boards is what the C law gives on its own sample (8 763 firmware commands
+checked by bench/firmware_e2_trace.py), so the difference is timing. After 5 s both boards hold
+e2 at 0.60-0.72 um (a fiftieth of the potentiometer's count) between kicks, and the maximum is
+the largest kick: a plant slot that held the previous command (the answer missed the plant's
+10 ms deadline) moves e2 by 0.2-5 um. The firmware's answer takes 5.8-6.1 ms (wire 1.92 ms at
+250 000 baud, work 3.2 ms) against the emulated board's 0.5-0.8 ms, so a ~4 ms host delay makes
+it late where the emulated board needs ~9 ms: more held slots, a larger maximum (1.25x at load
+1.3; 0.21-3.26x over five pairs at load 8-10), and two runs of the emulated board alone differ by
+0.60-0.86x as soon as one has a held slot the other has not. The firmware's run
 must also have converged at all (not a pass by two equal failures): convergence below 3 s, |e2|
 below 0.5 mm and |e3| below 0.5 deg after 5 s, as it_serial_hil_session_controller asks of the
 emulated board."""
@@ -60,7 +65,8 @@ def test(tmp):
     rot_count = math.radians(60) / 1023  # the rotary one's [rad]
     e2_limit = max(1.1 * e2e, e2e + 0.1 * lin_count)
     e3_limit = max(1.1 * e3e, e3e + 0.1 * rot_count)
-    # The issue's bound, printed whether or not it holds (it is not the test's): see the docstring.
+    # The issue's bound, printed whether or not it holds (it is not the test's: the held slots of
+    # each run decide it; see the docstring and the late commands printed above).
     print(f"issue 16's bound (+10 %, no floor): e2 {'held' if e2g <= 1.1 * e2e else 'NOT held'}, "
           f"e3 {'held' if e3g <= 1.1 * e3e else 'NOT held'}")
     print(f"|e2| after 5 s: {e2g / e2e:.2f}x the emulated board's (limit {e2_limit * 1e3:.5f} mm); "
