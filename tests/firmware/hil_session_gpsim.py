@@ -9,9 +9,9 @@ where that is larger. This floor is NOT the issue's criterion (+10 % without a f
 cannot be asserted reliably (firmware/BENCHMARK.md, "Why max |e2| after 5 s differs"): every
 command of both boards is what the C law gives on its own sample (8 763 firmware commands
 checked by bench/firmware_e2_trace.py), so the difference is timing. After 5 s both boards hold
-e2 at 0.60-0.72 um (a fiftieth of the potentiometer's count) between kicks, and the maximum is
+e2 at 0.60-0.76 um (a fiftieth of the potentiometer's count) between kicks, and the maximum is
 the largest kick: a plant slot that held the previous command (the answer missed the plant's
-10 ms deadline) moves e2 by 0.2-5 um. The firmware's answer takes 5.8-6.1 ms (wire 1.92 ms at
+10 ms deadline) moves e2 by up to ~10 um. The firmware's answer takes 5.8-6.1 ms (wire 1.92 ms at
 250 000 baud, work 3.2 ms) against the emulated board's 0.5-0.8 ms, so a ~4 ms host delay makes
 it late where the emulated board needs ~9 ms: more held slots, a larger maximum (1.25x at load
 1.3; 0.21-3.26x over five pairs at load 8-10), and two runs of the emulated board alone differ by
