@@ -3,7 +3,7 @@
 HIL controller sessions recorded (wmr-record through the session's recorder), then sample by
 sample. Printed figures, nothing judged.
 
-    bench/firmware_e2_trace.py [BUILD_DIR] [PAIRS] [DOMAIN] [gpsim|emulated]
+    bench/firmware_e2_trace.py [BUILD_DIR] [PAIRS] [DOMAIN] [gpsim|emulated|delayed:US]
                                           (default build/, 1 pair, 187, the firmware second)
 
 For each run (sessions/hil-controller-{emulated,gpsim}.yaml with the recorder on, domains DOMAIN
@@ -30,12 +30,29 @@ PAIRS = int(sys.argv[2]) if len(sys.argv) > 2 else 1
 DOMAIN = int(sys.argv[3]) if len(sys.argv) > 3 else 187
 SCENARIO = SRC / "scenarios" / "paper-controllable-sat-potentiometer.yaml"
 # The second run of a pair: the firmware, or (argument "emulated") the emulated board again, to
-# see how much two runs of the same board differ.
-SECOND = "hil-controller-" + (sys.argv[4] if len(sys.argv) > 4 else "gpsim")
+# see how much two runs of the same board differ, or ("delayed:US") the emulated board writing
+# each answer US microseconds after its SIM_SENSOR (wmr-board-sim --answer-delay-us): the
+# firmware's timing without the firmware.
+SECOND_ARG = sys.argv[4] if len(sys.argv) > 4 else "gpsim"
+DELAY_US = float(SECOND_ARG.split(":")[1]) if SECOND_ARG.startswith("delayed:") else None
+SECOND = "hil-controller-" + ("emulated" if DELAY_US is not None else SECOND_ARG)
+
+
+def delayed_bin_dir(tmp):
+    """A --bin-dir for wmr-hil: the build's executables, wmr-board-sim with the answer delay."""
+    d = tmp / "bin"
+    d.mkdir(exist_ok=True)
+    for name in ("wmr-plant", "wmr-controller", "wmr-serial-bridge", "wmr-record"):
+        (d / name).symlink_to(bin_(name))
+    wrapper = d / "wmr-board-sim"
+    wrapper.write_text(f'#!/bin/sh\nexec {bin_("wmr-board-sim")} "$@" --answer-delay-us '
+                       f'{DELAY_US}\n')
+    wrapper.chmod(0o755)
+    return d
 
 
 def bin_(name):
-    for sub in ("launcher", "recorder", "firmware", "serial_bridge", "plant_server"):
+    for sub in ("launcher", "recorder", "firmware", "serial_bridge", "plant_server", "controller"):
         p = BUILD / sub / name
         if p.exists():
             return str(p)
@@ -52,7 +69,7 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
-def run(tmp, name, domain):
+def run(tmp, name, domain, bin_dir=None):
     src = (SRC / "sessions" / f"{name}.yaml").read_text()
     src = src.replace("recorder: {enabled: false}", "recorder: {enabled: true}")
     src = src.replace("scenario: ../", f"scenario: {SRC}/").replace("dds_profiles: ../",
@@ -61,8 +78,9 @@ def run(tmp, name, domain):
     yaml.write_text(src)
     out = tmp / name
     load = os.getloadavg()[0]
+    extra = ["--bin-dir", str(bin_dir)] if bin_dir else []
     p = subprocess.run([bin_("wmr-hil"), "run", str(yaml), "--out", str(out), "--domain",
-                        str(domain)], capture_output=True, text=True, timeout=120)
+                        str(domain)] + extra, capture_output=True, text=True, timeout=120)
     if p.returncode != 0:
         raise SystemExit(f"{name}: wmr-hil exit {p.returncode}\n{p.stderr[-3000:]}")
     mcap = next(out.glob("*.mcap"))
@@ -83,7 +101,8 @@ def run(tmp, name, domain):
         lines.append(f"{int(s['pot_linear_raw'])} {int(s['pot_angle_raw'])} "
                      f"{quantise(float(s['w_rw_rad_s']), 1e-3)} "
                      f"{quantise(float(s['w_lw_rad_s']), 1e-3)} "
-                     f"{quantise(float(s['l_m']), 1e-5)} {quantise(float(s['omega_r_rad_s']), 1e-4)}")
+                     f"{quantise(float(s['l_m']), 1e-5)} "
+                     f"{quantise(float(s['omega_r_rad_s']), 1e-4)}")
     ref = subprocess.run([bin_("wmr-firmware-law-reference"), "--scenario", str(SCENARIO)],
                          input="\n".join(lines) + "\n", capture_output=True, text=True,
                          check=True).stdout.split("\n")
@@ -115,7 +134,8 @@ def run(tmp, name, domain):
     worst_quiet = max(quiet) if quiet else (float("nan"), None, None)
     lat.sort()
     pct = lambda q: lat[min(len(lat) - 1, int(q * len(lat)))]  # noqa: E731
-    print(f"{name} (load {load:.2f} at start): {len(seqs)} samples, {len(commands)} commands, "
+    label = name + (f" (answer delay {DELAY_US:.0f} us)" if bin_dir else "")
+    print(f"{label} (load {load:.2f} at start): {len(seqs)} samples, {len(commands)} commands, "
           f"{missing} unanswered; latency sample->command p50 {pct(0.5):.2f} p90 {pct(0.9):.2f} "
           f"p99 {pct(0.99):.2f} max {lat[-1]:.2f} ms; the bridge's safe (zero) commands {safe}; "
           f"law commands differing from the C law on their own sample: {len(mismatch)} "
@@ -158,7 +178,8 @@ def main():
             pair.mkdir()
             (pair / "second").mkdir()
             a = run(pair, "hil-controller-emulated", DOMAIN)
-            b = run(pair / "second", SECOND, DOMAIN + 1)
+            b = run(pair / "second", SECOND, DOMAIN + 1,
+                    delayed_bin_dir(pair) if DELAY_US is not None else None)
             compare(a, b)
             time.sleep(1)
 

@@ -91,7 +91,8 @@ if(BUILD_TESTING)
 
   if(WMR_BUILD_DDS)
     find_package(Python3 REQUIRED COMPONENTS Interpreter)
-    foreach(name hil_robot hil_controller fault_injection hil_session_robot hil_session_controller)
+    foreach(name hil_robot hil_controller fault_injection hil_session_robot hil_session_controller
+                 board_answer_delay)
       add_test(NAME it_serial_${name}
                COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/serial/${name}.py)
       # Real time over a pty: a host stall can trip a threshold (scripts/test.sh may rerun once).

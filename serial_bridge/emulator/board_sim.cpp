@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -211,15 +212,21 @@ class BoardSim final : public loop::CycleComponent {
 
   void ReceiveUntil(std::int64_t deadline) {
     for (;;) {
-      const std::int64_t now = dds::MonotonicNowNs();
+      std::int64_t now = dds::MonotonicNowNs();
+      SendHeld(now);
       if (now >= deadline) return;
+      // Wake for the next held answer too (ns resolution: ppoll, not poll's ms).
+      const std::int64_t wake = held_.empty() ? deadline : std::min(deadline, held_.front().due_ns);
       pollfd pfd{pty_.master_fd(), POLLIN, 0};
-      const int timeout_ms = static_cast<int>((deadline - now + 999'999) / 1'000'000);
-      const int r = poll(&pfd, 1, timeout_ms);
+      const std::int64_t wait = std::max<std::int64_t>(0, wake - now);
+      const timespec ts{static_cast<time_t>(wait / 1'000'000'000),
+                        static_cast<long>(wait % 1'000'000'000)};
+      const int r = ppoll(&pfd, 1, &ts, nullptr);
       if (r <= 0) continue;
       std::uint8_t buf[256];
       const ssize_t n = read(pty_.master_fd(), buf, sizeof buf);
       if (n <= 0) continue;
+      rx_ns_ = dds::MonotonicNowNs();
       bytes_in_ += static_cast<std::uint64_t>(n);
       for (ssize_t i = 0; i < n; ++i) PushByte(buf[i]);
     }
@@ -256,7 +263,19 @@ class BoardSim final : public loop::CycleComponent {
                             : std::string("SETPOINT with ENABLE = 0"));
     }
     if (in.id == WMR_MSG_SIM_SENSOR && answer) CompareWithFloat(in.u.sim_sensor);
-    if (answer) Send(reply);
+    if (answer && reply.id == WMR_MSG_BOARD_SETPOINT && o_.answer_delay_ns > 0) {
+      held_.push_back({rx_ns_ + o_.answer_delay_ns, reply});  // written by SendHeld
+    } else if (answer) {
+      Send(reply);
+    }
+  }
+
+  // Writes the held BOARD_SETPOINTs that are due (--answer-delay-us), in order.
+  void SendHeld(std::int64_t now) {
+    while (!held_.empty() && held_.front().due_ns <= now) {
+      Send(held_.front().msg);
+      held_.pop_front();
+    }
   }
 
   void CompareWithFloat(const wmr_sim_sensor& wire) {
@@ -555,6 +574,14 @@ class BoardSim final : public loop::CycleComponent {
   Pty pty_;
   plant::PlantSimulator plant_;
   model::RobotModel robot_model_;
+  // --answer-delay-us: BOARD_SETPOINTs waiting for their time, and when the bytes that
+  // completed the current frame were read.
+  struct HeldAnswer {
+    std::int64_t due_ns;
+    wmr_msg msg;
+  };
+  std::deque<HeldAnswer> held_;
+  std::int64_t rx_ns_ = 0;
   control::SlidingModeController float_law_;
   control::ControllerMemory memory_;
   wmr_board board_{};

@@ -32,6 +32,10 @@ struct BoardSimOptions {
   dds::ParticipantOptions dds;
   int min_truth_readers = 0;        // wait for this many wmr/ground_truth readers before the pty
   double startup_timeout_s = 10.0;  // how long to wait for them
+  // Controller role, for experiments: hold each BOARD_SETPOINT this long after its SIM_SENSOR
+  // arrived before writing it (0: at once), e.g. the real board's wire and work time (5.15 ms at
+  // 250 000 baud, firmware/BENCHMARK.md), which a pty does not have.
+  std::int64_t answer_delay_ns = 0;
 };
 
 // The truth readers never appeared.

@@ -24,6 +24,7 @@ struct CommandLine {
   std::string profiles;
   std::string security_dir;
   std::string security_identity = "board";
+  double answer_delay_us = 0.0;
 };
 
 void AddOptions(CLI::App& cli_app, CommandLine& cl) {
@@ -42,6 +43,11 @@ void AddOptions(CLI::App& cli_app, CommandLine& cl) {
                   "cycles without a valid SETPOINT / SIM_SENSOR before the safe state")
       ->check(CLI::Range(1, 200));
   cli_app.add_option("--settle", options.settle_s, "score the errors from this time on [s]");
+  cli_app
+      .add_option("--answer-delay-us", cl.answer_delay_us,
+                  "controller role: write each BOARD_SETPOINT this long after its SIM_SENSOR "
+                  "arrived (default 0: at once), e.g. 5150 for a real board's wire and work time")
+      ->check(CLI::Range(0.0, 100000.0));
   cli_app.add_option("--duration", options.duration_s,
                      "stop this many seconds after the handshake (0: until a signal)");
   cli_app.add_option("--stats-file", options.stats_file, "write the counters here as JSON at exit");
@@ -73,6 +79,7 @@ app::ExitCode ResolveOptions(CommandLine& cl) {
   options.dds.security_dir = cl.security_dir;
   options.dds.security_identity = cl.security_identity;
   options.role = cl.role == "robot" ? serial::BoardRole::kRobot : serial::BoardRole::kController;
+  options.answer_delay_ns = static_cast<std::int64_t>(cl.answer_delay_us * 1e3);
   try {
     options.scenario = scenario::LoadScenario(cl.scenario, cl.overrides);
   } catch (const std::exception& e) {
