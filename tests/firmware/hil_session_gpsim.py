@@ -14,8 +14,10 @@ the largest kick: a plant slot that held the previous command (the answer missed
 10 ms deadline) moves e2 by up to ~10 um. The firmware's answer takes 5.8-6.1 ms (wire 1.92 ms at
 250 000 baud, work 3.2 ms) against the emulated board's 0.5-0.8 ms, so a ~4 ms host delay makes
 it late where the emulated board needs ~9 ms: more held slots, a larger maximum (1.25x at load
-1.3; 0.21-3.26x over five pairs at load 8-10), and two runs of the emulated board alone differ by
-0.60-0.86x as soon as one has a held slot the other has not. The firmware's run
+1.3; 0.21-3.26x over five pairs at load 8-10). The emulated board delayed to the firmware's
+answer time (wmr-board-sim --answer-delay-us 5150) gets the firmware's held slots and ratios
+(0.14-5.93x) with the same C law, and two runs of the emulated board alone differ by 0.37-5.31x
+(0.64 against 0.95 um with no held slot in either). The firmware's run
 must also have converged at all (not a pass by two equal failures): convergence below 3 s, |e2|
 below 0.5 mm and |e3| below 0.5 deg after 5 s, as it_serial_hil_session_controller asks of the
 emulated board."""
