@@ -27,8 +27,11 @@ add_subdirectory(board)
 # The hardware boundary: SerialLink, its Boost.Asio implementation and the in-memory fake.
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+# link/src/custom_baud_linux.cpp alone includes <asm/termbits.h> (termios2), which clashes with
+# <termios.h>.
 add_library(wmr_serial_link STATIC link/src/serial_link.cpp link/src/asio_serial_link.cpp
-                                   link/src/fake_serial_link.cpp)
+                                   link/src/fake_serial_link.cpp link/src/baud_rate.cpp
+                                   link/src/custom_baud_linux.cpp)
 add_library(wmr::serial_link ALIAS wmr_serial_link)
 target_include_directories(wmr_serial_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/link/include)
 target_compile_features(wmr_serial_link PUBLIC cxx_std_20)
@@ -88,7 +91,8 @@ if(BUILD_TESTING)
 
   if(WMR_BUILD_DDS)
     find_package(Python3 REQUIRED COMPONENTS Interpreter)
-    foreach(name hil_robot hil_controller fault_injection hil_session_robot hil_session_controller)
+    foreach(name hil_robot hil_controller fault_injection hil_session_robot hil_session_controller
+                 board_answer_delay)
       add_test(NAME it_serial_${name}
                COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/serial/${name}.py)
       # Real time over a pty: a host stall can trip a threshold (scripts/test.sh may rerun once).
