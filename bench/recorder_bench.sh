@@ -53,7 +53,7 @@ flood_step() {  # pacing rate(0 = as fast as possible) [sink: recorder | bare]
   local rec=$!
   local pub
   if ! pub=$(timeout 30 "$FLOOD" flood --domain "$DOMAIN" --pacing "$pacing" --rate "$rate" \
-               --count "$count" 2>"$OUT/flood-pub.log"); then
+               --count "$count" --settle "${WMR_BENCH_SETTLE_S:-0.5}" 2>"$OUT/flood-pub.log"); then
     kill -TERM "$rec" 2>/dev/null || true
     wait "$rec" || true
     echo "  $pacing rate $rate: the publisher failed: $(tail -2 "$OUT/flood-pub.log")"
@@ -75,6 +75,7 @@ PY
   fi
   python3 - "$pub" "$OUT/flood.json" "$OUT/flood.mcap" "$OUT/steps.jsonl" "$sink" <<'PY'
 import json, os, sys
+load1 = float(open("/proc/loadavg").read().split()[0])
 pub = json.loads(sys.argv[1])
 st = json.load(open(sys.argv[2]))
 sink = sys.argv[5]
@@ -96,12 +97,12 @@ target = "max" if pub["target_rate_msg_s"] == 0 else f"{pub['target_rate_msg_s']
 print(f"  {sink:8s} {pub['pacing']:8s} target {target:>6s}/s: published {pub['published']:6d} in "
       f"{pub['elapsed_s']:.2f} s = {rate:8.0f} msg/s {mb_s:6.2f} MB/s; recorded {written:6d}; "
       f"{'no loss' if clean else 'LOSS ' + json.dumps({k: v for k, v in lost.items() if v})}; "
-      f"file {file_mb:.2f} MB, queue high water {st.get('queue.high_water')}")
+      f"file {file_mb:.2f} MB, queue high water {st.get('queue.high_water')}; load {load1:.1f}")
 with open(sys.argv[4], "a") as f:
     f.write(json.dumps({"sink": sink, "pacing": pub["pacing"], "target": pub["target_rate_msg_s"],
                         "rate_msg_s": rate, "mb_s": mb_s, "published": pub["published"],
                         "written": written, "clean": clean, "lost": lost,
-                        "payload_bytes": pub["payload_bytes"]}) + "\n")
+                        "payload_bytes": pub["payload_bytes"], "load1": load1}) + "\n")
 # Clean but the publisher fell short of its target (flow control, or a saturated host): a
 # higher target would measure the same, so the stepping stops (exit 2).
 saturated = pub["target_rate_msg_s"] == 0 or rate < 0.8 * pub["target_rate_msg_s"]
@@ -110,24 +111,30 @@ PY
 }
 
 echo "1. zero-loss recording throughput, wmr/sensor (SensorSample), ${STEP_S} s per step"
+echo "   (load average at the start: $(cut -d' ' -f1-3 /proc/loadavg))"
 rm -f "$OUT/steps.jsonl"
 start=$SECONDS
-# Recorder and bare subscriber alternate per QoS, each stepping up until its first loss (or until
-# the publisher cannot reach the target), so both see the machine in the same state. Each
-# (sink, QoS) has a quarter of the budget.
-for pacing in lockstep realtime; do
-  for sink in recorder bare; do
-    sink_start=$SECONDS
-    for rate in 2000 5000 7000 10000 14000 20000 35000 50000 0; do
-      if (( SECONDS - sink_start > FLOOD_BUDGET_S / 4 )); then
-        echo "  ($sink $pacing: its $(( FLOOD_BUDGET_S / 4 )) s of the time budget spent)"
-        break
-      fi
-      flood_step "$pacing" "$rate" "$sink" || break  # lost something, or saturated
+# Recorder and bare subscriber alternate at every rate (the recorder, then the bare subscriber
+# at the same target), each stepping up until its first loss (or until the publisher cannot
+# reach the target), so both see the machine in nearly the same state. Each QoS has half of the
+# budget.
+for pacing in ${WMR_BENCH_PACINGS:-lockstep realtime}; do
+  pacing_start=$SECONDS
+  active="recorder bare"
+  for rate in 2000 5000 7000 10000 14000 20000 28000 35000 50000 0; do
+    if (( SECONDS - pacing_start > FLOOD_BUDGET_S / 2 )); then
+      echo "  ($pacing: its $(( FLOOD_BUDGET_S / 2 )) s of the time budget spent)"
+      break
+    fi
+    still=""
+    for sink in $active; do
+      flood_step "$pacing" "$rate" "$sink" && still="$still $sink"  # else lost, or saturated
     done
+    active=$still
+    [[ -z $active ]] && break
   done
 done
-echo "  ($(( SECONDS - start )) s)"
+echo "  ($(( SECONDS - start )) s; load average at the end: $(cut -d' ' -f1-3 /proc/loadavg))"
 python3 - "$OUT/steps.jsonl" <<'PY'
 import json, sys
 steps = [json.loads(l) for l in open(sys.argv[1])]
@@ -143,8 +150,10 @@ for pacing in ("lockstep", "realtime"):
         b = max(clean, key=lambda s: s["rate_msg_s"])
         best[sink] = b["rate_msg_s"]
         print(f"  {pacing} {sink}: highest rate with zero loss {b['rate_msg_s']:.0f} msg/s = "
-              f"{b['mb_s']:.2f} MB/s of payload ({b['payload_bytes']} B per message)"
-              + (f"; first loss at {lossy[0]['rate_msg_s']:.0f} msg/s" if lossy else
+              f"{b['mb_s']:.2f} MB/s of payload ({b['payload_bytes']} B per message, load "
+              f"{b['load1']:.1f})"
+              + (f"; first loss at {lossy[0]['rate_msg_s']:.0f} msg/s (load "
+                 f"{lossy[0]['load1']:.1f})" if lossy else
                  "; no step lost anything (the publisher or the steps ran out: a lower bound)"))
     if "recorder" in best and "bare" in best:
         print(f"  {pacing}: recorder / bare subscriber = {best['recorder'] / best['bare']:.2f} "
@@ -162,6 +171,22 @@ print(f"  {d['messages']} payloads of {d['payload_bytes']} B = {d['bytes'] / 1e6
       "(1 MiB write() calls, fdatasync every second and at the end)")
 PY
 rm -f "$OUT/disk.bin" "$OUT/flood.mcap"
+echo "   the recorder's path after DDS (wmr_recorder_flood pipeline): SerializeCdr -> BoundedQueue"
+echo "   -> writer thread -> MCAP (1 MiB chunks, fdatasync per chunk and every second) -> disk"
+for mode in "zstd" "lz4" "none" "zstd --no-queue"; do
+  # shellcheck disable=SC2086  # $mode is the compression and maybe a flag
+  "$FLOOD" pipeline --out "$OUT/pipeline.mcap" --count 1000000 --compression $mode \
+    >"$OUT/pipeline.json"
+  python3 - "$OUT/pipeline.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+what = "serialize + queue + writer" if d["queue"] else "MCAP writer alone"
+print(f"  {d['compression']:4s} {what:27s}: {d['messages']} messages in {d['elapsed_s']:.2f} s = "
+      f"{d['rate_msg_s']:9.0f} msg/s, file {d['file_bytes'] / 1e6:.1f} MB; load "
+      f"{float(open('/proc/loadavg').read().split()[0]):.1f}")
+PY
+done
+rm -f "$OUT/pipeline.mcap"
 echo
 
 echo "3. CPU share during a 20 s real-time session (sessions/paper-controllable-sat-realtime.yaml)"

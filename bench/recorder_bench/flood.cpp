@@ -2,9 +2,16 @@
 //   wmr_recorder_flood flood --domain N --pacing P --rate R --count N
 //       publishes N SensorSamples at R per second (0: as fast as Write returns) on loopback DDS,
 //       after the recorder's reader matched; prints what it published and how fast, as JSON.
-//   wmr_recorder_flood bare --domain N --pacing P [--duration S]
-//       the DDS baseline: a plain subscriber of wmr/sensor with the recorder's reader profile that
-//       only takes and counts (no serialization, queue or file), until SIGTERM; counts as JSON.
+//   wmr_recorder_flood bare --domain N --pacing P [--duration S] [--profile NAME]
+//       the DDS baseline: a plain subscriber of wmr/sensor with the recorder's reader profile
+//       (wmr_sensor_recorder_reader in real time, wmr_sensor_lockstep_reader in lockstep; another
+//       with --profile) that only takes and counts (no serialization, queue or file), until
+//       SIGTERM; counts as JSON.
+//   wmr_recorder_flood pipeline --out FILE --count N [--compression zstd|lz4|none] [--no-queue]
+//       the recorder without DDS: N SensorSamples serialized (SerializeCdr) and pushed onto the
+//       recorder's BoundedQueue by one thread, popped in batches and written by another into an
+//       MCAP file with the recorder's chunking, compression and flushes; --no-queue: the
+//       serialized payloads written by one thread through the MCAP writer alone. JSON.
 //   wmr_recorder_flood disk --out FILE --count N
 //       the limit: the same N payloads (serialized before the clock starts) written to FILE with
 //       no DDS and no encoding, 1 MiB writes, fdatasync every second and at the end; JSON.
@@ -17,6 +24,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -25,6 +33,10 @@
 #include <vector>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
+
+#include "wmr/mcap/file_io.h"
+#include "wmr/mcap/writer.h"
+#include "wmr/recorder/bounded_queue.hpp"
 
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/node.hpp"
@@ -105,7 +117,7 @@ int Flood(std::uint32_t domain, const std::string& pacing, double rate, std::uin
 }
 
 // What a subscriber that does nothing but take can receive: the ceiling for any recorder.
-int Bare(std::uint32_t domain, const std::string& pacing, double duration_s) {
+int Bare(std::uint32_t domain, const std::string& pacing, double duration_s, std::string profile) {
   wmr::app::StopSignal stop;
   wmr::dds::ParticipantOptions po;
   po.domain_id = domain;
@@ -130,11 +142,17 @@ int Bare(std::uint32_t domain, const std::string& pacing, double duration_s) {
     }
   };
   std::atomic<bool> ready{false};
-  reader = node.CreateReader<wmr::msg::SensorSample>(variant, {}, [&] {
+  if (profile.empty()) {
+    profile = variant == wmr::dds::QosVariant::kLockstep
+                  ? wmr::dds::ProfileName<wmr::msg::SensorSample>(wmr::dds::EndpointRole::kReader,
+                                                                  variant)
+                  : "wmr_sensor_recorder_reader";  // wmr-record's (record_main.cpp)
+  }
+  reader = node.CreateReaderWithProfile<wmr::msg::SensorSample>(profile, {}, [&] {
     if (ready.load()) drain();
   });
   ready = true;
-  std::fprintf(stderr, "wmr_recorder_flood bare: subscribed\n");
+  std::fprintf(stderr, "wmr_recorder_flood bare: subscribed with %s\n", profile.c_str());
   const auto t0 = Clock::now();
   while (!stop.WaitFor(std::chrono::milliseconds(100))) {
     drain();
@@ -145,7 +163,8 @@ int Bare(std::uint32_t domain, const std::string& pacing, double duration_s) {
     while (reader.Take(sample)) ++received;
   }
   const auto c = reader.status().counts();
-  nlohmann::json j = {{"received", received},
+  nlohmann::json j = {{"profile", profile},
+                      {"received", received},
                       {"seq_gaps", gaps},
                       {"seq_backwards", backwards},
                       {"dds_samples_lost", c.samples_lost},
@@ -198,6 +217,90 @@ int Disk(const std::string& out, std::uint64_t count) {
   return 0;
 }
 
+// The recorder's path after DDS: serialize -> queue -> writer thread -> MCAP (compression,
+// chunks, fdatasync per closed chunk and every second) -> disk, as fast as it goes.
+int Pipeline(const std::string& out, std::uint64_t count, const std::string& compression,
+             bool use_queue) {
+  wmr::mcap::FileSink sink(out);
+  wmr::mcap::WriterOptions wo;
+  wo.profile = "";
+  wo.compression = compression == "none"  ? wmr::mcap::Compression::kNone
+                   : compression == "lz4" ? wmr::mcap::Compression::kLz4
+                                          : wmr::mcap::Compression::kZstd;
+  wmr::mcap::McapWriter writer(sink, wo);  // the recorder's defaults: 1 MiB chunks, 1 s
+  const std::uint16_t channel = writer.AddChannel(
+      "wmr/sensor", "cdr",
+      writer.AddSchema("wmr::msg::SensorSample", "omgidl", std::string_view("struct S {};")));
+  struct Message {
+    std::uint64_t k = 0;
+    std::vector<std::byte> data;
+  };
+  std::uint64_t written = 0, refused = 0;
+  std::size_t high_water = 0;
+  auto next_flush = Clock::now() + std::chrono::seconds(1);
+  auto write = [&](const Message& m) {
+    const auto t = static_cast<wmr::mcap::Timestamp>(1'000'000'000 + m.k * 50'000);
+    writer.Write({.channel_id = channel,
+                  .sequence = static_cast<std::uint32_t>(m.k),
+                  .log_time = t,
+                  .publish_time = t,
+                  .data = m.data});
+    ++written;
+    if (Clock::now() >= next_flush) {
+      writer.CloseChunk();
+      next_flush += std::chrono::seconds(1);
+    }
+  };
+  std::vector<Message> pre;
+  if (!use_queue) {  // payloads serialized before the clock starts: the MCAP writer alone
+    pre.reserve(count);
+    for (std::uint64_t k = 0; k < count; ++k) {
+      pre.push_back({k, wmr::recorder::SerializeCdr(SampleOf(k, 1))});
+    }
+  }
+  const auto t0 = Clock::now();
+  if (use_queue) {
+    wmr::recorder::BoundedQueue<Message> queue(16384);  // wmr-record's --queue-capacity default
+    std::thread producer([&] {
+      for (std::uint64_t k = 0; k < count; ++k) {
+        Message m{k, wmr::recorder::SerializeCdr(SampleOf(k, 1))};
+        // Full: the writer is the bottleneck; wait for it (counted), so the figure is the
+        // writer's sustained rate rather than a loss.
+        while (!queue.TryPush(m)) {
+          ++refused;
+          std::this_thread::yield();
+        }
+      }
+      queue.Close();
+    });
+    std::vector<Message> batch;
+    while (true) {
+      if (queue.PopBatch(batch, std::chrono::milliseconds(5)) > 0) {
+        for (const Message& m : batch) write(m);
+      } else if (queue.closed_and_empty()) {
+        break;
+      }
+    }
+    producer.join();
+    high_water = queue.high_water();
+  } else {
+    for (const Message& m : pre) write(m);
+  }
+  writer.Close();
+  const double elapsed_s = duration<double>(Clock::now() - t0).count();
+  const std::uint64_t file_bytes = std::filesystem::file_size(out);
+  nlohmann::json j = {{"messages", written},
+                      {"compression", compression},
+                      {"queue", use_queue},
+                      {"elapsed_s", elapsed_s},
+                      {"rate_msg_s", static_cast<double>(written) / elapsed_s},
+                      {"file_bytes", file_bytes},
+                      {"queue_full_retries", refused},
+                      {"queue_high_water", high_water}};
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -225,13 +328,25 @@ int main(int argc, char** argv) {
   bare->add_option("--pacing", pacing, "QoS profiles")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   bare->add_option("--duration", bare_duration_s, "stop after this many seconds (0: SIGTERM)");
+  std::string bare_profile;
+  bare->add_option("--profile", bare_profile,
+                   "reader profile (default: wmr-record's for --pacing)");
+  std::string compression = "zstd";
+  bool no_queue = false;
+  auto* pipeline = app.add_subcommand("pipeline", "the recorder's path without DDS, to a file");
+  pipeline->add_option("--out", out, "the MCAP file")->required();
+  pipeline->add_option("--count", count, "messages to write");
+  pipeline->add_option("--compression", compression, "chunk compression")
+      ->check(CLI::IsMember({"none", "zstd", "lz4"}));
+  pipeline->add_flag("--no-queue", no_queue, "the MCAP writer alone, payloads serialized first");
   auto* disk = app.add_subcommand("disk", "write the same payloads to a file, no DDS");
   disk->add_option("--out", out, "the file")->required();
   disk->add_option("--count", count, "messages to write");
   CLI11_PARSE(app, argc, argv);
   try {
     if (flood->parsed()) return Flood(domain, pacing, rate, count, wait_readers, settle_s);
-    if (bare->parsed()) return Bare(domain, pacing, bare_duration_s);
+    if (bare->parsed()) return Bare(domain, pacing, bare_duration_s, bare_profile);
+    if (pipeline->parsed()) return Pipeline(out, count, compression, !no_queue);
     return Disk(out, count);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wmr_recorder_flood: %s\n", e.what());

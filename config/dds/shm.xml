@@ -242,6 +242,65 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
+    <!-- wmr-record's readers in real time (recorder/README.md, "Readers"): each is the topic's
+         reader profile above with a deep history, nothing else changed. History depth and
+         resource limits are the reader's own and take no part in matching, so these match the
+         same writers with the same reliability, durability, deadline and liveliness. The
+         shipped readers keep the newest sample only (KEEP_LAST 1 for wmr/sensor and
+         wmr/health): right for a controller, but a recorder that takes its samples a moment
+         late would lose every one overwritten meanwhile. KEEP_LAST 4096 per robot (64 for
+         wmr/health) holds 0.2 s of a 20 000 msg/s flood; explicit resource limits, since Fast
+         DDS's default max_samples_per_instance (400) would otherwise cap the depth. -->
+    <data_reader profile_name="wmr_sensor_recorder_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="wmr_command_recorder_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="wmr_ground_truth_recorder_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="wmr_controller_state_recorder_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="wmr_health_recorder_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos><resourceLimitsQos><max_samples>1024</max_samples><max_instances>16</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
 
     <!-- wmr/recorder/request: what wmr-record is asked to do (pause, resume, split, snapshot).
          RELIABLE, VOLATILE: a request is for the recorders running when it is sent. KEEP_LAST 16

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,10 +14,14 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <type_traits>
 #include <vector>
+
+#include <fastdds/dds/core/LoanableSequence.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "schema_idl.hpp"
 #include "wmr/app/child_process.hpp"
@@ -100,19 +105,50 @@ concept HasSeq = requires(const T& t) {
   t.seq();
 };
 
+// Wakes the take thread when a reader has data. Ring() runs on Fast DDS's receive thread: an
+// atomic exchange, and a notify only when the flag was clear, so a burst of samples costs the
+// receive thread one wake-up, not one per sample, and it never waits for the take thread's work.
+class Doorbell {
+ public:
+  void Ring() {
+    if (pending_.exchange(true, std::memory_order_acq_rel)) return;
+    std::lock_guard lock(mutex_);  // held by the waiter only around its predicate check
+    cv_.notify_one();
+  }
+  // Waits until rung (or `timeout`, or Close()); clears the flag. False once closed.
+  bool Wait(nanoseconds timeout) {
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, timeout, [this] { return closed_ || pending_.load(); });
+    pending_.store(false, std::memory_order_release);
+    return !closed_;
+  }
+  void Close() {
+    {
+      std::lock_guard lock(mutex_);
+      closed_ = true;
+    }
+    cv_.notify_one();
+  }
+
+ private:
+  std::atomic<bool> pending_{false};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool closed_ = false;
+};
+
 // One subscribed topic: its reader, the take -> serialize -> enqueue path and its counters.
+// TakeAvailable runs on the take thread only (never on a Fast DDS thread, so it never contends
+// with the receive thread for anything but the reader's own history); the counters are read by
+// the main thread.
 class Subscription {
  public:
   virtual ~Subscription() = default;
-  virtual void Drain() = 0;
+  // Takes every sample in the reader's history; returns how many.
+  virtual std::size_t TakeAvailable() = 0;
   virtual dds::EndpointCounts dds_counts() const = 0;
-  // Stops taking samples (they are neither recorded nor counted as lost from now on).
-  void Stop() {
-    std::lock_guard lock(mutex_);
-    stopped_ = true;
-  }
   SeqCounts seq_counts() const {
-    std::lock_guard lock(mutex_);
+    std::lock_guard lock(seq_mutex_);
     return seq_.counts();
   }
   std::uint64_t queue_overflows() const { return queue_overflows_.load(); }
@@ -121,90 +157,113 @@ class Subscription {
   std::string topic, type_name, profile;
 
  protected:
-  mutable std::mutex mutex_;  // Drain may run on several Fast DDS threads and the main thread
-  bool stopped_ = false;
-  std::atomic<bool> ready_{false};
+  mutable std::mutex seq_mutex_;  // seq_: written by the take thread, read for the stats
   SeqTracker seq_;
   std::uint32_t counter_ = 0;  // MCAP sequence for types without seq
   std::atomic<std::uint64_t> queue_overflows_{0};
   std::atomic<std::uint64_t> serialize_failures_{0};
 };
 
+// The reader profile of T for the recorder: in real time wmr_<topic>_recorder_reader (the
+// topic's reader QoS with a deep history, config/dds/loopback.xml), in lockstep the topic's own
+// reader profile (flow control, not the history, keeps that loss-free).
+template <class T>
+std::string RecorderProfileName(dds::QosVariant variant) {
+  if (variant == dds::QosVariant::kLockstep && dds::TopicTraits<T>::kHasLockstepVariant) {
+    return dds::ProfileName<T>(dds::EndpointRole::kReader, variant);
+  }
+  return std::string(dds::TopicTraits<T>::kProfileStem) + "_recorder_reader";
+}
+template <class T>
+constexpr bool kHasRecorderProfile =
+    std::is_same_v<T, msg::SensorSample> || std::is_same_v<T, msg::Command> ||
+    std::is_same_v<T, msg::GroundTruth> || std::is_same_v<T, msg::ControllerState> ||
+    std::is_same_v<T, msg::Health>;
+
 template <class T>
 class TypedSubscription final : public Subscription {
  public:
   TypedSubscription(dds::Node& node, dds::QosVariant variant, std::size_t channel,
-                    BoundedQueue<Item>& queue, std::string own_name)
+                    BoundedQueue<Item>& queue, Doorbell& doorbell, std::string own_name)
       : own_name_(std::move(own_name)), channel_(channel), queue_(queue) {
     topic = std::string(dds::TopicTraits<T>::kTopic);
     type_name = TypeName<T>();
-    profile = dds::ProfileName<T>(dds::EndpointRole::kReader, variant);
     auto on_event = [](const dds::EndpointEvent& e) {
       if (e.kind == dds::EndpointEventKind::kIncompatibleQos) {
         WMR_LOG_WARN("%.*s: a writer has incompatible QoS (is --pacing the session's?)",
                      static_cast<int>(e.topic.size()), e.topic.data());
       }
     };
-    // Fast DDS calls on_data_available holding the reader's own mutex, and take() needs that
-    // mutex: the listener must not wait for mutex_ while the main thread holds it in take(), or
-    // the two deadlock (ABBA). It tries the lock instead; when the main thread holds it, that
-    // thread is taking the samples anyway, and its 100 ms drain catches any it just missed.
-    dds::Reader<T> reader = node.CreateReader<T>(variant, on_event, [this] {
-      if (!ready_.load(std::memory_order_acquire)) return;
-      std::unique_lock lock(mutex_, std::try_to_lock);
-      if (lock.owns_lock()) DrainLocked();
-    });
-    {
-      std::lock_guard lock(mutex_);
-      reader_ = reader;
-    }
-    ready_.store(true, std::memory_order_release);
-  }
-
-  // From the main thread: waits for a listener thread that is draining.
-  void Drain() override {
-    std::lock_guard lock(mutex_);
-    DrainLocked();
-  }
-
- private:
-  void DrainLocked() {
-    if (stopped_) return;
-    eprosima::fastdds::dds::SampleInfo info;
-    while (reader_.Take(sample_, &info)) {
-      Item item;
-      item.channel = channel_;
-      const std::int64_t rx = info.reception_timestamp.to_ns();
-      // The reception time, but never before the previous message of this channel: a sample
-      // repaired after a lost datagram is received after later ones yet delivered (and written)
-      // before them, and wmr-replay publishes by log time, so a channel's log times must follow
-      // its delivery order (seq order for the reliable topics).
-      item.log_time = std::max(static_cast<mcap::Timestamp>(rx > 0 ? rx : dds::RealtimeNowNs()),
-                               last_log_time_);
-      last_log_time_ = item.log_time;
-      const std::int64_t src = info.source_timestamp.to_ns();
-      item.publish_time = static_cast<mcap::Timestamp>(src > 0 ? src : 0);
-      if constexpr (HasSeq<T>) {
-        seq_.Add(sample_.robot_id(), sample_.seq());
-        item.sequence = static_cast<std::uint32_t>(sample_.seq());
-      } else {
-        seq_.Add(sample_.robot_id(), counter_);  // received count only: no gaps possible
-        item.sequence = counter_++;
-      }
-      if constexpr (std::is_same_v<T, msg::Health>) item.trigger = HealthTrigger(sample_);
-      item.data = SerializeCdr(sample_);
-      if (item.data.empty()) {
-        serialize_failures_.fetch_add(1);
-        continue;
-      }
-      if (!queue_.TryPush(std::move(item))) queue_overflows_.fetch_add(1);
+    // The listener only rings: the take thread takes (no lock shared with Fast DDS's threads).
+    auto on_data = [&doorbell] { doorbell.Ring(); };
+    const std::string topic_profile = dds::ProfileName<T>(dds::EndpointRole::kReader, variant);
+    profile = kHasRecorderProfile<T> ? RecorderProfileName<T>(variant) : topic_profile;
+    try {
+      reader_ = node.CreateReaderWithProfile<T>(profile, on_event, on_data);
+    } catch (const std::runtime_error& e) {
+      if (profile == topic_profile) throw;
+      // A profiles file of its own (an older copy of loopback.xml) may lack the recorder's
+      // profile: the topic's reader profile matches the same writers, with its shallow history.
+      WMR_LOG_WARN("%s; recording %s with '%s' (a shallow history: expect loss at high rates)",
+                   e.what(), topic.c_str(), topic_profile.c_str());
+      profile = topic_profile;
+      reader_ = node.CreateReaderWithProfile<T>(profile, on_event, on_data);
     }
   }
 
- public:
+  std::size_t TakeAvailable() override {
+    using eprosima::fastrtps::types::ReturnCode_t;
+    std::size_t taken = 0;
+    // Loaned batches (max_samples_per_read, 32 by default): one lock of the reader's history per
+    // batch, not per sample.
+    eprosima::fastdds::dds::LoanableSequence<T> data;
+    eprosima::fastdds::dds::SampleInfoSeq infos;
+    while (reader_.get()->take(data, infos) == ReturnCode_t::RETCODE_OK) {
+      for (eprosima::fastdds::dds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+        if (!infos[i].valid_data) continue;  // dispose/unregister notifications
+        Handle(data[i], infos[i]);
+        ++taken;
+      }
+      reader_.get()->return_loan(data, infos);
+    }
+    return taken;
+  }
+
   dds::EndpointCounts dds_counts() const override { return reader_.status().counts(); }
 
  private:
+  void Handle(const T& sample, const eprosima::fastdds::dds::SampleInfo& info) {
+    Item item;
+    item.channel = channel_;
+    const std::int64_t rx = info.reception_timestamp.to_ns();
+    // The reception time, but never before the previous message of this channel: a sample
+    // repaired after a lost datagram is received after later ones yet delivered (and written)
+    // before them, and wmr-replay publishes by log time, so a channel's log times must follow
+    // its delivery order (seq order for the reliable topics).
+    item.log_time =
+        std::max(static_cast<mcap::Timestamp>(rx > 0 ? rx : dds::RealtimeNowNs()), last_log_time_);
+    last_log_time_ = item.log_time;
+    const std::int64_t src = info.source_timestamp.to_ns();
+    item.publish_time = static_cast<mcap::Timestamp>(src > 0 ? src : 0);
+    {
+      std::lock_guard lock(seq_mutex_);
+      if constexpr (HasSeq<T>) {
+        seq_.Add(sample.robot_id(), sample.seq());
+        item.sequence = static_cast<std::uint32_t>(sample.seq());
+      } else {
+        seq_.Add(sample.robot_id(), counter_);  // received count only: no gaps possible
+        item.sequence = counter_++;
+      }
+    }
+    if constexpr (std::is_same_v<T, msg::Health>) item.trigger = HealthTrigger(sample);
+    item.data = SerializeCdr(sample);
+    if (item.data.empty()) {
+      serialize_failures_.fetch_add(1);
+      return;
+    }
+    if (!queue_.TryPush(std::move(item))) queue_overflows_.fetch_add(1);
+  }
+
   // Health from other processes: why a sample is an event (a process entered SAFE_STATE or
   // FAULT), empty if it is not one.
   std::string HealthTrigger(const msg::Health& h) {
@@ -225,8 +284,45 @@ class TypedSubscription final : public Subscription {
   std::size_t channel_;
   BoundedQueue<Item>& queue_;
   dds::Reader<T> reader_;
-  T sample_;
-  mcap::Timestamp last_log_time_ = 0;  // guarded by mutex_, as the take
+  mcap::Timestamp last_log_time_ = 0;  // the take thread's
+};
+
+// The take thread: takes every reader's samples when a listener rings (and every 100 ms, in
+// case a ring came before the thread waited), then waits kCoalesce before it looks again, so at
+// thousands of samples a second it wakes about once per kCoalesce, not once per sample. The
+// recorder profiles' histories (4096 samples per robot) hold far more than kCoalesce of any rate
+// the receive thread can take.
+class TakeThread {
+ public:
+  static constexpr milliseconds kCoalesce{1};
+  static constexpr milliseconds kIdleWait{100};
+
+  TakeThread(std::vector<std::unique_ptr<Subscription>>& subs, Doorbell& doorbell)
+      : subs_(subs), doorbell_(doorbell), thread_([this] { Run(); }) {}
+  TakeThread(const TakeThread&) = delete;
+  TakeThread& operator=(const TakeThread&) = delete;
+  // Stops after one last take of everything in the histories (what arrived before the call).
+  ~TakeThread() { Stop(); }
+  void Stop() {
+    doorbell_.Close();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void Run() {
+    while (doorbell_.Wait(kIdleWait)) {
+      TakeAll();
+      std::this_thread::sleep_for(kCoalesce);
+    }
+    TakeAll();
+  }
+  void TakeAll() {
+    for (auto& s : subs_) s->TakeAvailable();
+  }
+
+  std::vector<std::unique_ptr<Subscription>>& subs_;
+  Doorbell& doorbell_;
+  std::thread thread_;
 };
 
 // What the writer thread counts besides the subscriptions' own counters (read by the main thread
@@ -659,25 +755,28 @@ class Writer final : public SnapshotSink<Item> {
 
 template <class T>
 void MaybeSubscribe(const TopicFilter& filter, dds::Node& node, dds::QosVariant v,
-                    BoundedQueue<Item>& queue, std::vector<std::unique_ptr<Subscription>>& subs,
-                    const std::string& own_name) {
+                    BoundedQueue<Item>& queue, Doorbell& doorbell,
+                    std::vector<std::unique_ptr<Subscription>>& subs, const std::string& own_name) {
   if (!filter.Accepts(dds::TopicTraits<T>::kTopic)) return;
-  subs.push_back(std::make_unique<TypedSubscription<T>>(node, v, subs.size(), queue, own_name));
+  subs.push_back(
+      std::make_unique<TypedSubscription<T>>(node, v, subs.size(), queue, doorbell, own_name));
 }
 
 std::vector<std::unique_ptr<Subscription>> Subscribe(const RecordOptions& o, dds::Node& node,
-                                                     BoundedQueue<Item>& queue) {
+                                                     BoundedQueue<Item>& queue,
+                                                     Doorbell& doorbell) {
   const TopicFilter filter(o.topics, o.exclude);
   const dds::QosVariant variant =
       o.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
   std::vector<std::unique_ptr<Subscription>> subs;
-  MaybeSubscribe<msg::SensorSample>(filter, node, variant, queue, subs, o.name);
-  MaybeSubscribe<msg::Command>(filter, node, variant, queue, subs, o.name);
-  MaybeSubscribe<msg::GroundTruth>(filter, node, variant, queue, subs, o.name);
-  MaybeSubscribe<msg::ControllerState>(filter, node, variant, queue, subs, o.name);
-  MaybeSubscribe<msg::Health>(filter, node, variant, queue, subs, o.name);
-  MaybeSubscribe<msg::ParameterRequest>(filter, node, variant, queue, subs, o.name);  // issue 15
-  MaybeSubscribe<msg::ParameterAnswer>(filter, node, variant, queue, subs, o.name);
+  MaybeSubscribe<msg::SensorSample>(filter, node, variant, queue, doorbell, subs, o.name);
+  MaybeSubscribe<msg::Command>(filter, node, variant, queue, doorbell, subs, o.name);
+  MaybeSubscribe<msg::GroundTruth>(filter, node, variant, queue, doorbell, subs, o.name);
+  MaybeSubscribe<msg::ControllerState>(filter, node, variant, queue, doorbell, subs, o.name);
+  MaybeSubscribe<msg::Health>(filter, node, variant, queue, doorbell, subs, o.name);
+  MaybeSubscribe<msg::ParameterRequest>(filter, node, variant, queue, doorbell, subs,
+                                        o.name);  // issue 15
+  MaybeSubscribe<msg::ParameterAnswer>(filter, node, variant, queue, doorbell, subs, o.name);
   return subs;
 }
 
@@ -763,18 +862,16 @@ void TakeRequests(const RecordOptions& o, dds::Reader<msg::RecorderRequest>& rea
   }
 }
 
-// The main thread while recording: drains the readers every 100 ms, serves requests, publishes
-// health and status, until the stop signal or --duration.
-void RecordUntilStopped(const RecordOptions& o, std::vector<std::unique_ptr<Subscription>>& subs,
-                        dds::HealthReporter& health, const StatsSource& stats,
-                        app::StopSignal& stop, BoundedQueue<Item>& queue, const Writer& writer,
-                        dds::Reader<msg::RecorderRequest>& requests,
+// The main thread while recording (the take thread takes the samples): serves requests every
+// 100 ms, publishes health and status, until the stop signal or --duration.
+void RecordUntilStopped(const RecordOptions& o, dds::HealthReporter& health,
+                        const StatsSource& stats, app::StopSignal& stop, BoundedQueue<Item>& queue,
+                        const Writer& writer, dds::Reader<msg::RecorderRequest>& requests,
                         dds::Writer<msg::RecorderStatus>& status) {
   const auto start = Clock::now();
   std::uint64_t published_version = 0;
   auto next_status = Clock::now();
   while (!stop.WaitFor(milliseconds(100))) {
-    for (auto& s : subs) s->Drain();  // catches a notification missed during set-up
     TakeRequests(o, requests, queue);
     const auto now = Clock::now();
     if (o.duration_s > 0 && now - start >= duration<double>(o.duration_s)) break;
@@ -835,13 +932,15 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
   dds::ParticipantFactory factory(ParticipantOptionsOf(o), [](std::string_view line) {
     WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
   });
+  Doorbell doorbell;  // before the node: its readers' listeners ring it until they are deleted
   dds::Node node(factory);
   BoundedQueue<Item> queue(o.queue_capacity);
-  std::vector<std::unique_ptr<Subscription>> subs = Subscribe(o, node, queue);
+  std::vector<std::unique_ptr<Subscription>> subs = Subscribe(o, node, queue, doorbell);
   if (subs.empty()) {
     WMR_LOG_ERROR("--topics/--exclude leave no topic to record");
     return kExitBadArgs;
   }
+  TakeThread take_thread(subs, doorbell);  // the queue holds what it takes until the writer runs
   dds::HealthReporter health(node, o.name, o.robot_id);
 
   WriterCounters counters(subs.size());
@@ -885,12 +984,9 @@ int Record(const RecordOptions& o, app::StopSignal& stop) {
     }
   });
   PublishHealth(health, stats, msg::RUNNING);
-  RecordUntilStopped(o, subs, health, stats, stop, queue, *writer, requests, status);
+  RecordUntilStopped(o, health, stats, stop, queue, *writer, requests, status);
   stop.OnUser1({});
-  for (auto& s : subs) {
-    s->Drain();
-    s->Stop();
-  }
+  take_thread.Stop();  // after one last take: nothing received from here on is recorded
   TakeRequests(o, requests, queue);
   queue.Close();
   writer_thread.join();

@@ -62,13 +62,17 @@ class BoundedQueue {
 
   // Moves every queued item (oldest first) into `out` (cleared first), waiting up to `wait` for
   // the wake threshold or Close(). Returns the number of items; 0 when none came.
+  // The items leave the queue in one swap: the producers never wait for the batch to be moved.
   std::size_t PopBatch(std::vector<T>& out, std::chrono::nanoseconds wait) {
     out.clear();
-    std::unique_lock lock(mutex_);
-    cv_.wait_for(lock, wait, [this] { return closed_ || items_.size() >= wake_threshold_; });
-    out.reserve(items_.size());
-    for (T& item : items_) out.push_back(std::move(item));
-    items_.clear();
+    std::deque<T> taken;
+    {
+      std::unique_lock lock(mutex_);
+      cv_.wait_for(lock, wait, [this] { return closed_ || items_.size() >= wake_threshold_; });
+      taken.swap(items_);
+    }
+    out.reserve(taken.size());
+    for (T& item : taken) out.push_back(std::move(item));
     return out.size();
   }
 
