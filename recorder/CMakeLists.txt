@@ -81,6 +81,15 @@ if(BUILD_TESTING)
     SOURCES test/recorder_test.cpp
     LIBS wmr::recorder_io)
 
+  # The recorder's real-time reader profiles in every shipped profiles file (one process each).
+  add_executable(wmr_recorder_profiles_test test/recorder_profiles_test.cpp)
+  target_link_libraries(wmr_recorder_profiles_test PRIVATE fastrtps wmr::build_options)
+  foreach(file IN ITEMS loopback shm datasharing)
+    add_test(NAME recorder_profiles_${file}
+             COMMAND wmr_recorder_profiles_test ${PROJECT_SOURCE_DIR}/config/dds/${file}.xml)
+    set_tests_properties(recorder_profiles_${file} PROPERTIES LABELS unit)
+  endforeach()
+
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   set(wmr_recorder_it_dir ${PROJECT_SOURCE_DIR}/tests/recorder)
   foreach(script IN ITEMS record_sigkill bad_input record_lockstep export_matches_sim
