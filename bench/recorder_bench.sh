@@ -4,13 +4,15 @@
 #   bench/recorder_bench.sh [BUILD_DIR] [OUT_DIR]
 # 1. Zero-loss throughput: wmr-record (its defaults: zstd, 1 MiB chunks, 1 s flushes) against
 #    wmr_recorder_flood publishing SensorSamples on loopback, stepping the rate up for the
-#    lockstep (RELIABLE, KEEP_LAST 1000) and the real-time (BEST_EFFORT, KEEP_LAST 1) QoS until
-#    the recorder loses a message (received/written < published, or a loss counter > 0).
-#    Each step: a fresh recorder, then ~1 s of samples (at most 60000). Bounded: ~90 s in all.
-#    The same steps with a bare subscriber (wmr_recorder_flood bare: the recorder's reader
-#    profile, take and count, nothing else) in place of the recorder, in the same run: what DDS
-#    itself delivers without loss, the ceiling for any recorder.
-# 2. The limit: the same payload bytes written to a file on the same disk, no DDS, no encoding.
+#    lockstep (RELIABLE, KEEP_ALL, window 512) and the real-time (BEST_EFFORT; the recorder's
+#    reader wmr_sensor_recorder_reader) QoS until the recorder loses a message
+#    (received/written < published, or a loss counter > 0). At every rate the same step with a
+#    bare subscriber (wmr_recorder_flood bare: the recorder's reader profile, take and count,
+#    nothing else) right after the recorder's: what DDS itself delivers without loss, the
+#    ceiling for any recorder, under the same load. Each step: a fresh sink, then ~1 s of
+#    samples (at most 60000). Bounded: ~90 s (WMR_BENCH_FLOOD_BUDGET_S).
+# 2. The limit: the same payload bytes written to a file on the same disk, no DDS, no encoding;
+#    and the recorder's own path without DDS (serialize, queue, MCAP writer, zstd/lz4/none).
 # 3. The recorder's CPU share during a 20 s real-time paper session (wmr-hil run), from
 #    /proc/<pid>/stat utime+stime over its wall time.
 # Domains WMR_BENCH_DOMAIN (default 195) and +1. Loopback only (the shipped profiles).
@@ -73,8 +75,9 @@ json.dump({f"wmr/sensor.{k}": str(v) for k, v in b.items()} |
 PY
     : >"$OUT/flood.mcap"
   fi
-  python3 - "$pub" "$OUT/flood.json" "$OUT/flood.mcap" "$OUT/steps.jsonl" "$sink" <<'PY'
-import json, os, sys
+  python3 - "$pub" "$OUT/flood.json" "$OUT/flood.mcap" "$OUT/steps.jsonl" "$sink" \
+    "$BUILD/recorder/wmr-export" <<'PY'
+import json, os, subprocess, sys
 load1 = float(open("/proc/loadavg").read().split()[0])
 pub = json.loads(sys.argv[1])
 st = json.load(open(sys.argv[2]))
@@ -88,8 +91,22 @@ written = g("written")
 # a shortfall is never reported as an empty loss.
 lost["never_seen"] = max(0, pub["published"] - g("received") - lost["dds_samples_lost"]
                          - lost["dds_samples_rejected"])
+# Of those, the leading run (seqs below the first one the sink got): published before the sink's
+# reader matched the writer (the publisher only knows its own side of the match), or lost before
+# the first sample; not a throughput figure, so shown apart and not judged. The sink's first seq:
+# the bare subscriber says it, the recorder's file has it.
+before_match = 0
+if lost["never_seen"] > 0 and g("received") > 0:
+    first = int(st.get("wmr/sensor.first_seq", "-1"))
+    if sink == "recorder":
+        csv = subprocess.run([sys.argv[6], sys.argv[3], "--topic", "wmr/sensor"],
+                             capture_output=True, text=True).stdout.splitlines()
+        first = int(csv[1].split(",")[csv[0].split(",").index("seq")]) if len(csv) > 1 else -1
+    before_match = max(0, min(first, lost["never_seen"]))
+    lost["never_seen"] -= before_match
 lost["received_not_written"] = max(0, g("received") - written)
-clean = written == pub["published"] and g("received") == pub["published"] and not any(lost.values())
+clean = (written == g("received") == pub["published"] - before_match
+         and not any(lost.values()))
 rate = pub["rate_msg_s"]
 mb_s = rate * pub["payload_bytes"] / 1e6
 file_mb = os.path.getsize(sys.argv[3]) / 1e6
@@ -97,11 +114,13 @@ target = "max" if pub["target_rate_msg_s"] == 0 else f"{pub['target_rate_msg_s']
 print(f"  {sink:8s} {pub['pacing']:8s} target {target:>6s}/s: published {pub['published']:6d} in "
       f"{pub['elapsed_s']:.2f} s = {rate:8.0f} msg/s {mb_s:6.2f} MB/s; recorded {written:6d}; "
       f"{'no loss' if clean else 'LOSS ' + json.dumps({k: v for k, v in lost.items() if v})}; "
+      + (f"first {before_match} seqs before the match (not judged); " if before_match else "") +
       f"file {file_mb:.2f} MB, queue high water {st.get('queue.high_water')}; load {load1:.1f}")
 with open(sys.argv[4], "a") as f:
     f.write(json.dumps({"sink": sink, "pacing": pub["pacing"], "target": pub["target_rate_msg_s"],
                         "rate_msg_s": rate, "mb_s": mb_s, "published": pub["published"],
                         "written": written, "clean": clean, "lost": lost,
+                        "before_match": before_match,
                         "payload_bytes": pub["payload_bytes"], "load1": load1}) + "\n")
 # Clean but the publisher fell short of its target (flow control, or a saturated host): a
 # higher target would measure the same, so the stepping stops (exit 2).

@@ -217,6 +217,20 @@ if wake:
 else:
     w(f"| 10 ms wake-up | – | wmr-latency wakeup failed (exit {rc('wakeup')}) | – | – | "
       "not measured |")
+# Issue 14's recorder item: wmr-record's zero-loss rate next to the bare subscriber's, same run
+# (bench/recorder_bench.sh prints both and the ratio; recorder/BENCHMARK.md).
+rec_log = read("recorder_bench.log")
+rec_rate = re.search(r"realtime recorder: highest rate with zero loss (\d+) msg/s", rec_log)
+bare_rate = re.search(r"realtime bare: highest rate with zero loss (\d+) msg/s", rec_log)
+rec_ratio = re.search(r"realtime: recorder / bare subscriber = ([0-9.]+)", rec_log)
+if rec_ratio:
+    r = float(rec_ratio.group(1))
+    w(f"| recorder zero-loss SensorSample rate ≥ 0.8 × bare subscriber (real-time QoS) | udp | "
+      f"{rec_rate.group(1)} msg/s | {bare_rate.group(1)} msg/s (ratio {r:.2f}) | – | "
+      + ("**met**" if r >= 0.8 else f"**missed** ({r:.2f} < 0.8)") + " |")
+elif rec_log:
+    w("| recorder zero-loss rate ≥ 0.8 × bare subscriber (real-time QoS) | udp | no ratio: a "
+      "sink had no clean step (recorder_bench.log) | – | – | not measured |")
 w("")
 w("A negative overhead means wmr-hil's endpoint was faster than the bare one: the two differ "
   "run to run by more than the 10/30 µs targets in either direction (see the ranges), so a "

@@ -127,7 +127,7 @@ int Bare(std::uint32_t domain, const std::string& pacing, double duration_s, std
       pacing == "lockstep" ? wmr::dds::QosVariant::kLockstep : wmr::dds::QosVariant::kDefault;
   std::mutex mutex;
   std::uint64_t received = 0, gaps = 0, backwards = 0;
-  std::optional<std::uint64_t> last;
+  std::optional<std::uint64_t> first, last;
   wmr::dds::Reader<wmr::msg::SensorSample> reader;
   wmr::msg::SensorSample sample;
   // Takes on the listener thread, as wmr-record does (try_lock: see record_main.cpp).
@@ -136,6 +136,7 @@ int Bare(std::uint32_t domain, const std::string& pacing, double duration_s, std
     if (!lock.owns_lock()) return;
     while (reader.Take(sample)) {
       ++received;
+      if (!first) first = sample.seq();
       if (last && sample.seq() > *last + 1) gaps += sample.seq() - *last - 1;
       if (last && sample.seq() <= *last) ++backwards;
       last = sample.seq();
@@ -165,6 +166,7 @@ int Bare(std::uint32_t domain, const std::string& pacing, double duration_s, std
   const auto c = reader.status().counts();
   nlohmann::json j = {{"profile", profile},
                       {"received", received},
+                      {"first_seq", first ? static_cast<std::int64_t>(*first) : -1},
                       {"seq_gaps", gaps},
                       {"seq_backwards", backwards},
                       {"dds_samples_lost", c.samples_lost},
