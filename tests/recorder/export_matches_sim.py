@@ -28,6 +28,9 @@ def test(tmp):
     print(f"samples.csv identical ({len(exported)} bytes)")
     ej = json.loads((tmp / "export/summary.json").read_text())
     sj = json.loads((tmp / "sim/summary.json").read_text())
+    # The export names the robot whose samples it joined (a recording may hold a fleet's);
+    # wmr-sim runs one robot and has no such key.
+    check(ej.pop("robot_id", None) == 1, "the export's summary does not name robot 1")
     for key in ("scenario", "runner", "dds"):
         ej.pop(key, None)
         sj.pop(key, None)
