@@ -43,5 +43,6 @@ if(BUILD_TESTING)
     LIBS wmr::link_c)
   wmr_add_gtest(wmr_serial_protocol_test LABEL unit
     SOURCES test/codec_test.cpp test/stream_decoder_test.cpp test/link_quality_test.cpp
+            test/param_frames_test.cpp
     LIBS wmr::serial_protocol)
 endif()

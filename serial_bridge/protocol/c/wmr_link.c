@@ -114,6 +114,10 @@ uint8_t wmr_link_payload_length(uint8_t id) {
       return WMR_LEN_FAULT;
     case WMR_MSG_ESTOP:
       return WMR_LEN_ESTOP;
+    case WMR_MSG_PARAM_SET:
+      return WMR_LEN_PARAM_SET;
+    case WMR_MSG_PARAM_ACK:
+      return WMR_LEN_PARAM_ACK;
     default:
       return WMR_LEN_UNKNOWN;
   }
@@ -138,6 +142,11 @@ wmr_link_status wmr_link_validate(const wmr_msg* msg) {
         return WMR_LINK_ERR_RANGE;
       }
       return WMR_LINK_MSG_READY;
+    case WMR_MSG_PARAM_SET:
+      if (msg->u.param_set.flags & WMR_PARAM_RESERVED) {
+        return WMR_LINK_ERR_RANGE;
+      }
+      return WMR_LINK_MSG_READY;
     default:
       return wmr_link_payload_length(msg->id) == WMR_LEN_UNKNOWN ? WMR_LINK_ERR_UNKNOWN_ID
                                                                  : WMR_LINK_MSG_READY;
@@ -156,6 +165,13 @@ static void put_i16(uint8_t* p, int16_t v) {
   put_u16(p, (uint16_t)v);
 }
 
+static void put_u32(uint8_t* p, uint32_t v) {
+  put_u16(p, (uint16_t)(v & 0xFFFFu));
+  put_u16(p + 2, (uint16_t)(v >> 16));
+}
+
+static void put_i32(uint8_t* p, int32_t v) { put_u32(p, (uint32_t)v); }
+
 static uint16_t get_u16(const uint8_t* p) { return (uint16_t)(p[0] | ((uint16_t)p[1] << 8)); }
 
 static int16_t get_i16(const uint8_t* p) {
@@ -165,6 +181,19 @@ static int16_t get_i16(const uint8_t* p) {
     return (int16_t)u;
   }
   return (int16_t)((int32_t)u - 65536L);
+}
+
+static uint32_t get_u32(const uint8_t* p) {
+  return (uint32_t)get_u16(p) | ((uint32_t)get_u16(p + 2) << 16);
+}
+
+static int32_t get_i32(const uint8_t* p) {
+  uint32_t u = get_u32(p);
+  /* As get_i16: no implementation-defined conversion for u > INT32_MAX. */
+  if (u < 0x80000000ul) {
+    return (int32_t)u;
+  }
+  return (int32_t)(u - 0x80000000ul) - INT32_MAX - 1;
 }
 
 static void put_payload(const wmr_msg* m, uint8_t* p) {
@@ -223,6 +252,20 @@ static void put_payload(const wmr_msg* m, uint8_t* p) {
       put_u16(p + 0, m->u.heartbeat.cycle);
       p[2] = m->u.heartbeat.status;
       p[3] = m->u.heartbeat.faults;
+      break;
+    case WMR_MSG_PARAM_SET:
+      put_u16(p + 0, m->u.param_set.request_id);
+      put_u32(p + 2, m->u.param_set.apply_seq);
+      p[6] = m->u.param_set.param_id;
+      p[7] = m->u.param_set.flags;
+      put_i32(p + 8, m->u.param_set.value);
+      break;
+    case WMR_MSG_PARAM_ACK:
+      put_u16(p + 0, m->u.param_ack.request_id);
+      p[2] = m->u.param_ack.status;
+      p[3] = m->u.param_ack.flags;
+      put_u32(p + 4, m->u.param_ack.applied_seq);
+      p[8] = m->u.param_ack.answers;
       break;
     default: /* WMR_MSG_FAULT, WMR_MSG_ESTOP */
       p[0] = m->u.fault.reason;
@@ -288,6 +331,20 @@ static void get_payload(wmr_msg* m, const uint8_t* p) {
       m->u.heartbeat.cycle = get_u16(p + 0);
       m->u.heartbeat.status = p[2];
       m->u.heartbeat.faults = p[3];
+      break;
+    case WMR_MSG_PARAM_SET:
+      m->u.param_set.request_id = get_u16(p + 0);
+      m->u.param_set.apply_seq = get_u32(p + 2);
+      m->u.param_set.param_id = p[6];
+      m->u.param_set.flags = p[7];
+      m->u.param_set.value = get_i32(p + 8);
+      break;
+    case WMR_MSG_PARAM_ACK:
+      m->u.param_ack.request_id = get_u16(p + 0);
+      m->u.param_ack.status = p[2];
+      m->u.param_ack.flags = p[3];
+      m->u.param_ack.applied_seq = get_u32(p + 4);
+      m->u.param_ack.answers = p[8];
       break;
     default: /* WMR_MSG_FAULT, WMR_MSG_ESTOP */
       m->u.fault.reason = p[0];

@@ -4,8 +4,9 @@
  * The wire format is specified in serial_bridge/PROTOCOL.md; this header is its executable form.
  * Written for the PIC16F877 main board: no heap, no floats, no stdlib beyond <stdint.h>,
  * <stddef.h> and <string.h>, all buffers sized by the macros below, 8- and 16-bit arithmetic
- * only (one 32-bit subtraction in the signed-field reader). Every function is real-time safe:
- * bounded time, no allocation, no blocking.
+ * only (one 32-bit subtraction in the signed-field reader; 32-bit shifts for the PARAM_SET and
+ * PARAM_ACK fields, which only a board announcing WMR_CAP_PARAM_SET decodes). Every function is
+ * real-time safe: bounded time, no allocation, no blocking.
  *
  * Frame before COBS:  version | id | seq | len | payload[len] (little-endian) | crc16 (MSB first)
  * On the wire:        0x00 | COBS(frame) | 0x00
@@ -50,6 +51,8 @@ extern "C" {
 #define WMR_MSG_HEARTBEAT 0x30u
 #define WMR_MSG_FAULT 0x40u
 #define WMR_MSG_ESTOP 0x41u
+#define WMR_MSG_PARAM_SET 0x50u /* optional (WMR_CAP_PARAM_SET): live parameter change */
+#define WMR_MSG_PARAM_ACK 0x51u
 
 #define WMR_LEN_HELLO 4u
 #define WMR_LEN_HELLO_ACK 8u
@@ -60,6 +63,8 @@ extern "C" {
 #define WMR_LEN_HEARTBEAT 4u
 #define WMR_LEN_FAULT 4u
 #define WMR_LEN_ESTOP 4u
+#define WMR_LEN_PARAM_SET 12u
+#define WMR_LEN_PARAM_ACK 9u
 #define WMR_LEN_UNKNOWN 0xFFu /* wmr_link_payload_length() of an unknown id */
 
 /* ---- Field values ----------------------------------------------------------------------- */
@@ -85,6 +90,7 @@ extern "C" {
 #define WMR_CAP_SWITCH_SAT 0x0010u  /* smoothed switching sat(s/theta), Eq. (39) */
 #define WMR_CAP_ERRORS_EQ40 0x0020u /* board computes e1..e3 from the A/D by Eq. (40) */
 #define WMR_CAP_TORCH_SERVO 0x0040u /* a torch-slider servo board answers on I2C */
+#define WMR_CAP_PARAM_SET 0x0080u   /* answers PARAM_SET with PARAM_ACK (live parameters) */
 
 /* Status flags (SENSOR_REPORT, BOARD_SETPOINT, HEARTBEAT) */
 #define WMR_STATUS_ENABLED 0x01u     /* servos enabled, following set-points */
@@ -109,6 +115,37 @@ extern "C" {
 /* SETPOINT.flags */
 #define WMR_SETPOINT_ENABLE 0x01u /* 0: go to the safe state (wheels stopped, torch held) */
 #define WMR_SETPOINT_RESERVED 0xFEu
+
+/* PARAM_SET.param_id: the board's live constants (PROTOCOL.md 2, "Live parameters"). Values in
+ * Q8.24 (wmr_board.h) except SWITCHING (0 sat(s/theta), 1 sgn(s)). */
+#define WMR_PARAM_K1 1u
+#define WMR_PARAM_K3 2u
+#define WMR_PARAM_K22 3u
+#define WMR_PARAM_P1 4u
+#define WMR_PARAM_P2 5u
+#define WMR_PARAM_Q1 6u
+#define WMR_PARAM_Q2 7u
+#define WMR_PARAM_THETA 8u /* boundary layer theta of sat(s/theta); the board keeps 1/theta */
+#define WMR_PARAM_SWITCHING 9u
+#define WMR_PARAM_COUNT 9u
+
+/* PARAM_SET.flags */
+#define WMR_PARAM_MORE 0x01u /* more PARAM_SETs of the same request follow: apply them together */
+#define WMR_PARAM_RESERVED 0xFEu
+/* PARAM_SET.apply_seq: apply before the update of the next SIM_SENSOR received */
+#define WMR_PARAM_APPLY_NEXT 0xFFFFFFFFul
+
+/* PARAM_ACK.status: the numbering of wmr::msg::ParameterReason (idl/wmr.idl) */
+#define WMR_PARAM_OK 0u
+#define WMR_PARAM_UNKNOWN 1u       /* param_id not in the board's table */
+#define WMR_PARAM_OUT_OF_RANGE 2u  /* value outside the board's range for it */
+#define WMR_PARAM_MALFORMED 5u     /* a batch too long, or mixing request ids */
+#define WMR_PARAM_TOO_LATE 6u      /* apply_seq is a sample the board has updated already */
+#define WMR_PARAM_INVALID 7u       /* not now: not in the controller role, ESTOP latched, busy */
+#define WMR_PARAM_NOT_SUPPORTED 8u /* host side: the board does not announce WMR_CAP_PARAM_SET */
+#define WMR_PARAM_NO_ANSWER 9u     /* host side: no PARAM_ACK */
+/* PARAM_ACK.flags */
+#define WMR_PARAM_ACK_DUPLICATE 0x01u /* the request id was applied before: not applied again */
 
 /* FAULT.reason, ESTOP.reason. Unknown reasons are accepted (a stop is never dropped). */
 #define WMR_REASON_OPERATOR 0x01u
@@ -194,6 +231,23 @@ typedef struct {
 } wmr_fault;      /* FAULT and ESTOP share this layout */
 
 typedef struct {
+  uint16_t request_id; /* chosen by the host, never 0; the ACK carries it back */
+  uint32_t apply_seq;  /* the board's sample number (SIM_SENSORs since HELLO, from 0) to apply
+                          before, or WMR_PARAM_APPLY_NEXT */
+  uint8_t param_id;    /* WMR_PARAM_* */
+  uint8_t flags;       /* WMR_PARAM_MORE; reserved bits must be 0 (else rejected) */
+  int32_t value;       /* Q8.24, or the switching code */
+} wmr_param_set;
+
+typedef struct {
+  uint16_t request_id;  /* the PARAM_SET's */
+  uint8_t status;       /* WMR_PARAM_OK or the reason it was refused */
+  uint8_t flags;        /* WMR_PARAM_ACK_DUPLICATE */
+  uint32_t applied_seq; /* OK: the board's sample number first updated with it; else 0xFFFFFFFF */
+  uint8_t answers;      /* OK: seq of that SIM_SENSOR frame (of the session it was applied in) */
+} wmr_param_ack;
+
+typedef struct {
   uint8_t version; /* set by the decoder; the encoder always writes WMR_LINK_VERSION */
   uint8_t id;      /* WMR_MSG_*: selects the member of u */
   uint8_t seq;     /* sender's frame counter, +1 per frame, wraps */
@@ -206,6 +260,8 @@ typedef struct {
     wmr_board_setpoint board_setpoint;
     wmr_heartbeat heartbeat;
     wmr_fault fault; /* WMR_MSG_FAULT and WMR_MSG_ESTOP */
+    wmr_param_set param_set;
+    wmr_param_ack param_ack;
   } u;
 } wmr_msg;
 

@@ -139,6 +139,21 @@ EncodeStatus Fill(const Estop& in, wmr_msg& out) {
   return EncodeStatus::kOk;
 }
 
+EncodeStatus Fill(const ParamSet& in, wmr_msg& out) {
+  out.id = WMR_MSG_PARAM_SET;
+  out.u.param_set = {in.request_id, in.apply_seq, in.param_id,
+                     static_cast<std::uint8_t>(in.more ? WMR_PARAM_MORE : 0u), in.value};
+  return EncodeStatus::kOk;
+}
+
+EncodeStatus Fill(const ParamAck& in, wmr_msg& out) {
+  out.id = WMR_MSG_PARAM_ACK;
+  out.u.param_ack = {in.request_id, in.status,
+                     static_cast<std::uint8_t>(in.duplicate ? WMR_PARAM_ACK_DUPLICATE : 0u),
+                     in.applied_seq, in.answers};
+  return EncodeStatus::kOk;
+}
+
 }  // namespace
 
 const char* ToString(EncodeStatus status) {
@@ -233,6 +248,18 @@ Message FromWire(const wmr_msg& wire) {
     case WMR_MSG_ESTOP:
       m.payload = Estop{wire.u.fault.reason, wire.u.fault.detail, wire.u.fault.cycle};
       break;
+    case WMR_MSG_PARAM_SET: {
+      const wmr_param_set& w = wire.u.param_set;
+      m.payload =
+          ParamSet{w.request_id, w.apply_seq, w.param_id, (w.flags & WMR_PARAM_MORE) != 0, w.value};
+      break;
+    }
+    case WMR_MSG_PARAM_ACK: {
+      const wmr_param_ack& w = wire.u.param_ack;
+      m.payload = ParamAck{w.request_id, w.status, (w.flags & WMR_PARAM_ACK_DUPLICATE) != 0,
+                           w.applied_seq, w.answers};
+      break;
+    }
     default:
       // Precondition violated (the decoder never delivers an unknown id): a default Message.
       break;

@@ -73,7 +73,7 @@ TEST_F(LinkC, EveryMessageByteAtATime) {
       EXPECT_EQ(EncodeWire(p.messages[0]), bytes);
     }
   }
-  EXPECT_EQ(rx_.counters.frames_ok, 900);
+  EXPECT_EQ(rx_.counters.frames_ok, 100 * std::size(kAllIds));
   EXPECT_EQ(rx_.counters.crc_errors + rx_.counters.length_errors, 0);
 }
 

@@ -37,9 +37,9 @@ inline Bytes EncodeWire(const wmr_msg& m) {
 }
 
 inline constexpr std::uint8_t kAllIds[] = {
-    WMR_MSG_HELLO,     WMR_MSG_HELLO_ACK,  WMR_MSG_SENSOR_REPORT,
-    WMR_MSG_SETPOINT,  WMR_MSG_SIM_SENSOR, WMR_MSG_BOARD_SETPOINT,
-    WMR_MSG_HEARTBEAT, WMR_MSG_FAULT,      WMR_MSG_ESTOP};
+    WMR_MSG_HELLO,      WMR_MSG_HELLO_ACK,      WMR_MSG_SENSOR_REPORT, WMR_MSG_SETPOINT,
+    WMR_MSG_SIM_SENSOR, WMR_MSG_BOARD_SETPOINT, WMR_MSG_HEARTBEAT,     WMR_MSG_FAULT,
+    WMR_MSG_ESTOP,      WMR_MSG_PARAM_SET,      WMR_MSG_PARAM_ACK};
 
 // A valid wire message of the given id with uniformly random fields (A/D within 0..1023,
 // reserved bits clear).
@@ -78,6 +78,14 @@ wmr_msg RandomWire(Rng& rng, std::uint8_t id, std::uint8_t seq) {
       break;
     case WMR_MSG_HEARTBEAT:
       m.u.heartbeat = {U16(), U8(), U8()};
+      break;
+    case WMR_MSG_PARAM_SET:
+      m.u.param_set = {U16(), static_cast<std::uint32_t>(U16()) << 16 | U16(), U8(),
+                       static_cast<std::uint8_t>(u8(rng) & 1),
+                       static_cast<std::int32_t>(static_cast<std::uint32_t>(U16()) << 16 | U16())};
+      break;
+    case WMR_MSG_PARAM_ACK:
+      m.u.param_ack = {U16(), U8(), U8(), static_cast<std::uint32_t>(U16()) << 16 | U16(), U8()};
       break;
     default:
       m.u.fault = {U8(), U8(), U16()};

@@ -108,8 +108,30 @@ struct Estop {
   bool operator==(const Estop&) const = default;
 };
 
+// Host -> board, controller role, only to a board announcing WMR_CAP_PARAM_SET: one live
+// constant of the board's law. `value` is in the board's own format (Q8.24, or the switching
+// code): the conversion from SI is the board's constant table's (board/board_constants.hpp).
+struct ParamSet {
+  std::uint16_t request_id = 0;                    // never 0
+  std::uint32_t apply_seq = WMR_PARAM_APPLY_NEXT;  // the board's sample number, or next
+  std::uint8_t param_id = 0;                       // WMR_PARAM_*
+  bool more = false;  // more ParamSets of this request follow: applied together
+  std::int32_t value = 0;
+  bool operator==(const ParamSet&) const = default;
+};
+
+// Board -> host: a ParamSet request applied (status WMR_PARAM_OK) or refused.
+struct ParamAck {
+  std::uint16_t request_id = 0;
+  std::uint8_t status = WMR_PARAM_OK;  // WMR_PARAM_*: the wire's ParameterReason numbering
+  bool duplicate = false;              // applied before (its ACK was lost): not applied again
+  std::uint32_t applied_seq = 0;       // the board's sample number first updated with it
+  std::uint8_t answers = 0;            // seq of that SimSensor frame
+  bool operator==(const ParamAck&) const = default;
+};
+
 using Payload = std::variant<Hello, HelloAck, SensorReport, Setpoint, SimSensor, BoardSetpoint,
-                             Heartbeat, Fault, Estop>;
+                             Heartbeat, Fault, Estop, ParamSet, ParamAck>;
 
 // One frame's content. seq is the sender's frame counter (+1 per frame sent, wraps at 256).
 struct Message {
