@@ -235,6 +235,142 @@ static void on_setpoint(wmr_board* b, const wmr_setpoint* sp) {
   b->active = *sp;
 }
 
+/* ---- Live parameters ------------------------------------------------------------------------ */
+
+#define Q24_THETA_MIN ((wmr_q24)(WMR_Q24_ONE / 127)) /* 1/127 rounded down: 1/theta < 128 */
+#define Q24_THETA_MAX ((wmr_q24)127 * WMR_Q24_ONE)
+
+uint8_t wmr_board_set_param(wmr_law_params* law, uint8_t param_id, int32_t value) {
+  wmr_q24* gain = NULL;
+  switch (param_id) {
+    case WMR_PARAM_K1:
+      gain = &law->k1;
+      break;
+    case WMR_PARAM_K3:
+      gain = &law->k3;
+      break;
+    case WMR_PARAM_K22:
+      gain = &law->k22;
+      break;
+    case WMR_PARAM_P1:
+      gain = &law->p1;
+      break;
+    case WMR_PARAM_P2:
+      gain = &law->p2;
+      break;
+    case WMR_PARAM_Q1:
+      gain = &law->q1;
+      break;
+    case WMR_PARAM_Q2:
+      gain = &law->q2;
+      break;
+    case WMR_PARAM_THETA:
+      if (value < Q24_THETA_MIN || value > Q24_THETA_MAX) return WMR_PARAM_OUT_OF_RANGE;
+      /* 1/theta = 2^48 / theta_raw, rounded to nearest (theta_raw > 0). */
+      law->inv_theta = (wmr_q24)((((int64_t)1 << (2 * WMR_Q24_SHIFT)) + value / 2) / value);
+      return WMR_PARAM_OK;
+    case WMR_PARAM_SWITCHING:
+      if (value != 0 && value != 1) return WMR_PARAM_OUT_OF_RANGE;
+      law->use_sign = (uint8_t)value;
+      return WMR_PARAM_OK;
+    default:
+      return WMR_PARAM_UNKNOWN;
+  }
+  if (value < 0) return WMR_PARAM_OUT_OF_RANGE;
+  *gain = value;
+  return WMR_PARAM_OK;
+}
+
+static void param_ack(wmr_board* b, uint16_t id, uint8_t status, uint8_t flags, uint32_t seq,
+                      uint8_t answers) {
+  b->params.ack_pending = 1u;
+  b->params.ack.request_id = id;
+  b->params.ack.status = status;
+  b->params.ack.flags = flags;
+  b->params.ack.applied_seq = seq;
+  b->params.ack.answers = answers;
+}
+
+static void param_refuse(wmr_board* b, uint16_t id, uint8_t status) {
+  b->params.staging = 0u;
+  if (b->params.staged_id == id) b->params.pending = 0u;
+  b->counters.params_refused++;
+  param_ack(b, id, status, 0u, 0xFFFFFFFFul, 0u);
+}
+
+static void on_param_set(wmr_board* b, const wmr_param_set* ps) {
+  wmr_board_params* p = &b->params;
+  b->counters.param_sets++;
+  if (ps->request_id == 0u) {
+    param_refuse(b, 0u, WMR_PARAM_MALFORMED);
+    return;
+  }
+  if (p->last_applied_id != 0u && ps->request_id == p->last_applied_id) {
+    /* Sent again (its ACK was lost, or the link with it): acknowledged, not applied twice. The
+     * last PARAM_SET of the request answers; the others are dropped. */
+    if (!(ps->flags & WMR_PARAM_MORE)) {
+      param_ack(b, ps->request_id, WMR_PARAM_OK, WMR_PARAM_ACK_DUPLICATE, p->last_applied_seq,
+                p->last_applied_answers);
+    }
+    return;
+  }
+  if (b->role != WMR_ROLE_CONTROLLER || b->latched) {
+    param_refuse(b, ps->request_id, WMR_PARAM_INVALID);
+    return;
+  }
+  if (p->pending && ps->request_id != p->staged_id) {
+    /* One request at a time: the host waits for the ACK of the one before. */
+    param_refuse(b, ps->request_id, WMR_PARAM_INVALID);
+    return;
+  }
+  if (p->pending) return; /* a PARAM_SET of the pending request again: already complete */
+  if (!p->staging || p->staged_id != ps->request_id) {
+    /* A new request: staged on a copy of the constants in force (an unfinished one before it is
+     * abandoned: its host has given up on it). */
+    p->staging = 1u;
+    p->staged_id = ps->request_id;
+    p->staged = b->cfg.law;
+  }
+  {
+    const uint8_t status = wmr_board_set_param(&p->staged, ps->param_id, ps->value);
+    if (status != WMR_PARAM_OK) {
+      param_refuse(b, ps->request_id, status);
+      return;
+    }
+  }
+  if (ps->flags & WMR_PARAM_MORE) return;
+  p->staging = 0u;
+  if (ps->apply_seq != WMR_PARAM_APPLY_NEXT && ps->apply_seq < b->samples) {
+    param_refuse(b, ps->request_id, WMR_PARAM_TOO_LATE);
+    return;
+  }
+  p->pending = 1u;
+  p->apply_seq = ps->apply_seq;
+}
+
+/* Before the update of a SIM_SENSOR (frame `seq`): the pending request, if due, becomes the
+ * law's constants, whole. */
+static void apply_due_params(wmr_board* b, uint8_t seq) {
+  wmr_board_params* p = &b->params;
+  if (!p->pending) return;
+  if (p->apply_seq != WMR_PARAM_APPLY_NEXT && b->samples < p->apply_seq) return;
+  p->pending = 0u;
+  b->cfg.law = p->staged;
+  p->last_applied_id = p->staged_id;
+  p->last_applied_seq = b->samples;
+  p->last_applied_answers = seq;
+  b->counters.params_applied++;
+  param_ack(b, p->staged_id, WMR_PARAM_OK, 0u, b->samples, seq);
+}
+
+uint8_t wmr_board_take_param_ack(wmr_board* b, wmr_msg* out) {
+  if (!b->params.ack_pending) return 0u;
+  b->params.ack_pending = 0u;
+  stamp(b, out, WMR_MSG_PARAM_ACK);
+  out->u.param_ack = b->params.ack;
+  return 1u;
+}
+
 uint8_t wmr_board_on_frame(wmr_board* b, const wmr_msg* in, wmr_msg* reply) {
   switch (in->id) {
     case WMR_MSG_HELLO: {
@@ -252,6 +388,12 @@ uint8_t wmr_board_on_frame(wmr_board* b, const wmr_msg* in, wmr_msg* reply) {
       b->hw_faults = 0u; /* a hardware fault still present latches again at the next cycle */
       b->fault_pending = 0u;
       b->role = result == WMR_HELLO_OK ? h->role : (uint8_t)WMR_ROLE_NONE;
+      /* A new session: a request staged or waiting in the old one is dropped (its host sends it
+       * again); the constants applied so far stay, and so does the last applied id. */
+      b->samples = 0u;
+      b->params.staging = 0u;
+      b->params.pending = 0u;
+      b->params.ack_pending = 0u;
       enter_safe(b);
       b->since_safe = 0u;
       b->idle_cycles = 255u;
@@ -260,7 +402,8 @@ uint8_t wmr_board_on_frame(wmr_board* b, const wmr_msg* in, wmr_msg* reply) {
       reply->u.hello_ack.fw_version = b->cfg.fw_version;
       reply->u.hello_ack.capabilities =
           (uint16_t)(b->cfg.roles | WMR_CAP_LAW_CONTROLLABLE_TORCH | WMR_CAP_SWITCH_SAT |
-                     WMR_CAP_TORCH_SERVO | WMR_CAP_ERRORS_EQ40);
+                     WMR_CAP_TORCH_SERVO | WMR_CAP_ERRORS_EQ40 |
+                     (b->cfg.live_params ? WMR_CAP_PARAM_SET : 0u));
       reply->u.hello_ack.nonce = h->nonce;
       reply->u.hello_ack.role = b->role;
       reply->u.hello_ack.result = result;
@@ -280,7 +423,9 @@ uint8_t wmr_board_on_frame(wmr_board* b, const wmr_msg* in, wmr_msg* reply) {
       b->idle_cycles = 0u;
       b->safe = 0u;
       b->counters.sim_sensors++;
+      apply_due_params(b, in->seq); /* the cycle boundary: never inside an update */
       wmr_law_update(&b->cfg.law, &in->u.sim_sensor, &b->last_law);
+      if (b->samples < 0xFFFFFFFEul) b->samples++;
       stamp(b, reply, WMR_MSG_BOARD_SETPOINT);
       wmr_law_to_wire(&b->last_law, &reply->u.board_setpoint);
       reply->u.board_setpoint.answers = in->seq;
@@ -291,6 +436,9 @@ uint8_t wmr_board_on_frame(wmr_board* b, const wmr_msg* in, wmr_msg* reply) {
       b->latched = 1u;
       enter_safe(b);
       return 0u;
+    case WMR_MSG_PARAM_SET:
+      if (b->cfg.live_params) on_param_set(b, &in->u.param_set);
+      return 0u; /* a board without live parameters ignores it, as an unknown id */
     default:
       return 0u; /* HELLO_ACK, SENSOR_REPORT, BOARD_SETPOINT, FAULT are not for the board */
   }

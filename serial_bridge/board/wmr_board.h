@@ -79,7 +79,8 @@ typedef struct {
   uint8_t timeout_cycles; /* no valid input for this many cycles: safe state (5) */
   uint8_t recent_frames;  /* a SETPOINT's `answers` must name one of the last N frames (8) */
   uint8_t fw_version;
-  wmr_law_params law; /* controller role */
+  uint8_t live_params; /* 1: announce WMR_CAP_PARAM_SET and answer PARAM_SET (controller role) */
+  wmr_law_params law;  /* controller role */
 } wmr_board_config;
 
 /* What the sensors read this cycle (robot role), in wire units. */
@@ -97,8 +98,27 @@ typedef struct {
   uint32_t safe_entries;
   uint32_t hellos;
   uint32_t estops;
-  uint32_t faults; /* FAULT frames produced (wmr_board_take_fault) */
+  uint32_t faults;         /* FAULT frames produced (wmr_board_take_fault) */
+  uint32_t param_sets;     /* PARAM_SET frames received */
+  uint32_t params_applied; /* requests applied (each once) */
+  uint32_t params_refused; /* requests refused (PARAM_ACK with a reason) */
 } wmr_board_counters;
+
+/* Live parameters (PARAM_SET, PROTOCOL.md 2): the request being received (its PARAM_SETs are
+ * staged on a copy of the law's constants), the one waiting for its sample, the last applied
+ * (a PARAM_SET of that request id again is acknowledged, not applied twice). */
+typedef struct {
+  uint8_t staging;    /* 1: PARAM_SETs of staged_id received, the last one not yet */
+  uint8_t pending;    /* 1: the whole request is staged, waiting for apply_seq */
+  uint16_t staged_id; /* request id being staged or pending */
+  uint32_t apply_seq; /* of the pending request */
+  wmr_law_params staged;
+  uint16_t last_applied_id;  /* 0: none since power-up */
+  uint32_t last_applied_seq; /* the board's sample number it was applied before */
+  uint8_t last_applied_answers;
+  uint8_t ack_pending; /* 1: a PARAM_ACK waits for wmr_board_take_param_ack */
+  wmr_param_ack ack;
+} wmr_board_params;
 
 typedef struct {
   wmr_board_config cfg;
@@ -116,6 +136,8 @@ typedef struct {
   uint8_t hw_faults;     /* the hardware fault bits already reported (robot role) */
   wmr_setpoint active;   /* the set-points applied (robot role); zero in the safe state */
   wmr_law_output last_law;
+  uint32_t samples; /* controller role: SIM_SENSORs updated since the HELLO (the sample number) */
+  wmr_board_params params;
   wmr_board_counters counters;
 } wmr_board;
 
@@ -138,6 +160,18 @@ uint8_t wmr_board_cycle(wmr_board* b, const wmr_board_inputs* in, wmr_msg* out);
  *  - reason 4 (I2C), 5 (A/D) or 6 (servo; detail 1 right, 2 left, 3 torch) when a hardware fault
  *    bit of wmr_board_inputs.faults comes up; latched (safe state until the next HELLO). */
 uint8_t wmr_board_take_fault(wmr_board* b, wmr_msg* out);
+
+/* A PARAM_ACK to send (controller role, cfg.live_params): a refusal right after the PARAM_SET
+ * that caused it, an application right after the BOARD_SETPOINT of the first sample computed
+ * with the new constants. Returns 1 and fills *out once per answer, else 0. The shell calls it
+ * after every frame it handled (and sends it after that frame's reply). */
+uint8_t wmr_board_take_param_ack(wmr_board* b, wmr_msg* out);
+
+/* Checks one live constant in the board's format (PROTOCOL.md 2, "Live parameters") and writes
+ * it into *law: WMR_PARAM_OK, WMR_PARAM_UNKNOWN or WMR_PARAM_OUT_OF_RANGE (then *law is left as
+ * it was). Gains must be >= 0; theta in [1/127, 127] (its inverse is kept in Q8.24); switching
+ * 0 (sat) or 1 (sgn). */
+uint8_t wmr_board_set_param(wmr_law_params* law, uint8_t param_id, int32_t value);
 
 /* The status byte as reported now. */
 uint8_t wmr_board_status(const wmr_board* b);

@@ -62,6 +62,8 @@ void Validate(const BoardSessionConfig& c) {
   if (c.gate.window_samples > 255) {
     Bad("gate.window_samples", static_cast<double>(c.gate.window_samples), "must be in 1 .. 255");
   }
+  positive("param_ack_timeout_ns", c.param_ack_timeout_ns);
+  if (c.param_attempts < 1) Bad("param_attempts", c.param_attempts, "must be at least 1");
   if (c.hello_attempts_before_report < 1) {
     Bad("hello_attempts_before_report", c.hello_attempts_before_report, "must be at least 1");
   }
@@ -97,6 +99,33 @@ const char* ReasonName(std::uint8_t reason) {
       return "shutdown";
     default:
       return "unknown";  // accepted all the same (PROTOCOL.md 2)
+  }
+}
+
+const char* ParamStatusName(std::uint8_t status) {
+  switch (status) {
+    case WMR_PARAM_OK:
+      return "ok";
+    case WMR_PARAM_UNKNOWN:
+      return "unknown name";
+    case WMR_PARAM_OUT_OF_RANGE:
+      return "out of range";
+    case 3:
+      return "not finite";
+    case 4:
+      return "wrong type";
+    case WMR_PARAM_MALFORMED:
+      return "malformed";
+    case WMR_PARAM_TOO_LATE:
+      return "too late";
+    case WMR_PARAM_INVALID:
+      return "invalid";
+    case WMR_PARAM_NOT_SUPPORTED:
+      return "not supported";
+    case WMR_PARAM_NO_ANSWER:
+      return "no answer";
+    default:
+      return "unknown status";
   }
 }
 
@@ -230,6 +259,10 @@ void BoardSession::SendEstop() {
 // ---- the handshake and the frames -------------------------------------------------------------
 
 void BoardSession::StartHandshake() {
+  // A change on the link when it went down (or the board reset) goes out again in the new
+  // session; the board acknowledges a request id it has applied already without applying it
+  // twice (PROTOCOL.md 2, "Live parameters").
+  if (!params_.empty() && params_.front().sent) params_.front().resend = true;
   in_session_ = false;
   hello_attempts_ = 0;
   next_hello_ns_ = 0;
@@ -239,6 +272,12 @@ void BoardSession::StartHandshake() {
 void BoardSession::SendHello() {
   tx_seq_ = 0;  // the host's counter restarts with HELLO
   nonce_ = static_cast<std::uint16_t>((now_ / 1000) & 0xFFFF);
+  if (!param_ids_seeded_) {
+    // PARAM_SET request ids start from the first nonce, not from 1: a board that outlives this
+    // bridge remembers the last id it applied, and a restarted bridge must not repeat it.
+    param_ids_seeded_ = true;
+    next_param_wire_id_ = nonce_ == 0 ? std::uint16_t{1} : nonce_;
+  }
   Hello h;
   h.role = c_.role;
   h.period_ms = static_cast<std::uint8_t>(period_ns_ / 1'000'000);
@@ -270,6 +309,7 @@ void BoardSession::OnFrame(const Message& m) {
         return;
       }
       in_session_ = true;
+      capabilities_ = ack->capabilities;
       ++n_.handshakes;
       AddLinkEvent("handshake");
       if (session_start_ns_ == 0) session_start_ns_ = now_;
@@ -304,6 +344,8 @@ void BoardSession::OnFrame(const Message& m) {
   } else if (const auto* b = std::get_if<BoardSetpoint>(&m.payload)) {
     if (c_.role == Role::kController) OnBoardSetpoint(*b);
     CheckBoardSession(b->status);
+  } else if (const auto* a = std::get_if<ParamAck>(&m.payload)) {
+    if (c_.role == Role::kController) OnParamAck(*a);
   }
 }
 
@@ -472,6 +514,7 @@ const SessionOutput& BoardSession::OnSample(const model::Measurement& s, std::in
         "wmr/sensor carries no potentiometer counts: run wmr-plant with a potentiometer "
         "scenario (sensor.errors: potentiometer)");
   }
+  SendDueParams(s);
   const std::uint8_t frame_seq = tx_seq_;
   if (Send(SimSensorFromMeasurement(s))) {
     sim_sample_seq_[frame_seq] = s.seq;
@@ -500,6 +543,141 @@ void BoardSession::OnBoardSetpoint(const BoardSetpoint& b) {
   ++n_.setpoints;
 }
 
+// ---- live parameters ----------------------------------------------------------------------------
+
+const SessionOutput& BoardSession::OnParamRequest(ParamRequest r, std::int64_t now_ns) {
+  Begin(now_ns);
+  HeldParams h;
+  h.request = std::move(r);
+  const ParamRequest& q = h.request;
+  if (c_.role != Role::kController) {
+    ParamOutcome(q, false, WMR_PARAM_INVALID, 0, 0.0,
+                 "the bridge is in the robot role: the board runs no control law");
+    return out_;
+  }
+  if (q.values.empty() || q.values.size() > 16) {
+    ParamOutcome(q, false, WMR_PARAM_MALFORMED, 0, 0.0,
+                 Fmt("%zu board parameters (1 to 16)", q.values.size()));
+    return out_;
+  }
+  if (in_session_ && (capabilities_ & WMR_CAP_PARAM_SET) == 0) {
+    ParamOutcome(q, false, WMR_PARAM_NOT_SUPPORTED, 0, 0.0,
+                 Fmt("not supported by this board: its HELLO_ACK does not announce PARAM_SET "
+                     "(capabilities 0x%04x, bit 7 clear)",
+                     capabilities_));
+    return out_;
+  }
+  if (q.at_seq && have_sample_ && *q.at_seq <= last_sample_seq_) {
+    ParamOutcome(q, false, WMR_PARAM_TOO_LATE, 0, 0.0,
+                 Fmt("seq %llu has been sent to the board already (the last was %llu)",
+                     static_cast<unsigned long long>(*q.at_seq),
+                     static_cast<unsigned long long>(last_sample_seq_)));
+    return out_;
+  }
+  params_.push_back(std::move(h));
+  return out_;
+}
+
+// Before the SIM_SENSOR of `sample`: the front change, if due (or to be sent again), as
+// PARAM_SETs with apply next, so the board applies it before this sample's update, and the
+// serial link's order makes "this sample" exact. One change on the link at a time.
+void BoardSession::SendDueParams(const model::Measurement& sample) {
+  if (params_.empty() || !in_session_ || link_bad_) return;
+  HeldParams& h = params_.front();
+  if (h.sent && !h.resend) return;
+  if (!h.sent && h.request.at_seq && *h.request.at_seq > sample.seq) return;
+  if ((capabilities_ & WMR_CAP_PARAM_SET) == 0) {
+    const ParamRequest r = std::move(h.request);
+    params_.pop_front();
+    ParamOutcome(r, false, WMR_PARAM_NOT_SUPPORTED, 0, 0.0,
+                 Fmt("not supported by this board: its HELLO_ACK does not announce PARAM_SET "
+                     "(capabilities 0x%04x, bit 7 clear)",
+                     capabilities_));
+    return;
+  }
+  if (!h.sent) {
+    h.wire_id = next_param_wire_id_;
+    next_param_wire_id_ = static_cast<std::uint16_t>(next_param_wire_id_ + 1);
+    if (next_param_wire_id_ == 0) next_param_wire_id_ = 1;
+    h.first_seq = sample.seq;
+    h.first_t_s = sample.t_s;
+    h.handshake = n_.handshakes;
+  }
+  const std::size_t n = h.request.values.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    ParamSet ps = h.request.values[i];
+    ps.request_id = h.wire_id;
+    ps.apply_seq = WMR_PARAM_APPLY_NEXT;
+    ps.more = i + 1 < n;
+    if (Send(ps)) ++n_.param_sets_sent;
+  }
+  if (h.attempts > 0) ++n_.param_resends;
+  ++h.attempts;
+  h.sent = true;
+  h.resend = false;
+  h.sent_ns = now_;
+}
+
+void BoardSession::OnParamAck(const ParamAck& a) {
+  if (params_.empty() || !params_.front().sent || a.request_id != params_.front().wire_id) {
+    Log(LogLevel::kWarn,
+        Fmt("PARAM_ACK for request %u, which is not on the link: ignored", a.request_id));
+    return;
+  }
+  const HeldParams h = std::move(params_.front());
+  params_.pop_front();
+  if (a.status != WMR_PARAM_OK) {
+    ParamOutcome(h.request, false, a.status, 0, 0.0,
+                 Fmt("the board refused %s: %s (PARAM_ACK status %u); nothing changed",
+                     h.request.text.c_str(), ParamStatusName(a.status), a.status));
+    return;
+  }
+  if (!a.duplicate || n_.handshakes == h.handshake) {
+    // The ACK names the SIM_SENSOR frame of this session first computed with the change.
+    ParamOutcome(h.request, true, WMR_PARAM_OK, sim_sample_seq_[a.answers], sim_t_s_[a.answers],
+                 h.request.text);
+    return;
+  }
+  // Applied in an earlier session (its ACK was lost with the link): the board applies a change
+  // at the first SIM_SENSOR after its PARAM_SETs, which was the first write's sample unless that
+  // very frame was lost too.
+  ParamOutcome(h.request, true, WMR_PARAM_OK, h.first_seq, h.first_t_s,
+               h.request.text + " (applied before the link was lost, whose ACK was lost with it)");
+}
+
+void BoardSession::ParamOutcome(const ParamRequest& r, bool applied, std::uint8_t reason,
+                                std::uint64_t seq, double t_s, std::string message) {
+  ++(applied ? n_.params_applied : n_.params_rejected);
+  Log(applied ? LogLevel::kInfo : LogLevel::kWarn,
+      applied ? Fmt("parameter request %llu applied by the board at seq %llu: %s",
+                    static_cast<unsigned long long>(r.request_id),
+                    static_cast<unsigned long long>(seq), message.c_str())
+              : Fmt("parameter request %llu rejected (%s): %s",
+                    static_cast<unsigned long long>(r.request_id), ParamStatusName(reason),
+                    message.c_str()));
+  out_.events.emplace_back(
+      ParamOutcomePublish{r.request_id, applied, reason, seq, t_s, std::move(message)});
+}
+
+// Periodic: a change on the link whose ACK is overdue is sent again before the next sample, at
+// most param_attempts times in all (the clock runs only while the link is up and in session).
+void BoardSession::CheckParamTimeout() {
+  if (params_.empty() || !in_session_ || !link_open_) return;
+  HeldParams& h = params_.front();
+  if (!h.sent || h.resend || now_ - h.sent_ns <= c_.param_ack_timeout_ns) return;
+  if (h.attempts < c_.param_attempts) {
+    h.resend = true;
+    return;
+  }
+  const ParamRequest r = std::move(h.request);
+  const int attempts = h.attempts;
+  params_.pop_front();
+  ParamOutcome(r, false, WMR_PARAM_NO_ANSWER, 0, 0.0,
+               Fmt("the board did not answer %d PARAM_SETs of %s within %.0f ms each; it may "
+                   "or may not have applied it",
+                   attempts, r.text.c_str(), static_cast<double>(c_.param_ack_timeout_ns) / 1e6));
+}
+
 // ---- time ---------------------------------------------------------------------------------------
 
 void BoardSession::Periodic() {
@@ -526,6 +704,7 @@ void BoardSession::Periodic() {
     EnterLinkSafe();
   }
   CheckQuality();
+  CheckParamTimeout();
   if ((link_safe_ || link_bad_) && c_.role == Role::kRobot && link_open_ &&
       now - last_safe_tx_ns_ >= period_ns_) {
     SendSafeSetpoint();

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -44,10 +45,12 @@ wmr_board_config BoardConfig(control::ControllerParams law, const model::RobotPa
 // wmr-board-sim drives it) on the two ends of a fake cable, on a clock stepped by 1 ms.
 class Rig {
  public:
-  explicit Rig(Role role, BoardSessionConfig cfg = {}) : cfg_(WithRole(cfg, role)), session_(cfg_) {
+  explicit Rig(Role role, BoardSessionConfig cfg = {}, bool live_params = false)
+      : cfg_(WithRole(cfg, role)), session_(cfg_) {
     law_params_.output = model::CommandMode::kWheelSpeed;
     law_params_.control_period_s = cfg_.period_s;
     board_cfg_ = BoardConfig(law_params_, robot_, cfg_.robot.potentiometer, cfg_.period_s);
+    board_cfg_.live_params = live_params ? 1 : 0;
     wmr_board_init(&board_, &board_cfg_);
     wmr_link_rx_init(&board_rx_);
     wmr_link_rx_init(&sniffer_rx_);
@@ -107,6 +110,7 @@ class Rig {
   // The test's side of the transport.
   bool board_powered = true;  // false: the board neither cycles nor answers
   bool mute_to_board = false;
+  int drop_param_acks = 0;  // the board's next N PARAM_ACKs are lost on the way
   // Damages a frame from the board (an encoded frame with its delimiters) before it is sent.
   std::function<void(std::vector<std::uint8_t>&)> corrupt_to_host;
   // Robot role: the controller behind DDS; nullopt: no answer.
@@ -202,6 +206,13 @@ class Rig {
         if (wmr_link_rx_push(&board_rx_, buf[i], &m) != WMR_LINK_MSG_READY) continue;
         wmr_msg reply{};
         if (wmr_board_on_frame(&board_, &m, &reply)) SendFromBoard(reply);
+        if (wmr_board_take_param_ack(&board_, &reply)) {
+          if (drop_param_acks > 0) {
+            --drop_param_acks;
+          } else {
+            SendFromBoard(reply);
+          }
+        }
       }
     }
     if (!board_powered || now_ % (10 * kMs) != 0) return;
@@ -860,6 +871,260 @@ TEST(HostSessionBadInput, ControllerRoleNanSampleGivesTheSafeCommand) {
     EXPECT_EQ(cmds[i].command.torch_rate_m_s, 0.0);
   }
   EXPECT_GE(rig.session().counters().board_deadline_misses, 4u);
+}
+
+// ---- controller role: live parameters (PARAM_SET / PARAM_ACK) -----------------------------------
+
+// Field by field (the struct has padding, which memcmp would compare too).
+bool SameLaw(const wmr_law_params& a, const wmr_law_params& b) {
+  return a.k1 == b.k1 && a.k3 == b.k3 && a.k22 == b.k22 && a.p1 == b.p1 && a.p2 == b.p2 &&
+         a.q1 == b.q1 && a.q2 == b.q2 && a.inv_theta == b.inv_theta && a.use_sign == b.use_sign &&
+         a.nu_r == b.nu_r && a.r_half == b.r_half && a.r_half_b == b.r_half_b &&
+         a.dt_over_r == b.dt_over_r && a.b_dt_over_r == b.b_dt_over_r &&
+         a.roller_radius == b.roller_radius && a.linear_half_span == b.linear_half_span &&
+         a.angle_half_span == b.angle_half_span && a.adc_max == b.adc_max;
+}
+
+// A varied sample stream (e1, e2, e3 all non-zero, so every gain shows in the command), seq 100+k.
+model::Measurement ParamSample(std::uint64_t k) {
+  model::Measurement m;
+  m.seq = 100 + k;
+  m.t_s = 0.01 * static_cast<double>(k);
+  m.raw = {static_cast<std::uint16_t>(420 + (k * 7) % 200),
+           static_cast<std::uint16_t>(470 + (k * 3) % 90)};
+  m.w_rw_rad_s = 0.9 + 0.01 * static_cast<double>(k % 20);
+  m.w_lw_rad_s = 0.8;
+  m.l_m = 0.2;
+  m.omega_r_rad_s = 0.01;
+  return m;
+}
+
+// The board's answer to `m` computed by the board's C law with constants `law`, as the host
+// publishes it (wire round trip): the expected value, independent of the session.
+BoardSetpoint ExpectedAnswer(const wmr_law_params& law, const model::Measurement& m) {
+  SimSensor sim;
+  sim.adc_linear = m.raw.linear_raw;
+  sim.adc_rotary = m.raw.angle_raw;
+  sim.wheel_speed_right_rad_s = m.w_rw_rad_s;
+  sim.wheel_speed_left_rad_s = m.w_lw_rad_s;
+  sim.torch_length_m = m.l_m;
+  sim.omega_ref_rad_s = m.omega_r_rad_s;
+  wmr_msg w{};
+  EXPECT_TRUE(IsEncoded(ToWire(Message{0, sim}, w)));
+  wmr_law_output out{};
+  wmr_law_update(&law, &w.u.sim_sensor, &out);
+  wmr_msg bw{};
+  bw.version = WMR_LINK_VERSION;
+  bw.id = WMR_MSG_BOARD_SETPOINT;
+  wmr_law_to_wire(&out, &bw.u.board_setpoint);
+  return std::get<BoardSetpoint>(FromWire(bw).payload);
+}
+
+struct ParamRig {
+  Rig rig;
+  std::vector<model::Measurement> sent;
+  explicit ParamRig(bool live = true, BoardSessionConfig cfg = {})
+      : rig(Role::kController, cfg, live) {
+    rig.plant = [this](std::uint64_t k) -> std::optional<model::Measurement> {
+      if (!rig.session().in_session()) return std::nullopt;
+      sent.push_back(ParamSample(k));
+      return sent.back();
+    };
+  }
+  // k1 and q2 tripled: the request and the board table it should produce.
+  control::ControllerParams After() const {
+    control::ControllerParams p = rig.law_params();
+    p.gains.k1 *= 3.0;
+    p.gains.q2 *= 3.0;
+    return p;
+  }
+  ParamRequest Request(std::uint64_t id, std::optional<std::uint64_t> at) const {
+    const BoardParamConversion c =
+        ToBoardParams({"controller.gains.k1", "controller.gains.q2"}, After());
+    EXPECT_TRUE(c.ok()) << c.message;
+    return ParamRequest{id, at, c.values, "controller.gains.k1=..,controller.gains.q2=.."};
+  }
+  wmr_law_params NewLaw() const {
+    control::ControllerParams p = After();
+    p.control_period_s = rig.config().period_s;
+    return LawParamsFor(p, rig.robot(), rig.config().robot.potentiometer);
+  }
+  // Every command checked against the law it must have come from: `old` before `from`, `next`
+  // from it on. Returns how many commands differ between the two laws (the change is visible).
+  int CheckCommands(std::uint64_t from, const wmr_law_params& old, const wmr_law_params& next) {
+    const auto cmds = rig.All<CommandPublish>();
+    EXPECT_EQ(cmds.size(), sent.size());
+    int differ = 0;
+    for (std::size_t k = 0; k < std::min(cmds.size(), sent.size()); ++k) {
+      const model::Measurement& m = sent[k];
+      EXPECT_EQ(cmds[k].seq, m.seq);
+      const BoardSetpoint a = ExpectedAnswer(old, m);
+      const BoardSetpoint b = ExpectedAnswer(next, m);
+      const BoardSetpoint& want = m.seq < from ? a : b;
+      EXPECT_DOUBLE_EQ(cmds[k].command.wheel_speed_sp_rad_s(0), want.wheel_speed_right_rad_s)
+          << "seq " << m.seq;
+      EXPECT_DOUBLE_EQ(cmds[k].command.wheel_speed_sp_rad_s(1), want.wheel_speed_left_rad_s)
+          << "seq " << m.seq;
+      if (m.seq >= from && a.wheel_speed_right_rad_s != b.wheel_speed_right_rad_s) ++differ;
+    }
+    return differ;
+  }
+};
+
+TEST(HostSessionParams, AppliedBeforeTheRequestedSampleAndFromThenOn) {
+  ParamRig p;
+  p.rig.Run(300);
+  ASSERT_GT(p.sent.size(), 20u);
+  const std::uint64_t n = p.sent.back().seq + 25;
+  p.rig.Take(p.rig.session().OnParamRequest(p.Request(77, n), p.rig.now()));
+  EXPECT_EQ(p.rig.session().params_waiting(), 1u);
+  EXPECT_TRUE(p.rig.ToBoard(WMR_MSG_PARAM_SET).empty());  // held until its sample
+  p.rig.Run(600);
+  const auto outcomes = p.rig.All<ParamOutcomePublish>();
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_TRUE(outcomes[0].applied);
+  EXPECT_EQ(outcomes[0].request_id, 77u);
+  EXPECT_EQ(outcomes[0].seq, n);
+  EXPECT_DOUBLE_EQ(outcomes[0].t_s, ParamSample(n - 100).t_s);
+  EXPECT_EQ(p.rig.board().counters.params_applied, 1u);
+  // Two PARAM_SETs (MORE on the first), written right before the SIM_SENSOR of sample n.
+  const auto sets = p.rig.ToBoard(WMR_MSG_PARAM_SET);
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[0].u.param_set.flags, WMR_PARAM_MORE);
+  EXPECT_EQ(sets[1].u.param_set.flags, 0);
+  EXPECT_EQ(sets[0].u.param_set.apply_seq, WMR_PARAM_APPLY_NEXT);
+  const wmr_law_params old = p.rig.board_config().law;
+  const wmr_law_params next = p.NewLaw();
+  EXPECT_EQ(p.rig.board().cfg.law.k1, next.k1);
+  EXPECT_EQ(p.rig.board().cfg.law.q2, next.q2);
+  EXPECT_GT(p.CheckCommands(n, old, next), 20);
+}
+
+TEST(HostSessionParams, BoardRefusalLeavesTheLawAsItWas) {
+  ParamRig p;
+  p.rig.Run(200);
+  // A value the host's checks would have refused, sent as is: the board checks again.
+  ParamSet bad;
+  bad.param_id = WMR_PARAM_K1;
+  bad.value = -ToQ24(1.0);
+  p.rig.Take(
+      p.rig.session().OnParamRequest(ParamRequest{5, std::nullopt, {bad}, "k1=-1"}, p.rig.now()));
+  p.rig.Run(300);
+  const auto outcomes = p.rig.All<ParamOutcomePublish>();
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_FALSE(outcomes[0].applied);
+  EXPECT_EQ(outcomes[0].reason, WMR_PARAM_OUT_OF_RANGE);
+  EXPECT_NE(outcomes[0].message.find("out of range"), std::string::npos);
+  EXPECT_EQ(p.rig.board().counters.params_applied, 0u);
+  EXPECT_EQ(p.rig.board().counters.params_refused, 1u);
+  const wmr_law_params old = p.rig.board_config().law;
+  EXPECT_TRUE(SameLaw(p.rig.board().cfg.law, old));
+  p.CheckCommands(std::numeric_limits<std::uint64_t>::max(), old, old);
+}
+
+TEST(HostSessionParams, ABoardWithoutParamSetIsNotSupported) {
+  ParamRig p(false);
+  p.rig.Run(200);
+  p.rig.Take(p.rig.session().OnParamRequest(p.Request(9, std::nullopt), p.rig.now()));
+  const auto outcomes = p.rig.All<ParamOutcomePublish>();
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_FALSE(outcomes[0].applied);
+  EXPECT_EQ(outcomes[0].reason, WMR_PARAM_NOT_SUPPORTED);
+  EXPECT_NE(outcomes[0].message.find("not supported by this board"), std::string::npos);
+  p.rig.Run(100);
+  EXPECT_TRUE(p.rig.ToBoard(WMR_MSG_PARAM_SET).empty());
+}
+
+TEST(HostSessionParams, ASampleAlreadySentIsTooLate) {
+  ParamRig p;
+  p.rig.Run(200);
+  const std::uint64_t last = p.sent.back().seq;
+  p.rig.Take(p.rig.session().OnParamRequest(p.Request(3, last), p.rig.now()));
+  const auto outcomes = p.rig.All<ParamOutcomePublish>();
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_EQ(outcomes[0].reason, WMR_PARAM_TOO_LATE);
+  EXPECT_EQ(p.rig.session().params_waiting(), 0u);
+}
+
+TEST(HostSessionParams, ALostAckIsResentAndTheBoardDoesNotApplyTwice) {
+  ParamRig p;
+  p.rig.Run(200);
+  const std::uint64_t n = p.sent.back().seq + 5;
+  p.rig.drop_param_acks = 1;
+  p.rig.Take(p.rig.session().OnParamRequest(p.Request(11, n), p.rig.now()));
+  p.rig.Run(600);
+  const auto outcomes = p.rig.All<ParamOutcomePublish>();
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_TRUE(outcomes[0].applied);
+  EXPECT_EQ(outcomes[0].seq, n);  // the duplicate ACK names the original sample
+  EXPECT_EQ(p.rig.ToBoard(WMR_MSG_PARAM_SET).size(), 4u);  // sent twice
+  EXPECT_EQ(p.rig.session().counters().param_resends, 1u);
+  EXPECT_EQ(p.rig.board().counters.params_applied, 1u);
+  EXPECT_GT(p.CheckCommands(n, p.rig.board_config().law, p.NewLaw()), 20);
+}
+
+TEST(HostSessionParams, ALinkLossWithAChangeOnTheLinkNeitherLosesNorDoublesIt) {
+  ParamRig p;
+  p.rig.Run(200);
+  const std::uint64_t n = p.sent.back().seq + 3;
+  p.rig.drop_param_acks = 1;  // applied, but its ACK is lost ...
+  p.rig.Take(p.rig.session().OnParamRequest(p.Request(12, n), p.rig.now()));
+  ASSERT_TRUE(p.rig.RunUntil([&] { return p.rig.board().counters.params_applied == 1; }, 100));
+  p.rig.Unplug();  // ... and the link goes before the resend
+  p.rig.Run(50);
+  p.rig.Plug();
+  p.rig.Run(800);
+  const auto outcomes = p.rig.All<ParamOutcomePublish>();
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_TRUE(outcomes[0].applied);
+  EXPECT_EQ(outcomes[0].seq, n);
+  EXPECT_NE(outcomes[0].message.find("link was lost"), std::string::npos);
+  EXPECT_GE(p.rig.session().counters().handshakes, 2u);
+  EXPECT_EQ(p.rig.board().counters.params_applied, 1u);
+  EXPECT_EQ(p.rig.board().cfg.law.k1, p.NewLaw().k1);
+}
+
+TEST(HostSessionParams, AChangeHeldOverALinkLossGoesOutAfterTheHandshake) {
+  ParamRig p;
+  p.rig.Run(200);
+  p.rig.Unplug();
+  p.rig.Run(30);
+  // Requested while the link is down, for a sample after it is back.
+  const std::uint64_t n = p.sent.back().seq + 40;
+  p.rig.Take(p.rig.session().OnParamRequest(p.Request(13, n), p.rig.now()));
+  p.rig.Run(100);
+  p.rig.Plug();
+  p.rig.Run(800);
+  const auto outcomes = p.rig.All<ParamOutcomePublish>();
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_TRUE(outcomes[0].applied);
+  EXPECT_GE(outcomes[0].seq, n);
+  EXPECT_EQ(p.rig.board().counters.params_applied, 1u);
+}
+
+TEST(HostSessionParams, NoAnswerAfterTheAttempts) {
+  ParamRig p;
+  p.rig.Run(200);
+  p.rig.drop_param_acks = 100;
+  p.rig.Take(p.rig.session().OnParamRequest(p.Request(14, std::nullopt), p.rig.now()));
+  p.rig.Run(1000);
+  const auto outcomes = p.rig.All<ParamOutcomePublish>();
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_FALSE(outcomes[0].applied);
+  EXPECT_EQ(outcomes[0].reason, WMR_PARAM_NO_ANSWER);
+  EXPECT_NE(outcomes[0].message.find("did not answer 3 PARAM_SETs"), std::string::npos);
+  EXPECT_EQ(p.rig.ToBoard(WMR_MSG_PARAM_SET).size(), 6u);
+}
+
+TEST(HostSessionParams, TheRobotRoleRefuses) {
+  Rig rig(Role::kRobot, {}, true);
+  rig.Run(50);
+  ParamSet v;
+  v.param_id = WMR_PARAM_K1;
+  rig.Take(rig.session().OnParamRequest(ParamRequest{1, std::nullopt, {v}, "k1"}, rig.now()));
+  const auto outcomes = rig.All<ParamOutcomePublish>();
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_EQ(outcomes[0].reason, WMR_PARAM_INVALID);
 }
 
 }  // namespace

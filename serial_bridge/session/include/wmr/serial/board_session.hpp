@@ -15,6 +15,8 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
+#include <optional>
 #include <span>
 #include <string>
 #include <variant>
@@ -73,6 +75,11 @@ struct BoardSessionConfig {
   std::int64_t rtt_probe_interval_ns = 1'000'000'000;
   std::int64_t estop_repeat_ns = 100'000'000;  // link bad: ESTOP again (it may be lost)
   RobotSensorParams robot;                     // robot role: Eq. (40) and the seam
+  // Controller role, live parameters: a PARAM_SET unanswered for this long is sent again (the
+  // board acknowledges a request id it applied already without applying it twice), at most
+  // param_attempts times in all; then the request is answered "no answer".
+  std::int64_t param_ack_timeout_ns = 100'000'000;
+  int param_attempts = 3;
 };
 
 // Throws std::invalid_argument with the field's name and value.
@@ -120,8 +127,28 @@ struct CommandPublish {
 // Controller role: the board's s1, s2 for wmr/controller_state.
 using ControllerStatePublish = BoardControllerState;
 
+// Controller role: a live parameter change for the board (PROTOCOL.md 2, "Live parameters"),
+// already validated and converted by the caller (ApplyAssignments, ToBoardParams).
+struct ParamRequest {
+  std::uint64_t request_id = 0;         // the wmr/parameter_request's; its answers carry it
+  std::optional<std::uint64_t> at_seq;  // apply before the update of this sample; none: next
+  std::vector<ParamSet> values;         // param_id and value (at least one, at most 16)
+  std::string text;                     // "controller.gains.k1=2": for messages
+};
+// Controller role: what became of a ParamRequest. `reason` is WMR_PARAM_OK when applied, else a
+// WMR_PARAM_* reason (the wire's ParameterReason numbering). Applied: `seq` is the first sample
+// whose command the board computed with it, `t_s` that sample's time.
+struct ParamOutcomePublish {
+  std::uint64_t request_id = 0;
+  bool applied = false;
+  std::uint8_t reason = WMR_PARAM_OK;
+  std::uint64_t seq = 0;
+  double t_s = 0.0;
+  std::string message;
+};
+
 using SessionEvent = std::variant<SessionLog, SessionStateChange, SamplePublish, CommandPublish,
-                                  ControllerStatePublish>;
+                                  ControllerStatePublish, ParamOutcomePublish>;
 
 // What one call produced. The caller writes `tx` to the link (in one write) and executes
 // `events` in order. Cleared at the start of every call that takes input.
@@ -140,6 +167,7 @@ struct SessionCounters {
   std::uint64_t stale_board_setpoints = 0, board_safe_reports = 0, link_safe_entries = 0;
   std::uint64_t command_safe_entries = 0, faults = 0, estops = 0;
   std::uint64_t link_bad_entries = 0, estops_sent = 0;
+  std::uint64_t param_sets_sent = 0, param_resends = 0, params_applied = 0, params_rejected = 0;
 };
 
 // A safe-state entry or exit, stamped on the monotonic clock and on the session's cycle clock.
@@ -165,6 +193,8 @@ struct BoardFaultRecord {
 };
 
 const char* ReasonName(std::uint8_t reason);
+// A PARAM_ACK status / ParamOutcomePublish reason: "out of range", "not supported", ...
+const char* ParamStatusName(std::uint8_t status);
 
 // ---- the session --------------------------------------------------------------------------------
 
@@ -191,8 +221,16 @@ class BoardSession {
   const SessionOutput& OnCommand(const gate::Offered& command, std::int64_t now_ns);
   // Robot role: DDS says this wmr/command writer went away (liveliness lost, unmatched).
   void OnCommandWriterGone(const gate::WriterId& writer) { gate_.OnWriterGone(writer); }
-  // Controller role: a sample from the simulated plant.
+  // Controller role: a sample from the simulated plant. A live parameter change due at this
+  // sample goes out first, as PARAM_SETs right before its SIM_SENSOR (apply next).
   const SessionOutput& OnSample(const model::Measurement& sample, std::int64_t now_ns);
+  // Controller role: a live parameter change. Held until its sample (one change on the link at
+  // a time, in the order received); answered by a ParamOutcomePublish (applied when the board's
+  // PARAM_ACK says so, rejected at once for a sample already sent, the robot role, a board that
+  // does not announce WMR_CAP_PARAM_SET, or when the board refuses or does not answer).
+  const SessionOutput& OnParamRequest(ParamRequest request, std::int64_t now_ns);
+  // Changes held or on the link.
+  std::size_t params_waiting() const { return params_.size(); }
   // Time passes: the handshake, heartbeats and probes, the watchdog, the link quality, the safe
   // set-points. Call it at least every few ms (the bridge: every loop pass, <= 5 ms apart).
   const SessionOutput& Tick(std::int64_t now_ns);
@@ -244,6 +282,11 @@ class BoardSession {
   void OnSensorReport(std::uint8_t frame_seq, const SensorReport& r);
   void OnBoardSetpoint(const BoardSetpoint& b);
   void OnBoardFault(const Fault& f);
+  void SendDueParams(const model::Measurement& sample);
+  void OnParamAck(const ParamAck& a);
+  void CheckParamTimeout();
+  void ParamOutcome(const ParamRequest& r, bool applied, std::uint8_t reason, std::uint64_t seq,
+                    double t_s, std::string message);
   void Periodic();
   void CountQuality();
   void CheckQuality();
@@ -315,6 +358,23 @@ class BoardSession {
   std::array<double, kRing> sim_t_s_{};
   std::array<std::int64_t, kRing> sim_sent_ns_{};
   std::array<bool, kRing> sim_valid_{};
+  std::uint16_t capabilities_ = 0;  // the board's HELLO_ACK
+
+  // Live parameters: the changes in the order received; the front one may be on the link.
+  struct HeldParams {
+    ParamRequest request;
+    bool sent = false;            // PARAM_SETs written, PARAM_ACK awaited
+    bool resend = false;          // write them again before the next sample
+    std::uint16_t wire_id = 0;    // the PARAM_SETs' request_id (never 0)
+    int attempts = 0;             // PARAM_SET writes
+    std::int64_t sent_ns = 0;     // the last write
+    std::uint64_t first_seq = 0;  // the sample whose SIM_SENSOR followed the first write
+    double first_t_s = 0.0;       // its time
+    std::uint64_t handshake = 0;  // n_.handshakes at the first write
+  };
+  std::deque<HeldParams> params_;
+  std::uint16_t next_param_wire_id_ = 1;
+  bool param_ids_seeded_ = false;
 
   metrics::LatencyHistogram rtt_;  // fixed memory, whatever the run's length
   metrics::LatencyHistogram latency_;
