@@ -60,12 +60,22 @@ if(WMR_BUILD_DDS)
   # The bridge: DDS on one side, the board's serial link on the other.
   add_executable(wmr-serial-bridge bridge/main.cpp bridge/bridge_node.cpp)
   target_include_directories(wmr-serial-bridge PRIVATE bridge)
+  # wmr::controller_config and wmr::board_constants for live parameters: the scenario's
+  # validation (ApplyAssignments) and the board's table (ToBoardParams).
   target_link_libraries(wmr-serial-bridge PRIVATE wmr::board_session wmr::serial_link wmr::scenario wmr::metrics
+                                                  wmr::controller_config wmr::parameter_codec
+                                                  wmr::board_constants
                                                   wmr::codec wmr::dds wmr::app wmr::loop
                                                   nlohmann_json::nlohmann_json wmr::build_options)
 
   # A DDS observer for the tests: final and worst-after-settling errors of wmr/ground_truth, and
   # (--scenario) wmr/controller_state against the float law.
+  # The board's law offline on recorded samples (tests/serial/hil_session_params.py).
+  add_executable(wmr-serial-board-law test/board_law.cpp)
+  target_link_libraries(wmr-serial-board-law PRIVATE wmr::board_c wmr::board_constants
+                                                     wmr::board_session wmr::scenario CLI11::CLI11
+                                                     wmr::build_options)
+
   add_executable(wmr-serial-truth-observer test/truth_observer.cpp)
   target_link_libraries(wmr-serial-truth-observer PRIVATE wmr::dds wmr::app wmr::codec wmr::scenario
                                                           wmr::controller_core
@@ -78,7 +88,7 @@ if(BUILD_TESTING)
     SOURCES test/serial_link_test.cpp
     LIBS wmr::serial_link wmr::serial_protocol)
   wmr_add_gtest(wmr_board_c_test LABEL unit
-    SOURCES test/board_test.cpp
+    SOURCES test/board_test.cpp test/board_params_test.cpp
     LIBS wmr::board_c wmr::board_constants wmr::serial_protocol wmr::controller_core)
   # The host session against the board firmware core, in-process over the fake link: no pty, no
   # DDS.
@@ -88,7 +98,8 @@ if(BUILD_TESTING)
 
   if(WMR_BUILD_DDS)
     find_package(Python3 REQUIRED COMPONENTS Interpreter)
-    foreach(name hil_robot hil_controller fault_injection hil_session_robot hil_session_controller)
+    foreach(name hil_robot hil_controller fault_injection hil_session_robot hil_session_controller
+                 hil_session_params)
       add_test(NAME it_serial_${name}
                COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/serial/${name}.py)
       # Real time over a pty: a host stall can trip a threshold (scripts/test.sh may rerun once).

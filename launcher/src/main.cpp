@@ -79,6 +79,11 @@ int Main(int argc, char** argv) {
   auto* readers_opt = set->add_option(
       "--readers", readers,
       "wmr/parameter_request readers to wait for (default: 1, with a session 2 if it records)");
+  std::string process;
+  auto* process_opt = set->add_option(
+      "--process", process,
+      "the process the request is for (default: the session's controller: wmr-serial-bridge for a "
+      "board, else wmr-controller)");
   set->add_option("--timeout", so.timeout_s,
                   "seconds to wait for the controller, then for the answer")
       ->check(CLI::PositiveNumber)
@@ -103,6 +108,7 @@ int Main(int argc, char** argv) {
     if (*at_seq_opt) so.at_seq = at_seq;
     if (*robot_opt) so.robot_id = robot;
     if (*readers_opt) so.readers = readers;
+    if (*process_opt) so.process = process;
     return wmr::launcher::RunSet(so);
   }
   o.session_file = session;

@@ -78,13 +78,14 @@ int RunSet(const SetOptions& o) {
   po.security_dir = target.dds_security;
   po.security_identity = "launcher";
   if (o.robot_id) robot_id = *o.robot_id;
+  const std::string process = o.process.value_or(target.parameter_process);
   if (o.readers) readers = *o.readers;
   if (!o.profiles.empty()) po.profiles_file = o.profiles;
   po.domain_id = domain;
 
   msg::ParameterRequest request;
   try {
-    request = codec::ToParameterRequestMsg(change, robot_id, o.process, dds::MonotonicNowNs());
+    request = codec::ToParameterRequestMsg(change, robot_id, process, dds::MonotonicNowNs());
   } catch (const std::invalid_argument& e) {
     return Fail(app::ExitCode::kBadInput, e.what());
   }
@@ -100,7 +101,7 @@ int RunSet(const SetOptions& o) {
           [&] { return answers.status().matched() >= 1 && requests.status().matched() >= readers; },
           timeout)) {
     return Fail(app::ExitCode::kMissingPeer,
-                "no " + o.process + " on domain " + std::to_string(domain) + " after " +
+                "no " + process + " on domain " + std::to_string(domain) + " after " +
                     FormatDouble(o.timeout_s) + " s (wmr/parameter_answer writers " +
                     std::to_string(answers.status().matched()) + " of 1, wmr/parameter_request " +
                     "readers " + std::to_string(requests.status().matched()) + " of " +
@@ -116,7 +117,7 @@ int RunSet(const SetOptions& o) {
     msg::ParameterAnswer a;
     while (answers.Take(a)) {
       if (a.request_id() != change.request_id || a.robot_id() != robot_id ||
-          a.process().to_string() != o.process) {
+          a.process().to_string() != process) {
         continue;
       }
       std::cout << DescribeAnswer(a) << "\n" << std::flush;
@@ -128,7 +129,7 @@ int RunSet(const SetOptions& o) {
   return Fail(app::ExitCode::kMissingPeer,
               std::string(scheduled ? "scheduled but not applied" : "no answer") + " within " +
                   FormatDouble(o.timeout_s) + " s (request " + std::to_string(change.request_id) +
-                  " to " + o.process + ", robot " + std::to_string(robot_id) + ", domain " +
+                  " to " + process + ", robot " + std::to_string(robot_id) + ", domain " +
                   std::to_string(domain) + ")");
 }
 

@@ -17,11 +17,14 @@ ToolTarget ResolveToolTarget(const std::string& arg) {
     } catch (const std::exception& e) {
       throw std::runtime_error(std::string("bad session: ") + e.what());
     }
+    const KindRow* controller = FindKind("controller", s.controller.kind);
     return {.domain_id = s.domain_id,
             .dds_profiles = s.dds_profiles,
             .dds_security = s.dds_security,
             .robot_id = s.robot_id,
-            .recorder_enabled = s.recorder_enabled};
+            .recorder_enabled = s.recorder_enabled,
+            .parameter_process = controller != nullptr && controller->serial ? "wmr-serial-bridge"
+                                                                             : "wmr-controller"};
   }
   std::uint32_t domain = 0;
   const char* first = arg.data();

@@ -18,9 +18,12 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "board_constants.hpp"
 #include "wmr/app/child_process.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/codec/codec.hpp"
+#include "wmr/codec/parameter.hpp"
+#include "wmr/control/parameter_change.hpp"
 #include "wmr/dds/health_reporter.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
@@ -40,6 +43,29 @@ using std::chrono::milliseconds;
 using std::chrono::nanoseconds;
 
 constexpr long kReadTimeoutMs = 5;  // the loop's pass: at most this long between session ticks
+
+// The process name parameter requests are addressed to (and answers come from).
+constexpr std::string_view kProcessName = "wmr-serial-bridge";
+
+// PARAM_ACK statuses are the wire's ParameterReason numbering (PROTOCOL.md 2).
+static_assert(WMR_PARAM_UNKNOWN == static_cast<int>(control::ParameterProblem::kUnknownName));
+static_assert(WMR_PARAM_OUT_OF_RANGE == static_cast<int>(control::ParameterProblem::kOutOfRange));
+static_assert(WMR_PARAM_MALFORMED == static_cast<int>(control::ParameterProblem::kMalformed));
+static_assert(WMR_PARAM_TOO_LATE == static_cast<int>(control::ParameterProblem::kTooLate));
+static_assert(WMR_PARAM_INVALID == static_cast<int>(control::ParameterProblem::kInvalid));
+static_assert(WMR_PARAM_NOT_SUPPORTED ==
+              static_cast<int>(control::ParameterProblem::kNotSupported));
+static_assert(WMR_PARAM_NO_ANSWER == static_cast<int>(control::ParameterProblem::kNoAnswer));
+
+// The parameters the board starts with: the scenario's controller as the board computes it (the
+// controllable-torch law, whatever the scenario's law; wmr-board-sim does the same).
+control::ControllerParams BoardStartParams(const scenario::Scenario& s) {
+  control::ControllerParams p = s.controller;
+  p.law = control::Law::kControllableTorch;
+  p.printed_variant = false;
+  p.control_period_s = s.control_period_s;
+  return p;
+}
 
 std::int64_t NowNs() { return dds::MonotonicNowNs(); }
 
@@ -80,6 +106,7 @@ class BridgeNode {
         link_(link),
         backoff_(milliseconds(100), milliseconds(1000)),
         session_(SessionConfig(o)),
+        board_params_(BoardStartParams(o.scenario)),
         factory_(o.dds,
                  [](std::string_view line) {
                    WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
@@ -95,6 +122,11 @@ class BridgeNode {
       command_writer_ = node_.CreateWriter<msg::Command>(o.qos);
       state_writer_ = node_.CreateWriter<msg::ControllerState>(o.qos);
       sensor_reader_ = node_.CreateReader<msg::SensorSample>(o.qos, {}, wake);
+      // Live parameters (issue 15) for the board, addressed to this process; the same QoS as
+      // wmr-controller's (idl/README.md). The listener only wakes the serial thread.
+      param_answers_ = node_.CreateWriter<msg::ParameterAnswer>();
+      param_requests_ =
+          node_.CreateReader<msg::ParameterRequest>(dds::QosVariant::kDefault, {}, wake);
     }
     health_ = dds::HealthReporter(node_, "wmr-serial-bridge", o.robot_id);
   }
@@ -257,11 +289,75 @@ class BridgeNode {
         Execute(session_.OnCommand(dds::OfferedOf(c, info), NowNs()));
       }
     } else {
+      ServeParameterRequests();
       msg::SensorSample s;
       while (sensor_reader_.Take(s)) {
         if (s.robot_id() != o_.robot_id) continue;
+        have_sample_ = true;
+        last_sample_seq_ = s.seq();
         Execute(session_.OnSample(codec::ToMeasurement(s), NowNs()));
       }
+    }
+  }
+
+  // Each request is checked as wmr-controller checks it (ApplyAssignments: the scenario's
+  // reader against the parameters the board holds), then put in the board's format
+  // (ToBoardParams); a valid one goes to the session, which sends it before its sample and
+  // answers when the board has.
+  void ServeParameterRequests() {
+    msg::ParameterRequest request;
+    while (param_requests_.Take(request)) {
+      if (request.robot_id() != o_.robot_id || request.process().to_string() != kProcessName) {
+        continue;
+      }
+      const control::ParameterChange change = codec::ToParameterChange(request);
+      control::ChangeOutcome outcome;
+      outcome.request_id = change.request_id;
+      control::ControllerParams after;
+      outcome.verdict = control::ApplyAssignments(
+          board_params_, change.assignments, "request " + std::to_string(change.request_id), after);
+      if (!outcome.verdict.ok()) {
+        Answer(outcome, 0.0);
+        continue;
+      }
+      std::vector<std::string> names;
+      std::string text;
+      for (const control::ParameterAssignment& a : change.assignments) {
+        names.push_back(a.name);
+        text += (text.empty() ? "" : ",") + a.name + "=" + a.value;
+      }
+      BoardParamConversion board = ToBoardParams(names, after);
+      if (!board.ok()) {
+        outcome.verdict = {static_cast<control::ParameterProblem>(board.problem), board.name,
+                           "request " + std::to_string(change.request_id) + ": " + board.message};
+        Answer(outcome, 0.0);
+        continue;
+      }
+      const std::size_t before = session_.params_waiting();
+      Execute(session_.OnParamRequest(
+          ParamRequest{change.request_id, change.at_seq, std::move(board.values), text}, NowNs()));
+      if (session_.params_waiting() > before) {
+        held_changes_.push_back(change);
+        outcome.state = control::ChangeState::kScheduled;
+        outcome.verdict.message = text;
+        outcome.seq = change.at_seq.value_or(have_sample_ ? last_sample_seq_ + 1 : 0);
+        Answer(outcome, 0.0);
+      }
+    }
+  }
+
+  void Answer(const control::ChangeOutcome& outcome, double t_s) {
+    (outcome.state == control::ChangeState::kRejected ? changes_rejected_ : changes_applied_) +=
+        outcome.state == control::ChangeState::kScheduled ? 0 : 1;
+    if (outcome.state == control::ChangeState::kRejected) {
+      WMR_LOG_WARN("parameter request %llu rejected (%s): %s",
+                   static_cast<unsigned long long>(outcome.request_id),
+                   control::ProblemName(outcome.verdict.problem), outcome.verdict.message.c_str());
+    }
+    if (!param_answers_.Write(
+            codec::ToParameterAnswerMsg(outcome, o_.robot_id, kProcessName, t_s, NowNs()))) {
+      WMR_LOG_WARN("could not write the answer to parameter request %llu",
+                   static_cast<unsigned long long>(outcome.request_id));
     }
   }
 
@@ -307,6 +403,30 @@ class BridgeNode {
 
   void Do(const CommandPublish& p) {
     command_writer_.Write(codec::ToCommandMsg(p.command, o_.robot_id, p.seq, NowNs()));
+  }
+
+  // What the board did with a change: applied (the parameters the bridge holds for the board
+  // follow) or refused.
+  void Do(const ParamOutcomePublish& p) {
+    control::ChangeOutcome outcome;
+    outcome.request_id = p.request_id;
+    outcome.seq = p.seq;
+    outcome.verdict.message = p.message;
+    auto held = std::find_if(
+        held_changes_.begin(), held_changes_.end(),
+        [&p](const control::ParameterChange& c) { return c.request_id == p.request_id; });
+    if (p.applied) {
+      outcome.state = control::ChangeState::kApplied;
+      if (held != held_changes_.end()) {
+        control::ApplyAssignments(board_params_, held->assignments, "applied", board_params_);
+      }
+    } else {
+      outcome.state = control::ChangeState::kRejected;
+      outcome.verdict.problem = static_cast<control::ParameterProblem>(p.reason);
+      outcome.verdict.message = "request " + std::to_string(p.request_id) + ": " + p.message;
+    }
+    if (held != held_changes_.end()) held_changes_.erase(held);
+    Answer(outcome, p.t_s);
   }
 
   // The board's sliding variables (BOARD_SETPOINT s1, s2, Eq. (33), in wire resolution: 1e-4 m/s,
@@ -438,6 +558,10 @@ class BridgeNode {
             {"command_safe_entries", n.command_safe_entries},
             {"link_bad_entries", n.link_bad_entries},
             {"estops_sent", n.estops_sent},
+            {"param_sets_sent", n.param_sets_sent},
+            {"param_resends", n.param_resends},
+            {"parameter_changes_applied", changes_applied_},
+            {"parameter_changes_rejected", changes_rejected_},
             {"link_quality",
              {{"max_rejected_ratio", q.max_rejected_ratio},
               {"window_ms", static_cast<double>(q.window_ns) / 1e6},
@@ -468,6 +592,11 @@ class BridgeNode {
   ReconnectBackoff backoff_;
   std::error_code last_open_error_;
   BoardSession session_;
+  control::ControllerParams board_params_;  // what the board holds (as far as it has answered)
+  std::vector<control::ParameterChange> held_changes_;  // sent to the session, not yet answered
+  bool have_sample_ = false;
+  std::uint64_t last_sample_seq_ = 0;
+  std::uint64_t changes_applied_ = 0, changes_rejected_ = 0;
   // Before the node: its command reader's listener fills it from Fast DDS's thread.
   dds::GoneWriters gone_writers_;
   std::vector<gate::WriterId> gone_buffer_;
@@ -478,6 +607,8 @@ class BridgeNode {
   dds::Writer<msg::Command> command_writer_;
   dds::Writer<msg::ControllerState> state_writer_;
   dds::Reader<msg::SensorSample> sensor_reader_;
+  dds::Writer<msg::ParameterAnswer> param_answers_;
+  dds::Reader<msg::ParameterRequest> param_requests_;
   dds::HealthReporter health_;
   std::array<std::uint8_t, 512> rx_buf_{};
   std::uint64_t controller_states_ = 0;

@@ -50,6 +50,7 @@ wmr_board_config MakeBoardConfig(const BoardSimOptions& o) {
   c.timeout_cycles = static_cast<std::uint8_t>(o.timeout_cycles);
   c.recent_frames = 8;
   c.fw_version = 1;
+  c.live_params = o.live_params ? 1u : 0u;
   // The controller board's model of the robot is the controller's (its nominal parameters).
   c.law = LawParamsFor(s.controller, scenario::ControllerSliceOf(s).nominal_robot.params(),
                        s.plant.sensor.potentiometer);
@@ -255,8 +256,41 @@ class BoardSim final : public loop::CycleComponent {
                             ? "ESTOP reason " + std::to_string(in.u.fault.reason) + " (latched)"
                             : std::string("SETPOINT with ENABLE = 0"));
     }
+    // The board applied a change before this sample's update: the float law follows before it
+    // is compared, so fixed vs float stays a check of the arithmetic, not of the parameters.
+    wmr_msg ack{};
+    const bool have_ack = wmr_board_take_param_ack(&board_, &ack) != 0;
+    if (have_ack) OnParamAck(ack.u.param_ack);
     if (in.id == WMR_MSG_SIM_SENSOR && answer) CompareWithFloat(in.u.sim_sensor);
     if (answer) Send(reply);
+    if (have_ack) Send(ack);  // after the BOARD_SETPOINT it belongs to (PROTOCOL.md 2)
+  }
+
+  // A PARAM_ACK the board produced: logged and kept for the stats file; applied: the float
+  // law gets the board's new constants.
+  void OnParamAck(const wmr_param_ack& a) {
+    nlohmann::json e = {{"request_id", a.request_id},
+                        {"status", a.status},
+                        {"duplicate", (a.flags & WMR_PARAM_ACK_DUPLICATE) != 0},
+                        {"board_sample", a.applied_seq},
+                        {"answers", a.answers},
+                        {"stamp_ns", dds::MonotonicNowNs()}};
+    if (a.status == WMR_PARAM_OK && (a.flags & WMR_PARAM_ACK_DUPLICATE) == 0) {
+      const control::ControllerParams p = WithBoardLaw(FloatLawParams(o_.scenario), board_.cfg.law);
+      float_law_ = control::SlidingModeController(p, robot_model_);
+      e["gains"] = {{"k1", p.gains.k1}, {"k3", p.gains.k3}, {"k22", p.gains.k22},
+                    {"p1", p.gains.p1}, {"p2", p.gains.p2}, {"q1", p.gains.q1},
+                    {"q2", p.gains.q2}};
+      e["boundary_layer"] = p.boundary_layer;
+      e["switching"] = p.switching == control::Switching::kSign ? "sgn" : "sat";
+      WMR_LOG_INFO("PARAM request %u applied before board sample %u (SIM_SENSOR frame %u)",
+                   a.request_id, a.applied_seq, a.answers);
+    } else {
+      WMR_LOG_INFO(
+          "PARAM request %u: status %u%s", a.request_id, a.status,
+          (a.flags & WMR_PARAM_ACK_DUPLICATE) != 0 ? " (duplicate: not applied again)" : "");
+    }
+    if (param_events_.size() < 1000) param_events_.push_back(std::move(e));
   }
 
   void CompareWithFloat(const wmr_sim_sensor& wire) {
@@ -487,6 +521,11 @@ class BoardSim final : public loop::CycleComponent {
         {"setpoints_accepted", b.setpoints_accepted},
         {"setpoints_refused", b.setpoints_refused},
         {"sim_sensors", b.sim_sensors},
+        {"live_params", o_.live_params},
+        {"param_sets", b.param_sets},
+        {"params_applied", b.params_applied},
+        {"params_refused", b.params_refused},
+        {"param_events", param_events_},
         {"estops", b.estops},
         {"faults_sent", b.faults},
         {"faults", faults_},
@@ -556,6 +595,7 @@ class BoardSim final : public loop::CycleComponent {
   plant::PlantSimulator plant_;
   model::RobotModel robot_model_;
   control::SlidingModeController float_law_;
+  nlohmann::json param_events_ = nlohmann::json::array();
   control::ControllerMemory memory_;
   wmr_board board_{};
   wmr_link_rx rx_{};

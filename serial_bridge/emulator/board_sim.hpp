@@ -32,6 +32,9 @@ struct BoardSimOptions {
   dds::ParticipantOptions dds;
   int min_truth_readers = 0;        // wait for this many wmr/ground_truth readers before the pty
   double startup_timeout_s = 10.0;  // how long to wait for them
+  // Controller role: answer PARAM_SET (live parameters, announced in HELLO_ACK). false: a board
+  // without them (like the PIC firmware), which ignores PARAM_SET.
+  bool live_params = true;
 };
 
 // The truth readers never appeared.

@@ -24,6 +24,7 @@ struct CommandLine {
   std::string profiles;
   std::string security_dir;
   std::string security_identity = "board";
+  bool no_live_params = false;
 };
 
 void AddOptions(CLI::App& cli_app, CommandLine& cl) {
@@ -45,6 +46,9 @@ void AddOptions(CLI::App& cli_app, CommandLine& cl) {
   cli_app.add_option("--duration", options.duration_s,
                      "stop this many seconds after the handshake (0: until a signal)");
   cli_app.add_option("--stats-file", options.stats_file, "write the counters here as JSON at exit");
+  cli_app.add_flag("--no-live-params", cl.no_live_params,
+                   "controller role: a board without live parameters (no PARAM_SET in HELLO_ACK, "
+                   "PARAM_SET ignored), like the PIC firmware");
   cli_app.add_flag("--publish-truth", options.publish_truth,
                    "robot role: publish the emulated robot's true state on wmr/ground_truth, "
                    "for scoring only (a real robot has none)");
@@ -111,6 +115,7 @@ int main(int argc, char** argv) {
     return app::ToInt(rc);
   }
   try {
+    cl.options.live_params = !cl.no_live_params;
     return serial::RunBoardSim(cl.options, stop);
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("%s", e.what());

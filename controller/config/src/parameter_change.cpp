@@ -103,6 +103,10 @@ const char* ProblemName(ParameterProblem problem) {
       return "too late";
     case ParameterProblem::kInvalid:
       return "invalid";
+    case ParameterProblem::kNotSupported:
+      return "not supported";
+    case ParameterProblem::kNoAnswer:
+      return "no answer";
   }
   return "?";
 }

@@ -56,7 +56,9 @@ TEST(ParameterCodec, AnswerCarriesTheReasonByNumber) {
       {control::ParameterProblem::kWrongType, msg::PARAMETER_WRONG_TYPE},
       {control::ParameterProblem::kMalformed, msg::PARAMETER_MALFORMED},
       {control::ParameterProblem::kTooLate, msg::PARAMETER_TOO_LATE},
-      {control::ParameterProblem::kInvalid, msg::PARAMETER_INVALID}};
+      {control::ParameterProblem::kInvalid, msg::PARAMETER_INVALID},
+      {control::ParameterProblem::kNotSupported, msg::PARAMETER_NOT_SUPPORTED},
+      {control::ParameterProblem::kNoAnswer, msg::PARAMETER_NO_ANSWER}};
   for (const auto& [problem, reason] : pairs) {
     o.verdict.problem = problem;
     EXPECT_EQ(ToParameterAnswerMsg(o, 1, "p", 0, 0).reason(), reason);

@@ -21,8 +21,10 @@ struct SetOptions {
   std::optional<std::uint64_t> at_seq;    ///< apply before this sample's update; none: next one
   std::optional<std::uint16_t> robot_id;  ///< overrides the session's (default 1)
   std::filesystem::path profiles;         ///< overrides the session's dds_profiles
-  std::string process{"wmr-controller"};  ///< the process the request is for
-  double timeout_s{10.0};                 ///< for the controller to appear, then for the answer
+  /// The process the request is for; none: the session's (wmr-serial-bridge when its controller
+  /// is a board, else wmr-controller), or wmr-controller for a bare domain id.
+  std::optional<std::string> process;
+  double timeout_s{10.0};  ///< for the controller to appear, then for the answer
   /// wmr/parameter_request readers to wait for before writing: the controller's, and the
   /// recorder's when the session records (so the request is in the recording). Default: 1, or
   /// with a session file 1 + components.recorder.enabled.

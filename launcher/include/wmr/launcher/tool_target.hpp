@@ -14,6 +14,9 @@ struct ToolTarget {
   std::filesystem::path dds_security;  // empty: off
   std::uint16_t robot_id = 1;          // the session's, else 1
   bool recorder_enabled = false;       // the session records (a tool may wait for its reader)
+  // Who answers live parameter requests (wmr-hil set): the controller's process, which is the
+  // serial bridge when the controller is a board (a serial kind).
+  std::string parameter_process = "wmr-controller";
 };
 
 // A session file (LoadSession): its domain_id, dds_profiles, dds_security, robot_id and whether

@@ -19,13 +19,15 @@ namespace wmr::control {
 /// Why a change was refused. The numbering is the wire's (wmr::msg::ParameterReason).
 enum class ParameterProblem : std::uint8_t {
   kNone,
-  kUnknownName,  ///< not a live parameter (live: LiveParameterNames())
-  kOutOfRange,   ///< outside the key's range or choices (a negative gain, switching: foo)
-  kNotFinite,    ///< NaN or infinite
-  kWrongType,    ///< not a number where a number belongs, a list, a map...
-  kMalformed,    ///< not "name=value", no value, not YAML, too many assignments
-  kTooLate,      ///< its seq has already been updated
-  kInvalid,      ///< refused by the controller's own check for another reason
+  kUnknownName,   ///< not a live parameter (live: LiveParameterNames())
+  kOutOfRange,    ///< outside the key's range or choices (a negative gain, switching: foo)
+  kNotFinite,     ///< NaN or infinite
+  kWrongType,     ///< not a number where a number belongs, a list, a map...
+  kMalformed,     ///< not "name=value", no value, not YAML, too many assignments
+  kTooLate,       ///< its seq has already been updated
+  kInvalid,       ///< refused by the controller's own check for another reason
+  kNotSupported,  ///< the target cannot take it (a board without PARAM_SET, a name not on it)
+  kNoAnswer,      ///< the board behind a serial bridge did not acknowledge it
 };
 
 /// "unknown name", "out of range", ... (what the answer and the launcher print).
