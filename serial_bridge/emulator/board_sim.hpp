@@ -36,6 +36,9 @@ struct BoardSimOptions {
   // arrived before writing it (0: at once), e.g. the real board's wire and work time (5.15 ms at
   // 250 000 baud, firmware/BENCHMARK.md), which a pty does not have.
   std::int64_t answer_delay_ns = 0;
+  // Controller role: answer PARAM_SET (live parameters, announced in HELLO_ACK). false: a board
+  // without them (like the PIC firmware), which ignores PARAM_SET.
+  bool live_params = true;
 };
 
 // The truth readers never appeared.
