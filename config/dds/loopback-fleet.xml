@@ -25,7 +25,9 @@
     only, so nothing can be sent or received on another interface.
   - Discovery is unicast to 127.0.0.1: initialPeersList names 127.0.0.1 (Fast DDS expands it to
     the unicast ports of participant ids 0..maxInitialPeersRange-1; 32 allows 32 participants per
-    domain on this host) and metatrafficUnicastLocatorList pins the participant's own discovery
+    domain on this host: wmr-hil counts a session's participants and refuses one over this
+    limit, launcher/README.md "How many participants a host holds"; raise it here in a copy of
+    this file, or use a Discovery Server, docs/TWO-HOSTS.md) and metatrafficUnicastLocatorList pins the participant's own discovery
     locator. metatrafficMulticastLocatorList is left EMPTY on purpose: when a unicast metatraffic
     locator is given, 2.9.1 adds no multicast locator (verified by
     LoopbackTest.ParticipantQosIsLoopbackOnly and .UdpSocketsAreBoundToLoopbackOnly in
@@ -308,6 +310,49 @@
     </data_writer>
     <data_reader profile_name="wmr_recorder_status_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- wmr/parameter_request (issue 15): live parameter changes for a running process. RELIABLE,
+         KEEP_LAST 32 per (robot, process), TRANSIENT_LOCAL: a request written before the
+         controller's reader matched (discovery is per endpoint) still reaches it, and a controller
+         restarted while its requester lives gets that requester's requests again. wmr-hil set
+         exits after its answer, so nothing it sent outlives it (idl/README.md). -->
+    <data_writer profile_name="wmr_parameter_request_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="wmr_parameter_request_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- wmr/parameter_answer: applied / scheduled / rejected, per request. RELIABLE, KEEP_LAST 32
+         per (robot, process), TRANSIENT_LOCAL: a monitor or recorder that joins late still gets
+         the last 32 answers, i.e. which changes are in force. -->
+    <data_writer profile_name="wmr_parameter_answer_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="wmr_parameter_answer_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
