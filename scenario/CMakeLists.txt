@@ -3,7 +3,7 @@
 #   wmr::scoring      the one row builder of samples.csv and the summary's options (no DDS)
 #   wmr::sample_join  wmr/ground_truth + wmr/controller_state samples joined into those rows
 #                     (links the IDL types, creates no participant; DDS builds only)
-add_library(wmr_scenario src/scenario.cpp)
+add_library(wmr_scenario src/scenario.cpp src/robots_file.cpp)
 add_library(wmr::scenario ALIAS wmr_scenario)
 target_include_directories(wmr_scenario PUBLIC include)
 target_link_libraries(wmr_scenario PUBLIC wmr::plant_config wmr::controller_config
@@ -25,6 +25,7 @@ endif()
 if(BUILD_TESTING)
   wmr_add_gtest(wmr_scenario_test LABEL unit SOURCES test/scenario_test.cpp LIBS wmr::scenario)
   target_compile_definitions(wmr_scenario_test PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  wmr_add_gtest(wmr_robots_file_test LABEL unit SOURCES test/robots_file_test.cpp LIBS wmr::scenario)
   if(WMR_BUILD_DDS)
     wmr_add_gtest(wmr_sample_join_test LABEL unit SOURCES test/sample_join_test.cpp
                   LIBS wmr::sample_join)

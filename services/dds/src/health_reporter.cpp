@@ -14,6 +14,10 @@ HealthReporter::HealthReporter(Node& node, std::string process, std::uint16_t ro
       robot_id_(robot_id),
       schedule_(period) {}
 
+HealthReporter::HealthReporter(Writer<msg::Health> writer, std::string process,
+                               std::uint16_t robot_id, Clock::duration period)
+    : writer_(writer), process_(std::move(process)), robot_id_(robot_id), schedule_(period) {}
+
 bool HealthReporter::Publish(msg::ProcessState state, const codec::HealthFigures& figures,
                              std::string_view message) {
   schedule_.Reported(Clock::now());

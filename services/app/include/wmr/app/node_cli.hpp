@@ -87,6 +87,17 @@ void ApplyNodeCli(const NodeCli& cli, NodeOptions& options) {
   options.stats_file = cli.stats_file;
 }
 
+// --robot-stats-file PATTERN of a process serving several robots (--robots): PATTERN with each
+// "{id}" replaced by `robot_id`; empty for an empty pattern (no file).
+inline std::string RobotStatsFile(std::string pattern, std::uint16_t robot_id) {
+  const std::string id = std::to_string(robot_id);
+  for (std::size_t at = pattern.find("{id}"); at != std::string::npos;
+       at = pattern.find("{id}", at + id.size())) {
+    pattern.replace(at, 4, id);
+  }
+  return pattern;
+}
+
 // Runs a node: set-up code throws, main catches once, logs the reason in one line and exits
 // with error_exit.
 template <class Run>

@@ -41,6 +41,10 @@ class HealthReporter {
   HealthReporter(Node& node, std::string process, std::uint16_t robot_id,
                  Clock::duration period = std::chrono::seconds(1),
                  QosVariant variant = QosVariant::kDefault, EndpointCallback on_event = {});
+  // Publishes on an existing wmr/health writer: a process serving several robots (fleet_mode
+  // instances) has one writer and one instance (robot_id, process) per robot on it.
+  HealthReporter(Writer<msg::Health> writer, std::string process, std::uint16_t robot_id,
+                 Clock::duration period = std::chrono::seconds(1));
 
   // Publishes now (and restarts the period). False if Fast DDS refused the sample.
   bool Publish(msg::ProcessState state, const codec::HealthFigures& figures,
