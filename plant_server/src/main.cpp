@@ -7,6 +7,7 @@
 #include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
+#include "wmr/scenario/robots_file.hpp"
 
 int main(int argc, char** argv) {
   using namespace wmr;
@@ -48,15 +49,41 @@ int main(int argc, char** argv) {
                      "launcher asks for 1)");
   std::vector<std::string> gate_settings;
   cli_app.add_option("--command-gate", gate_settings, gate::kSettingHelp);
+  std::string robots_file;
+  std::string robot_stats;
+  cli_app.get_option("--scenario")->required(false);
+  cli_app.add_option("--robots", robots_file,
+                     "serve several robots as instances of the same topics, one participant "
+                     "(instead of --scenario and --robot-id): a robots file, each robot's "
+                     "robot_id, scenario and set (plant_server/README.md); --set and --duration "
+                     "then apply to every robot after its own set");
+  cli_app.add_option("--robot-stats-file", robot_stats,
+                     "with --robots: each robot's stats file, {id} replaced by its robot_id "
+                     "(--stats-file then gets the process's own counters)");
   if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-plant", plant::kExitBadConfig))
     return *code;
-  try {
-    std::vector<std::string> overrides = cli.overrides;
-    if (duration_s > 0.0) overrides.push_back("duration_s=" + std::to_string(duration_s));
-    options.scenario = scenario::LoadScenario(cli.scenario, overrides);
-  } catch (const std::exception& e) {
-    WMR_LOG_ERROR("bad scenario: %s", e.what());
+  if (robots_file.empty() == cli.scenario.empty()) {
+    WMR_LOG_ERROR("give --scenario FILE (one robot) or --robots FILE (several), not %s",
+                  robots_file.empty() ? "neither" : "both");
     return plant::kExitBadConfig;
+  }
+  if (!robots_file.empty() && cli_app.count("--robot-id") > 0) {
+    WMR_LOG_ERROR("--robot-id is for one robot: with --robots each robot has its robot_id");
+    return plant::kExitBadConfig;
+  }
+  if (robots_file.empty() && !robot_stats.empty()) {
+    WMR_LOG_ERROR("--robot-stats-file is for --robots");
+    return plant::kExitBadConfig;
+  }
+  std::vector<std::string> overrides = cli.overrides;
+  if (duration_s > 0.0) overrides.push_back("duration_s=" + std::to_string(duration_s));
+  if (robots_file.empty()) {
+    try {
+      options.scenario = scenario::LoadScenario(cli.scenario, overrides);
+    } catch (const std::exception& e) {
+      WMR_LOG_ERROR("bad scenario: %s", e.what());
+      return plant::kExitBadConfig;
+    }
   }
   options.pacing = cli.pacing == "lockstep" ? plant::Pacing::kLockstep : plant::Pacing::kRealTime;
   app::ApplyNodeCli(cli, options);
@@ -66,6 +93,35 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     WMR_LOG_ERROR("bad --command-gate: %s", e.what());
     return plant::kExitBadConfig;
+  }
+  if (!robots_file.empty()) {
+    try {
+      for (const scenario::RobotEntry& r : scenario::LoadRobotsFile(robots_file)) {
+        plant::PlantRobotOptions robot;
+        robot.robot_id = r.robot_id;
+        std::vector<std::string> set = r.set;
+        set.insert(set.end(), overrides.begin(), overrides.end());
+        try {
+          robot.scenario = scenario::LoadScenario(r.scenario, set);
+        } catch (const std::exception& e) {
+          throw std::runtime_error("robot " + std::to_string(r.robot_id) + ": " + e.what());
+        }
+        robot.stats_file = app::RobotStatsFile(robot_stats, r.robot_id);
+        robot.gate =
+            gate::GateConfigFor({}, r.robot_id, options.command_timeout_cycles, gate_settings);
+        const double period = robot.scenario.control_period_s;
+        if (!options.robots.empty() && period != options.robots.front().scenario.control_period_s) {
+          throw std::runtime_error(
+              "robot " + std::to_string(r.robot_id) +
+              ": control_period_s = " + std::to_string(period) +
+              " differs from the first robot's: one process runs one cycle for all its robots");
+        }
+        options.robots.push_back(std::move(robot));
+      }
+    } catch (const std::exception& e) {
+      WMR_LOG_ERROR("bad --robots: %s", e.what());
+      return plant::kExitBadConfig;
+    }
   }
   dds::ExitProcess(
       app::RunNode([&] { return plant::RunPlantNode(options, stop); }, plant::kExitError));

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/stop_signal.hpp"
@@ -15,6 +16,15 @@
 namespace wmr::plant {
 
 enum class Pacing { kLockstep, kRealTime };
+
+/// One robot of a plant serving several (fleet_mode instances, --robots FILE): its scenario (its
+/// overrides applied), its DDS key, its stats file and its command gate.
+struct PlantRobotOptions {
+  scenario::Scenario scenario;
+  std::uint16_t robot_id{1};
+  std::string stats_file;  ///< its counters at exit, the keys of a one-robot stats file
+  gate::GateConfig gate;
+};
 
 struct PlantNodeOptions {
   scenario::Scenario scenario;
@@ -34,6 +44,11 @@ struct PlantNodeOptions {
   /// Which wmr/command samples are applied (services/gate/README.md). robot_id is set from the
   /// option above; writer_switch_cycles follows command_timeout_cycles unless set explicitly.
   gate::GateConfig gate;
+  /// Instances: the robots this one participant serves, each an instance (its robot_id) of
+  /// wmr/sensor, wmr/ground_truth, wmr/command and wmr/health, with its own simulator, gate,
+  /// counters, safe state and stats file. Empty: the one robot above (scenario, robot_id,
+  /// stats_file, gate). With robots, stats_file above gets the process's own counters.
+  std::vector<PlantRobotOptions> robots;
 };
 
 /// The plant's exit codes: the table every process shares (wmr/app/exit_code.hpp).
