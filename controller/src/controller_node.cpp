@@ -5,8 +5,10 @@
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
@@ -41,14 +43,46 @@ msg::ControllerState ToStateMsg(const ControllerOutput& out, const model::Measur
 // The process name parameter requests are addressed to (and answers come from).
 constexpr std::string_view kProcessName = "wmr-controller";
 
+// One robot of the controller: its law, live parameters, memory, counters, health instance and
+// stats file. Used on the controller's own thread only.
+struct RobotController {
+  RobotController(const scenario::Scenario& sc, std::uint16_t id, std::string stats,
+                  const std::vector<control::ParameterChange>& changes)
+      : scenario(sc),
+        robot_id(id),
+        stats_file(std::move(stats)),
+        robot(scenario::ControllerSliceOf(sc).nominal_robot),
+        controller(sc.controller, robot),
+        schedule(sc.controller) {
+    for (const control::ParameterChange& c : changes) {
+      const ChangeOutcome outcome = schedule.Submit(c, std::nullopt);
+      if (outcome.state == ChangeState::kRejected) {
+        throw std::runtime_error("scheduled change " + FormatScheduledChange(c) + ": " +
+                                 outcome.verdict.message);
+      }
+    }
+  }
+  const scenario::Scenario& scenario;
+  const std::uint16_t robot_id;
+  const std::string stats_file;
+  model::RobotModel robot;
+  SlidingModeController controller;
+  control::ParameterSchedule schedule;
+  ControllerMemory memory;
+  std::optional<std::uint64_t> last_updated;  // seq of the last sample updated
+  std::uint64_t changes_applied{0};
+  std::uint64_t changes_rejected{0};
+  std::uint64_t cycles{0};
+  std::uint64_t invalid{0};
+  dds::HealthReporter health;
+};
+
 class ControllerNode {
  public:
   ControllerNode(const ControllerNodeOptions& o, app::StopSignal& stop)
       : o_(o),
         stop_(stop),
-        robot_(scenario::ControllerSliceOf(o.scenario).nominal_robot),
-        controller_(o.scenario.controller, robot_),
-        schedule_(o.scenario.controller),
+        instances_(!o.robots.empty()),
         factory_(o.dds,
                  [](std::string_view line) {
                    WMR_LOG_INFO("%.*s", static_cast<int>(line.size()), line.data());
@@ -57,23 +91,34 @@ class ControllerNode {
     // The command writer comes later (Run): the plant starts a run once a command writer has
     // matched, so it must exist only when this controller is about to listen.
     state_ = node_.CreateWriter<msg::ControllerState>(o.qos);
-    health_ = dds::HealthReporter(node_, "wmr-controller", o.robot_id);
+    // One robot: its HealthReporter creates the wmr/health writer; instances: one writer, each
+    // robot publishing its own instance (robot_id, process) on it.
+    if (instances_) {
+      health_writer_ = node_.CreateWriter<msg::Health>(dds::QosVariant::kDefault);
+      by_id_.assign(65536, nullptr);
+      for (const ControllerRobotOptions& r : o.robots) {
+        if (by_id_[r.robot_id] != nullptr) {
+          throw std::runtime_error("robot " + std::to_string(r.robot_id) + " named twice");
+        }
+        robots_.push_back(std::make_unique<RobotController>(r.scenario, r.robot_id, r.stats_file,
+                                                            r.scheduled_changes));
+        robots_.back()->health = dds::HealthReporter(health_writer_, "wmr-controller", r.robot_id);
+        by_id_[r.robot_id] = robots_.back().get();
+      }
+    } else {
+      robots_.push_back(std::make_unique<RobotController>(o.scenario, o.robot_id, o.stats_file,
+                                                          o.scheduled_changes));
+      robots_.back()->health = dds::HealthReporter(node_, "wmr-controller", o.robot_id);
+    }
     // Live parameters (issue 15): the same QoS in both pacings (idl/README.md). The listener
     // only wakes this thread, which takes requests between updates.
     answers_ = node_.CreateWriter<msg::ParameterAnswer>();
     requests_ = node_.CreateReader<msg::ParameterRequest>(dds::QosVariant::kDefault, {},
                                                           [this] { Wake(); });
-    for (const control::ParameterChange& c : o.scheduled_changes) {
-      const ChangeOutcome outcome = schedule_.Submit(c, std::nullopt);
-      if (outcome.state == ChangeState::kRejected) {
-        throw std::runtime_error("scheduled change " + FormatScheduledChange(c) + ": " +
-                                 outcome.verdict.message);
-      }
-    }
   }
 
   int Run() {
-    PublishHealth(msg::STARTING, "");
+    PublishHealthAll(msg::STARTING, "");
     // The command writer and the sensor reader are created only once the state readers are
     // there: the plant starts when it sees a command writer, so it cannot start a run whose
     // controller state would go unrecorded, nor one whose controller is not listening yet
@@ -103,18 +148,23 @@ class ControllerNode {
         },
         [this] { Wake(); });
     stop_.OnStop([this] { Wake(); });
-    WMR_LOG_INFO("%s (%s) ready for robot %u", LawName(o_.scenario.controller.law),
-                 SwitchingName(o_.scenario.controller.switching), o_.robot_id);
-    PublishHealth(msg::RUNNING, "");
+    for (const auto& r : robots_) {
+      WMR_LOG_INFO("%s (%s) ready for robot %u", LawName(r->scenario.controller.law),
+                   SwitchingName(r->scenario.controller.switching), r->robot_id);
+    }
+    PublishHealthAll(msg::RUNNING, "");
     while (!stop_.requested()) {
       {
         std::unique_lock lock(wake_mutex_);
-        wake_cv_.wait_until(lock, health_.Next(), [this] { return woken_ || stop_.requested(); });
+        wake_cv_.wait_until(lock, robots_.front()->health.Next(),
+                            [this] { return woken_ || stop_.requested(); });
         woken_ = false;
       }
       if (!ServeSamples()) break;
       // A period after the last report: after a long blocked write, one health, no burst.
-      if (health_.Due()) PublishHealth(msg::RUNNING, "");
+      for (auto& r : robots_) {
+        if (r->health.Due()) PublishHealth(*r, msg::RUNNING, "");
+      }
     }
     stop_.OnStop({});
     if (exit_reason_.empty()) exit_reason_ = "stopped by signal";
@@ -132,41 +182,48 @@ class ControllerNode {
     wake_cv_.notify_one();
   }
 
+  // The robot a sample or request of `robot_id` is for; null if this process does not serve it.
+  RobotController* RobotOf(std::uint16_t robot_id) {
+    if (instances_) return by_id_[robot_id];
+    return robot_id == o_.robot_id ? robots_.front().get() : nullptr;
+  }
+
   // Answers every sample there is. False when a reply could not be written (lockstep: a reader
   // of wmr/command or wmr/controller_state stopped acknowledging), which ends the process.
   bool ServeSamples() {
     ServeRequests();
     msg::SensorSample sample;
     while (sensor_.Take(sample)) {
-      if (sample.robot_id() != o_.robot_id) continue;
+      RobotController* r = RobotOf(sample.robot_id());
+      if (r == nullptr) continue;
       const model::Measurement m = codec::ToMeasurement(sample);
       // The cycle boundary: changes due at this sample take effect before its update, never
       // inside one.
       outcomes_.clear();
-      if (schedule_.DueBefore(m.seq, outcomes_)) {
-        controller_ = SlidingModeController(schedule_.params(), robot_);
+      if (r->schedule.DueBefore(m.seq, outcomes_)) {
+        r->controller = SlidingModeController(r->schedule.params(), r->robot);
       }
-      for (const ChangeOutcome& outcome : outcomes_) Answer(outcome, m.t_s);
-      const ControllerOutput out = controller_.Update(m, memory_);
-      last_updated_ = m.seq;
+      for (const ChangeOutcome& outcome : outcomes_) Answer(*r, outcome, m.t_s);
+      const ControllerOutput out = r->controller.Update(m, r->memory);
+      r->last_updated = m.seq;
       if (out.status != Status::kOk) {
-        invalid_.fetch_add(1);
+        ++r->invalid;
         const auto now = std::chrono::steady_clock::now();
         if (now - last_warning_ > std::chrono::seconds(1)) {
           last_warning_ = now;
-          WMR_LOG_WARN("sensor sample %llu is not finite: answering with the safe command",
-                       static_cast<unsigned long long>(m.seq));
+          WMR_LOG_WARN("%ssensor sample %llu is not finite: answering with the safe command",
+                       Who(*r).c_str(), static_cast<unsigned long long>(m.seq));
         }
       }
-      const bool state_ok = state_.Write(ToStateMsg(out, m, o_.robot_id));
+      const bool state_ok = state_.Write(ToStateMsg(out, m, r->robot_id));
       const bool command_ok = command_.Write(
-          codec::ToCommandMsg(out.command, o_.robot_id, m.seq, dds::MonotonicNowNs()));
-      cycles_.fetch_add(1);
+          codec::ToCommandMsg(out.command, r->robot_id, m.seq, dds::MonotonicNowNs()));
+      ++r->cycles;
       if (!state_ok || !command_ok) {
         write_failures_.fetch_add(1);
         if (o_.qos == dds::QosVariant::kLockstep) {
           exit_reason_ =
-              std::string("a reader of ") + (command_ok ? "wmr/controller_state" : "wmr/command") +
+              Who(*r) + "a reader of " + (command_ok ? "wmr/controller_state" : "wmr/command") +
               " stopped acknowledging (write refused at sample " + std::to_string(m.seq) + ")";
           WMR_LOG_ERROR("lockstep: %s", exit_reason_.c_str());
           return false;
@@ -176,63 +233,102 @@ class ControllerNode {
     return true;
   }
 
+  // "" (one robot) or "robot-<id>: " before a log line.
+  std::string Who(const RobotController& r) const {
+    return instances_ ? "robot-" + std::to_string(r.robot_id) + ": " : "";
+  }
+
   // Takes every parameter request there is: refused ones are answered at once, valid ones are
   // answered "scheduled" and held by the schedule until their sample.
   void ServeRequests() {
     msg::ParameterRequest request;
     while (requests_.Take(request)) {
-      if (request.robot_id() != o_.robot_id || request.process().to_string() != kProcessName) {
-        continue;
-      }
-      Answer(schedule_.Submit(codec::ToParameterChange(request), last_updated_), 0.0);
+      if (request.process().to_string() != kProcessName) continue;
+      RobotController* r = RobotOf(request.robot_id());
+      if (r == nullptr) continue;
+      Answer(*r, r->schedule.Submit(codec::ToParameterChange(request), r->last_updated), 0.0);
     }
   }
 
-  void Answer(const ChangeOutcome& outcome, double t_s) {
+  void Answer(RobotController& r, const ChangeOutcome& outcome, double t_s) {
     const char* what = outcome.state == ChangeState::kApplied     ? "applied"
                        : outcome.state == ChangeState::kScheduled ? "scheduled"
                                                                   : "rejected";
-    (outcome.state == ChangeState::kRejected ? changes_rejected_ : changes_applied_) +=
+    (outcome.state == ChangeState::kRejected ? r.changes_rejected : r.changes_applied) +=
         outcome.state == ChangeState::kScheduled ? 0 : 1;
     if (outcome.state == ChangeState::kRejected) {
-      WMR_LOG_WARN("parameter request %llu rejected (%s): %s",
+      WMR_LOG_WARN("%sparameter request %llu rejected (%s): %s", Who(r).c_str(),
                    static_cast<unsigned long long>(outcome.request_id),
                    ProblemName(outcome.verdict.problem), outcome.verdict.message.c_str());
     } else {
-      WMR_LOG_INFO("parameter request %llu %s at seq %llu",
+      WMR_LOG_INFO("%sparameter request %llu %s at seq %llu", Who(r).c_str(),
                    static_cast<unsigned long long>(outcome.request_id), what,
                    static_cast<unsigned long long>(outcome.seq));
     }
-    if (!answers_.Write(codec::ToParameterAnswerMsg(outcome, o_.robot_id, kProcessName, t_s,
+    if (!answers_.Write(codec::ToParameterAnswerMsg(outcome, r.robot_id, kProcessName, t_s,
                                                     dds::MonotonicNowNs()))) {
       WMR_LOG_WARN("could not write the answer to parameter request %llu",
                    static_cast<unsigned long long>(outcome.request_id));
     }
   }
 
-  void PublishHealth(msg::ProcessState state, const std::string& message) {
+  void PublishHealthAll(msg::ProcessState state, const std::string& message) {
+    for (auto& r : robots_) PublishHealth(*r, state, message);
+  }
+  void PublishHealth(RobotController& r, msg::ProcessState state, const std::string& message) {
     codec::HealthFigures f;
-    f.cycles = cycles_.load();
+    f.cycles = r.cycles;
     f.deadline_misses = deadline_misses_.load();
     f.liveliness_lost = sensor_.get() != nullptr ? sensor_.status().counts().writers_lost : 0;
-    health_.Publish(state, f, message);
+    r.health.Publish(state, f, message);
+  }
+
+  nlohmann::json Stats(const RobotController& r, int rc) const {
+    const bool have_sensor = sensor_.get() != nullptr;
+    nlohmann::json j = {
+        {"process", "wmr-controller"},
+        {"law", LawName(r.scenario.controller.law)},
+        {"cycles", r.cycles},
+        {"invalid_measurements", r.invalid},
+        {"write_failures", write_failures_.load()},
+        {"parameter_changes_applied", r.changes_applied},
+        {"parameter_changes_rejected", r.changes_rejected},
+        {"cpu_s", app::ProcessCpuSeconds().total()},
+        {"deadline_misses", deadline_misses_.load()},
+        {"liveliness_lost", have_sensor ? sensor_.status().counts().writers_lost : 0},
+        {"exit_code", rc},
+        {"exit_reason", exit_reason_}};
+    if (instances_) {
+      // The process is shared: cpu_s, write failures and the DDS counts are its own.
+      j["fleet_mode"] = "instances";
+      j["robot_id"] = r.robot_id;
+    }
+    return j;
   }
 
   int Finish(int rc) {
-    PublishHealth(rc == 0 ? msg::STOPPING : msg::FAULT, exit_reason_);
+    PublishHealthAll(rc == 0 ? msg::STOPPING : msg::FAULT, exit_reason_);
+    std::uint64_t cycles = 0, invalid = 0;
+    for (const auto& r : robots_) {
+      cycles += r->cycles;
+      invalid += r->invalid;
+    }
     WMR_LOG_INFO("%s after %llu updates (%llu invalid samples)", exit_reason_.c_str(),
-                 static_cast<unsigned long long>(cycles_.load()),
-                 static_cast<unsigned long long>(invalid_.load()));
-    if (!o_.stats_file.empty()) {
+                 static_cast<unsigned long long>(cycles), static_cast<unsigned long long>(invalid));
+    for (const auto& r : robots_) {
+      if (!r->stats_file.empty()) std::ofstream(r->stats_file) << Stats(*r, rc).dump(2) << "\n";
+    }
+    if (instances_ && !o_.stats_file.empty()) {
+      nlohmann::json robots = nlohmann::json::array();
+      for (const auto& r : robots_) robots.push_back(r->robot_id);
       const bool have_sensor = sensor_.get() != nullptr;
       nlohmann::json j = {
           {"process", "wmr-controller"},
-          {"law", LawName(o_.scenario.controller.law)},
-          {"cycles", cycles_.load()},
-          {"invalid_measurements", invalid_.load()},
+          {"fleet_mode", "instances"},
+          {"robots", robots},
+          {"cycles", cycles},
+          {"invalid_measurements", invalid},
           {"write_failures", write_failures_.load()},
-          {"parameter_changes_applied", changes_applied_},
-          {"parameter_changes_rejected", changes_rejected_},
           {"cpu_s", app::ProcessCpuSeconds().total()},
           {"deadline_misses", deadline_misses_.load()},
           {"liveliness_lost", have_sensor ? sensor_.status().counts().writers_lost : 0},
@@ -245,14 +341,14 @@ class ControllerNode {
 
   const ControllerNodeOptions& o_;
   app::StopSignal& stop_;
-  model::RobotModel robot_;
-  SlidingModeController controller_;
-  control::ParameterSchedule schedule_;  // this thread only, like controller_
+  const bool instances_;
   dds::ParticipantFactory factory_;
   dds::Node node_;
   dds::Writer<msg::Command> command_;
   dds::Writer<msg::ControllerState> state_;
-  dds::HealthReporter health_;
+  dds::Writer<msg::Health> health_writer_;  // instances only
+  std::vector<std::unique_ptr<RobotController>> robots_;
+  std::vector<RobotController*> by_id_;  // instances: robot_id -> its controller (or null)
   dds::Reader<msg::SensorSample> sensor_;
   dds::Writer<msg::ParameterAnswer> answers_;
   dds::Reader<msg::ParameterRequest> requests_;
@@ -260,14 +356,8 @@ class ControllerNode {
   std::mutex wake_mutex_;  // guards woken_; the listener may run on several Fast DDS threads
   std::condition_variable wake_cv_;
   bool woken_{false};
-  ControllerMemory memory_;                    // this thread only
-  std::optional<std::uint64_t> last_updated_;  // seq of the last sample updated
   std::vector<ChangeOutcome> outcomes_;
-  std::uint64_t changes_applied_{0};
-  std::uint64_t changes_rejected_{0};
   std::atomic<std::uint64_t> write_failures_{0};
-  std::atomic<std::uint64_t> cycles_{0};
-  std::atomic<std::uint64_t> invalid_{0};
   std::atomic<std::uint64_t> deadline_misses_{0};  // requested, on wmr/sensor, while matched
   std::atomic<std::int32_t> sensor_matched_{0};
   std::chrono::steady_clock::time_point last_warning_{};

@@ -15,6 +15,20 @@
 
 namespace wmr::control {
 
+/// One robot of a controller serving several (fleet_mode instances, --robots FILE): its
+/// scenario (overrides applied), its DDS key, its stats file and its scheduled changes.
+struct ControllerRobotOptions {
+  scenario::Scenario scenario;
+  std::uint16_t robot_id{1};
+  std::string stats_file;
+  std::vector<control::ParameterChange> scheduled_changes;
+  /// Instances: the robots this one participant serves, each with its own controller,
+  /// parameters, memory, health instance and stats file; samples are dispatched by robot_id,
+  /// parameter requests by robot_id and process name. Empty: the one robot above. With robots,
+  /// stats_file above gets the process's own counters.
+  std::vector<ControllerRobotOptions> robots;
+};
+
 struct ControllerNodeOptions {
   scenario::Scenario scenario;
   dds::QosVariant qos{dds::QosVariant::kLockstep};
@@ -25,6 +39,11 @@ struct ControllerNodeOptions {
   std::string stats_file;
   /// --change: applied before the update of their seq (validated already; a bad one throws).
   std::vector<control::ParameterChange> scheduled_changes;
+  /// Instances: the robots this one participant serves, each with its own controller,
+  /// parameters, memory, health instance and stats file; samples are dispatched by robot_id,
+  /// parameter requests by robot_id and process name. Empty: the one robot above. With robots,
+  /// stats_file above gets the process's own counters.
+  std::vector<ControllerRobotOptions> robots;
 };
 
 /// Runs until a stop is requested. Returns the exit code (0, or 3 if the state readers never

@@ -6,6 +6,7 @@
 #include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/participant_factory.hpp"
+#include "wmr/scenario/robots_file.hpp"
 
 int main(int argc, char** argv) {
   using namespace wmr;
@@ -28,22 +29,75 @@ int main(int argc, char** argv) {
                   "SEQ:name=value[,name=value...]: change live parameters before the update of "
                   "sample SEQ (controller/README.md, \"Live parameters\"); repeatable")
       ->take_all();
+  std::string robots_file;
+  std::string robot_stats;
+  cli_app.get_option("--scenario")->required(false);
+  cli_app.add_option("--robots", robots_file,
+                     "serve several robots as instances of the same topics, one participant "
+                     "(instead of --scenario and --robot-id): a robots file, each robot's "
+                     "robot_id, scenario and set (controller/README.md); --set and --change then "
+                     "apply to every robot");
+  cli_app.add_option("--robot-stats-file", robot_stats,
+                     "with --robots: each robot's stats file, {id} replaced by its robot_id "
+                     "(--stats-file then gets the process's own counters)");
   if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-controller",
                                     app::ToInt(app::ExitCode::kBadInput)))
     return *code;
-  try {
-    options.scenario = scenario::LoadScenario(cli.scenario, cli.overrides);
-  } catch (const std::exception& e) {
-    WMR_LOG_ERROR("bad scenario: %s", e.what());
-    return app::ToInt(app::ExitCode::kBadInput);
+  const int bad = app::ToInt(app::ExitCode::kBadInput);
+  if (robots_file.empty() == cli.scenario.empty()) {
+    WMR_LOG_ERROR("give --scenario FILE (one robot) or --robots FILE (several), not %s",
+                  robots_file.empty() ? "neither" : "both");
+    return bad;
   }
-  // Scheduled changes are part of the configuration: checked here, as the scenario is.
-  try {
-    options.scheduled_changes =
-        control::CheckedScheduledChanges(changes, options.scenario.controller);
-  } catch (const std::exception& e) {
-    WMR_LOG_ERROR("bad --change: %s", e.what());
-    return app::ToInt(app::ExitCode::kBadInput);
+  if (!robots_file.empty() && cli_app.count("--robot-id") > 0) {
+    WMR_LOG_ERROR("--robot-id is for one robot: with --robots each robot has its robot_id");
+    return bad;
+  }
+  if (robots_file.empty() && !robot_stats.empty()) {
+    WMR_LOG_ERROR("--robot-stats-file is for --robots");
+    return bad;
+  }
+  if (robots_file.empty()) {
+    try {
+      options.scenario = scenario::LoadScenario(cli.scenario, cli.overrides);
+    } catch (const std::exception& e) {
+      WMR_LOG_ERROR("bad scenario: %s", e.what());
+      return bad;
+    }
+    // Scheduled changes are part of the configuration: checked here, as the scenario is.
+    try {
+      options.scheduled_changes =
+          control::CheckedScheduledChanges(changes, options.scenario.controller);
+    } catch (const std::exception& e) {
+      WMR_LOG_ERROR("bad --change: %s", e.what());
+      return bad;
+    }
+  } else {
+    try {
+      for (const scenario::RobotEntry& r : scenario::LoadRobotsFile(robots_file)) {
+        control::ControllerRobotOptions robot;
+        robot.robot_id = r.robot_id;
+        std::vector<std::string> set = r.set;
+        set.insert(set.end(), cli.overrides.begin(), cli.overrides.end());
+        const std::string who = "robot " + std::to_string(r.robot_id) + ": ";
+        try {
+          robot.scenario = scenario::LoadScenario(r.scenario, set);
+        } catch (const std::exception& e) {
+          throw std::runtime_error(who + e.what());
+        }
+        try {
+          robot.scheduled_changes =
+              control::CheckedScheduledChanges(changes, robot.scenario.controller);
+        } catch (const std::exception& e) {
+          throw std::runtime_error(who + "--change: " + e.what());
+        }
+        robot.stats_file = app::RobotStatsFile(robot_stats, r.robot_id);
+        options.robots.push_back(std::move(robot));
+      }
+    } catch (const std::exception& e) {
+      WMR_LOG_ERROR("bad --robots: %s", e.what());
+      return bad;
+    }
   }
   options.qos = cli.pacing == "lockstep" ? dds::QosVariant::kLockstep : dds::QosVariant::kDefault;
   app::ApplyNodeCli(cli, options);
