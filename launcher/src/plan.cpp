@@ -2,6 +2,8 @@
 
 #include "wmr/config/yaml_reader.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 
 namespace wmr::launcher {
@@ -66,6 +68,11 @@ void SetAttempt(const Plan& plan, const ProcessRow& row, unsigned attempt, Plann
                         p.port,
                         attempt};
   context.controllers = plan.robots.empty() ? 1 : static_cast<int>(plan.robots.size());
+  if (plan.instances() && robot == nullptr &&
+      (p.component == "plant" || p.component == "controller")) {
+    context.controllers = 1;  // one controller serves every robot
+    context.robots_file = RobotsFilePath(plan, p.component);
+  }
   p.argv = {p.executable.string()};
   const auto rest = row.make_args(context, SpecOf(run_as, p.component));
   p.argv.insert(p.argv.end(), rest.begin(), rest.end());
@@ -142,12 +149,14 @@ Plan MakePlan(const Session& session, const PlanInputs& in) {
   };
   std::vector<Wanted> wanted;
   if (session.recorder_enabled) wanted.push_back({"recorder", &plan.session.recorder, {}});
-  if (!session.fleet()) {
+  // fleet_mode instances: one controller and one plant for every robot, as in a one-robot session.
+  const bool per_robot = session.fleet() && session.fleet_mode == FleetMode::kProcessPerRobot;
+  if (!per_robot) {
     wanted.push_back({"controller", &plan.session.controller, {}});
     wanted.push_back({"plant", &plan.session.plant, {}});
   }
   for (const char* component : {"controller", "plant"}) {
-    for (const RobotSpec& r : session.fleet() ? session.robots : std::vector<RobotSpec>{}) {
+    for (const RobotSpec& r : per_robot ? session.robots : std::vector<RobotSpec>{}) {
       wanted.push_back({component, &SpecOf(plan.session, component), r.robot_id});
     }
   }
@@ -158,7 +167,7 @@ Plan MakePlan(const Session& session, const PlanInputs& in) {
                       "' has no command");
     }
     if (component == "plant") plan.truth = row->truth;
-    if (row->external && robot) {
+    if (row->external && session.fleet()) {
       throw PlanError("bad session: components." + component +
                       ".kind = external in a fleet session (robots:): not supported; the "
                       "launcher supervises an external component of a one-robot session only (run "
@@ -240,12 +249,47 @@ Plan RobotPlan(const Plan& plan, std::size_t robot_index, std::vector<std::size_
   p.notes = plan.notes;
   for (std::size_t i = 0; i < plan.processes.size(); ++i) {
     const PlannedProcess& pp = plan.processes[i];
-    if (pp.robot ? *pp.robot != robot.spec.robot_id : pp.component != "recorder") continue;
+    const bool shared = !pp.robot && (pp.component == "recorder" || plan.instances());
+    if (pp.robot ? *pp.robot != robot.spec.robot_id : !shared) continue;
     if (pp.ends_session) p.ender = p.processes.size();
     p.processes.push_back(pp);
+    // Instances: the robot's own counters are in its folder (--robot-stats-file).
+    if (plan.instances() && pp.component != "recorder") {
+      p.processes.back().stats_file = RobotStatsFileOf(plan, robot_index, pp.stats_file);
+    }
     if (indices != nullptr) indices->push_back(i);
   }
   return p;
+}
+
+std::filesystem::path RobotStatsFileOf(const Plan& plan, std::size_t robot_index,
+                                       const std::filesystem::path& process_stats_file) {
+  return plan.robots.at(robot_index).dir / process_stats_file.filename();
+}
+
+std::filesystem::path RobotsFilePath(const Plan& plan, const std::string& component) {
+  return plan.out_dir / (component + ".robots.yaml");
+}
+
+std::string RobotsFileText(const Plan& plan, const std::string& component) {
+  YAML::Node root;
+  root["robots"] = YAML::Node(YAML::NodeType::Sequence);
+  for (const PlannedRobot& r : plan.robots) {
+    const Session one = RobotSession(plan.session, r.spec);
+    YAML::Node m;
+    m["robot_id"] = r.spec.robot_id;
+    m["scenario"] = fs::absolute(one.scenario).lexically_normal().string();
+    m["set"] = YAML::Node(YAML::NodeType::Sequence);
+    // What the robot's own process gets in process-per-robot: --set of its session, and for the
+    // plant --duration (its scenario's, or the session's).
+    for (const auto& v : SpecOf(one, component).set) m["set"].push_back(v);
+    if (component == "plant") m["set"].push_back("duration_s=" + FormatDouble(r.duration_s));
+    root["robots"].push_back(m);
+  }
+  YAML::Emitter out;
+  out << root;
+  return std::string("# Written by wmr-hil (fleet_mode: instances): the robots wmr-") + component +
+         " serves (--robots).\n" + out.c_str() + "\n";
 }
 
 ParticipantCount CountHostParticipants(const Plan& plan) {

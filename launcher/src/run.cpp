@@ -87,14 +87,30 @@ void PrepareOutputs(const Plan& plan, const fs::path& session_file) {
     fs::create_directories(robot.dir);
     for (const char* stale : {"samples.csv", "summary.json"}) fs::remove(robot.dir / stale);
   }
+  // fleet_mode instances: the robots files the one plant and the one controller read.
+  for (const char* component : {"plant", "controller"}) {
+    if (!plan.instances()) break;
+    const fs::path file = RobotsFilePath(plan, component);
+    std::ofstream out(file);
+    out << RobotsFileText(plan, component);
+    if (!out) throw std::runtime_error("cannot write " + file.string());
+  }
   for (std::size_t i = 0; i < plan.processes.size(); ++i) {
     const PlannedProcess& p = plan.processes[i];
     fs::remove(p.stats_file);
+    // Instances: each robot's counters of a shared process, in the robot's folder.
+    const bool shared = plan.instances() && !p.robot && p.component != "recorder";
+    for (std::size_t k = 0; shared && k < plan.robots.size(); ++k) {
+      fs::remove(RobotStatsFileOf(plan, k, p.stats_file));
+    }
     // A restart's files from an earlier run would be taken for this run's.
     const bool restarts = p.restart.when == RestartPolicy::When::kOnFailure;
     for (unsigned n = 1; restarts && n <= p.restart.max_restarts; ++n) {
       const PlannedProcess r = RestartOf(plan, i, n);
       fs::remove(r.stats_file);
+      for (std::size_t k = 0; shared && k < plan.robots.size(); ++k) {
+        fs::remove(RobotStatsFileOf(plan, k, r.stats_file));
+      }
       fs::remove(r.log);
       if (p.component == "recorder") {
         fs::remove(dir / (plan.session.name + ".restart" + std::to_string(n) + ".mcap"));
@@ -276,13 +292,31 @@ int FinishFleet(const RunOptions& o, const Prepared& run, Collector& collector,
     const Plan one = RobotPlan(plan, k, &indices);
     std::vector<ProcessOutcome> outcomes;
     std::vector<nlohmann::json> one_stats;
+    // Instances: a shared plant's or controller's counters of this robot are in its folder.
+    const auto shared = [&plan](std::size_t i) {
+      return plan.instances() && !plan.processes[i].robot &&
+             plan.processes[i].component != "recorder";
+    };
     for (std::size_t i : indices) {
       outcomes.push_back(supervisor.outcomes()[i]);
-      one_stats.push_back(stats[i]);
+      if (shared(i)) {
+        const ProcessOutcome& out = supervisor.outcomes()[i];
+        outcomes.back().stats_file = RobotStatsFileOf(
+            plan, k, out.stats_file.empty() ? plan.processes[i].stats_file : out.stats_file);
+        one_stats.push_back(ReadStats(outcomes.back().stats_file));
+      } else {
+        one_stats.push_back(stats[i]);
+      }
     }
     std::vector<nlohmann::json> one_fault_stats;
     std::vector<Fault> faults =
         RobotFaults(supervisor.faults(), indices, fault_stats, &one_fault_stats);
+    for (std::size_t f = 0; f < faults.size(); ++f) {
+      const std::size_t i = indices[faults[f].process];
+      if (shared(i) && faults[f].kind == Fault::Kind::kDied && !faults[f].stats_file.empty()) {
+        one_fault_stats[f] = ReadStats(RobotStatsFileOf(plan, k, faults[f].stats_file));
+      }
+    }
     scoring::JoinResult join;
     try {
       join = collector.FinishJoin(robot.spec.robot_id);

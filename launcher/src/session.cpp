@@ -37,20 +37,33 @@ void AppendSecurity(const LaunchContext& c, std::vector<std::string>& a) {
 }
 
 // What every wmr-plant / wmr-controller shares (their command-line contract, issue 3).
+// fleet_mode instances: --robots FILE (each robot's id, scenario and set, written by the launcher)
+// instead of --scenario, --set and --robot-id, and each robot's stats file beside its others.
 std::vector<std::string> CommonArgs(const LaunchContext& c, const ComponentSpec& spec) {
-  // Absolute: the command lines in the logs and summary.json stay valid from any folder.
-  std::vector<std::string> a{"--scenario",
-                             fs::absolute(c.session.scenario).lexically_normal().string()};
-  for (const auto& s : spec.set) {
-    a.push_back("--set");
-    a.push_back(s);
+  std::vector<std::string> a;
+  if (!c.robots_file.empty()) {
+    a = {"--robots", c.robots_file.string(),
+         "--pacing", std::string{ToString(c.session.pacing)},
+         "--domain", std::to_string(c.session.domain_id)};
+  } else {
+    // Absolute: the command lines in the logs and summary.json stay valid from any folder.
+    a = {"--scenario", fs::absolute(c.session.scenario).lexically_normal().string()};
+    for (const auto& s : spec.set) {
+      a.push_back("--set");
+      a.push_back(s);
+    }
+    a.insert(a.end(),
+             {"--pacing", std::string{ToString(c.session.pacing)}, "--robot-id",
+              std::to_string(c.session.robot_id), "--domain", std::to_string(c.session.domain_id)});
   }
-  a.insert(a.end(),
-           {"--pacing", std::string{ToString(c.session.pacing)}, "--robot-id",
-            std::to_string(c.session.robot_id), "--domain", std::to_string(c.session.domain_id)});
   if (!c.profiles_file.empty()) a.insert(a.end(), {"--profiles", c.profiles_file.string()});
   AppendSecurity(c, a);
   if (!c.stats_file.empty()) a.insert(a.end(), {"--stats-file", c.stats_file.string()});
+  if (!c.robots_file.empty() && !c.stats_file.empty()) {
+    a.insert(a.end(),
+             {"--robot-stats-file",
+              (c.stats_file.parent_path() / "robot-{id}" / c.stats_file.filename()).string()});
+  }
   return a;
 }
 
@@ -68,10 +81,11 @@ std::vector<std::string> SimPlantArgs(const LaunchContext& c, const ComponentSpe
   // --min-sensor-readers: the controller's and the recorder's wmr/sensor readers too, so that
   // no reader depends on TRANSIENT_LOCAL history for the first samples (in a fleet every
   // robot's controller reads every robot's samples and keeps its own).
-  a.insert(a.end(), {"--duration", FormatDouble(c.duration_s), "--startup-timeout",
-                     FormatDouble(c.session.startup_timeout_s), "--min-truth-readers",
-                     std::to_string(1 + c.extra_readers), "--min-sensor-readers",
-                     std::to_string(c.controllers + c.extra_readers)});
+  // Instances: each robot's duration is in its robots-file entry (duration_s=...).
+  if (c.robots_file.empty()) a.insert(a.end(), {"--duration", FormatDouble(c.duration_s)});
+  a.insert(a.end(), {"--startup-timeout", FormatDouble(c.session.startup_timeout_s),
+                     "--min-truth-readers", std::to_string(1 + c.extra_readers),
+                     "--min-sensor-readers", std::to_string(c.controllers + c.extra_readers)});
   if (c.session.pacing == Pacing::kRealtime) {
     a.insert(a.end(), {"--command-timeout-cycles", std::to_string(c.session.command_timeout_cycles),
                        "--stall-hold-cycles", std::to_string(c.session.stall_hold_cycles)});
@@ -391,13 +405,17 @@ void ReadRobots(MapReader& top, const std::vector<std::vector<std::string>>& set
     m.Finish();
     s.robots.push_back(std::move(r));
   }
-  top.Choice("fleet_mode", {"process-per-robot"}, "process-per-robot");
-  s.fleet_mode = FleetMode::kProcessPerRobot;
+  s.fleet_mode = top.Choice("fleet_mode", {"process-per-robot", "instances"},
+                            "process-per-robot") == "instances"
+                     ? FleetMode::kInstances
+                     : FleetMode::kProcessPerRobot;
 }
 
 }  // namespace
 
-std::string_view ToString(FleetMode) noexcept { return "process-per-robot"; }
+std::string_view ToString(FleetMode mode) noexcept {
+  return mode == FleetMode::kInstances ? "instances" : "process-per-robot";
+}
 
 std::string RobotName(std::uint16_t robot_id) { return "robot-" + std::to_string(robot_id); }
 

@@ -525,5 +525,82 @@ TEST(PlanTest, FleetOneProcessPairPerRobot) {
   EXPECT_EQ(three.session.scenario, fs::path(fixed));
 }
 
+// fleet_mode: instances: the fleet of sessions/fleet-3-lockstep.yaml served by one controller
+// and one plant, named as in a one-robot session; each reads the robots file the launcher writes
+// (each robot's id, absolute scenario and set, as its own process would get them in
+// process-per-robot) and writes each robot's counters into the robot's folder.
+TEST(PlanTest, FleetInstancesOnePlantAndOneControllerForAllRobots) {
+  Session s = Load("fleet-3-lockstep.yaml");
+  s.fleet_mode = FleetMode::kInstances;
+  PlanInputs in{kOut, kProfiles, 30, 3000, Lookup()};
+  in.robots = {{30, 3000}, {30, 3000}, {20, 2000}};
+  const Plan plan = MakePlan(s, in);
+  ASSERT_TRUE(plan.instances());
+  ASSERT_EQ(Names(plan), (std::vector<std::string>{"recorder", "controller", "plant"}));
+  EXPECT_EQ(plan.ender, 2u);
+  EXPECT_EQ(plan.last_seq, 3000u);
+  EXPECT_EQ(
+      plan.processes[2].argv,
+      (Argv{"/opt/wmr/bin/wmr-plant", "--robots", kOut + "/plant.robots.yaml", "--pacing",
+            "lockstep", "--domain", "0", "--profiles", kProfiles, "--stats-file",
+            kOut + "/plant.stats.json", "--robot-stats-file", kOut + "/robot-{id}/plant.stats.json",
+            "--startup-timeout", "10", "--min-truth-readers", "2", "--min-sensor-readers", "2"}));
+  EXPECT_EQ(plan.processes[1].argv,
+            (Argv{"/opt/wmr/bin/wmr-controller", "--robots", kOut + "/controller.robots.yaml",
+                  "--pacing", "lockstep", "--domain", "0", "--profiles", kProfiles, "--stats-file",
+                  kOut + "/controller.stats.json", "--robot-stats-file",
+                  kOut + "/robot-{id}/controller.stats.json", "--startup-timeout", "10",
+                  "--min-state-readers", "2"}));
+  const std::string sat = Scenario("paper-controllable-sat.yaml");
+  const std::string fixed = Scenario("paper-fixed-sat.yaml");
+  const YAML::Node plant = YAML::Load(RobotsFileText(plan, "plant"));
+  ASSERT_EQ(plant["robots"].size(), 3u);
+  EXPECT_EQ(plant["robots"][1]["robot_id"].as<int>(), 2);
+  EXPECT_EQ(plant["robots"][1]["scenario"].as<std::string>(), sat);
+  EXPECT_EQ(
+      plant["robots"][1]["set"].as<std::vector<std::string>>(),
+      (std::vector<std::string>{"disturbance.seed=7", "initial.phi_deg=12", "duration_s=30"}));
+  EXPECT_EQ(plant["robots"][2]["scenario"].as<std::string>(), fixed);
+  EXPECT_EQ(plant["robots"][2]["set"].as<std::vector<std::string>>(),
+            (std::vector<std::string>{"disturbance.seed=3", "duration_s=20"}));
+  const YAML::Node controller = YAML::Load(RobotsFileText(plan, "controller"));
+  EXPECT_EQ(controller["robots"][0]["set"].size(), 0u);
+  EXPECT_EQ(controller["robots"][2]["set"].as<std::vector<std::string>>(),
+            (std::vector<std::string>{"disturbance.seed=3"}));
+  EXPECT_EQ(RobotsFilePath(plan, "plant"), fs::path(kOut) / "plant.robots.yaml");
+
+  // A restart reads the same robots file, its counters under its own name.
+  const PlannedProcess again = RestartOf(plan, 1, 1);
+  EXPECT_EQ(again.argv[2], kOut + "/controller.robots.yaml");
+  EXPECT_EQ(again.argv.back(), "2");
+  EXPECT_NE(std::find(again.argv.begin(), again.argv.end(),
+                      kOut + "/robot-{id}/controller.restart1.stats.json"),
+            again.argv.end());
+
+  // Robot 3 alone: the shared processes, with its own counters; its own duration.
+  std::vector<std::size_t> indices;
+  const Plan three = RobotPlan(plan, 2, &indices);
+  EXPECT_EQ(indices, (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(Names(three), (std::vector<std::string>{"recorder", "controller", "plant"}));
+  EXPECT_EQ(three.ender, 2u);
+  EXPECT_EQ(three.last_seq, 2000u);
+  EXPECT_EQ(three.processes[2].stats_file, fs::path(kOut) / "robot-3/plant.stats.json");
+  EXPECT_EQ(three.processes[1].stats_file, fs::path(kOut) / "robot-3/controller.stats.json");
+  EXPECT_EQ(three.processes[0].stats_file, plan.processes[0].stats_file);
+
+  // The participants: launcher, recorder, controller, plant, tools, whatever the robot count;
+  // process-per-robot: two per robot.
+  EXPECT_EQ(CountHostParticipants(plan).total, 4 + kToolParticipants);
+  s.robots.clear();
+  in.robots.clear();
+  for (std::uint16_t id = 1; id <= 32; ++id) {
+    s.robots.push_back({id, s.scenario, {}});
+    in.robots.emplace_back(30, 3000);
+  }
+  EXPECT_NO_THROW(CheckParticipantLimit(MakePlan(s, in), 32, kProfiles));
+  s.fleet_mode = FleetMode::kProcessPerRobot;
+  EXPECT_THROW(CheckParticipantLimit(MakePlan(s, in), 32, kProfiles), PlanError);
+}
+
 }  // namespace
 }  // namespace wmr::launcher

@@ -644,10 +644,27 @@ TEST_F(FleetSessionTest, BadRobotsAreErrorsNamingTheEntry) {
   EXPECT_TRUE(has(e, "robots") && has(e, "at least one robot")) << e;
   e = ErrorOf(Write("both.yaml", Fleet("  - robot_id: 1\n") + "robot_id: 2\n"));
   EXPECT_TRUE(has(e, "robot_id") && has(e, "each entry has its robot_id")) << e;
-  e = ErrorOf(Write("mode.yaml", Fleet("  - robot_id: 1\n") + "fleet_mode: instances\n"));
-  EXPECT_TRUE(has(e, "fleet_mode") && has(e, "process-per-robot")) << e;
+  e = ErrorOf(Write("mode.yaml", Fleet("  - robot_id: 1\n") + "fleet_mode: threads\n"));
+  EXPECT_TRUE(has(e, "fleet_mode") && has(e, "process-per-robot") && has(e, "instances")) << e;
   e = ErrorOf(Write("single.yaml", Good() + "fleet_mode: process-per-robot\n"));
   EXPECT_TRUE(has(e, "fleet_mode") && has(e, "is for a session with robots:")) << e;
+}
+
+// fleet_mode: instances (one plant and one controller serve every robot); the default is
+// process-per-robot, and the mode reads back from session.yaml.
+TEST_F(FleetSessionTest, FleetModeInstances) {
+  const Session per = LoadSession(Write("per.yaml", Fleet("  - robot_id: 1\n")));
+  EXPECT_EQ(per.fleet_mode, FleetMode::kProcessPerRobot);
+  const Session s = LoadSession(
+      Write("inst.yaml", Fleet("  - robot_id: 1\n  - robot_id: 2\n") + "fleet_mode: instances\n"));
+  EXPECT_EQ(s.fleet_mode, FleetMode::kInstances);
+  EXPECT_EQ(ToString(s.fleet_mode), "instances");
+  EXPECT_EQ(ToString(FleetMode::kProcessPerRobot), "process-per-robot");
+  const Session again = LoadSession(Write("again.yaml", YAML::Dump(ToYaml(s, 3))));
+  EXPECT_EQ(again.fleet_mode, FleetMode::kInstances);
+  EXPECT_EQ(again.robots.size(), 2U);
+  const std::string e = ErrorOf(Write("one.yaml", Good() + "fleet_mode: instances\n"));
+  EXPECT_NE(e.find("is for a session with robots:"), std::string::npos) << e;
 }
 
 TEST_F(FleetSessionTest, AFleetRunsTheSimKindsOnly) {

@@ -82,12 +82,29 @@ struct Plan {
   // A fleet (session.robots): every robot's plant ends the run (the run ends when all have);
   // duration_s and last_seq above are the longest robot's.
   std::vector<PlannedRobot> robots;
+  // fleet_mode instances: one plant and one controller ("plant", "controller") serve every
+  // robot; each reads DIR/<component>.robots.yaml (RobotsFileText) and writes each robot's
+  // counters to DIR/robot-<id>/<its stats file's name>.
+  bool instances() const noexcept {
+    return session.fleet() && session.fleet_mode == FleetMode::kInstances;
+  }
 };
 
 // The plan of robot `robot_index` of a fleet alone: its processes (and the recorder), its
 // session (RobotSession), duration, last seq and folder: what its own summary.json reports.
 // `indices` gets each process's index in `plan.processes`.
 Plan RobotPlan(const Plan& plan, std::size_t robot_index, std::vector<std::size_t>* indices);
+
+// fleet_mode instances: the robots file of `component` ("plant", "controller"),
+// DIR/<component>.robots.yaml, and its text: each robot's robot_id, absolute scenario and set
+// (what its process would get in process-per-robot: the component's set:, the robot's set:, and
+// for the plant duration_s=<its duration>). The launcher writes it before the start.
+std::filesystem::path RobotsFilePath(const Plan& plan, const std::string& component);
+std::string RobotsFileText(const Plan& plan, const std::string& component);
+// fleet_mode instances: where robot `robot_index`'s counters of the process whose stats file is
+// `process_stats_file` are: DIR/robot-<id>/<that file's name>.
+std::filesystem::path RobotStatsFileOf(const Plan& plan, std::size_t robot_index,
+                                       const std::filesystem::path& process_stats_file);
 
 // An error in the plan (a kind without a command, no executable, a session that never ends):
 // the launcher reports it and exits ExitCode::kBadInput before anything starts.

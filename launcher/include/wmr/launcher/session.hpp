@@ -56,9 +56,11 @@ struct RobotSpec {
   std::vector<std::string> set;    // --set of this robot's plant and controller (after theirs)
 };
 
-// How a fleet's robots are served: one wmr-plant and one wmr-controller per robot.
-enum class FleetMode { kProcessPerRobot };
-std::string_view ToString(FleetMode mode) noexcept;  // "process-per-robot"
+// How a fleet's robots are served: one wmr-plant and one wmr-controller per robot
+// (process-per-robot), or one wmr-plant and one wmr-controller serving every robot as instances
+// of the same topics, one participant each (instances; launcher/README.md "Several robots").
+enum class FleetMode { kProcessPerRobot, kInstances };
+std::string_view ToString(FleetMode mode) noexcept;  // "process-per-robot", "instances"
 
 struct Session {
   std::filesystem::path file;  // the session file as given
@@ -128,6 +130,9 @@ struct LaunchContext {
   std::filesystem::path port{};  // serial kinds: the device or the emulator's pty link (resolved)
   unsigned attempt{0};  // 0: the first start; n: the n-th restart (the recorder's file name)
   int controllers{1};   // wmr/sensor readers of the controllers: one per robot of a fleet
+  // fleet_mode instances, the plant and the controller: the robots file it serves (--robots);
+  // its per-robot stats files are DIR/robot-{id}/<stats file's name> (--robot-stats-file).
+  std::filesystem::path robots_file{};
 };
 
 using ArgsBuilder = std::vector<std::string> (*)(const LaunchContext& context,
