@@ -1,0 +1,100 @@
+"""A fleet served as instances in real time (sessions/fleet-3-realtime.yaml with fleet_mode:
+instances: three robots, one wmr-plant and one wmr-controller for all): SIGSTOP of the one
+controller for about 1 s at robot time >= FAULT_AT_S, then SIGCONT. Every robot's plant goes to
+its safe state within command_timeout_cycles + 2 of its own published cycles after its last
+fresh command (each robot's aliveness follows the writer its own gate follows), every robot
+resumes tracking when the controller answers again and is back within the paper's tolerance
+(0.5 mm, 0.5 deg) for 1 s; no robot's gate ever applied another robot's command
+(wrong_robot = 0, other_writer = 0); the launcher saw the stop and waited (no restart); the
+recording holds every robot's ground truth gap-free (the independent @mcap/core reader).
+
+Label realtime: a wall-clock session on a shared 2-core VM.
+"""
+import csv
+import signal
+import time
+
+from session_run import (HilRun, back_within_tolerance, first_entry_after,
+                         first_resume_after, published_lag, recording_seqs)
+from wmrtest import SOURCE, check, main, read_json
+
+DOMAIN = 88
+THRESHOLD = 5  # realtime.command_timeout_cycles of the session
+FAULT_AT_S = 5.0
+STOP_S = 1.0
+DURATION_S = 16
+ROBOTS = (1, 2, 3)
+
+
+def rows_of(out, rid):
+    with open(out / f"robot-{rid}" / "samples.csv") as f:
+        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+
+
+def test(tmp):
+    session = tmp / "fleet-instances-stop.yaml"
+    session.write_text("\n".join([
+        f"base: {SOURCE / 'sessions/fleet-3-realtime.yaml'}",
+        "name: fleet-instances-stop",
+        f"duration_s: {DURATION_S}",
+        "fleet_mode: instances",
+    ]) + "\n")
+    hil = HilRun(tmp, session, DOMAIN)
+    try:
+        hil.wait_robot_time(FAULT_AT_S)
+        fault_ns = hil.signal("controller", signal.SIGSTOP)
+        time.sleep(STOP_S)
+        hil.signal("controller", signal.SIGCONT)
+        rc = hil.wait(60)
+    finally:
+        hil.stop()
+    print(f"wmr-hil exit code {rc}")
+    check(rc == 0, f"wmr-hil exit {rc}:\n" + hil.console())
+    s = hil.summary()
+    check(s["session"]["fleet_mode"] == "instances", f"session: {s['session']}")
+    check(sorted(s["processes"]) == ["controller", "plant", "recorder"],
+          f"processes: {sorted(s['processes'])}")
+    faults = s["faults"]
+    check(len(faults) == 1 and faults[0]["process"] == "controller" and
+          faults[0]["signal"] == "SIGSTOP" and faults[0]["action"] == "waited" and
+          "continued_at_s" in faults[0], f"want the one stop injected: {faults}")
+    check(s["processes"]["controller"]["restarts"] == 0, "a stopped controller was restarted")
+    print(f"launcher: controller stopped for {faults[0]['stopped_for_s']:.2f} s (as it saw it)")
+
+    for rid in ROBOTS:
+        out = hil.out
+        stats = read_json(out / f"robot-{rid}" / "plant.stats.json")
+        check(stats["robot_id"] == rid, f"robot-{rid}/plant.stats.json: {stats.get('robot_id')}")
+        entry = first_entry_after(stats, fault_ns)
+        check(entry is not None, f"robot {rid} never entered its safe state: "
+              f"{stats['safe_state_events']}")
+        lag = published_lag(entry)
+        print(f"robot {rid}: safe state at sample {entry['sample']}, {lag} published cycles "
+              f"after the last fresh command ({entry['reason']}), "
+              f"{(entry['stamp_ns'] - fault_ns) / 1e6:.0f} ms after the SIGSTOP")
+        check(lag <= THRESHOLD + 2, f"robot {rid}: safe state {lag} cycles after the last fresh "
+              f"command (threshold {THRESHOLD} + 2)")
+        resume = first_resume_after(stats, entry["sample"])
+        check(resume is not None, f"robot {rid} never left its safe state")
+        t_back = back_within_tolerance(rows_of(out, rid), resume["t_s"])
+        print(f"robot {rid}: tracking resumed at t = {resume['t_s']:.2f} s, within tolerance "
+              f"again at t = {t_back} s")
+        check(t_back is not None, f"robot {rid} never back within the tolerance for 1 s")
+        gate = stats["command_gate"]["commands"]
+        check(gate["wrong_robot"] == 0 and gate["other_writer"] == 0,
+              f"robot {rid}'s gate saw another robot's or writer's commands: {gate}")
+        ctrl = read_json(out / f"robot-{rid}" / "controller.stats.json")
+        check(ctrl["robot_id"] == rid, f"robot-{rid}/controller.stats.json: {ctrl}")
+
+    js = recording_seqs(hil.out / "fleet-instances-stop.mcap")
+    check(js["complete"], "the recording is not complete")
+    for rid in ROBOTS:
+        g = js["seq_per_robot"].get(f"wmr/ground_truth@{rid}")
+        check(g is not None and g["duplicates"] == 0 and g["min"] == 0 and
+              g["distinct"] == g["max"] + 1 and g["max"] == DURATION_S * 100,
+              f"robot {rid}'s ground truth in the recording: {g}")
+    print("recording: every robot's ground truth gap-free")
+
+
+if __name__ == "__main__":
+    main(test)
