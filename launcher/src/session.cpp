@@ -405,10 +405,11 @@ void ReadRobots(MapReader& top, const std::vector<std::vector<std::string>>& set
     m.Finish();
     s.robots.push_back(std::move(r));
   }
-  s.fleet_mode = top.Choice("fleet_mode", {"process-per-robot", "instances"},
-                            "process-per-robot") == "instances"
-                     ? FleetMode::kInstances
-                     : FleetMode::kProcessPerRobot;
+  // The default: the mode bench/fleet_scale.py measured cheaper (bench/RESULTS.md, issue 14).
+  s.fleet_mode =
+      top.Choice("fleet_mode", {"process-per-robot", "instances"}, "instances") == "instances"
+          ? FleetMode::kInstances
+          : FleetMode::kProcessPerRobot;
 }
 
 }  // namespace

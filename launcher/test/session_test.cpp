@@ -604,7 +604,7 @@ TEST_F(FleetSessionTest, RobotsWithTheirOwnScenarioAndOverrides) {
   EXPECT_EQ(s.robots[1].robot_id, 9);
   EXPECT_EQ(s.robots[1].set, (std::vector<std::string>{"a.b=1", "c=2"}));
   EXPECT_EQ(s.robots[2].scenario, (dir_ / "other.yaml").lexically_normal());  // file-relative
-  EXPECT_EQ(s.fleet_mode, FleetMode::kProcessPerRobot);
+  EXPECT_EQ(s.fleet_mode, FleetMode::kInstances);                             // the default
 
   // Robot 9 runs as robot 9, its set: after the component's.
   const Session nine = RobotSession(s, s.robots[1]);
@@ -650,10 +650,13 @@ TEST_F(FleetSessionTest, BadRobotsAreErrorsNamingTheEntry) {
   EXPECT_TRUE(has(e, "fleet_mode") && has(e, "is for a session with robots:")) << e;
 }
 
-// fleet_mode: instances (one plant and one controller serve every robot); the default is
-// process-per-robot, and the mode reads back from session.yaml.
+// fleet_mode: instances (one plant and one controller serve every robot) is the default,
+// process-per-robot is chosen by name, and the mode reads back from session.yaml.
 TEST_F(FleetSessionTest, FleetModeInstances) {
-  const Session per = LoadSession(Write("per.yaml", Fleet("  - robot_id: 1\n")));
+  const Session def = LoadSession(Write("def.yaml", Fleet("  - robot_id: 1\n")));
+  EXPECT_EQ(def.fleet_mode, FleetMode::kInstances);
+  const Session per = LoadSession(
+      Write("per.yaml", Fleet("  - robot_id: 1\n") + "fleet_mode: process-per-robot\n"));
   EXPECT_EQ(per.fleet_mode, FleetMode::kProcessPerRobot);
   const Session s = LoadSession(
       Write("inst.yaml", Fleet("  - robot_id: 1\n  - robot_id: 2\n") + "fleet_mode: instances\n"));

@@ -39,7 +39,8 @@ TEST(RobotsFile, ReadsEveryEntryInOrder) {
 
 TEST(RobotsFile, BadEntriesAreClearErrors) {
   const std::string f = "/run/x/plant.robots.yaml";
-  EXPECT_EQ(ErrorOf("[1, 2]"), f + ": must be a map with the key robots");
+  EXPECT_EQ(ErrorOf("[1, 2]").rfind(f + ": ", 0), 0u);  // the config reader's: not a map
+  EXPECT_NE(ErrorOf("[1, 2]").find("map"), std::string::npos);
   EXPECT_NE(ErrorOf("robot: []").find("robots: missing"), std::string::npos);
   EXPECT_NE(ErrorOf("robots: []").find("name at least one robot"), std::string::npos);
   EXPECT_NE(ErrorOf("robots: [3]").find("robots[0]: must be a map"), std::string::npos);

@@ -92,7 +92,7 @@ struct Session {
   ComponentSpec recorder{"mcap", {}, {}};
   // robots: several robots in one session (empty: one robot, robot_id and scenario above).
   std::vector<RobotSpec> robots;
-  FleetMode fleet_mode{FleetMode::kProcessPerRobot};
+  FleetMode fleet_mode{FleetMode::kInstances};  // the default: the cheaper (bench/RESULTS.md)
   bool fleet() const noexcept { return !robots.empty(); }
 };
 
