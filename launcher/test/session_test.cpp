@@ -604,7 +604,7 @@ TEST_F(FleetSessionTest, RobotsWithTheirOwnScenarioAndOverrides) {
   EXPECT_EQ(s.robots[1].robot_id, 9);
   EXPECT_EQ(s.robots[1].set, (std::vector<std::string>{"a.b=1", "c=2"}));
   EXPECT_EQ(s.robots[2].scenario, (dir_ / "other.yaml").lexically_normal());  // file-relative
-  EXPECT_EQ(s.fleet_mode, FleetMode::kProcessPerRobot);
+  EXPECT_EQ(s.fleet_mode, FleetMode::kInstances);                             // the default
 
   // Robot 9 runs as robot 9, its set: after the component's.
   const Session nine = RobotSession(s, s.robots[1]);
@@ -644,10 +644,30 @@ TEST_F(FleetSessionTest, BadRobotsAreErrorsNamingTheEntry) {
   EXPECT_TRUE(has(e, "robots") && has(e, "at least one robot")) << e;
   e = ErrorOf(Write("both.yaml", Fleet("  - robot_id: 1\n") + "robot_id: 2\n"));
   EXPECT_TRUE(has(e, "robot_id") && has(e, "each entry has its robot_id")) << e;
-  e = ErrorOf(Write("mode.yaml", Fleet("  - robot_id: 1\n") + "fleet_mode: instances\n"));
-  EXPECT_TRUE(has(e, "fleet_mode") && has(e, "process-per-robot")) << e;
+  e = ErrorOf(Write("mode.yaml", Fleet("  - robot_id: 1\n") + "fleet_mode: threads\n"));
+  EXPECT_TRUE(has(e, "fleet_mode") && has(e, "process-per-robot") && has(e, "instances")) << e;
   e = ErrorOf(Write("single.yaml", Good() + "fleet_mode: process-per-robot\n"));
   EXPECT_TRUE(has(e, "fleet_mode") && has(e, "is for a session with robots:")) << e;
+}
+
+// fleet_mode: instances (one plant and one controller serve every robot) is the default,
+// process-per-robot is chosen by name, and the mode reads back from session.yaml.
+TEST_F(FleetSessionTest, FleetModeInstances) {
+  const Session def = LoadSession(Write("def.yaml", Fleet("  - robot_id: 1\n")));
+  EXPECT_EQ(def.fleet_mode, FleetMode::kInstances);
+  const Session per = LoadSession(
+      Write("per.yaml", Fleet("  - robot_id: 1\n") + "fleet_mode: process-per-robot\n"));
+  EXPECT_EQ(per.fleet_mode, FleetMode::kProcessPerRobot);
+  const Session s = LoadSession(
+      Write("inst.yaml", Fleet("  - robot_id: 1\n  - robot_id: 2\n") + "fleet_mode: instances\n"));
+  EXPECT_EQ(s.fleet_mode, FleetMode::kInstances);
+  EXPECT_EQ(ToString(s.fleet_mode), "instances");
+  EXPECT_EQ(ToString(FleetMode::kProcessPerRobot), "process-per-robot");
+  const Session again = LoadSession(Write("again.yaml", YAML::Dump(ToYaml(s, 3))));
+  EXPECT_EQ(again.fleet_mode, FleetMode::kInstances);
+  EXPECT_EQ(again.robots.size(), 2U);
+  const std::string e = ErrorOf(Write("one.yaml", Good() + "fleet_mode: instances\n"));
+  EXPECT_NE(e.find("is for a session with robots:"), std::string::npos) << e;
 }
 
 TEST_F(FleetSessionTest, AFleetRunsTheSimKindsOnly) {
