@@ -3,27 +3,35 @@
 samples.csv and summary.json written) against `wmr-sweep` runs per second on 1 thread and on
 every core, in the same benchmark. Prints figures; asserts nothing.
 
-Usage: bench/sweep_bench.py [BUILD_DIR] [--runs N]    (default build/, 15 wmr-sim runs)
+Usage: bench/sweep_bench.py [BUILD_DIR] [--runs N] [--baseline WMR_SIM] [--sim-only]
+       (default build/, 15 wmr-sim runs)
 
 - wmr-sim: N whole processes back to back, wall time of each from this script (fork to exit):
-  median, min, max, and the median as a multiple of real time (goal >= 3000x). CPU time of the
-  children (user + sys, getrusage) per run: the CSV writer thread overlaps the loop, so the CPU
-  time is larger than the wall time on 2 cores.
+  mean +- stddev, median, min, max, and the median as a multiple of real time (goal >= 3000x).
+  CPU time of each child (user + sys, wait4) per run: the CSV writer thread overlaps the loop,
+  so the CPU time can be larger than the wall time on 2 cores.
+- --baseline WMR_SIM: another wmr-sim binary (e.g. main's), run alternately with this build's
+  (A B A B ...) so both see the same load; its figures and the ratio are printed beside.
+- --sim-only: skip the sweeps.
 - wmr-sweep sweeps/controllable-random.yaml (100 runs of 140 s): runs per second from its
   sweep.json on 1 thread and on every core, against the 1 / median wmr-sim processes a second.
 """
 import json
 import os
-import resource
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
 
-args = [a for a in sys.argv[1:] if not a.startswith("--")]
+def option(name):
+    return sys.argv[sys.argv.index(name) + 1] if name in sys.argv else None
+
+
+valued = {i + 1 for i, a in enumerate(sys.argv) if a in ("--runs", "--baseline")}
+args = [a for i, a in enumerate(sys.argv) if i and i not in valued and not a.startswith("--")]
 build = os.path.abspath(args[0] if args else "build")
-runs = int(sys.argv[sys.argv.index("--runs") + 1]) if "--runs" in sys.argv else 15
+runs = int(option("--runs") or 15)
 src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sim = os.path.join(build, "sim", "wmr-sim")
 sweep = os.path.join(build, "sim", "wmr-sweep")
@@ -33,25 +41,56 @@ duration_s = 140.0
 with open("/proc/loadavg") as f:
     print("load average before:", " ".join(f.read().split()[:3]), "on", os.cpu_count(), "cores")
 
-with tempfile.TemporaryDirectory() as tmp:
-    walls = []
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    for k in range(runs + 1):
-        t0 = time.perf_counter()
-        subprocess.run([sim, scenario, "--out", os.path.join(tmp, "sim"), "-q"], check=True)
-        if k:  # the first run warms the page cache
-            walls.append(time.perf_counter() - t0)
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime) / (runs + 1)
-    summary = json.load(open(os.path.join(tmp, "sim", "summary.json")))
+
+
+def run_sim(exe, out):
+    """One whole wmr-sim process: (wall s, CPU s of the child)."""
+    t0 = time.perf_counter()
+    pid = os.spawnv(os.P_NOWAIT, exe, [exe, scenario, "--out", out, "-q"])
+    _, status, usage = os.wait4(pid, 0)
+    wall = time.perf_counter() - t0
+    if os.waitstatus_to_exitcode(status) != 0:
+        sys.exit(f"{exe} failed ({status})")
+    return wall, usage.ru_utime + usage.ru_stime
+
+
+def describe(name, walls, cpus, loop_s):
     med = statistics.median(walls)
-    print(f"wmr-sim, whole process, 140 s scenario, {runs} runs: median {med * 1e3:.1f} ms "
-          f"(min {min(walls) * 1e3:.1f}, max {max(walls) * 1e3:.1f}) = {duration_s / med:.0f}x "
-          f"real time (goal 3000x: {'met' if duration_s / med >= 3000 else 'missed'}); "
-          f"CPU {cpu * 1e3:.1f} ms per run; its loop alone {summary['runner']['wall_time_s'] * 1e3:.1f} ms "
-          f"in the last run")
+    mean = statistics.mean(walls)
+    sd = statistics.stdev(walls) if len(walls) > 1 else 0.0
+    print(f"{name}: whole process, 140 s scenario, {len(walls)} runs: mean {mean * 1e3:.1f} "
+          f"+- {sd * 1e3:.1f} ms, median {med * 1e3:.1f} (min {min(walls) * 1e3:.1f}, max "
+          f"{max(walls) * 1e3:.1f}) = {duration_s / med:.0f}x real time (goal 3000x: "
+          f"{'met' if duration_s / med >= 3000 else 'missed'}); CPU {statistics.mean(cpus) * 1e3:.1f} "
+          f"ms per run; its loop alone {loop_s * 1e3:.1f} ms in the last run")
+    return med
+
+
+baseline = option("--baseline")
+with tempfile.TemporaryDirectory() as tmp:
+    exes = [("wmr-sim", sim)] + ([("baseline", os.path.abspath(baseline))] if baseline else [])
+    walls = {name: [] for name, _ in exes}
+    cpus = {name: [] for name, _ in exes}
+    for k in range(runs + 1):
+        for name, exe in exes:
+            wall, cpu = run_sim(exe, os.path.join(tmp, name))
+            if k:  # the first run of each warms the page cache
+                walls[name].append(wall)
+                cpus[name].append(cpu)
+    meds = {}
+    for name, _ in exes:
+        summary = json.load(open(os.path.join(tmp, name, "summary.json")))
+        meds[name] = describe(name, walls[name], cpus[name], summary["runner"]["wall_time_s"])
+    med = meds["wmr-sim"]
+    if baseline:
+        print(f"baseline / wmr-sim (median wall): {meds['baseline'] / med:.2f}; CPU: "
+              f"{statistics.mean(cpus['baseline']) / statistics.mean(cpus['wmr-sim']):.2f}")
     print(f"wmr-sim processes per second (1 / median): {1 / med:.1f}")
-    for threads in ("1", str(os.cpu_count())):
+    if "--sim-only" in sys.argv:
+        threads_list = ()
+    else:
+        threads_list = ("1", str(os.cpu_count()))
+    for threads in threads_list:
         out = os.path.join(tmp, "sweep" + threads)
         subprocess.run([sweep, os.path.join(src, "sweeps", "controllable-random.yaml"), "--out",
                         out, "--threads", threads, "-q"], check=True)

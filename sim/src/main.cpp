@@ -5,9 +5,11 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -58,16 +60,19 @@ nlohmann::json ScenarioJson(const wmr::scenario::Scenario& scenario, const SimOp
 
 // DIR/samples.csv, written row by row on its own thread while the loop runs (the rows appear
 // in the reserved buffer of RunInto, counted by `done`): formatting ~20 doubles a row overlaps
-// the loop on a second core instead of following it. kAbort stops it.
+// the loop on a second core instead of following it. The rows are formatted into a chunk that
+// goes to the file in one write when full (the stream itself unbuffered: no second copy, and no
+// 1 MB buffer to zero and fault in). kAbort stops it.
 class CsvWriter {
  public:
   static constexpr std::size_t kAbort = static_cast<std::size_t>(-1);
+  static constexpr std::size_t kChunk = std::size_t{128} << 10;
 
   CsvWriter(const std::filesystem::path& file, const wmr::metrics::SampleRow* rows,
             std::size_t count)
-      : buffer_(std::size_t{1} << 20) {
-    out_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
-    out_.open(file);
+      : chunk_(new char[kChunk]) {  // not value-initialised: every byte is written before use
+    out_.rdbuf()->pubsetbuf(nullptr, 0);
+    out_.open(file, std::ios::binary);
     if (out_) thread_ = std::thread([this, rows, count] { Write(rows, count); });
   }
   CsvWriter(const CsvWriter&) = delete;
@@ -91,7 +96,12 @@ class CsvWriter {
 
  private:
   void Write(const wmr::metrics::SampleRow* rows, std::size_t count) {
-    wmr::metrics::WriteCsv(out_, {});  // the header
+    char* const begin = chunk_.get();
+    char* p = begin;
+    const std::string& header = wmr::metrics::CsvHeader();
+    std::memcpy(p, header.data(), header.size());
+    p += header.size();
+    *p++ = '\n';
     std::size_t seen = 0;
     while (seen < count) {
       const std::size_t available = done_.load(std::memory_order_acquire);
@@ -100,13 +110,20 @@ class CsvWriter {
         done_.wait(seen, std::memory_order_acquire);
         continue;
       }
-      for (; seen < available; ++seen) wmr::metrics::WriteCsvRow(out_, rows[seen]);
+      for (; seen < available; ++seen) {
+        if (static_cast<std::size_t>(begin + kChunk - p) < wmr::metrics::kCsvRowMaxChars) {
+          out_.write(begin, p - begin);
+          p = begin;
+        }
+        p = wmr::metrics::FormatCsvRow(rows[seen], p);
+      }
     }
+    out_.write(begin, p - begin);
     out_.close();
     ok_ = !out_.fail();
   }
 
-  std::vector<char> buffer_;
+  std::unique_ptr<char[]> chunk_;
   std::ofstream out_;
   std::atomic<std::size_t> done_{0};
   bool ok_ = false;

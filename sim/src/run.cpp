@@ -31,7 +31,7 @@ class SimCycle final : public loop::CycleComponent {
 
   loop::CycleResult Read(const loop::CycleInfo&) override {
     truth_ = plant_.Truth();
-    measurement_ = plant_.Measure();
+    measurement_ = plant_.Measure(truth_);
     return loop::CycleResult::kContinue;
   }
 
@@ -58,7 +58,8 @@ class SimCycle final : public loop::CycleComponent {
     if (rows_done_) {
       const std::size_t n = result_.rows.size();
       rows_done_->store(n, std::memory_order_release);
-      if (n % 64 == 0 || k == steps_) rows_done_->notify_all();
+      // A wake-up (a futex call) every 256 rows: the writer formats them in one go.
+      if (n % 256 == 0 || k == steps_) rows_done_->notify_all();
     }
     return k < steps_ ? loop::CycleResult::kContinue : loop::CycleResult::kStop;
   }

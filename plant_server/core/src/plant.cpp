@@ -19,16 +19,10 @@ State8 Pack(const PlantState& s) {
 
 PlantState Unpack(const State8& v) { return {v(0), v(1), v(2), v(3), v(4), v(5), v(6), v(7)}; }
 
-}  // namespace
-
-PlantModel::PlantModel(const PlantParams& params) : params_(params), robot_(params.robot) {
-  model::Validate(params_.torch);
-  model::RequirePositive("servo.bandwidth_rad_s", params_.servo.bandwidth_rad_s);
-  model::RequirePositive("servo.max_torque_nm", params_.servo.max_torque_nm);
-  model::RequireInRange("max_substep_s", params_.max_substep_s, 1e-6, 1e-3);
-}
-
-Vec2 AppliedTorque(const PlantState& s, const PlantCommand& c, const PlantModel& m) {
+// The public functions below are these, inlined where Step calls them (four derivatives per RK4
+// sub-step, 40 per 10 ms cycle): the same operations in the same order, so the same bits.
+[[gnu::always_inline]] inline Vec2 AppliedTorqueImpl(const PlantState& s, const PlantCommand& c,
+                                                     const PlantModel& m) {
   if (c.mode == CommandMode::kTorque) return c.tau_nm;
   const model::RobotModel& robot = m.robot();
   const Vec2 z{s.w_rw_rad_s, s.w_lw_rad_s};
@@ -39,12 +33,12 @@ Vec2 AppliedTorque(const PlantState& s, const PlantCommand& c, const PlantModel&
   return tau.cwiseMax(-lim).cwiseMin(lim);
 }
 
-PlantState Derivatives(const PlantState& s, const PlantCommand& c, const Vec2& f,
-                       const PlantModel& m) {
+[[gnu::always_inline]] inline PlantState DerivativesImpl(const PlantState& s, const PlantCommand& c,
+                                                         const Vec2& f, const PlantModel& m) {
   const model::RobotModel& robot = m.robot();
   const Vec2 z{s.w_rw_rad_s, s.w_lw_rad_s};
   const Vec2 eta = robot.BodyVelocity(z);  // (14): [v, ω]
-  const Vec2 z_dot = robot.WheelAcceleration(z, AppliedTorque(s, c, m), f);
+  const Vec2 z_dot = robot.WheelAcceleration(z, AppliedTorqueImpl(s, c, m), f);
   PlantState d;
   d.x_m = eta(0) * std::cos(s.phi_rad);  // (13)
   d.y_m = eta(0) * std::sin(s.phi_rad);
@@ -57,13 +51,33 @@ PlantState Derivatives(const PlantState& s, const PlantCommand& c, const Vec2& f
   return d;
 }
 
+}  // namespace
+
+PlantModel::PlantModel(const PlantParams& params) : params_(params), robot_(params.robot) {
+  model::Validate(params_.torch);
+  model::RequirePositive("servo.bandwidth_rad_s", params_.servo.bandwidth_rad_s);
+  model::RequirePositive("servo.max_torque_nm", params_.servo.max_torque_nm);
+  model::RequireInRange("max_substep_s", params_.max_substep_s, 1e-6, 1e-3);
+}
+
+Vec2 AppliedTorque(const PlantState& s, const PlantCommand& c, const PlantModel& m) {
+  return AppliedTorqueImpl(s, c, m);
+}
+
+PlantState Derivatives(const PlantState& s, const PlantCommand& c, const Vec2& f,
+                       const PlantModel& m) {
+  return DerivativesImpl(s, c, f, m);
+}
+
 PlantState Step(const PlantState& state, const PlantCommand& command, const Vec2& f,
                 const PlantModel& m, double dt) {
   assert(IsFinite(command));
   const double max_h = m.params().max_substep_s;
   const int n = std::max(1, static_cast<int>(std::ceil(dt / max_h - 1e-9)));
   const double h = dt / n;
-  auto deriv = [&](const State8& x) { return Pack(Derivatives(Unpack(x), command, f, m)); };
+  const auto deriv = [&](const State8& x) __attribute__((always_inline)) {
+    return Pack(DerivativesImpl(Unpack(x), command, f, m));
+  };
   State8 x = Pack(state);
   for (int i = 0; i < n; ++i) {
     const State8 k1 = deriv(x);

@@ -36,8 +36,9 @@ GroundTruth PlantSimulator::Truth() const {
   return g;
 }
 
-model::Measurement PlantSimulator::Measure() const {
-  const GroundTruth g = Truth();
+model::Measurement PlantSimulator::Measure() const { return Measure(Truth()); }
+
+model::Measurement PlantSimulator::Measure(const GroundTruth& g) const {
   model::Measurement m;
   m.seq = seq_;
   m.t_s = t_s_;

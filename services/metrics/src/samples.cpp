@@ -6,6 +6,8 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "wmr/metrics/shortest_double.hpp"
+
 namespace wmr::metrics {
 namespace {
 
@@ -24,18 +26,22 @@ const std::string& CsvHeader() {
   return header;
 }
 
-void WriteCsvRow(std::ostream& out, const SampleRow& row) {
+char* FormatCsvRow(const SampleRow& row, char* out) {
   SampleRow copy = row;
-  char buf[kFields * 32];
-  char* p = buf;
+  char* p = out;
   bool first = true;
   for (double* f : Fields(copy)) {
     if (!first) *p++ = ',';
     first = false;
-    p = std::to_chars(p, buf + sizeof(buf), *f).ptr;
+    p = FormatShortest(*f, p);  // the bytes of std::to_chars, faster
   }
   *p++ = '\n';
-  out.write(buf, p - buf);
+  return p;
+}
+
+void WriteCsvRow(std::ostream& out, const SampleRow& row) {
+  char buf[kCsvRowMaxChars];
+  out.write(buf, FormatCsvRow(row, buf) - buf);
 }
 
 void WriteCsv(std::ostream& out, const std::vector<SampleRow>& rows) {

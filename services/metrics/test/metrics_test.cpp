@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <sstream>
 #include <vector>
@@ -9,6 +12,7 @@
 #include "wmr/metrics/latency_histogram.hpp"
 #include "wmr/metrics/percentile.hpp"
 #include "wmr/metrics/samples.hpp"
+#include "wmr/metrics/shortest_double.hpp"
 #include "wmr/metrics/summary.hpp"
 
 namespace wmr::metrics {
@@ -187,6 +191,64 @@ TEST(LatencyHistogram, JsonAsTheVectorFormAndEmptyIsNull) {
   EXPECT_EQ(h.min(), 0);
   EXPECT_EQ(h.count(), 5u);
   EXPECT_LE(sizeof(LatencyHistogram), 36u * 1024u);  // fixed, whatever the run's length
+}
+
+// FormatShortest against the library it replaces in samples.csv, character for character: any
+// bit pattern (every branch, the library's own cases included), random doubles over the range of
+// exact arithmetic and beyond it, the decimal fractions a run writes (k * 0.01 s), integers,
+// and the neighbours of every power of ten near the fixed/scientific boundary.
+TEST(ShortestDouble, SameCharactersAsStdToChars) {
+  long mismatches = 0;
+  long checked = 0;
+  std::string first;
+  const auto check = [&](double v) {
+    char want[64];
+    char got[64];
+    char* want_end = std::to_chars(want, want + sizeof(want), v).ptr;
+    char* got_end = FormatShortest(v, got);
+    ++checked;
+    if (std::string(+want, want_end) != std::string(+got, got_end)) {
+      if (mismatches++ == 0)
+        first = std::string(want, want_end) + " != " + std::string(got, got_end);
+    }
+  };
+  std::mt19937_64 rng(15);
+  for (int i = 0; i < 300000; ++i) check(std::bit_cast<double>(rng()));
+  for (int i = 0; i < 300000; ++i) {
+    const double mantissa = 1.0 + static_cast<double>(rng() >> 11) * 0x1p-53;
+    const double v = std::ldexp(mantissa, static_cast<int>(rng() % 140) - 70);
+    check(v);
+    check(-v);
+  }
+  for (int k = 0; k < 200000; ++k) {
+    check(k * 0.01);
+    check(k * 1e-7);
+    check(k / 7.0);
+    check(static_cast<double>(k));
+  }
+  for (int e = -18; e <= 18; ++e) {
+    for (const double toward : {0.0, 1e300}) {
+      double v = std::pow(10.0, e);
+      for (int n = 0; n < 40; ++n, v = std::nextafter(v, toward)) check(v);
+    }
+  }
+  EXPECT_EQ(mismatches, 0) << "of " << checked << "; first: " << first;
+  EXPECT_GT(checked, 1500000);
+}
+
+// A row as WriteCsvRow writes it: FormatCsvRow's bytes, header order, shortest round trips.
+TEST(Samples, FormatCsvRowIsWriteCsvRow) {
+  SampleRow r;
+  r.t = 0.01;
+  r.x = 0.32176380902050417;
+  r.e2 = -1e-5;
+  r.v_weld = 0.0075;
+  char buf[kCsvRowMaxChars];
+  const std::string row(buf, FormatCsvRow(r, buf));
+  std::ostringstream out;
+  WriteCsvRow(out, r);
+  EXPECT_EQ(row, out.str());
+  EXPECT_EQ(row, "0.01,0.32176380902050417,0,0,0,0,0,0,0,0,0,0,-1e-05,0,0,0,0,0,0,0.0075\n");
 }
 
 }  // namespace

@@ -30,16 +30,4 @@ RobotModel::RobotModel(const RobotParams& p) : params_(p) {
   T_inv_ = T_.inverse();
 }
 
-Mat2 RobotModel::V(double phi_dot_rad_s) const {
-  const double k = coriolis_gain_ * phi_dot_rad_s;
-  Mat2 v;
-  v << 0.0, k, -k, 0.0;
-  return v;
-}
-
-Vec2 RobotModel::WheelAcceleration(const Vec2& z, const Vec2& tau, const Vec2& f) const {
-  const double phi_dot = BodyVelocity(z)(1);
-  return M_inv_ * (tau - V(phi_dot) * z) - f;
-}
-
 }  // namespace wmr::model

@@ -16,10 +16,4 @@ void Validate(const TorchParams& p) {
   }
 }
 
-double TorchRate(double l, double rate, const TorchParams& p) {
-  const double r = std::clamp(rate, -p.max_rate_m_s, p.max_rate_m_s);
-  if ((l >= p.l_max_m && r > 0.0) || (l <= p.l_min_m && r < 0.0)) return 0.0;
-  return r;
-}
-
 }  // namespace wmr::model

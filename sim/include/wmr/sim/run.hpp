@@ -28,7 +28,7 @@ RunResult Run(const scenario::Scenario& scenario,
 
 /// The same into `result`, whose rows are reserved here (Steps() + 1; a caller that reserved as
 /// many already keeps its buffer, so the rows never move). When `rows_done` is given it is raised
-/// (release) after each row and notified every 64 rows and at the end, so another thread may read
+/// (release) after each row and notified every 256 rows and at the end, so another thread may read
 /// rows.data()[0, rows_done) while the run goes on (wmr-sim writes samples.csv that way). The rows
 /// are those of Run, bit for bit.
 void RunInto(const scenario::Scenario& scenario, RunResult& result,

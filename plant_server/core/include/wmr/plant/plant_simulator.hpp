@@ -67,6 +67,9 @@ class PlantSimulator {
 
   /// The sensor sample at the current time (errors geometric or from the potentiometers).
   model::Measurement Measure() const;
+  /// The same from `truth`, which must be Truth() of the current sample (a caller that needs
+  /// both computes the truth once).
+  model::Measurement Measure(const GroundTruth& truth) const;
   GroundTruth Truth() const;
 
   /// Draws the next disturbance sample, holds `command` and f over dt, and advances time and the

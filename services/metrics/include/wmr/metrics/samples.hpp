@@ -1,6 +1,7 @@
 #pragma once
 // The 10 ms sample table of a run (samples.csv) and its text format. Pure: streams only.
 
+#include <cstddef>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -21,6 +22,13 @@ const std::string& CsvHeader();
 void WriteCsv(std::ostream& out, const std::vector<SampleRow>& rows);
 /// Appends one row (no header); for writers that stream.
 void WriteCsvRow(std::ostream& out, const SampleRow& row);
+
+/// Room for one row of FormatCsvRow: 20 numbers of at most 24 characters, their commas and the
+/// newline, and the formatter's scratch bytes after the last number.
+inline constexpr std::size_t kCsvRowMaxChars = 20 * 25 + 40;
+/// The bytes WriteCsvRow writes for `row`, at `out` (kCsvRowMaxChars writable); returns their
+/// end. For writers that keep their own buffer.
+char* FormatCsvRow(const SampleRow& row, char* out);
 
 /// Reads a table written by WriteCsv. Throws std::runtime_error with the line number on a
 /// wrong header, a short row or a field that is not a number.

@@ -38,19 +38,29 @@ class RobotModel {
   const Mat2& M() const { return M_; }
   const Mat2& M_inv() const { return M_inv_; }
   /// V̄ of (9) at body yaw rate phi_dot [rad/s] (the printed V̄ lost the dot on φ).
-  Mat2 V(double phi_dot_rad_s) const;
+  [[gnu::always_inline]] Mat2 V(double phi_dot_rad_s) const {
+    const double k = coriolis_gain_ * phi_dot_rad_s;
+    Mat2 v;
+    v << 0.0, k, -k, 0.0;
+    return v;
+  }
 
   /// z = T [v, ω]^T, Eq. (14).
   const Mat2& T() const { return T_; }
   const Mat2& T_inv() const { return T_inv_; }
   /// [v, ω] from wheel speeds z = [ω_rw, ω_lw].
-  Vec2 BodyVelocity(const Vec2& z_rad_s) const { return T_inv_ * z_rad_s; }
+  [[gnu::always_inline]] Vec2 BodyVelocity(const Vec2& z_rad_s) const { return T_inv_ * z_rad_s; }
   /// Wheel speeds z from body velocity eta = [v, ω].
   Vec2 WheelSpeeds(const Vec2& eta) const { return T_ * eta; }
 
   /// Eq. (10) solved for ż with the matched disturbance τ_d = M̄ f of (11):
-  /// ż = M̄⁻¹ (τ − V̄ z) − f. tau in N m, f in rad/s^2. Real-time safe.
-  Vec2 WheelAcceleration(const Vec2& z_rad_s, const Vec2& tau_nm, const Vec2& f) const;
+  /// ż = M̄⁻¹ (τ − V̄ z) − f. tau in N m, f in rad/s^2. Real-time safe. Inline (like V and
+  /// BodyVelocity): the plant's RK4 evaluates it four times per sub-step.
+  [[gnu::always_inline]] Vec2 WheelAcceleration(const Vec2& z_rad_s, const Vec2& tau_nm,
+                                                const Vec2& f) const {
+    const double phi_dot = BodyVelocity(z_rad_s)(1);
+    return M_inv_ * (tau_nm - V(phi_dot) * z_rad_s) - f;
+  }
 
  private:
   RobotParams params_;
