@@ -33,6 +33,12 @@
     LoopbackTest.ParticipantQosIsLoopbackOnly and .UdpSocketsAreBoundToLoopbackOnly in
     services/dds/test/loopback_test.cpp; with the multicast list left to Fast DDS's default
     the process holds a socket bound to 239.255.0.1), so no 239.255.0.1 traffic exists.
+  - Every endpoint profile names its resource limits: max_instances 128 (Fast DDS's default is 10
+    instances per endpoint, and every topic is keyed by robot_id, wmr/health by robot and
+    process, so in a fleet of more than 10 robots every reader silently rejected the 11th
+    robot's samples: robots 11 and 12 of a 12-robot session never got a command), the history's
+    depth per instance, and max_samples = max_instances x that (Fast DDS refuses less). 128
+    covers 32 robots with 4 processes each on wmr/health; a larger fleet raises it here.
   - data_sharing is OFF on every endpoint so that user data always takes the one transport of the
     participant (data sharing would otherwise be chosen automatically for our plain types).
 -->
@@ -74,7 +80,7 @@
 
     <!-- wmr/sensor and wmr/command, free-running (wall-clock pacing): newest sample only. -->
     <data_writer profile_name="wmr_sensor_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos><resourceLimitsQos><max_samples>128</max_samples><max_instances>128</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -84,7 +90,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="wmr_sensor_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos><resourceLimitsQos><max_samples>128</max_samples><max_instances>128</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -94,7 +100,7 @@
       </qos>
     </data_reader>
     <data_writer profile_name="wmr_command_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos><resourceLimitsQos><max_samples>128</max_samples><max_instances>128</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -109,7 +115,7 @@
          controller's among what arrived. A writer sending more than 64 samples in one cycle
          can still evict it: only DDS Security keeps such a writer off the topic. -->
     <data_reader profile_name="wmr_command_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>128</max_instances><max_samples_per_instance>64</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -120,7 +126,7 @@
     </data_reader>
     <!-- wmr/ground_truth and wmr/controller_state: recorded, so reliable with 1 s of slack. -->
     <data_writer profile_name="wmr_ground_truth_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos><resourceLimitsQos><max_samples>12800</max_samples><max_instances>128</max_instances><max_samples_per_instance>100</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -131,7 +137,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_ground_truth_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos><resourceLimitsQos><max_samples>12800</max_samples><max_instances>128</max_instances><max_samples_per_instance>100</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -141,7 +147,7 @@
       </qos>
     </data_reader>
     <data_writer profile_name="wmr_controller_state_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos><resourceLimitsQos><max_samples>12800</max_samples><max_instances>128</max_instances><max_samples_per_instance>100</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -152,7 +158,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_controller_state_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos><resourceLimitsQos><max_samples>12800</max_samples><max_instances>128</max_instances><max_samples_per_instance>100</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -180,7 +186,7 @@
          the 100 ms lease cost each reader a timer restart per sample (measured: about 20 % of
          the session's CPU time, idl/README.md). -->
     <data_writer profile_name="wmr_sensor_lockstep_writer">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>128</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -189,7 +195,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_sensor_lockstep_reader">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>128</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -198,7 +204,7 @@
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
     <data_writer profile_name="wmr_command_lockstep_writer">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>128</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -207,7 +213,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_command_lockstep_reader">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>128</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -216,7 +222,7 @@
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
     <data_writer profile_name="wmr_ground_truth_lockstep_writer">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>128</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -225,7 +231,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_ground_truth_lockstep_reader">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>128</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -234,7 +240,7 @@
       <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
     </data_reader>
     <data_writer profile_name="wmr_controller_state_lockstep_writer">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>128</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -243,7 +249,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
     </data_writer>
     <data_reader profile_name="wmr_controller_state_lockstep_reader">
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>16</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>128</max_instances><max_samples_per_instance>512</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -256,7 +262,7 @@
          heartbeat, so a process that waits for its last health sample to be acknowledged before
          it exits (every process does, within a bound) would otherwise wait up to 3 s. -->
     <data_writer profile_name="wmr_health_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos><resourceLimitsQos><max_samples>128</max_samples><max_instances>128</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -267,7 +273,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_health_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos><resourceLimitsQos><max_samples>128</max_samples><max_instances>128</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -286,7 +292,7 @@
          wmr/health) holds 0.2 s of a 20 000 msg/s flood; explicit resource limits, since Fast
          DDS's default max_samples_per_instance (400) would otherwise cap the depth. -->
     <data_reader profile_name="wmr_sensor_recorder_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>524288</max_samples><max_instances>128</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -296,7 +302,7 @@
       </qos>
     </data_reader>
     <data_reader profile_name="wmr_command_recorder_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>524288</max_samples><max_instances>128</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -306,7 +312,7 @@
       </qos>
     </data_reader>
     <data_reader profile_name="wmr_ground_truth_recorder_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>524288</max_samples><max_instances>128</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -316,7 +322,7 @@
       </qos>
     </data_reader>
     <data_reader profile_name="wmr_controller_state_recorder_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>524288</max_samples><max_instances>128</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -326,7 +332,7 @@
       </qos>
     </data_reader>
     <data_reader profile_name="wmr_health_recorder_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos><resourceLimitsQos><max_samples>1024</max_samples><max_instances>16</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos><resourceLimitsQos><max_samples>8192</max_samples><max_instances>128</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -340,7 +346,7 @@
          RELIABLE, VOLATILE: a request is for the recorders running when it is sent. KEEP_LAST 16
          per recorder name, so a burst of requests is served in order. -->
     <data_writer profile_name="wmr_recorder_request_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos><resourceLimitsQos><max_samples>2048</max_samples><max_instances>128</max_instances><max_samples_per_instance>16</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -349,7 +355,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_recorder_request_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos><resourceLimitsQos><max_samples>2048</max_samples><max_instances>128</max_instances><max_samples_per_instance>16</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -359,7 +365,7 @@
     <!-- wmr/recorder/status: the recorder's state, the answer to a request. TRANSIENT_LOCAL
          KEEP_LAST 1 per recorder: a tool that joins later sees the current state. -->
     <data_writer profile_name="wmr_recorder_status_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos><resourceLimitsQos><max_samples>128</max_samples><max_instances>128</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -368,7 +374,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_recorder_status_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos><resourceLimitsQos><max_samples>128</max_samples><max_instances>128</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -382,7 +388,7 @@
          restarted while its requester lives gets that requester's requests again. wmr-hil set
          exits after its answer, so nothing it sent outlives it (idl/README.md). -->
     <data_writer profile_name="wmr_parameter_request_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>128</max_instances><max_samples_per_instance>32</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -391,7 +397,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_parameter_request_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>128</max_instances><max_samples_per_instance>32</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -402,7 +408,7 @@
          per (robot, process), TRANSIENT_LOCAL: a monitor or recorder that joins late still gets
          the last 32 answers, i.e. which changes are in force. -->
     <data_writer profile_name="wmr_parameter_answer_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>128</max_instances><max_samples_per_instance>32</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -411,7 +417,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="wmr_parameter_answer_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>128</max_instances><max_samples_per_instance>32</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
