@@ -85,13 +85,19 @@ def one_run(build, tmp, mode, pacing, n, duration, domain, recorder):
     fleet = read(out / "summary.json") or {}
     row = {"n": n, "rc": rc, "wall_s": wall, "cycles": 0, "late": 0, "safe": 0,
            "p50_us": 0.0, "p99_us": 0.0, "loop_wall_s": 0.0,
-           "cpu": {"plant": 0.0, "controller": 0.0}, "rcvbuf": rcvbuf_errors() - rcv0}
+           "cpu": {"plant": 0.0, "controller": 0.0}, "rcvbuf": rcvbuf_errors() - rcv0,
+           "uncontrolled": 0}
     for k in range(1, n + 1):
         plant = read(out / f"robot-{k}" / "plant.stats.json") or {}
         ctrl = read(out / f"robot-{k}" / "controller.stats.json") or {}
         row["cycles"] += plant.get("cycles", 0)
         row["late"] += plant.get("late_commands", 0)
         row["safe"] += plant.get("safe_state_entries", 0)
+        # A robot whose plant never applied a command (no stats, or every cycle before the first
+        # command): its cycles ran but nothing controlled it, so its figures mean nothing. Fast
+        # DDS's default of 10 instances per reader once hid robots 11..N this way.
+        if plant.get("cycles_before_first_command", 1) >= max(plant.get("cycles", 0), 1):
+            row["uncontrolled"] += 1
         lat = plant.get("loop_latency_us") or {}
         row["p50_us"] = max(row["p50_us"], lat.get("p50") or 0.0)
         row["p99_us"] = max(row["p99_us"], lat.get("p99") or 0.0)
@@ -117,7 +123,7 @@ def print_realtime(mode, rows, duration):
     print(f"\nreal time, {mode}: {duration:g} s of robot time per N, recorder on")
     print(f"{'N':>3} {'rc':>3} {'robot-cycles':>12} {'plant us/rc':>11} {'ctrl us/rc':>10} "
           f"{'rec us/rc':>9} {'hil us/rc':>9} {'lat p50 us':>10} {'lat p99 us':>10} "
-          f"{'late %':>6} {'safe':>4} {'rec loss':>8} {'RcvbufErr':>9} {'wall s':>6}")
+          f"{'late %':>6} {'safe':>4} {'rec loss':>8} {'RcvbufErr':>9} {'unctl':>5} {'wall s':>6}")
     for r in rows:
         c = max(r["cycles"], 1)
         per = {k: v / c * 1e6 for k, v in r["cpu"].items()}
@@ -125,13 +131,14 @@ def print_realtime(mode, rows, duration):
               f"{per['controller']:>10.1f} {per['recorder']:>9.1f} {per['launcher']:>9.1f} "
               f"{r['p50_us']:>10.0f} {r['p99_us']:>10.0f} {100.0 * r['late'] / c:>6.2f} "
               f"{r['safe']:>4} {str(r['recorder_loss']):>8} {r['rcvbuf']:>9} "
-              f"{r['wall_s']:>6.1f}" + (f"  ({r['error']})" if "error" in r else ""))
+              f"{r['uncontrolled']:>5} {r['wall_s']:>6.1f}" + (f"  ({r['error']})" if "error" in r else ""))
 
 
 def print_lockstep(mode, rows, duration):
     print(f"\nlockstep, {mode}: {duration:g} s of robot time per robot, recorder off")
     print(f"{'N':>3} {'rc':>3} {'robot-cycles':>12} {'loop s':>7} {'robot-cycles/s':>14} "
-          f"{'N x N=1':>9} {'ratio':>6} {'plant us/rc':>11} {'ctrl us/rc':>10} {'wall s':>6}")
+          f"{'N x N=1':>9} {'ratio':>6} {'plant us/rc':>11} {'ctrl us/rc':>10} {'unctl':>5} "
+          f"{'wall s':>6}")
     one = next((r for r in rows if r["n"] == 1 and r["rc"] == 0), None)
     single = one["cycles"] / one["loop_wall_s"] if one and one["loop_wall_s"] > 0 else None
     for r in rows:
@@ -142,7 +149,7 @@ def print_lockstep(mode, rows, duration):
         print(f"{r['n']:>3} {r['rc']:>3} {r['cycles']:>12} {r['loop_wall_s']:>7.2f} "
               f"{rate:>14.0f} {ideal if ideal is None else round(ideal):>9} "
               f"{(rate / ideal if ideal else 0):>6.2f} {per['plant']:>11.1f} "
-              f"{per['controller']:>10.1f} {r['wall_s']:>6.1f}"
+              f"{per['controller']:>10.1f} {r['uncontrolled']:>5} {r['wall_s']:>6.1f}"
               + (f"  ({r['error']})" if "error" in r else ""))
 
 
