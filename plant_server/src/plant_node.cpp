@@ -57,30 +57,6 @@ class PlantNode;
 
 std::string RobotName(std::uint16_t robot_id) { return "robot-" + std::to_string(robot_id); }
 
-// The writers that came back alive (liveliness recovered), for the instance mode's aliveness:
-// filled on Fast DDS's thread, taken on the loop's (as GoneWriters).
-class RecoveredWriters {
- public:
-  void Watch(const dds::EndpointEvent& e) {
-    if (!e.has_remote || e.kind != dds::EndpointEventKind::kLivelinessChanged || e.change >= 0) {
-      return;
-    }
-    gate::WriterId id;
-    id.bytes = e.remote;
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (pending_.size() < dds::GoneWriters::kMax) pending_.push_back(id);
-  }
-  void Take(std::vector<gate::WriterId>& out) {
-    out.clear();
-    std::lock_guard<std::mutex> lock(mutex_);
-    out.swap(pending_);
-  }
-
- private:
-  std::mutex mutex_;
-  std::vector<gate::WriterId> pending_;
-};
-
 // One robot of the plant: its simulator, command gate, counters, safe state, slot state, loop
 // latency, health and stats file. The DDS entities are the shell's (PlantNode), shared by every
 // robot of the process: each robot is an instance (its robot_id) of the same topics.
@@ -673,7 +649,7 @@ class PlantNode {
   std::uint64_t steps_{0};  // the longest robot's
   // Before the node: its reader's listener fills them from Fast DDS's thread.
   dds::GoneWriters gone_writers_;
-  RecoveredWriters recovered_writers_;
+  dds::RecoveredWriters recovered_writers_;
   std::vector<gate::WriterId> gone_buffer_;
   dds::ParticipantFactory factory_;
   dds::Node node_;

@@ -35,25 +35,27 @@ inline gate::Offered OfferedOf(const msg::Command& c,
   return o;
 }
 
-// Writers of a topic that went away (their liveliness lost, or unmatched), handed from Fast
-// DDS's listener thread to the loop: Watch() is the reader's EndpointCallback (or is called from
-// it), Take() runs on the loop's thread. Bounded: at most kMax writers wait between two Take().
-class GoneWriters {
+// Writers of a topic whose liveliness changed one way, handed from Fast DDS's listener thread to
+// the loop: Watch() is the reader's EndpointCallback (or is called from it), Take() runs on the
+// loop's thread. Bounded: at most kMax writers wait between two Take().
+//   kGone: writers that went away (their liveliness lost, or unmatched), for the command gate;
+//   kRecovered: writers whose liveliness came back, for the plant's per-robot aliveness.
+class WriterEvents {
  public:
   static constexpr std::size_t kMax = 64;
+  enum class Kind { kGone, kRecovered };
+
+  explicit WriterEvents(Kind kind) : kind_(kind) {}
 
   void Watch(const EndpointEvent& e) {
-    if (!e.has_remote) return;
-    const bool gone = (e.kind == EndpointEventKind::kLivelinessChanged && e.change > 0) ||
-                      (e.kind == EndpointEventKind::kMatched && e.change < 0);
-    if (!gone) return;
+    if (!e.has_remote || !Selected(e)) return;
     gate::WriterId id;
     id.bytes = e.remote;
     std::lock_guard<std::mutex> lock(mutex_);
     if (pending_.size() < kMax) pending_.push_back(id);
   }
 
-  // The writers gone since the last call (in `out`, cleared first).
+  // The writers seen since the last call (in `out`, cleared first).
   void Take(std::vector<gate::WriterId>& out) {
     out.clear();
     std::lock_guard<std::mutex> lock(mutex_);
@@ -61,8 +63,25 @@ class GoneWriters {
   }
 
  private:
+  bool Selected(const EndpointEvent& e) const {
+    const bool liveliness = e.kind == EndpointEventKind::kLivelinessChanged;
+    if (kind_ == Kind::kRecovered) return liveliness && e.change < 0;
+    return (liveliness && e.change > 0) || (e.kind == EndpointEventKind::kMatched && e.change < 0);
+  }
+
+  const Kind kind_;
   std::mutex mutex_;
   std::vector<gate::WriterId> pending_;
+};
+
+class GoneWriters : public WriterEvents {
+ public:
+  GoneWriters() : WriterEvents(Kind::kGone) {}
+};
+
+class RecoveredWriters : public WriterEvents {
+ public:
+  RecoveredWriters() : WriterEvents(Kind::kRecovered) {}
 };
 
 }  // namespace wmr::dds
