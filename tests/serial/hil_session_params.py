@@ -126,11 +126,20 @@ components:
     check(len(requests) == 4 and requests[0]["values"] == ";".join(CHANGE),
           f"recorded requests: {requests}")
     check(all(a["process"] == "wmr-serial-bridge" for a in answers), "answers' process")
-    # scheduled, 3 rejected (2 out of range, 2 out of range, 8 not supported), then applied.
+    # The good change scheduled, then applied at its seq; the 3 bad ones rejected (2 out of
+    # range, 2 out of range, 8 not supported). The bad ones are sent while the good one waits
+    # for its seq, so a rejection may be answered after the application (seen in 1 of 5 runs):
+    # the order is checked per request, not across them.
     outcomes = [(a["outcome"], a["reason"]) for a in answers]
-    check(outcomes == [("0", "0"), ("2", "2"), ("2", "2"), ("2", "8"), ("1", "0")],
+    check(sorted(outcomes) == sorted([("0", "0"), ("2", "2"), ("2", "2"), ("2", "8"), ("1", "0")]),
           f"recorded answers: {outcomes}")
-    check(answers[-1]["applied_seq"] == str(AT_SEQ), f"applied answer: {answers[-1]}")
+    check(outcomes.index(("0", "0")) < outcomes.index(("1", "0")),
+          f"the good change's 'applied' was recorded before its 'scheduled': {outcomes}")
+    check([a["outcome"] for a in answers if a["reason"] != "0"] == ["2", "2", "2"] and
+          [a["reason"] for a in answers if a["outcome"] == "2"] == ["2", "2", "8"],
+          f"the rejections are not in the order they were sent: {outcomes}")
+    applied = next(a for a in answers if a["outcome"] == "1")
+    check(applied["applied_seq"] == str(AT_SEQ), f"applied answer: {applied}")
 
     samples = export(mcap, "wmr/sensor")
     commands = {}
