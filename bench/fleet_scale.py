@@ -22,11 +22,15 @@ instances: one wmr-plant and one wmr-controller for every robot (4 participants 
 Every run is bounded (wmr-hil's watchdog, and a 60 s timeout here); the profiles are
 config/dds/loopback-fleet.xml (the fleet sessions').
 
+--csv FILE writes every row (mode, pacing, N and the figures above) as CSV; --plot FILE.png draws
+each figure against N from it (tools/plot/plot_fleet.gp, gnuplot), one line per mode.
+
 Usage: bench/fleet_scale.py [--build build] [--mode process-per-robot|instances|both]
        [--robots 1,2,4,8,16,32] [--duration 8] [--lockstep-duration 5] [--no-lockstep]
-       [--no-realtime] [--domain 89]
+       [--no-realtime] [--domain 89] [--csv FILE] [--plot FILE.png]
 """
 import argparse
+import csv
 import json
 import os
 import subprocess
@@ -153,6 +157,35 @@ def print_lockstep(mode, rows, duration):
               + (f"  ({r['error']})" if "error" in r else ""))
 
 
+CSV_FIELDS = ("mode", "pacing", "n", "rc", "robot_cycles", "plant_us_rc", "ctrl_us_rc",
+              "rec_us_rc", "hil_us_rc", "lat_p50_us", "lat_p99_us", "late_pct", "safe",
+              "rec_loss", "rcvbuf_errors", "uncontrolled", "robot_cycles_per_s",
+              "n_times_single_per_s")
+
+
+def csv_rows(mode, pacing, rows):
+    one = next((r for r in rows if r["n"] == 1 and r["rc"] == 0), None)
+    single = one["cycles"] / one["loop_wall_s"] if one and one["loop_wall_s"] > 0 else None
+    out = []
+    for r in rows:
+        c = max(r["cycles"], 1)
+        per = {k: v / c * 1e6 for k, v in r["cpu"].items()}
+        rate = r["cycles"] / r["loop_wall_s"] if r["loop_wall_s"] > 0 else 0.0
+        out.append({"mode": mode, "pacing": pacing, "n": r["n"], "rc": r["rc"],
+                    "robot_cycles": r["cycles"], "plant_us_rc": round(per["plant"], 1),
+                    "ctrl_us_rc": round(per["controller"], 1),
+                    "rec_us_rc": round(per.get("recorder", 0.0), 1),
+                    "hil_us_rc": round(per.get("launcher", 0.0), 1),
+                    "lat_p50_us": round(r["p50_us"]), "lat_p99_us": round(r["p99_us"]),
+                    "late_pct": round(100.0 * r["late"] / c, 3), "safe": r["safe"],
+                    "rec_loss": "" if r["recorder_loss"] is None else r["recorder_loss"],
+                    "rcvbuf_errors": r["rcvbuf"], "uncontrolled": r["uncontrolled"],
+                    "robot_cycles_per_s": round(rate) if pacing == "lockstep" else "",
+                    "n_times_single_per_s": round(r["n"] * single) if single and
+                    pacing == "lockstep" else ""})
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--build", default=str(SOURCE / "build"))
@@ -165,7 +198,12 @@ def main():
     ap.add_argument("--no-lockstep", action="store_true")
     ap.add_argument("--no-realtime", action="store_true")
     ap.add_argument("--domain", type=int, default=89)
+    ap.add_argument("--csv", help="write every row here (CSV)")
+    ap.add_argument("--plot", help="draw the figures against N into this PNG (needs --csv)")
     a = ap.parse_args()
+    if a.plot and not a.csv:
+        sys.exit("fleet_scale.py: --plot needs --csv (the plot is drawn from that file)")
+    table = []
     counts = [int(x) for x in a.robots.split(",")]
     if a.duration > 12 or a.lockstep_duration > 10:
         sys.exit("fleet_scale.py: --duration at most 12 s, --lockstep-duration at most 10 s "
@@ -183,10 +221,12 @@ def main():
                 rows = [one_run(a.build, tmp, mode, "realtime", n, a.duration, a.domain, True)
                         for n in ns]
                 print_realtime(mode, rows, a.duration)
+                table += csv_rows(mode, "realtime", rows)
             if not a.no_lockstep:
                 rows = [one_run(a.build, tmp, mode, "lockstep", n, a.lockstep_duration, a.domain,
                                 False) for n in ns]
                 print_lockstep(mode, rows, a.lockstep_duration)
+                table += csv_rows(mode, "lockstep", rows)
             sys.stdout.flush()
     print("\nus/rc: CPU microseconds per robot-cycle (all of that kind of process together, "
           "start-up and discovery included); lat: the worst robot's plant loop latency "
@@ -194,6 +234,18 @@ def main():
           "gaps on the four cyclic topics; RcvbufErr: the host's UDP receive-buffer drops over "
           "the run (any process); loop s: the plant loop's wall time (start-up excluded)")
     print(f"load average after: {Path('/proc/loadavg').read_text().split()[:3]}")
+    if a.csv:
+        with open(a.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=CSV_FIELDS)
+            w.writeheader()
+            w.writerows(table)
+        print(f"wrote {a.csv}")
+    if a.plot:
+        r = subprocess.run(["gnuplot", "-e", f"csv='{a.csv}'; out='{a.plot}'",
+                            str(SOURCE / "tools/plot/plot_fleet.gp")], capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit(f"fleet_scale.py: gnuplot failed: {r.stderr.strip()}")
+        print(f"wrote {a.plot}")
 
 
 if __name__ == "__main__":

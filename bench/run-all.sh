@@ -9,7 +9,7 @@
 # latency/wmr-latency, latency/wmr-latency-bare-dds, launcher/wmr-hil and what it starts
 # (wmr-plant, wmr-controller, wmr-record); recorder_bench.sh / serial_bench.sh run if present.
 # DDS domains: 61-63 (session_bench.sh), 150-151 (qos_ablation.sh), 100-112 (wmr-latency --quick, ddsperf included), 113-116 (--security off,on), 191 (loop budget),
-# 140-141 (serial_bench.sh), 228 (firmware_bench.py), 195-196 (recorder_bench.sh), 197 (sigkill_loss.py), 198 (soak.py). Loopback only (the shipped profiles).
+# 140-141 (serial_bench.sh), 228 (firmware_bench.py), 195-196 (recorder_bench.sh), 197 (sigkill_loss.py), 198 (soak.py), 89 (fleet_scale.py). Loopback only (the shipped profiles).
 # Takes ~5 minutes. WMR_SERIAL_BENCH_SECONDS (default 10) bounds serial_bench.sh's two runs.
 set -uo pipefail
 SRC=$(cd "$(dirname "$0")/.." && pwd)
@@ -78,6 +78,10 @@ if [[ -n ${WMR_SOAK_S:-} ]]; then
 fi
 # In-process runs: the whole wmr-sim process against wmr-sweep runs per second (no DDS).
 step sweep_bench python3 bench/sweep_bench.py "$BUILD" --runs 15
+# A fleet's cost against N = 1..32 robots in both fleet modes, real time and lockstep (issue 14;
+# DDS domain 89), with its figures against N.
+step fleet_scale python3 bench/fleet_scale.py --build "$BUILD" --csv "$OUT/fleet_scale.csv" \
+  --plot "$OUT/fleet_scale.png"
 step budget_session "$BUILD/launcher/wmr-hil" run sessions/paper-controllable-sat-realtime.yaml \
   --out "$OUT/budget_session" --duration 10 --domain 191 --quiet
 step budget "$BUILD/latency/wmr-latency" budget \
