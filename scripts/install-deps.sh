@@ -48,3 +48,19 @@ apt-get install -y --no-install-recommends "${packages[@]}"
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
   apt-get install -y --no-install-recommends nodejs npm
 fi
+
+# UDP socket buffers: the fleet profile (config/dds/loopback-fleet.xml) asks for 4 MiB, and Linux
+# silently caps a socket's buffer at net.core.{r,w}mem_max (212 992 bytes on a stock kernel), where
+# a fleet's recorder socket overflowed (launcher/README.md "Several robots"). Raised here, never
+# lowered; where the kernel refuses (a container without the right), said and left as it is.
+for key in net.core.rmem_max net.core.wmem_max; do
+  current=$(sysctl -n "$key" 2>/dev/null || echo 0)
+  if [ "$current" -lt 4194304 ]; then
+    if sysctl -q -w "$key=4194304" 2>/dev/null; then
+      echo "install-deps.sh: $key raised from $current to 4194304 (the fleet profile's buffers)"
+    else
+      echo "install-deps.sh: warning: could not raise $key from $current: a fleet's 4 MiB socket" \
+        "buffers will be capped there (launcher/README.md \"Several robots\")" >&2
+    fi
+  fi
+done
