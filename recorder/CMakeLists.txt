@@ -84,6 +84,15 @@ if(BUILD_TESTING)
   # The recorder's real-time reader profiles in every shipped profiles file (one process each).
   add_executable(wmr_recorder_profiles_test test/recorder_profiles_test.cpp)
   target_link_libraries(wmr_recorder_profiles_test PRIVATE fastrtps wmr::build_options)
+  add_dependencies(wmr_unit_tests wmr_recorder_profiles_test)  # labelled unit: built for -L unit
+  if(WMR_SANITIZE)
+    # Comparing ReaderQos whole reaches SerializedPayload_t::operator== (a Fast DDS 2.9 header),
+    # which calls memcmp(nullptr, nullptr, 0) for empty user data: UBSan's nonnull-attribute
+    # check fires in Fast DDS's inline code, not ours. Only that check is off, for this file (a
+    # source's options come after the sanitizer flags of wmr::build_options; a target's before).
+    set_source_files_properties(test/recorder_profiles_test.cpp PROPERTIES COMPILE_OPTIONS
+                                -fno-sanitize=nonnull-attribute)
+  endif()
   foreach(file IN ITEMS loopback shm datasharing)
     add_test(NAME recorder_profiles_${file}
              COMMAND wmr_recorder_profiles_test ${PROJECT_SOURCE_DIR}/config/dds/${file}.xml)
