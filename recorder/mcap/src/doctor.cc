@@ -324,9 +324,9 @@ class Doctor {
     const auto records = content.subspan(h->records_at, static_cast<std::size_t>(present));
     std::vector<std::byte> data;
     try {
-      if (h->uncompressed_size > (std::uint64_t{1} << 30)) {
-        throw McapError("declares " + Str(h->uncompressed_size) +
-                        " uncompressed bytes, over the 1 GiB limit");
+      if (h->uncompressed_size > kDefaultMaxChunkUncompressedBytes) {
+        throw McapError("declares " + Str(h->uncompressed_size) + " uncompressed bytes, over the " +
+                        Str(kDefaultMaxChunkUncompressedBytes) + "-byte limit");
       }
       detail::Decompress(h->compression, records, static_cast<std::size_t>(h->uncompressed_size),
                          pos, data);

@@ -14,7 +14,7 @@ namespace {
 constexpr std::size_t kFooterRecordBytes = kRecordPrefixBytes + 8 + 8 + 4;
 // A chunk may not claim more than this (as ReaderOptions' default): a corrupted size field must
 // not make the scan allocate.
-constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{1} << 30;
+constexpr std::uint64_t kMaxChunkBytes = kDefaultMaxChunkUncompressedBytes;
 // A file without a footer that ends in at least this many zero bytes had its tail torn (the
 // filesystem zero-fills what a crash left unwritten): the zeros are read as cut away, so that a
 // message whose payload was zeroed is not kept. Shorter runs occur in real records (the high

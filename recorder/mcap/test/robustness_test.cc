@@ -177,8 +177,10 @@ TEST(Corruption, ZstdChunkClaimingMoreThanItsBlocksMakeIsRefusedUpFront) {
   const Recording full = McapReader().ReadAll(sample.bytes);
   const std::size_t at = full.chunk_indexes.at(1).chunk_start_offset;
   std::vector<std::byte> bytes(sample.bytes.begin(), sample.bytes.begin() + at);
-  constexpr std::uint64_t kClaim = std::uint64_t{1} << 29;
-  // One zstd frame: single segment, 4-byte content size 2^29, then one last RLE block of 128 KiB.
+  // Under the reader's 128 MiB limit (kDefaultMaxChunkUncompressedBytes), so the block bound is
+  // what refuses it.
+  constexpr std::uint64_t kClaim = std::uint64_t{1} << 26;
+  // One zstd frame: single segment, 4-byte content size 2^26, then one last RLE block of 128 KiB.
   std::vector<std::byte> frame;
   for (const unsigned b : {0x28U, 0xB5U, 0x2FU, 0xFDU, 0xA0U}) frame.push_back(std::byte(b));
   detail::PutU32(frame, static_cast<std::uint32_t>(kClaim));
@@ -198,7 +200,7 @@ TEST(Corruption, ZstdChunkClaimingMoreThanItsBlocksMakeIsRefusedUpFront) {
   detail::PutBytes(bytes, content);
   const ReadResult result = McapReader().TryReadAll(bytes);
   ASSERT_FALSE(result.recording.has_value());
-  EXPECT_NE(result.error.find("declares 536870912 bytes, its zstd blocks make at most 131072"),
+  EXPECT_NE(result.error.find("declares 67108864 bytes, its zstd blocks make at most 131072"),
             std::string::npos)
       << result.error;
 

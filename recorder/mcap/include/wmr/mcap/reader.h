@@ -30,10 +30,16 @@ struct ReadReport {
   std::uint64_t valid_bytes = 0;    // offset where reading stopped (file size when complete)
 };
 
+// The largest uncompressed chunk the reader, doctor and recover accept by default: 128 MiB, 16 to
+// 32 times the usual MCAP chunk (4-8 MiB; wmr-record's are smaller). A zstd frame of RLE blocks
+// legitimately expands 16 KiB to 512 MiB, so a bound from the compressed size alone lets a
+// damaged size field allocate that much (the mcap_repair fuzz target found one claiming 1 GB).
+inline constexpr std::uint64_t kDefaultMaxChunkUncompressedBytes = std::uint64_t{1} << 27;
+
 struct ReaderOptions {
   bool validate_crcs = true;  // chunk, data-section and summary CRCs (a stored 0 means "none")
   // Refuse chunks that claim a larger uncompressed size (a corrupted size must not allocate).
-  std::uint64_t max_chunk_uncompressed_bytes = std::uint64_t{1} << 30;
+  std::uint64_t max_chunk_uncompressed_bytes = kDefaultMaxChunkUncompressedBytes;
 };
 
 // Receives the records of a file in file order. Schema and Channel records are delivered once per
