@@ -74,17 +74,11 @@ int main(int argc, char** argv) {
     }
   } else {
     try {
-      for (const scenario::RobotEntry& r : scenario::LoadRobotsFile(robots_file)) {
+      for (scenario::RobotScenario& r : scenario::LoadRobotScenarios(robots_file, cli.overrides)) {
         control::ControllerRobotOptions robot;
         robot.robot_id = r.robot_id;
-        std::vector<std::string> set = r.set;
-        set.insert(set.end(), cli.overrides.begin(), cli.overrides.end());
+        robot.scenario = std::move(r.scenario);
         const std::string who = "robot " + std::to_string(r.robot_id) + ": ";
-        try {
-          robot.scenario = scenario::LoadScenario(r.scenario, set);
-        } catch (const std::exception& e) {
-          throw std::runtime_error(who + e.what());
-        }
         try {
           robot.scheduled_changes =
               control::CheckedScheduledChanges(changes, robot.scenario.controller);

@@ -96,16 +96,10 @@ int main(int argc, char** argv) {
   }
   if (!robots_file.empty()) {
     try {
-      for (const scenario::RobotEntry& r : scenario::LoadRobotsFile(robots_file)) {
+      for (scenario::RobotScenario& r : scenario::LoadRobotScenarios(robots_file, overrides)) {
         plant::PlantRobotOptions robot;
         robot.robot_id = r.robot_id;
-        std::vector<std::string> set = r.set;
-        set.insert(set.end(), overrides.begin(), overrides.end());
-        try {
-          robot.scenario = scenario::LoadScenario(r.scenario, set);
-        } catch (const std::exception& e) {
-          throw std::runtime_error("robot " + std::to_string(r.robot_id) + ": " + e.what());
-        }
+        robot.scenario = std::move(r.scenario);
         robot.stats_file = app::RobotStatsFile(robot_stats, r.robot_id);
         robot.gate =
             gate::GateConfigFor({}, r.robot_id, options.command_timeout_cycles, gate_settings);

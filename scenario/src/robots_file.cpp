@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "wmr/config/yaml_reader.hpp"
 
@@ -86,6 +87,21 @@ std::vector<RobotEntry> LoadRobotsFile(const std::string& file) {
   std::ostringstream text;
   text << in.rdbuf();
   return ParseRobotsFile(text.str(), file);
+}
+
+std::vector<RobotScenario> LoadRobotScenarios(const std::string& file,
+                                              const std::vector<std::string>& overrides) {
+  std::vector<RobotScenario> out;
+  for (const RobotEntry& r : LoadRobotsFile(file)) {
+    std::vector<std::string> set = r.set;
+    set.insert(set.end(), overrides.begin(), overrides.end());
+    try {
+      out.push_back({r.robot_id, LoadScenario(r.scenario, set)});
+    } catch (const std::exception& e) {
+      throw std::runtime_error("robot " + std::to_string(r.robot_id) + ": " + e.what());
+    }
+  }
+  return out;
 }
 
 }  // namespace wmr::scenario

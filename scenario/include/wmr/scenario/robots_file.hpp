@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "wmr/scenario/scenario.hpp"
+
 namespace wmr::scenario {
 
 struct RobotEntry {
@@ -30,5 +32,15 @@ struct RobotEntry {
 std::vector<RobotEntry> ParseRobotsFile(std::string_view yaml, const std::string& file);
 /// The same, from the file (a file that cannot be read is a ConfigError too).
 std::vector<RobotEntry> LoadRobotsFile(const std::string& file);
+
+struct RobotScenario {
+  std::uint16_t robot_id{1};
+  Scenario scenario;
+};
+/// What wmr-plant and wmr-controller serve with --robots: each entry's scenario loaded with its
+/// own set, then `overrides` (the process's --set and the like). Throws std::runtime_error
+/// "robot N: ..." for a bad scenario, the robots file's ConfigError as it is.
+std::vector<RobotScenario> LoadRobotScenarios(const std::string& file,
+                                              const std::vector<std::string>& overrides);
 
 }  // namespace wmr::scenario
