@@ -2,8 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <random>
 
 #include "wmr/plant/plant_simulator.hpp"
 
@@ -85,6 +90,74 @@ TEST(PlantStep, TorchRespectsRateAndTravelLimits) {
   EXPECT_NEAR(s.l_m, 0.2 + 0.01 * m.params().torch.max_rate_m_s, 1e-12);
   for (int i = 0; i < 1000; ++i) s = Step(s, Torque(0, 0, 10.0), Vec2::Zero(), m, 0.01);
   EXPECT_DOUBLE_EQ(s.l_m, m.params().torch.l_max_m);
+}
+
+// Step integrates on plain doubles; this is the same RK4 written in Eigen over the public
+// Derivatives() (Step's own formulation until it was rewritten for speed). Every bit must agree,
+// or the recordings and every figure derived from them would change.
+PlantState ReferenceStep(const PlantState& state, const PlantCommand& command, const Vec2& f,
+                         const PlantModel& m, double dt) {
+  using State8 = Eigen::Matrix<double, 8, 1>;
+  const auto pack = [](const PlantState& s) {
+    State8 v;
+    v << s.x_m, s.y_m, s.phi_rad, s.w_rw_rad_s, s.w_lw_rad_s, s.l_m, s.theta_rw_rad, s.theta_lw_rad;
+    return v;
+  };
+  const auto deriv = [&](const State8& v) {
+    const PlantState s{v(0), v(1), v(2), v(3), v(4), v(5), v(6), v(7)};
+    return pack(Derivatives(s, command, f, m));
+  };
+  const int n = std::max(1, static_cast<int>(std::ceil(dt / m.params().max_substep_s - 1e-9)));
+  const double h = dt / n;
+  State8 x = pack(state);
+  for (int i = 0; i < n; ++i) {
+    const State8 k1 = deriv(x);
+    const State8 k2 = deriv(x + 0.5 * h * k1);
+    const State8 k3 = deriv(x + 0.5 * h * k2);
+    const State8 k4 = deriv(x + h * k3);
+    x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  PlantState out{x(0), x(1), x(2), x(3), x(4), x(5), x(6), x(7)};
+  out.l_m = std::clamp(out.l_m, m.params().torch.l_min_m, m.params().torch.l_max_m);
+  return out;
+}
+
+bool SameBits(const PlantState& a, const PlantState& b) {
+  return std::memcmp(&a, &b, sizeof(PlantState)) == 0;
+}
+
+// Random states and commands in both modes, torque saturation and the slider at its travel
+// limits included, over several step lengths (one to many sub-steps).
+TEST(PlantStep, MatchesTheEigenReferenceBitForBit) {
+  std::mt19937_64 rng(20261218);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  PlantParams p{};
+  p.servo.max_torque_nm = 0.5;  // reached by the servo law below: the clip is exercised
+  const PlantModel m{p};
+  int saturated = 0;
+  int at_limit = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    PlantState s{u(rng), u(rng), 3.0 * u(rng), 20.0 * u(rng), 20.0 * u(rng), 0.2 + 0.1 * u(rng),
+                 u(rng), u(rng)};
+    if (trial % 7 == 0) s.l_m = trial % 2 ? p.torch.l_max_m : p.torch.l_min_m;
+    PlantCommand c;
+    c.mode = trial % 2 ? CommandMode::kTorque : CommandMode::kWheelSpeed;
+    c.tau_nm = {2.0 * u(rng), 2.0 * u(rng)};
+    c.wheel_speed_sp_rad_s = {20.0 * u(rng), 20.0 * u(rng)};
+    c.torch_rate_m_s = 0.1 * u(rng);
+    const Vec2 f{0.5 * u(rng), 0.5 * u(rng)};
+    const double dt = std::array{0.01, 0.0005, 0.0037, 0.02}[trial % 4];
+    if (c.mode == CommandMode::kWheelSpeed &&
+        AppliedTorque(s, c, m).cwiseAbs().maxCoeff() == p.servo.max_torque_nm)
+      ++saturated;
+    if (s.l_m == p.torch.l_min_m || s.l_m == p.torch.l_max_m) ++at_limit;
+    const PlantState got = Step(s, c, f, m, dt);
+    const PlantState want = ReferenceStep(s, c, f, m, dt);
+    ASSERT_TRUE(SameBits(got, want)) << "trial " << trial << ": x " << got.x_m << " vs " << want.x_m
+                                     << ", w_rw " << got.w_rw_rad_s << " vs " << want.w_rw_rad_s;
+  }
+  EXPECT_GT(saturated, 100);  // the clip was taken, not only the linear servo law
+  EXPECT_GT(at_limit, 100);
 }
 
 TEST(PlantStep, SpeedServoTracksSetPoint) {

@@ -37,6 +37,8 @@ class RobotModel {
   /// M̄ of (9): symmetric positive definite, constant [kg m^2].
   const Mat2& M() const { return M_; }
   const Mat2& M_inv() const { return M_inv_; }
+  /// r² m_c d / (2 b): V̄(φ̇) = [0 g φ̇; −g φ̇ 0] with this g.
+  double CoriolisGain() const { return coriolis_gain_; }
   /// V̄ of (9) at body yaw rate phi_dot [rad/s] (the printed V̄ lost the dot on φ).
   [[gnu::always_inline]] Mat2 V(double phi_dot_rad_s) const {
     const double k = coriolis_gain_ * phi_dot_rad_s;
