@@ -1,8 +1,13 @@
 // wmr-sim: runs a scenario in-process (no DDS) as fast as the CPU allows, and writes
 // DIR/samples.csv and DIR/summary.json.
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -58,29 +64,44 @@ nlohmann::json ScenarioJson(const wmr::scenario::Scenario& scenario, const SimOp
                               : "potentiometer"}};
 }
 
+// Maps the pages of [p, p + n) writable ahead of use, on the caller's thread, without touching
+// their contents (MADV_POPULATE_WRITE, Linux 5.14). The loop writes 2.2 MB of rows into fresh
+// pages: ~550 page faults on its own thread, ~10 % of its time on this VM. Only an optimisation:
+// an older kernel refuses it and the loop takes the faults as before.
+void PrefaultForWrite(const void* p, std::size_t n) {
+#ifdef MADV_POPULATE_WRITE
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + page - 1) / page * page;
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + n) / page * page;
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+#else
+  (void)p;
+  (void)n;
+#endif
+}
+
 // DIR/samples.csv, written row by row on its own thread while the loop runs (the rows appear
 // in the reserved buffer of RunInto, counted by `done`): formatting ~20 doubles a row overlaps
 // the loop on a second core instead of following it. The rows are formatted into a chunk that
-// goes to the file in one write when full (the stream itself unbuffered: no second copy, and no
-// 1 MB buffer to zero and fault in). kAbort stops it.
+// goes to the file in one write(2) when full (no stream buffer: no second copy). kAbort stops it.
+//
+// The file is made anew, not truncated: removing the old one frees its pages on this thread
+// (~1.5 ms for 5.7 MB, formerly at the open on the loop's thread), and ext4 flushes a file
+// truncated to zero when it is closed (auto_da_alloc), which stalled the exit path.
 class CsvWriter {
  public:
   static constexpr std::size_t kAbort = static_cast<std::size_t>(-1);
   static constexpr std::size_t kChunk = std::size_t{128} << 10;
 
-  CsvWriter(const std::filesystem::path& file, const wmr::metrics::SampleRow* rows,
-            std::size_t count)
-      : chunk_(new char[kChunk]) {  // not value-initialised: every byte is written before use
-    out_.rdbuf()->pubsetbuf(nullptr, 0);
-    out_.open(file, std::ios::binary);
-    if (out_) thread_ = std::thread([this, rows, count] { Write(rows, count); });
-  }
+  CsvWriter(std::filesystem::path file, const wmr::metrics::SampleRow* rows, std::size_t count)
+      : file_(std::move(file)),
+        chunk_(new char[kChunk]),  // not value-initialised: every byte is written before use
+        thread_([this, rows, count] { error_ = Write(rows, count); }) {}
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
   ~CsvWriter() { Abort(); }
 
   std::atomic<std::size_t>& done() { return done_; }
-  bool opened() const { return thread_.joinable() || ok_; }
   void Abort() {
     if (thread_.joinable()) {
       done_.store(kAbort, std::memory_order_release);
@@ -88,14 +109,39 @@ class CsvWriter {
       thread_.join();
     }
   }
-  /// Waits for the last row; true when every row was written and the file closed cleanly.
-  bool Finish() {
+  /// Waits for the last row; an empty string when every row was written and the file closed
+  /// cleanly, else what went wrong.
+  std::string Finish() {
     if (thread_.joinable()) thread_.join();
-    return ok_;
+    return error_;
   }
 
  private:
-  void Write(const wmr::metrics::SampleRow* rows, std::size_t count) {
+  // The whole of [p, p + n) into fd, through short writes and signals; 0 or errno.
+  static int WriteAll(int fd, const char* p, std::size_t n) {
+    while (n > 0) {
+      const ssize_t w = ::write(fd, p, n);
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        return errno;
+      }
+      p += w;
+      n -= static_cast<std::size_t>(w);
+    }
+    return 0;
+  }
+
+  std::string Failed(const char* what, int err) const {
+    return std::string(what) + " " + file_.string() + ": " + std::strerror(err);
+  }
+
+  std::string Write(const wmr::metrics::SampleRow* rows, std::size_t count) {
+    std::error_code ec;
+    std::filesystem::remove(file_, ec);  // false without an error when there was none
+    if (ec) return "cannot replace " + file_.string() + ": " + ec.message();
+    const int fd = ::open(file_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) return Failed("cannot create", errno);
+    PrefaultForWrite(rows, count * sizeof(wmr::metrics::SampleRow));  // ahead of the loop
     char* const begin = chunk_.get();
     char* p = begin;
     const std::string& header = wmr::metrics::CsvHeader();
@@ -103,31 +149,34 @@ class CsvWriter {
     p += header.size();
     *p++ = '\n';
     std::size_t seen = 0;
-    while (seen < count) {
+    int err = 0;
+    while (seen < count && err == 0) {
       const std::size_t available = done_.load(std::memory_order_acquire);
-      if (available == kAbort) return;
+      if (available == kAbort) break;
       if (available == seen) {
         done_.wait(seen, std::memory_order_acquire);
         continue;
       }
-      for (; seen < available; ++seen) {
+      for (; seen < available && err == 0; ++seen) {
         if (static_cast<std::size_t>(begin + kChunk - p) < wmr::metrics::kCsvRowMaxChars) {
-          out_.write(begin, p - begin);
+          err = WriteAll(fd, begin, static_cast<std::size_t>(p - begin));
           p = begin;
         }
         p = wmr::metrics::FormatCsvRow(rows[seen], p);
       }
     }
-    out_.write(begin, p - begin);
-    out_.close();
-    ok_ = !out_.fail();
+    if (err == 0 && seen == count) err = WriteAll(fd, begin, static_cast<std::size_t>(p - begin));
+    const int closed = ::close(fd);
+    if (err != 0) return Failed("cannot write", err);
+    if (closed != 0) return Failed("cannot close", errno);
+    return seen == count ? "" : "stopped before the last row of " + file_.string();
   }
 
+  const std::filesystem::path file_;
   std::unique_ptr<char[]> chunk_;
-  std::ofstream out_;
   std::atomic<std::size_t> done_{0};
-  bool ok_ = false;
-  std::thread thread_;
+  std::string error_;
+  std::thread thread_;  // last: started once every member it uses exists
 };
 
 // DIR (created) or false with the reason on stderr.
@@ -194,10 +243,6 @@ int Main(int argc, char** argv) {
   const std::size_t rows = scenario.Steps() + 1;
   result.rows.reserve(rows);  // RunInto keeps this buffer: the writer reads it as rows appear
   CsvWriter csv(dir / "samples.csv", result.rows.data(), rows);
-  if (!csv.opened()) {
-    std::cerr << "wmr-sim: cannot write into " << o.out_dir << "\n";
-    return wmr::app::ToInt(wmr::app::ExitCode::kError);
-  }
 
   const auto t0 = std::chrono::steady_clock::now();
   wmr::sim::RunInto(scenario, result, &csv.done(), changes);
@@ -213,11 +258,16 @@ int Main(int argc, char** argv) {
                  {"speed_vs_real_time", scenario.duration_s / wall_s},
                  {"rejected_commands", result.rejected_commands},
                  {"invalid_measurements", result.invalid_measurements}};
+  // A fresh file, as samples.csv: truncating the old one costs an ext4 flush at its close.
+  std::error_code removed;
+  std::filesystem::remove(dir / "summary.json", removed);
   std::ofstream json(dir / "summary.json");
   json << j.dump(2) << "\n";
   json.close();
-  if (!csv.Finish() || !json) {
-    std::cerr << "wmr-sim: cannot write into " << o.out_dir << "\n";
+  const std::string csv_error = csv.Finish();
+  if (!csv_error.empty() || !json) {
+    std::cerr << "wmr-sim: " << (csv_error.empty() ? "cannot write into " + o.out_dir : csv_error)
+              << "\n";
     return wmr::app::ToInt(wmr::app::ExitCode::kError);
   }
   if (!o.quiet) PrintReport(scenario, summary, wall_s, dir);

@@ -27,4 +27,18 @@ expect_error "gains.k1: = '.nan': must be a finite number" "$src/scenarios/paper
 "$sim" "$src/scenarios/paper-controllable-sat.yaml" --out "$tmp/ok" --set duration_s=2 -q || fail "good run failed"
 [ -s "$tmp/ok/samples.csv" ] && [ -s "$tmp/ok/summary.json" ] || fail "outputs missing"
 [ "$(wc -l <"$tmp/ok/samples.csv")" -eq 202 ] || fail "2 s at 10 ms should give 201 rows + header"
+
+# A second run into the same folder replaces both files (a shorter run leaves no old rows).
+ln "$tmp/ok/samples.csv" "$tmp/old-samples.csv"
+"$sim" "$src/scenarios/paper-controllable-sat.yaml" --out "$tmp/ok" --set duration_s=1 -q || fail "rerun failed"
+[ "$(wc -l <"$tmp/ok/samples.csv")" -eq 102 ] || fail "a rerun of 1 s should leave 101 rows + header"
+[ "$(wc -l <"$tmp/old-samples.csv")" -eq 202 ] || fail "the rerun wrote into the old file, not a new one"
+
+# An output that cannot be written exits 1 naming the file and the reason.
+mkdir -p "$tmp/blocked/samples.csv/x"
+"$sim" "$src/scenarios/paper-controllable-sat.yaml" --out "$tmp/blocked" --set duration_s=1 -q \
+  >"$tmp/out" 2>"$tmp/err"
+rc=$?
+[ "$rc" -eq 1 ] || fail "exit code $rc (want 1) when samples.csv cannot be replaced"
+grep -q "blocked/samples.csv: Directory not empty" "$tmp/err" || fail "message '$(cat "$tmp/err")' does not name the file and reason"
 echo "wmr-sim CLI: all checks passed"
