@@ -92,10 +92,14 @@ set_tests_properties(it_fleet_lockstep PROPERTIES FIXTURES_REQUIRED mcap_js)
 wmr_add_integration_test(it_fleet_controller_kill fleet_faults.py)
 set_tests_properties(it_fleet_controller_kill PROPERTIES FIXTURES_REQUIRED mcap_js
                      LABELS "integration;realtime")
-# fleet_mode: instances (one wmr-plant and one wmr-controller serve every robot), domains 87-88:
-# three robots in lockstep against wmr-sim, and the one controller stopped in real time.
+# fleet_mode: instances (one wmr-plant and one wmr-controller serve every robot), domains 87-88
+# and 82: three robots in lockstep against wmr-sim, and the one controller stopped, then killed
+# and restarted, in real time.
 wmr_add_integration_test(it_fleet_instances_lockstep fleet_instances_lockstep.py)
 set_tests_properties(it_fleet_instances_lockstep PROPERTIES FIXTURES_REQUIRED mcap_js)
 wmr_add_integration_test(it_fleet_instances_controller_stop fleet_instances_stop.py)
 set_tests_properties(it_fleet_instances_controller_stop PROPERTIES FIXTURES_REQUIRED mcap_js
+                     LABELS "integration;realtime")
+wmr_add_integration_test(it_fleet_instances_controller_kill fleet_instances_kill.py)
+set_tests_properties(it_fleet_instances_controller_kill PROPERTIES FIXTURES_REQUIRED mcap_js
                      LABELS "integration;realtime")
