@@ -23,7 +23,7 @@ import signal
 import sys
 import time
 
-from session_run import (HilRun, back_within_tolerance, check_gap_free, first_entry_after,
+from session_run import (HilRun, back_within_tolerance, check_gap_free, check_safe_entry,
                          first_resume_after, published_lag, recording_seqs, worst_error,
                          write_session)
 from wmrtest import check, main, read_json
@@ -88,16 +88,7 @@ def restarted_after_kill(hil, rc, target):
 def safe_state_lag(plant, fault_ns, what):
     """The plant's first safe-state entry after the fault, within the threshold + 2 of its own
     published cycles; returns the entry."""
-    e = first_entry_after(plant, fault_ns)
-    check(e is not None, f"the plant never entered its safe state after {what}: "
-          f"{plant['safe_state_events']}")
-    lag = published_lag(e)
-    print(f"plant: safe state at sample {e['sample']}, {lag} published cycles after the last "
-          f"fresh command ({e['slept_cycles_since_fresh_command']} slept through; "
-          f"{e['reason']}), {(e['stamp_ns'] - fault_ns) / 1e6:.0f} ms after {what}")
-    check(lag <= THRESHOLD + 2,
-          f"safe state {lag} cycles after the last fresh command (threshold {THRESHOLD} + 2)")
-    return e
+    return check_safe_entry(plant, fault_ns, THRESHOLD, what)
 
 
 def tracking_back(rows, resume, fault_t, errors=("e1", "e2", "e3")):

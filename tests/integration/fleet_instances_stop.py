@@ -10,13 +10,12 @@ recording holds every robot's ground truth gap-free (the independent @mcap/core 
 
 Label realtime: a wall-clock session on a shared 2-core VM.
 """
-import csv
 import signal
 import time
 
-from session_run import (HilRun, back_within_tolerance, first_entry_after,
-                         first_resume_after, published_lag, recording_seqs)
-from wmrtest import SOURCE, check, main, read_json
+from session_run import (HilRun, check_fleet_ground_truth, check_robot_went_safe_and_back,
+                         write_session)
+from wmrtest import check, main, read_json
 
 DOMAIN = 88
 THRESHOLD = 5  # realtime.command_timeout_cycles of the session
@@ -26,19 +25,9 @@ DURATION_S = 16
 ROBOTS = (1, 2, 3)
 
 
-def rows_of(out, rid):
-    with open(out / f"robot-{rid}" / "samples.csv") as f:
-        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
-
-
 def test(tmp):
-    session = tmp / "fleet-instances-stop.yaml"
-    session.write_text("\n".join([
-        f"base: {SOURCE / 'sessions/fleet-3-realtime.yaml'}",
-        "name: fleet-instances-stop",
-        f"duration_s: {DURATION_S}",
-        "fleet_mode: instances",
-    ]) + "\n")
+    session = write_session(tmp, "fleet-3-realtime.yaml", "fleet-instances-stop", DURATION_S, {},
+                            extra=["fleet_mode: instances"])
     hil = HilRun(tmp, session, DOMAIN)
     try:
         hil.wait_robot_time(FAULT_AT_S)
@@ -61,39 +50,17 @@ def test(tmp):
     check(s["processes"]["controller"]["restarts"] == 0, "a stopped controller was restarted")
     print(f"launcher: controller stopped for {faults[0]['stopped_for_s']:.2f} s (as it saw it)")
 
+    out = hil.out
     for rid in ROBOTS:
-        out = hil.out
-        stats = read_json(out / f"robot-{rid}" / "plant.stats.json")
-        check(stats["robot_id"] == rid, f"robot-{rid}/plant.stats.json: {stats.get('robot_id')}")
-        entry = first_entry_after(stats, fault_ns)
-        check(entry is not None, f"robot {rid} never entered its safe state: "
-              f"{stats['safe_state_events']}")
-        lag = published_lag(entry)
-        print(f"robot {rid}: safe state at sample {entry['sample']}, {lag} published cycles "
-              f"after the last fresh command ({entry['reason']}), "
-              f"{(entry['stamp_ns'] - fault_ns) / 1e6:.0f} ms after the SIGSTOP")
-        check(lag <= THRESHOLD + 2, f"robot {rid}: safe state {lag} cycles after the last fresh "
-              f"command (threshold {THRESHOLD} + 2)")
-        resume = first_resume_after(stats, entry["sample"])
-        check(resume is not None, f"robot {rid} never left its safe state")
-        t_back = back_within_tolerance(rows_of(out, rid), resume["t_s"])
-        print(f"robot {rid}: tracking resumed at t = {resume['t_s']:.2f} s, within tolerance "
-              f"again at t = {t_back} s")
-        check(t_back is not None, f"robot {rid} never back within the tolerance for 1 s")
+        stats, _, _ = check_robot_went_safe_and_back(out, rid, fault_ns, THRESHOLD, "the SIGSTOP",
+                                                     instances=True)
         gate = stats["command_gate"]["commands"]
         check(gate["wrong_robot"] == 0 and gate["other_writer"] == 0,
               f"robot {rid}'s gate saw another robot's or writer's commands: {gate}")
         ctrl = read_json(out / f"robot-{rid}" / "controller.stats.json")
         check(ctrl["robot_id"] == rid, f"robot-{rid}/controller.stats.json: {ctrl}")
 
-    js = recording_seqs(hil.out / "fleet-instances-stop.mcap")
-    check(js["complete"], "the recording is not complete")
-    for rid in ROBOTS:
-        g = js["seq_per_robot"].get(f"wmr/ground_truth@{rid}")
-        check(g is not None and g["duplicates"] == 0 and g["min"] == 0 and
-              g["distinct"] == g["max"] + 1 and g["max"] == DURATION_S * 100,
-              f"robot {rid}'s ground truth in the recording: {g}")
-    print("recording: every robot's ground truth gap-free")
+    check_fleet_ground_truth(out / "fleet-instances-stop.mcap", ROBOTS, DURATION_S)
 
 
 if __name__ == "__main__":

@@ -24,10 +24,12 @@ TOLERANCE = {"e1": 0.5e-3, "e2": 0.5e-3, "e3": 0.5 * math.pi / 180.0}
 MCAP_JS = SOURCE / "tests/mcap-js"
 
 
-def write_session(tmp, base, name, duration_s, components):
-    """A session file over sessions/<base> with its own name, duration and component entries
-    (YAML flow maps, e.g. {"controller": "{kind: sim, restart: {policy: on-failure}}"})."""
+def write_session(tmp, base, name, duration_s, components, extra=()):
+    """A session file over sessions/<base> with its own name, duration, top-level lines `extra`
+    (e.g. "fleet_mode: instances") and component entries (YAML flow maps, e.g.
+    {"controller": "{kind: sim, restart: {policy: on-failure}}"})."""
     lines = [f"base: {SOURCE / 'sessions' / base}", f"name: {name}", f"duration_s: {duration_s}"]
+    lines += list(extra)
     if components:
         lines += ["components:"] + [f"  {c}: {spec}" for c, spec in components.items()]
     path = tmp / f"{name}.yaml"
@@ -198,3 +200,60 @@ def check_gap_free(js, topic, first=0, through=None):
         check(s["max"] >= through, f"{topic}: the recording ends at seq {s['max']}, before "
               f"{through}: {s}")
     return s
+
+
+def check_safe_entry(stats, fault_ns, threshold, what, who="plant"):
+    """The plant's first safe-state entry after fault_ns (CLOCK_MONOTONIC), within threshold + 2
+    of its own published cycles after its last fresh command; `what` names the fault, `who` the
+    plant in the messages. Returns the entry."""
+    e = first_entry_after(stats, fault_ns)
+    check(e is not None, f"{who} never entered its safe state after {what}: "
+          f"{stats['safe_state_events']}")
+    lag = published_lag(e)
+    print(f"{who}: safe state at sample {e['sample']}, {lag} published cycles after the last "
+          f"fresh command ({e['slept_cycles_since_fresh_command']} slept through; "
+          f"{e['reason']}), {(e['stamp_ns'] - fault_ns) / 1e6:.0f} ms after {what}")
+    check(lag <= threshold + 2, f"{who}: safe state {lag} cycles after the last fresh command "
+          f"(threshold {threshold} + 2)")
+    return e
+
+
+# Fleet sessions (DIR/robot-<id>/...): the checks the fleet fault tests share.
+
+def robot_rows(out, rid):
+    """DIR/robot-<rid>/samples.csv as dicts of floats."""
+    with open(out / f"robot-{rid}" / "samples.csv") as f:
+        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+
+
+def check_robot_went_safe_and_back(out, rid, fault_ns, threshold, what, instances):
+    """Robot rid's plant entered its safe state after fault_ns (CLOCK_MONOTONIC) within
+    threshold + 2 of its own published cycles after its last fresh command, left it, and was back
+    within TOLERANCE for 1 s afterwards. `what` names the fault in the messages; `instances`:
+    fleet_mode instances, whose per-robot stats name their robot (a process-per-robot plant's
+    are a one-robot plant's own). Returns (plant stats, entry event, resume event)."""
+    stats = read_json(out / f"robot-{rid}" / "plant.stats.json")
+    if instances:
+        check(stats.get("robot_id") == rid,
+              f"robot-{rid}/plant.stats.json: robot_id {stats.get('robot_id')}")
+    entry = check_safe_entry(stats, fault_ns, threshold, what, who=f"robot {rid}")
+    resume = first_resume_after(stats, entry["sample"])
+    check(resume is not None, f"robot {rid} never left its safe state")
+    t_back = back_within_tolerance(robot_rows(out, rid), resume["t_s"])
+    print(f"robot {rid}: tracking resumed at t = {resume['t_s']:.2f} s, within tolerance "
+          f"again at t = {t_back} s")
+    check(t_back is not None, f"robot {rid} never back within the tolerance for 1 s")
+    return stats, entry, resume
+
+
+def check_fleet_ground_truth(mcap, robots, duration_s):
+    """The recording (the independent reader) is complete and holds every robot's ground truth
+    once per cycle, seq 0 to duration_s * 100."""
+    js = recording_seqs(mcap)
+    check(js["complete"], "the recording is not complete")
+    for rid in robots:
+        g = js["seq_per_robot"].get(f"wmr/ground_truth@{rid}")
+        check(g is not None and g["duplicates"] == 0 and g["min"] == 0 and
+              g["distinct"] == g["max"] + 1 and g["max"] == duration_s * 100,
+              f"robot {rid}'s ground truth in the recording: {g}")
+    print("recording: every robot's ground truth gap-free")
