@@ -29,35 +29,17 @@ int main(int argc, char** argv) {
                   "SEQ:name=value[,name=value...]: change live parameters before the update of "
                   "sample SEQ (controller/README.md, \"Live parameters\"); repeatable")
       ->take_all();
-  std::string robots_file;
-  std::string robot_stats;
-  cli_app.get_option("--scenario")->required(false);
-  cli_app.add_option("--robots", robots_file,
-                     "serve several robots as instances of the same topics, one participant "
-                     "(instead of --scenario and --robot-id): a robots file, each robot's "
-                     "robot_id, scenario and set (controller/README.md); --set and --change then "
-                     "apply to every robot");
-  cli_app.add_option("--robot-stats-file", robot_stats,
-                     "with --robots: each robot's stats file, {id} replaced by its robot_id "
-                     "(--stats-file then gets the process's own counters)");
+  app::AddRobotsOptions(cli_app, cli, "controller/README.md",
+                        "--set and --change then apply to every robot");
   if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-controller",
                                     app::ToInt(app::ExitCode::kBadInput)))
     return *code;
   const int bad = app::ToInt(app::ExitCode::kBadInput);
-  if (robots_file.empty() == cli.scenario.empty()) {
-    WMR_LOG_ERROR("give --scenario FILE (one robot) or --robots FILE (several), not %s",
-                  robots_file.empty() ? "neither" : "both");
+  if (const auto error = app::RobotsOptionsError(cli_app, cli)) {
+    WMR_LOG_ERROR("%s", error->c_str());
     return bad;
   }
-  if (!robots_file.empty() && cli_app.count("--robot-id") > 0) {
-    WMR_LOG_ERROR("--robot-id is for one robot: with --robots each robot has its robot_id");
-    return bad;
-  }
-  if (robots_file.empty() && !robot_stats.empty()) {
-    WMR_LOG_ERROR("--robot-stats-file is for --robots");
-    return bad;
-  }
-  if (robots_file.empty()) {
+  if (cli.robots_file.empty()) {
     try {
       options.scenario = scenario::LoadScenario(cli.scenario, cli.overrides);
     } catch (const std::exception& e) {
@@ -74,7 +56,8 @@ int main(int argc, char** argv) {
     }
   } else {
     try {
-      for (scenario::RobotScenario& r : scenario::LoadRobotScenarios(robots_file, cli.overrides)) {
+      for (scenario::RobotScenario& r :
+           scenario::LoadRobotScenarios(cli.robots_file, cli.overrides)) {
         control::ControllerRobotOptions robot;
         robot.robot_id = r.robot_id;
         robot.scenario = std::move(r.scenario);
@@ -85,7 +68,7 @@ int main(int argc, char** argv) {
         } catch (const std::exception& e) {
           throw std::runtime_error(who + "--change: " + e.what());
         }
-        robot.stats_file = app::RobotStatsFile(robot_stats, r.robot_id);
+        robot.stats_file = app::RobotStatsFile(cli.robot_stats_file, r.robot_id);
         options.robots.push_back(std::move(robot));
       }
     } catch (const std::exception& e) {

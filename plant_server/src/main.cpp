@@ -49,35 +49,17 @@ int main(int argc, char** argv) {
                      "launcher asks for 1)");
   std::vector<std::string> gate_settings;
   cli_app.add_option("--command-gate", gate_settings, gate::kSettingHelp);
-  std::string robots_file;
-  std::string robot_stats;
-  cli_app.get_option("--scenario")->required(false);
-  cli_app.add_option("--robots", robots_file,
-                     "serve several robots as instances of the same topics, one participant "
-                     "(instead of --scenario and --robot-id): a robots file, each robot's "
-                     "robot_id, scenario and set (plant_server/README.md); --set and --duration "
-                     "then apply to every robot after its own set");
-  cli_app.add_option("--robot-stats-file", robot_stats,
-                     "with --robots: each robot's stats file, {id} replaced by its robot_id "
-                     "(--stats-file then gets the process's own counters)");
+  app::AddRobotsOptions(cli_app, cli, "plant_server/README.md",
+                        "--set and --duration then apply to every robot after its own set");
   if (auto code = app::ParseNodeCli(cli_app, cli, argc, argv, "wmr-plant", plant::kExitBadConfig))
     return *code;
-  if (robots_file.empty() == cli.scenario.empty()) {
-    WMR_LOG_ERROR("give --scenario FILE (one robot) or --robots FILE (several), not %s",
-                  robots_file.empty() ? "neither" : "both");
-    return plant::kExitBadConfig;
-  }
-  if (!robots_file.empty() && cli_app.count("--robot-id") > 0) {
-    WMR_LOG_ERROR("--robot-id is for one robot: with --robots each robot has its robot_id");
-    return plant::kExitBadConfig;
-  }
-  if (robots_file.empty() && !robot_stats.empty()) {
-    WMR_LOG_ERROR("--robot-stats-file is for --robots");
+  if (const auto error = app::RobotsOptionsError(cli_app, cli)) {
+    WMR_LOG_ERROR("%s", error->c_str());
     return plant::kExitBadConfig;
   }
   std::vector<std::string> overrides = cli.overrides;
   if (duration_s > 0.0) overrides.push_back("duration_s=" + std::to_string(duration_s));
-  if (robots_file.empty()) {
+  if (cli.robots_file.empty()) {
     try {
       options.scenario = scenario::LoadScenario(cli.scenario, overrides);
     } catch (const std::exception& e) {
@@ -94,13 +76,13 @@ int main(int argc, char** argv) {
     WMR_LOG_ERROR("bad --command-gate: %s", e.what());
     return plant::kExitBadConfig;
   }
-  if (!robots_file.empty()) {
+  if (!cli.robots_file.empty()) {
     try {
-      for (scenario::RobotScenario& r : scenario::LoadRobotScenarios(robots_file, overrides)) {
+      for (scenario::RobotScenario& r : scenario::LoadRobotScenarios(cli.robots_file, overrides)) {
         plant::PlantRobotOptions robot;
         robot.robot_id = r.robot_id;
         robot.scenario = std::move(r.scenario);
-        robot.stats_file = app::RobotStatsFile(robot_stats, r.robot_id);
+        robot.stats_file = app::RobotStatsFile(cli.robot_stats_file, r.robot_id);
         robot.gate =
             gate::GateConfigFor({}, r.robot_id, options.command_timeout_cycles, gate_settings);
         const double period = robot.scenario.control_period_s;

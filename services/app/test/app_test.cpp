@@ -92,6 +92,32 @@ TEST(NodeCli, ABadOptionEndsWithTheBadConfigCodeAndHelpWithZero) {
   }
 }
 
+// --robots and the one-robot options: exactly one of --scenario and --robots, no --robot-id with
+// --robots, --robot-stats-file only with --robots.
+TEST(NodeCli, RobotsOptionsAreCheckedTogether) {
+  for (const auto& [args, want] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"node", "--scenario", "s.yaml"}, ""},
+           {{"node", "--robots", "r.yaml", "--robot-stats-file", "robot-{id}.json"}, ""},
+           {{"node"}, "not neither"},
+           {{"node", "--scenario", "s.yaml", "--robots", "r.yaml"}, "not both"},
+           {{"node", "--robots", "r.yaml", "--robot-id", "2"}, "--robot-id is for one robot"},
+           {{"node", "--scenario", "s.yaml", "--robot-stats-file", "x"}, "is for --robots"}}) {
+    CLI::App app{"test"};
+    NodeCli cli;
+    AddNodeOptions(app, cli);
+    AddRobotsOptions(app, cli, "README.md", "--set then applies to every robot");
+    Argv a(args);
+    ASSERT_FALSE(ParseNodeCli(app, cli, a.argc(), a.argv(), "test", 2).has_value()) << args.back();
+    const std::optional<std::string> error = RobotsOptionsError(app, cli);
+    if (want.empty()) {
+      EXPECT_FALSE(error.has_value()) << args.back() << ": " << error.value_or("");
+    } else {
+      ASSERT_TRUE(error.has_value()) << args.back();
+      EXPECT_NE(error->find(want), std::string::npos) << *error;
+    }
+  }
+}
+
 TEST(NodeCli, RunNodeTurnsAnExceptionIntoTheErrorCode) {
   EXPECT_EQ(RunNode([] { return 0; }, 1), 0);
   EXPECT_EQ(RunNode([]() -> int { throw std::runtime_error("no participant"); }, 1), 1);

@@ -27,6 +27,10 @@ struct NodeCli {
   // it; a process fills its own default identity ("plant", ...) before parsing.
   std::string security_dir;
   std::string security_identity;
+  // Several robots in one process (AddRobotsOptions): the robots file and the per-robot stats
+  // file pattern.
+  std::string robots_file;
+  std::string robot_stats_file;
 };
 
 // --security DIR and --security-identity NAME, for every process that creates a participant.
@@ -58,6 +62,38 @@ inline void AddNodeOptions(CLI::App& app, NodeCli& cli) {
                  "seconds to wait for the peers to appear")
       ->check(CLI::PositiveNumber);
   AddSecurityOptions(app, cli.security_dir, cli.security_identity);
+}
+
+// --robots FILE and --robot-stats-file PATTERN, for a process that can serve several robots as
+// instances of the same topics (after AddNodeOptions: --scenario is then not required).
+// `readme` names the process's documentation, `then` says which options apply to every robot.
+inline void AddRobotsOptions(CLI::App& app, NodeCli& cli, const std::string& readme,
+                             const std::string& then) {
+  app.get_option("--scenario")->required(false);
+  app.add_option("--robots", cli.robots_file,
+                 "serve several robots as instances of the same topics, one participant "
+                 "(instead of --scenario and --robot-id): a robots file, each robot's "
+                 "robot_id, scenario and set (" +
+                     readme + "); " + then);
+  app.add_option("--robot-stats-file", cli.robot_stats_file,
+                 "with --robots: each robot's stats file, {id} replaced by its robot_id "
+                 "(--stats-file then gets the process's own counters)");
+}
+
+// After parsing, with AddRobotsOptions: what is wrong in how --scenario, --robots, --robot-id and
+// --robot-stats-file are combined, or nothing.
+inline std::optional<std::string> RobotsOptionsError(const CLI::App& app, const NodeCli& cli) {
+  if (cli.robots_file.empty() == cli.scenario.empty()) {
+    return std::string("give --scenario FILE (one robot) or --robots FILE (several), not ") +
+           (cli.robots_file.empty() ? "neither" : "both");
+  }
+  if (!cli.robots_file.empty() && app.count("--robot-id") > 0) {
+    return "--robot-id is for one robot: with --robots each robot has its robot_id";
+  }
+  if (cli.robots_file.empty() && !cli.robot_stats_file.empty()) {
+    return "--robot-stats-file is for --robots";
+  }
+  return std::nullopt;
 }
 
 // Parses the command line, then starts the log as `process` at --log-level. Returns the exit
