@@ -9,31 +9,14 @@ robot's controller answered its own samples only, the session ran 4 participants
 recorder, plant, controller) and the one recording holds every robot's samples, each seq once,
 counted by the independent @mcap/core reader."""
 import csv
-import re
 import time
 
-from session_run import recording_seqs
+from session_run import recording_seqs, robots_of_session_file
 from wmrtest import SOURCE, binary, check, check_same_samples, main, read_json, run
 
 DOMAIN = "87"
 BASE = SOURCE / "sessions/fleet-3-lockstep.yaml"
 DURATIONS = {1: 12, 2: 20, 3: 16}  # each robot's own duration_s (set:), no session duration
-
-
-def robots_of_base():
-    """(robot_id, scenario file, overrides) as the shipped session says them: read here with a
-    regular expression, not with the launcher's reader under test."""
-    text = BASE.read_text()
-    default = re.search(r"^scenario: (\S+)", text, re.M).group(1)
-    robots = []
-    for block in re.split(r"^  - ", text.split("\nrobots:\n", 1)[1], flags=re.M)[1:]:
-        rid = int(re.search(r"robot_id: (\d+)", block).group(1))
-        sc = re.search(r"scenario: (\S+)", block)
-        sets = re.search(r"set: \[([^\]]*)\]", block)
-        overrides = [s.strip() for s in sets.group(1).split(",")] if sets else []
-        robots.append((rid, (BASE.parent / (sc.group(1) if sc else default)).resolve(),
-                       overrides))
-    return robots
 
 
 def write_session(tmp, robots):
@@ -53,7 +36,7 @@ def write_session(tmp, robots):
 
 
 def test(tmp):
-    robots = robots_of_base()
+    robots = robots_of_session_file(BASE)
     check(len(robots) == 3 and sorted(r[0] for r in robots) == sorted(DURATIONS),
           f"the shipped session should name robots {sorted(DURATIONS)}: {robots}")
     session = write_session(tmp, robots)

@@ -5,10 +5,9 @@ agreeing with each robot's summary, and the one recording holds every robot's sa
 once, counted by the independent @mcap/core reader; wmr-export --summary --each-robot gives every
 robot's table back from that file."""
 import csv
-import re
 import time
 
-from session_run import recording_seqs
+from session_run import recording_seqs, robots_of_session_file
 from wmrtest import SOURCE, binary, check, check_same_samples, main, read_json, run
 
 DOMAIN = "80"
@@ -17,24 +16,8 @@ ROWS = DURATION_S * 100 + 1
 SESSION = SOURCE / "sessions/fleet-3-lockstep.yaml"
 
 
-def robots_of_session():
-    """(robot_id, scenario file, overrides) as the session file says them: read here with a
-    regular expression, not with the launcher's reader under test."""
-    text = SESSION.read_text()
-    default = re.search(r"^scenario: (\S+)", text, re.M).group(1)
-    robots = []
-    for block in re.split(r"^  - ", text.split("\nrobots:\n", 1)[1], flags=re.M)[1:]:
-        rid = int(re.search(r"robot_id: (\d+)", block).group(1))
-        sc = re.search(r"scenario: (\S+)", block)
-        sets = re.search(r"set: \[([^\]]*)\]", block)
-        overrides = [s.strip() for s in sets.group(1).split(",")] if sets else []
-        robots.append((rid, (SESSION.parent / (sc.group(1) if sc else default)).resolve(),
-                       overrides))
-    return robots
-
-
 def test(tmp):
-    robots = robots_of_session()
+    robots = robots_of_session_file(SESSION)
     check(len(robots) == 3 and len({r[0] for r in robots}) == 3,
           f"the session should name 3 robots: {robots}")
     check(len({(str(r[1]), tuple(r[2])) for r in robots}) == 3,

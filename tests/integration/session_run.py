@@ -220,6 +220,22 @@ def check_safe_entry(stats, fault_ns, threshold, what, who="plant"):
 
 # Fleet sessions (DIR/robot-<id>/...): the checks the fleet fault tests share.
 
+def robots_of_session_file(path):
+    """(robot_id, scenario file, overrides) of each robot a fleet session file names: read here
+    with a regular expression, not with the launcher's reader under test."""
+    text = path.read_text()
+    default = re.search(r"^scenario: (\S+)", text, re.M).group(1)
+    robots = []
+    for block in re.split(r"^  - ", text.split("\nrobots:\n", 1)[1], flags=re.M)[1:]:
+        rid = int(re.search(r"robot_id: (\d+)", block).group(1))
+        sc = re.search(r"scenario: (\S+)", block)
+        sets = re.search(r"set: \[([^\]]*)\]", block)
+        overrides = [s.strip() for s in sets.group(1).split(",")] if sets else []
+        robots.append((rid, (path.parent / (sc.group(1) if sc else default)).resolve(),
+                       overrides))
+    return robots
+
+
 def robot_rows(out, rid):
     """DIR/robot-<rid>/samples.csv as dicts of floats."""
     with open(out / f"robot-{rid}" / "samples.csv") as f:
