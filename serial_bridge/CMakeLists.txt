@@ -98,6 +98,7 @@ if(BUILD_TESTING)
   wmr_add_gtest(wmr_board_session_test LABEL unit
     SOURCES session/test/board_session_test.cpp
     LIBS wmr::board_session wmr::board_c wmr::board_constants wmr::serial_link wmr::controller_core)
+  target_include_directories(wmr_board_session_test PRIVATE test)  # same_law.hpp
 
   if(WMR_BUILD_DDS)
     find_package(Python3 REQUIRED COMPONENTS Interpreter)
