@@ -7,12 +7,17 @@
 #include "wmr/model/validate.hpp"
 
 namespace wmr::plant {
-namespace {
 
-// The public functions below: the reference formulation, in Eigen. Step performs the same
-// operations on plain doubles (ScalarDerivatives).
-[[gnu::always_inline]] inline Vec2 AppliedTorqueImpl(const PlantState& s, const PlantCommand& c,
-                                                     const PlantModel& m) {
+PlantModel::PlantModel(const PlantParams& params) : params_(params), robot_(params.robot) {
+  model::Validate(params_.torch);
+  model::RequirePositive("servo.bandwidth_rad_s", params_.servo.bandwidth_rad_s);
+  model::RequirePositive("servo.max_torque_nm", params_.servo.max_torque_nm);
+  model::RequireInRange("max_substep_s", params_.max_substep_s, 1e-6, 1e-3);
+}
+
+// AppliedTorque and Derivatives are the reference formulation, in Eigen; Step performs the same
+// operations on plain doubles (ScalarDerivatives below).
+Vec2 AppliedTorque(const PlantState& s, const PlantCommand& c, const PlantModel& m) {
   if (c.mode == CommandMode::kTorque) return c.tau_nm;
   const model::RobotModel& robot = m.robot();
   const Vec2 z{s.w_rw_rad_s, s.w_lw_rad_s};
@@ -23,12 +28,12 @@ namespace {
   return tau.cwiseMax(-lim).cwiseMin(lim);
 }
 
-[[gnu::always_inline]] inline PlantState DerivativesImpl(const PlantState& s, const PlantCommand& c,
-                                                         const Vec2& f, const PlantModel& m) {
+PlantState Derivatives(const PlantState& s, const PlantCommand& c, const Vec2& f,
+                       const PlantModel& m) {
   const model::RobotModel& robot = m.robot();
   const Vec2 z{s.w_rw_rad_s, s.w_lw_rad_s};
   const Vec2 eta = robot.BodyVelocity(z);  // (14): [v, ω]
-  const Vec2 z_dot = robot.WheelAcceleration(z, AppliedTorqueImpl(s, c, m), f);
+  const Vec2 z_dot = robot.WheelAcceleration(z, AppliedTorque(s, c, m), f);
   PlantState d;
   d.x_m = eta(0) * std::cos(s.phi_rad);  // (13)
   d.y_m = eta(0) * std::sin(s.phi_rad);
@@ -39,24 +44,6 @@ namespace {
   d.theta_rw_rad = z(0);
   d.theta_lw_rad = z(1);
   return d;
-}
-
-}  // namespace
-
-PlantModel::PlantModel(const PlantParams& params) : params_(params), robot_(params.robot) {
-  model::Validate(params_.torch);
-  model::RequirePositive("servo.bandwidth_rad_s", params_.servo.bandwidth_rad_s);
-  model::RequirePositive("servo.max_torque_nm", params_.servo.max_torque_nm);
-  model::RequireInRange("max_substep_s", params_.max_substep_s, 1e-6, 1e-3);
-}
-
-Vec2 AppliedTorque(const PlantState& s, const PlantCommand& c, const PlantModel& m) {
-  return AppliedTorqueImpl(s, c, m);
-}
-
-PlantState Derivatives(const PlantState& s, const PlantCommand& c, const Vec2& f,
-                       const PlantModel& m) {
-  return DerivativesImpl(s, c, f, m);
 }
 
 namespace {

@@ -56,8 +56,8 @@ class RobotModel {
   Vec2 WheelSpeeds(const Vec2& eta) const { return T_ * eta; }
 
   /// Eq. (10) solved for ż with the matched disturbance τ_d = M̄ f of (11):
-  /// ż = M̄⁻¹ (τ − V̄ z) − f. tau in N m, f in rad/s^2. Real-time safe. Inline (like V and
-  /// BodyVelocity): the plant's RK4 evaluates it four times per sub-step.
+  /// ż = M̄⁻¹ (τ − V̄ z) − f. tau in N m, f in rad/s^2. Real-time safe. The plant's RK4 performs
+  /// the same operations on plain doubles (plant::Step).
   [[gnu::always_inline]] Vec2 WheelAcceleration(const Vec2& z_rad_s, const Vec2& tau_nm,
                                                 const Vec2& f) const {
     const double phi_dot = BodyVelocity(z_rad_s)(1);
