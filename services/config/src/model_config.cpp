@@ -1,5 +1,6 @@
 #include "wmr/config/model_config.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 
@@ -84,7 +85,8 @@ model::PotentiometerParams ReadPotentiometer(MapReader& m) {
   p.linear_full_scale_m = m.Positive("linear_full_scale_m", p.linear_full_scale_m);
   p.angle_full_scale_rad = m.Positive("angle_full_scale_deg", p.angle_full_scale_rad / kDeg) * kDeg;
   const double bits = m.Positive("adc_bits", p.adc_bits);
-  if (bits != static_cast<int>(bits) || bits > 16)
+  // Range first: converting a double outside int's range is undefined behaviour.
+  if (bits > 16 || bits != std::floor(bits))
     m.Fail("adc_bits", "must be a whole number 1..16");
   p.adc_bits = static_cast<int>(bits);
   m.Finish();

@@ -81,6 +81,28 @@ TEST(ModelConfig, BadSegmentIsNamed) {
   }
 }
 
+TEST(ModelConfig, AdcBitsIsAWholeNumberOneToSixteen) {
+  auto error_of = [](const std::string& bits) -> std::string {
+    try {
+      MapReader m(YAML::Load("adc_bits: " + bits + "\n"), "pot.yaml");
+      return "read " + std::to_string(ReadPotentiometer(m).adc_bits);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+  };
+  EXPECT_EQ(error_of("12"), "read 12");
+  EXPECT_EQ(error_of("16"), "read 16");
+  EXPECT_EQ(error_of("1"), "read 1");
+  const std::string whole = "pot.yaml: adc_bits: must be a whole number 1..16";
+  EXPECT_EQ(error_of("17"), whole);
+  EXPECT_EQ(error_of("10.5"), whole);
+  // Found by the scenario fuzzer: a value beyond int's range was converted to int before the
+  // range check, which is undefined behaviour (UBSan: float-cast-overflow).
+  EXPECT_EQ(error_of("1e63"), whole);
+  EXPECT_EQ(error_of("0"), "pot.yaml: adc_bits: = '0': must be > 0");
+  EXPECT_EQ(error_of(".inf"), "pot.yaml: adc_bits: = '.inf': must be a finite number");
+}
+
 TEST(Overrides, SetNestedKeys) {
   YAML::Node root = YAML::Load("controller: {gains: {k1: 1}}\nduration_s: 140\n");
   ApplyOverride(root, "controller.gains.k1=0.6");
