@@ -7,10 +7,14 @@ target_compile_options(wmr_build_options INTERFACE
   $<$<COMPILE_LANGUAGE:CXX,C>:-Wall -Wextra -Wpedantic>
   $<$<BOOL:${WMR_WERROR}>:-Werror>)
 
+# float-cast-overflow (a double outside the target integer's range converted to it) is part of
+# clang's -fsanitize=undefined but not of GCC's, which this tree is built with; named here so the
+# fuzz corpus replays catch what the clang fuzz build catches.
 if(WMR_SANITIZE)
   target_compile_options(wmr_build_options INTERFACE
-    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  target_link_options(wmr_build_options INTERFACE -fsanitize=address,undefined)
+    -fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  target_link_options(wmr_build_options INTERFACE -fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 # Every executable a `-L unit` test run needs. The sanitizer tree builds just this target
