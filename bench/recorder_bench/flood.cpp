@@ -38,6 +38,7 @@
 #include "wmr/mcap/writer.h"
 #include "wmr/recorder/bounded_queue.hpp"
 
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/recorder/messages.hpp"
@@ -320,16 +321,18 @@ int main(int argc, char** argv) {
   flood->add_option("--pacing", pacing, "QoS profiles")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   flood->add_option("--rate", rate, "messages per second; 0 = as fast as possible")
-      ->check(CLI::NonNegativeNumber);
+      ->check(wmr::app::NonNegativeUpTo(1e7));
   flood->add_option("--count", count, "messages to publish");
   flood->add_option("--wait-readers", wait_readers, "readers to wait for (10 s)");
-  flood->add_option("--settle", settle_s, "seconds between the match and the first sample");
+  flood->add_option("--settle", settle_s, "seconds between the match and the first sample")
+      ->check(wmr::app::NonNegativeUpTo(3600));
   double bare_duration_s = 0;
   auto* bare = app.add_subcommand("bare", "a plain subscriber that takes and counts");
   bare->add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   bare->add_option("--pacing", pacing, "QoS profiles")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  bare->add_option("--duration", bare_duration_s, "stop after this many seconds (0: SIGTERM)");
+  bare->add_option("--duration", bare_duration_s, "stop after this many seconds (0: SIGTERM)")
+      ->check(wmr::app::NonNegativeUpTo(1e6));
   std::string bare_profile;
   bare->add_option("--profile", bare_profile,
                    "reader profile (default: wmr-record's for --pacing)");

@@ -7,6 +7,7 @@
 
 #include "dds_peer.hpp"
 #include "udp_peer.hpp"
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
@@ -35,17 +36,17 @@ void AddPeerOptions(CLI::App& app, PeerOptions& o, bool dds) {
     app.add_option("--mode", o.mode, "afap (one in flight) or rate")
         ->check(CLI::IsMember({"afap", "rate"}));
     app.add_option("--rate", o.rate_hz, "pings per second in --mode rate")
-        ->check(CLI::Range(0.1, 100000.0));
+        ->check(wmr::app::NumberIn(0.1, 100000));
     app.add_option("--startup-timeout", o.startup_timeout_s, "seconds to match the peer")
-        ->check(CLI::PositiveNumber);
+        ->check(wmr::app::PositiveUpTo(3600));
   }
   app.add_option("--payload", o.payload, "sensor, or a size in bytes up to 64k (e.g. 1024, 16k)");
   app.add_option("--count", o.count, "measured round trips")->check(CLI::Range(1, 10'000'000));
   app.add_option("--warmup", o.warmup, "round trips before the measured ones");
   app.add_option("--reply-timeout", o.reply_timeout_s, "seconds after which a reply is lost")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(3600));
   app.add_option("--max-seconds", o.max_seconds, "hard bound on this process's life")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(86400));
   app.add_option("--out", o.out, "result JSON (ping) or statistics JSON (echo)");
 }
 
@@ -98,7 +99,7 @@ void AddMatrixRunOptions(CLI::App& app, RunOptions& run, std::string& log_level)
                  "afap: one round trip in flight, back to back; rate: fixed rate")
       ->check(CLI::IsMember({"afap", "rate"}));
   app.add_option("--rate", run.rate_hz, "pings per second in --mode rate")
-      ->check(CLI::Range(0.1, 100000.0));
+      ->check(wmr::app::NumberIn(0.1, 100000));
   app.add_option("--count", run.count, "measured round trips per configuration")
       ->check(CLI::Range(1, 10'000'000));
   app.add_option("--warmup", run.warmup, "round trips before the measured ones (not counted)");
@@ -113,7 +114,7 @@ void AddMatrixRunOptions(CLI::App& app, RunOptions& run, std::string& log_level)
                "also measure raw UDP on 127.0.0.1, the bare Fast DDS ping-pong and, if it is "
                "installed, Cyclone DDS's ddsperf (one run per reliability)");
   app.add_option("--ddsperf-seconds", run.ddsperf_seconds, "length of each ddsperf run")
-      ->check(CLI::Range(2.0, 600.0));
+      ->check(wmr::app::NumberIn(2, 600));
   app.add_flag("--quick", run.quick,
                "the default matrix in a few seconds: udp,shm x best_effort,reliable, listener, "
                "sensor payload, and datasharing x best_effort,reliable with the 1k plain payload, "
@@ -123,9 +124,9 @@ void AddMatrixRunOptions(CLI::App& app, RunOptions& run, std::string& log_level)
                "configuration, --domain is used as is)");
   app.add_flag("--keep-temp", run.keep_temp, "keep the children's JSON files in /tmp");
   app.add_option("--reply-timeout", run.reply_timeout_s, "seconds after which a reply is lost")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(3600));
   app.add_option("--startup-timeout", run.startup_timeout_s, "seconds to match the peer")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(3600));
   app.add_option("--log-level", log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
 }
@@ -166,16 +167,17 @@ void AddAnalysisSubcommands(CLI::App& app, CommandLine& cl) {
   budget->add_option("--plot", b.plot, "write a plot (gnuplot) to FILE.png");
   budget->add_option("--robot-id", b.robot_id, "the robot whose cycles to join");
   budget->add_option("--period-ms", b.period_ms, "the control period [ms]")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(10000));
   budget->add_flag("--allow-incomplete", b.allow_incomplete,
                    "read a recording without a footer (recorder killed)");
   cl.budget_command = budget;
   WakeupOptions& w = cl.wakeup;
   auto* wakeup = app.add_subcommand(
       "wakeup", "wake-up lateness of a bare periodic loop (wmr::loop::PeriodicExecutor)");
-  wakeup->add_option("--seconds", w.seconds, "how long to run")->check(CLI::Range(0.01, 3600.0));
+  wakeup->add_option("--seconds", w.seconds, "how long to run")
+      ->check(wmr::app::NumberIn(0.01, 3600));
   wakeup->add_option("--period-ms", w.period_ms, "the period [ms]")
-      ->check(CLI::Range(0.01, 10000.0));
+      ->check(wmr::app::NumberIn(0.01, 10000));
   wakeup->add_flag("!--default-slack", w.minimal_timer_slack,
                    "keep the kernel's default timer slack (default: 1 ns)");
   wakeup->add_option("--json", w.json, "write the result as JSON to FILE");

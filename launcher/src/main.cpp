@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/dds/participant_factory.hpp"
 #include "wmr/launcher/recorder_client.hpp"
 #include "wmr/launcher/run.hpp"
@@ -58,7 +59,7 @@ int Main(int argc, char** argv) {
   recorder->add_option("--name", rec.recorder, "the recorder's --name (default wmr-record)");
   recorder->add_option("--reason", rec.reason, "free text, kept in the file with the request");
   recorder->add_option("--timeout", rec_timeout, "seconds to wait for the recorder and its answer")
-      ->check(CLI::Range(0.1, 600.0));
+      ->check(wmr::app::NumberIn(0.1, 600));
   wmr::launcher::SetOptions so;
   CLI::App* set = app.add_subcommand(
       "set", "change live parameters of a running wmr-controller and print its answer");
@@ -86,7 +87,7 @@ int Main(int argc, char** argv) {
       "board, else wmr-controller)");
   set->add_option("--timeout", so.timeout_s,
                   "seconds to wait for the controller, then for the answer")
-      ->check(CLI::PositiveNumber)
+      ->check(wmr::app::PositiveUpTo(3600))
       ->capture_default_str();
   try {
     app.parse(argc, argv);

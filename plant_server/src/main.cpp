@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "plant_node.hpp"
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
   plant::PlantNodeOptions options;
   double duration_s = 0.0;
   cli_app.add_option("--duration", duration_s, "override the scenario's duration [s]")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(1e6));
   cli_app
       .add_option("--command-timeout-cycles", options.command_timeout_cycles,
                   "real time: consecutive cycles without a fresh command before the safe "
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
   cli_app
       .add_option("--reply-timeout", options.reply_timeout_s,
                   "lockstep: seconds to wait for the command answering one sample")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(3600));
   cli_app
       .add_option("--min-sensor-readers", options.min_sensor_readers,
                   "wait for this many wmr/sensor readers before starting (default 1, the "

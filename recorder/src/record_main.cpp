@@ -25,6 +25,7 @@
 
 #include "schema_idl.hpp"
 #include "wmr/app/child_process.hpp"
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
@@ -1044,15 +1045,15 @@ void AddOptions(CLI::App& cli, RecordOptions& o, std::string& log_level) {
   cli.add_option("--compression", o.compression, "chunk compression")
       ->check(CLI::IsMember({"none", "zstd", "lz4"}));
   cli.add_option("--duration", o.duration_s, "stop after this many seconds")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(1e6));
   cli.add_option("--split-bytes", o.split_bytes, "start a new file after this many bytes");
   cli.add_option("--split-seconds", o.split_seconds, "start a new file after this many seconds")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(1e6));
   cli.add_option("--chunk-bytes", o.chunk_bytes, "close a chunk at this many uncompressed bytes")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
   cli.add_option("--flush-interval", o.flush_interval_s,
                  "close the open chunk (and fdatasync) this often [s]: what a SIGKILL can lose")
-      ->check(CLI::Range(0.01, 60.0));
+      ->check(wmr::app::NumberIn(0.01, 60));
   cli.add_option("--queue-capacity", o.queue_capacity,
                  "samples the listener -> writer queue holds; beyond it samples are counted lost")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 24));

@@ -16,6 +16,7 @@
 #include <memory>
 #include <thread>
 
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
@@ -496,18 +497,19 @@ void AddOptions(CLI::App& cli, ReplayOptions& o, std::string& log_level) {
   cli.add_option("--pacing", o.pacing, "QoS profiles to publish with")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   cli.add_option("--rate", o.rate, "speed factor; 0 = as fast as possible")
-      ->check(CLI::NonNegativeNumber);
+      ->check(wmr::app::NonNegativeUpTo(1e6));
   cli.add_flag("--loop", o.loop, "start over at the end until stopped");
   cli.add_option("--start", o.start_s, "skip the first S seconds of the recording")
-      ->check(CLI::NonNegativeNumber);
-  cli.add_option("--duration", o.duration_s, "replay only S seconds")->check(CLI::PositiveNumber);
+      ->check(wmr::app::NonNegativeUpTo(1e9));
+  cli.add_option("--duration", o.duration_s, "replay only S seconds")
+      ->check(wmr::app::PositiveUpTo(1e9));
   cli.add_option("--topics", o.topics, "topics to replay (patterns with *)")->delimiter(',');
   cli.add_option("--exclude", o.exclude, "topics not to replay")->delimiter(',');
   cli.add_flag("--paused", o.paused, "wait for Enter or SIGUSR1 before starting");
   cli.add_option("--wait-readers", o.wait_readers,
                  "wait (up to --startup-timeout) for this many readers on every topic");
   cli.add_option("--startup-timeout", o.startup_timeout_s, "seconds to wait for peers")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(3600));
   cli.add_flag("--allow-incomplete", o.allow_incomplete, "accept a recording without footer");
   cli.add_flag("--swap-controller", o.swap_controller,
                "lockstep comparison against a live controller (see --report)");
@@ -516,7 +518,7 @@ void AddOptions(CLI::App& cli, ReplayOptions& o, std::string& log_level) {
                "swap mode: do not re-send the recording's applied live parameter changes");
   cli.add_option("--reply-timeout", o.reply_timeout_s,
                  "swap mode: seconds to wait for the command answering one sample")
-      ->check(CLI::PositiveNumber);
+      ->check(wmr::app::PositiveUpTo(3600));
   cli.add_option("--robot-id", o.robot_id, "swap mode: the robot whose samples to feed");
   cli.add_option("--log-level", log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));

@@ -2,6 +2,7 @@
 // See serial_bridge/README.md.
 
 #include "bridge_node.hpp"
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
 #include "wmr/serial/baud_rate.hpp"
@@ -46,15 +47,17 @@ int main(int argc, char** argv) {
                   "more than this share of the frames received over --quality-window-ms "
                   "rejected: link bad, ESTOP reason 10 and the safe state (default 0.1 = 10 %, "
                   "PROTOCOL.md 3; 1 = never)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(wmr::app::NumberIn(0, 1));
   cli_app.add_option("--quality-window-ms", quality_window_ms, "the sliding window (default 1000)")
-      ->check(CLI::Range(100.0, 60000.0));
+      ->check(wmr::app::NumberIn(100, 60000));
   cli_app
       .add_option("--quality-min-frames", options.link_quality.min_frames,
                   "no verdict on fewer frames in the window (default 50)")
       ->check(CLI::Range(1, 100000));
-  cli_app.add_option("--duration", options.duration_s,
-                     "stop after this many seconds in session (0: until a signal)");
+  cli_app
+      .add_option("--duration", options.duration_s,
+                  "stop after this many seconds in session (0: until a signal)")
+      ->check(wmr::app::NonNegativeUpTo(1e6));
   std::vector<std::string> gate_settings;
   cli_app.add_option(
       "--command-gate", gate_settings,

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "board_sim.hpp"
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/exit_code.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
@@ -43,14 +44,17 @@ void AddOptions(CLI::App& cli_app, CommandLine& cl) {
       .add_option("--timeout-cycles", options.timeout_cycles,
                   "cycles without a valid SETPOINT / SIM_SENSOR before the safe state")
       ->check(CLI::Range(1, 200));
-  cli_app.add_option("--settle", options.settle_s, "score the errors from this time on [s]");
+  cli_app.add_option("--settle", options.settle_s, "score the errors from this time on [s]")
+      ->check(wmr::app::NonNegativeUpTo(1e6));
   cli_app
       .add_option("--answer-delay-us", cl.answer_delay_us,
                   "controller role: write each BOARD_SETPOINT this long after its SIM_SENSOR "
                   "arrived (default 0: at once), e.g. 5150 for a real board's wire and work time")
-      ->check(CLI::Range(0.0, 100000.0));
-  cli_app.add_option("--duration", options.duration_s,
-                     "stop this many seconds after the handshake (0: until a signal)");
+      ->check(wmr::app::NumberIn(0, 100000));
+  cli_app
+      .add_option("--duration", options.duration_s,
+                  "stop this many seconds after the handshake (0: until a signal)")
+      ->check(wmr::app::NonNegativeUpTo(1e6));
   cli_app.add_option("--stats-file", options.stats_file, "write the counters here as JSON at exit");
   cli_app.add_flag("--no-live-params", cl.no_live_params,
                    "controller role: a board without live parameters (no PARAM_SET in HELLO_ACK, "
@@ -69,8 +73,10 @@ void AddOptions(CLI::App& cli_app, CommandLine& cl) {
                   "--publish-truth: wait for this many wmr/ground_truth readers before creating "
                   "the pty")
       ->check(CLI::Range(0, 16));
-  cli_app.add_option("--startup-timeout", options.startup_timeout_s,
-                     "--publish-truth: how long to wait for those readers [s]");
+  cli_app
+      .add_option("--startup-timeout", options.startup_timeout_s,
+                  "--publish-truth: how long to wait for those readers [s]")
+      ->check(wmr::app::PositiveUpTo(3600));
   cli_app.add_option("--log-level", cl.log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
 }

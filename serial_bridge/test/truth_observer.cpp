@@ -24,6 +24,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/codec/codec.hpp"
@@ -185,7 +186,8 @@ struct ObserverOptions {
 void AddOptions(CLI::App& cli_app, ObserverOptions& o) {
   cli_app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
   cli_app.add_option("--out", o.out, "JSON output file")->required();
-  cli_app.add_option("--settle", o.settle_s, "score errors from this simulated time on [s]");
+  cli_app.add_option("--settle", o.settle_s, "score errors from this simulated time on [s]")
+      ->check(wmr::app::NonNegativeUpTo(1e6));
   cli_app.add_option("--scenario", o.scenario,
                      "also check wmr/controller_state against this scenario's float law");
   cli_app.add_option("--pacing", o.pacing, "lockstep or realtime")

@@ -1,7 +1,8 @@
-# What every process shell shares: logging, the stop signal, the exit codes (exit_code.hpp) and
-# child processes (child_process.hpp). No DDS.
+# What every process shell shares: logging, the stop signal, the exit codes (exit_code.hpp), child
+# processes (child_process.hpp) and the checks of numeric options (cli_checks.hpp). No DDS.
 find_package(Threads REQUIRED)
-add_library(wmr_app src/child_process.cpp src/log.cpp src/process_cpu.cpp src/stop_signal.cpp)
+add_library(wmr_app src/child_process.cpp src/cli_checks.cpp src/log.cpp src/process_cpu.cpp
+  src/stop_signal.cpp)
 add_library(wmr::app ALIAS wmr_app)
 target_include_directories(wmr_app PUBLIC include)
 target_link_libraries(wmr_app PUBLIC Threads::Threads CLI11::CLI11 PRIVATE wmr::build_options)

@@ -21,6 +21,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
 #include "wmr/dds/node.hpp"
@@ -122,8 +123,9 @@ int main(int argc, char** argv) {
   cli.add_option("--pacing", o.pacing, "QoS profiles of the writer")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   cli.add_option("--robot-id", o.robot_id, "the robot to steer");
-  cli.add_option("--rate", o.rate_hz, "samples per second")->check(CLI::Range(1.0, 10000.0));
-  cli.add_option("--duration", o.duration_s, "seconds of writing")->check(CLI::PositiveNumber);
+  cli.add_option("--rate", o.rate_hz, "samples per second")->check(wmr::app::NumberIn(1, 10000));
+  cli.add_option("--duration", o.duration_s, "seconds of writing")
+      ->check(wmr::app::PositiveUpTo(86400));
   cli.add_option("--seq-start", o.seq_start, "seq of the first command");
   cli.add_option("--torque", o.torque_nm, "wheel torque magnitude [N m]");
   cli.add_option("--log-level", log_level, "debug, info, warn or error")

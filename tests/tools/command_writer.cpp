@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/stop_signal.hpp"
 #include "wmr/dds/node.hpp"
 #include "wmr/dds/stamp.hpp"
@@ -100,8 +101,9 @@ int main(int argc, char** argv) {
   cli.add_option("--kind", o.kind, "jump, answer, nan, range, robot or old")
       ->check(CLI::IsMember({"jump", "answer", "nan", "range", "robot", "old"}));
   cli.add_option("--rate-hz", o.rate_hz, "jump: commands per second")
-      ->check(CLI::Range(1.0, 20000.0));
-  cli.add_option("--duration", o.duration_s, "seconds of writing")->check(CLI::PositiveNumber);
+      ->check(wmr::app::NumberIn(1, 20000));
+  cli.add_option("--duration", o.duration_s, "seconds of writing")
+      ->check(wmr::app::PositiveUpTo(86400));
   CLI11_PARSE(cli, argc, argv);
   try {
     return Run(o, stop);

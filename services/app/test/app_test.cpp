@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "wmr/app/cli_checks.hpp"
 #include "wmr/app/log.hpp"
 #include "wmr/app/node_cli.hpp"
 #include "wmr/app/stop_signal.hpp"
@@ -116,6 +118,51 @@ TEST(NodeCli, RobotsOptionsAreCheckedTogether) {
       EXPECT_NE(error->find(want), std::string::npos) << *error;
     }
   }
+}
+
+// The error CLI11 gives for `--t VALUE` under `check`, or "" if it is accepted.
+std::string CheckError(const CLI::Validator& check, const std::string& value) {
+  CLI::App app;
+  double t = 0.0;
+  app.add_option("--t", t)->check(check);
+  std::vector<std::string> args{"--t", value};
+  std::reverse(args.begin(), args.end());
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CliChecks, AFiniteNumberWithinTheBounds) {
+  EXPECT_EQ(CheckError(PositiveUpTo(3600), "2.5"), "");
+  EXPECT_EQ(CheckError(PositiveUpTo(3600), "3600"), "");
+  EXPECT_EQ(CheckError(PositiveUpTo(3600), "+1e3"), "");
+  EXPECT_EQ(CheckError(PositiveUpTo(3600), "0"), "--t: must be a number in (0, 3600], got '0'");
+  EXPECT_EQ(CheckError(NonNegativeUpTo(60), "0"), "");
+  EXPECT_EQ(CheckError(NonNegativeUpTo(60), "-0.5"),
+            "--t: must be a number in [0, 60], got '-0.5'");
+  EXPECT_EQ(CheckError(NumberIn(0.01, 60), "0.01"), "");
+  EXPECT_EQ(CheckError(NumberIn(0.01, 60), "60.5"),
+            "--t: must be a number in [0.01, 60], got '60.5'");
+  // What CLI11's PositiveNumber and Range(double, double) let through: a later conversion to an
+  // integer count of nanoseconds would be undefined behaviour.
+  for (const char* bad : {"nan", "NaN", "-nan", "inf", "1e300", "1e400", "0x10", "1s", ""}) {
+    EXPECT_EQ(CheckError(PositiveUpTo(3600), bad),
+              "--t: must be a number in (0, 3600], got '" + std::string(bad) + "'")
+        << bad;
+  }
+}
+
+TEST(CliChecks, FiniteNumberReadsTheWholeText) {
+  EXPECT_EQ(FiniteNumber(" 0.25 "), 0.25);
+  EXPECT_EQ(FiniteNumber("-3"), -3.0);
+  EXPECT_EQ(FiniteNumber("1e-3"), 1e-3);
+  EXPECT_FALSE(FiniteNumber("1.5.2"));
+  EXPECT_FALSE(FiniteNumber("+"));
+  EXPECT_FALSE(FiniteNumber("++1"));
+  EXPECT_FALSE(FiniteNumber("infinity"));
 }
 
 TEST(NodeCli, RunNodeTurnsAnExceptionIntoTheErrorCode) {
