@@ -14,14 +14,15 @@ Session ApplyOverrides(Session session, const SessionOverrides& o) {
     if (*o.domain_id > 232) throw config::ConfigError("--domain: must be 0..232");
     session.domain_id = *o.domain_id;
   }
-  if (o.duration_s) {
-    if (!(*o.duration_s > 0)) throw config::ConfigError("--duration: must be > 0");
-    session.duration_s = *o.duration_s;
-  }
-  if (o.watchdog_s) {
-    if (!(*o.watchdog_s > 0)) throw config::ConfigError("--watchdog: must be > 0");
-    session.watchdog_s = *o.watchdog_s;
-  }
+  const auto seconds = [](const char* flag, double v) {
+    if (!(v > 0) || v > kMaxSessionSeconds) {
+      throw config::ConfigError(std::string(flag) + ": = " + FormatDouble(v) +
+                                ": must be > 0 and <= " + FormatDouble(kMaxSessionSeconds) + " s");
+    }
+    return v;
+  };
+  if (o.duration_s) session.duration_s = seconds("--duration", *o.duration_s);
+  if (o.watchdog_s) session.watchdog_s = seconds("--watchdog", *o.watchdog_s);
   if (!o.dds_security.empty()) {
     CheckPkiFolder(o.dds_security, "--security");
     session.dds_security = o.dds_security;

@@ -349,6 +349,16 @@ std::uint64_t Bounded(MapReader& map, const std::string& key, std::uint64_t fall
   return v;
 }
 
+// A positive number of seconds, at most `max_s`: the processes turn these into integer counts of
+// milliseconds or nanoseconds, which a value like 1e300 would overflow.
+double PositiveSeconds(MapReader& map, const std::string& key, double fallback, double max_s) {
+  const double v = map.Positive(key, fallback);
+  if (v > max_s) {
+    map.Fail(key, "= " + FormatDouble(v) + ": must be <= " + FormatDouble(max_s) + " s");
+  }
+  return v;
+}
+
 // Takes `set:` off each entry of `robots:` (as TakeLists does for the components).
 std::vector<std::vector<std::string>> TakeRobotSets(YAML::Node& root, const std::string& file) {
   std::vector<std::vector<std::string>> sets;
@@ -540,9 +550,14 @@ Session ReadSession(const YAML::Node& root_in, const fs::path& file) {
     s.dds_security = fs::path(pki).lexically_normal();
     CheckPkiFolder(s.dds_security, f + ": dds_security");
   }
-  if (top.Has("duration_s")) s.duration_s = top.Positive("duration_s");
-  s.startup_timeout_s = top.Positive("startup_timeout_s", s.startup_timeout_s);
-  if (top.Has("watchdog_s")) s.watchdog_s = top.Positive("watchdog_s");
+  if (top.Has("duration_s")) {
+    s.duration_s = PositiveSeconds(top, "duration_s", 0.0, kMaxSessionSeconds);
+  }
+  s.startup_timeout_s =
+      PositiveSeconds(top, "startup_timeout_s", s.startup_timeout_s, kMaxStartupTimeoutSeconds);
+  if (top.Has("watchdog_s")) {
+    s.watchdog_s = PositiveSeconds(top, "watchdog_s", 0.0, kMaxSessionSeconds);
+  }
   if (top.Has("realtime")) {
     MapReader rt = top.Map("realtime");
     s.command_timeout_cycles =

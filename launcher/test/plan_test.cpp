@@ -5,9 +5,11 @@
 #include "wmr/launcher/plan.hpp"
 
 #include <gtest/gtest.h>
+
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -109,6 +111,26 @@ TEST(PlanTest, LockstepSil) {
   // README: startup_timeout_s + duration_s x 2 (lockstep) + 30.
   EXPECT_DOUBLE_EQ(plan.watchdog_s, 10 + 140 * 2 + 30);
   EXPECT_TRUE(plan.notes.empty());
+}
+
+TEST(PlanTest, OverriddenTimesAreFiniteAndBounded) {
+  const Session session = Load("paper-fixed-sat-realtime.yaml");
+  const auto error_of = [&](std::optional<double> duration, std::optional<double> watchdog) {
+    SessionOverrides o;
+    o.duration_s = duration;
+    o.watchdog_s = watchdog;
+    try {
+      ApplyOverrides(session, o);
+    } catch (const config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error_of(1e6, 1e6), "(no error)");
+  EXPECT_EQ(error_of(-1, {}), "--duration: = -1: must be > 0 and <= 1e+06 s");
+  EXPECT_EQ(error_of(std::nan(""), {}), "--duration: = nan: must be > 0 and <= 1e+06 s");
+  EXPECT_EQ(error_of({}, 1e300), "--watchdog: = 1e+300: must be > 0 and <= 1e+06 s");
+  EXPECT_EQ(error_of({}, HUGE_VAL), "--watchdog: = inf: must be > 0 and <= 1e+06 s");
 }
 
 TEST(PlanTest, RealtimeWithCommandLineOverrides) {

@@ -143,6 +143,24 @@ TEST_F(SessionTest, ResolvedYamlReadsBackTheSame) {
   EXPECT_EQ(r.plant.args, s.plant.args);
 }
 
+// The processes turn these times into integer counts of ms or ns: 1e300 s would overflow them.
+TEST_F(SessionTest, TimesAreBounded) {
+  std::string huge = Good();
+  huge.replace(huge.find("duration_s: 2.5"), 15, "duration_s: 1e300");
+  EXPECT_NE(ErrorOf(Write("d.yaml", huge)).find("duration_s: = 1e+300: must be <= 1e+06 s"),
+            std::string::npos)
+      << ErrorOf(Write("d.yaml", huge));
+  std::string slow = Good();
+  slow.replace(slow.find("startup_timeout_s: 4"), 20, "startup_timeout_s: 3601");
+  EXPECT_NE(ErrorOf(Write("s.yaml", slow)).find("startup_timeout_s: = 3601: must be <= 3600 s"),
+            std::string::npos)
+      << ErrorOf(Write("s.yaml", slow));
+  EXPECT_NE(ErrorOf(Write("w.yaml", Good() + "watchdog_s: 2e6\n"))
+                .find("watchdog_s: = 2e+06: must be <= 1e+06 s"),
+            std::string::npos);
+  EXPECT_EQ(*LoadSession(Write("ok.yaml", Good() + "watchdog_s: 1e6\n")).watchdog_s, 1e6);
+}
+
 TEST_F(SessionTest, CommandGateSettingsArePassedToThePlantAndCheckedAtLoad) {
   Session s = LoadSession(
       Write("g.yaml", Good() + "command_gate: {on_invalid: safe, max_abs_torque_nm: 2.5}\n"));
