@@ -88,6 +88,10 @@ WMR_FUZZ_TARGET(wmr::config::ConfigError) {
   }
   FUZZ_CHECK(!plan.processes.empty() && plan.ender < plan.processes.size());
   FUZZ_CHECK(std::isfinite(plan.watchdog_s) && plan.watchdog_s > 0);
+  // The supervisor converts it to steady_clock nanoseconds (int64: 292 years); the bounds of the
+  // session's and the scenario's times keep it to the default formula's largest value.
+  FUZZ_CHECK(plan.watchdog_s <=
+             wmr::launcher::kMaxStartupTimeoutSeconds + 2 * wmr::launcher::kMaxSessionSeconds + 30);
 
   // DIR/session.yaml loads again, to the same session.
   YAML::Emitter written;

@@ -29,6 +29,11 @@ Scenario ReadScenario(const YAML::Node& node, const std::string& file,
     value << s.control_period_s;
     root.Fail("control_period_s", "= " + value.str() + ": must be <= 1 s");
   }
+  if (s.duration_s > kMaxDurationS) {
+    std::ostringstream value;
+    value << s.duration_s;
+    root.Fail("duration_s", "= " + value.str() + ": must be <= 1e6 s");
+  }
   if (s.duration_s / s.control_period_s > 1e8) {
     root.Fail("duration_s", "more than 1e8 control periods");
   }

@@ -32,6 +32,9 @@ TEST(ScenarioConfig, BadKeysAreClearErrors) {
   EXPECT_NE(ErrorFor({"duration_s=.inf"}).find("duration_s: = '.inf': must be a finite number"),
             std::string::npos);
   EXPECT_NE(ErrorFor({"plant.max_substep_s=0.01"}).find("max_substep_s = 0.01"), std::string::npos);
+  EXPECT_NE(ErrorFor({"duration_s=2e6"}).find("duration_s: = 2e+06: must be <= 1e6 s"),
+            std::string::npos);
+  EXPECT_EQ(ErrorFor({"duration_s=1e6"}), "");
 }
 
 // Found probing the fuzz target with seeds (scenario/fuzz): a 10^6 s period with a 10^6 s run

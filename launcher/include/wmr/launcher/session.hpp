@@ -64,7 +64,7 @@ std::string_view ToString(FleetMode mode) noexcept;  // "process-per-robot", "in
 
 // Bounds of the session's times, in the file and on the command line (--duration, --watchdog):
 // every process turns them into integer counts of ms or ns, which a value like 1e300 overflows.
-inline constexpr double kMaxSessionSeconds = 1e6;          // duration_s, watchdog_s (11.6 days)
+inline constexpr double kMaxSessionSeconds = 1e6;  // duration_s, watchdog_s: the scenario.hpp bound
 inline constexpr double kMaxStartupTimeoutSeconds = 3600;  // startup_timeout_s
 
 struct Session {

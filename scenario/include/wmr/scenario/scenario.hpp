@@ -21,6 +21,10 @@ namespace wmr::scenario {
 /// at most 1 ms, inside one cycle).
 inline constexpr double kMaxControlPeriodS = 1.0;
 
+/// The longest duration (11.6 days; 1e8 periods of 10 ms): every process turns it into integer
+/// counts of cycles, ms or ns, and the session's duration_s has the same bound.
+inline constexpr double kMaxDurationS = 1e6;
+
 struct Scenario {
   std::string name;
   std::string description;
