@@ -8,8 +8,9 @@ of robots, in both fleet modes (issue 14). For each mode and each N:
   the controllers' summed over their processes, divided by the robot-cycles the plants ran; the
   recorder's and the launcher's likewise), the loop latency p50/p99 (sensor written -> command
   received, each robot's histogram; the table shows the worst robot's), late commands, safe-state
-  entries, the recorder's loss (DDS lost + rejected + queue overflows + seq gaps on the cyclic
-  topics) and the host's UDP RcvbufErrors (/proc/net/snmp) over the run;
+  entries, sensor samples no command answered, the recorder's loss on the cyclic topics (DDS
+  lost + rejected + queue overflows + samples written that it never received) and the host's
+  UDP RcvbufErrors (/proc/net/snmp) over the run;
 - lockstep (--lockstep-duration s of robot time, default 5, the recorder off): the aggregate
   robot-cycles per second (every robot's cycles over the plant's loop wall time, run_wall_s: the
   slowest plant's in process-per-robot), next to N x the N = 1 figure of the same mode in the same
@@ -90,11 +91,13 @@ def one_run(build, tmp, mode, pacing, n, duration, domain, recorder):
     row = {"n": n, "rc": rc, "wall_s": wall, "cycles": 0, "late": 0, "safe": 0,
            "p50_us": 0.0, "p99_us": 0.0, "loop_wall_s": 0.0,
            "cpu": {"plant": 0.0, "controller": 0.0}, "rcvbuf": rcvbuf_errors() - rcv0,
-           "uncontrolled": 0}
+           "uncontrolled": 0, "ctrl_cycles": 0, "skipped": 0}
     for k in range(1, n + 1):
         plant = read(out / f"robot-{k}" / "plant.stats.json") or {}
         ctrl = read(out / f"robot-{k}" / "controller.stats.json") or {}
         row["cycles"] += plant.get("cycles", 0)
+        row["ctrl_cycles"] += ctrl.get("cycles", 0)
+        row["skipped"] += plant.get("skipped_slots", 0)  # cycles without a sensor sample
         row["late"] += plant.get("late_commands", 0)
         row["safe"] += plant.get("safe_state_entries", 0)
         # A robot whose plant never applied a command (no stats, or every cycle before the first
@@ -115,9 +118,21 @@ def one_run(build, tmp, mode, pacing, n, duration, domain, recorder):
     rec = read(out / "recorder.stats.json") or {}
     row["cpu"]["recorder"] = rec.get("cpu_s", 0.0)
     row["cpu"]["launcher"] = (fleet.get("runner") or {}).get("cpu_s", 0.0)
-    row["recorder_loss"] = sum(int(rec.get(f"{t}.{k}", 0)) for t in CYCLIC for k in
-                               ("dds_samples_lost", "dds_samples_rejected", "queue_overflows",
-                                "seq_gaps")) if rec else None
+    # What the recorder missed of what was written: its own counts of loss, plus each topic's
+    # samples written (the plants' cycles for wmr/ground_truth, less their skipped slots for
+    # wmr/sensor, the controllers' cycles for wmr/command and wmr/controller_state) that it never
+    # received. Not its seq gaps: a skipped slot is a gap in the plant's sensor seqs, and a
+    # command's seq is the sensor sample it answers, so a sample the controller never answered
+    # (its KEEP_LAST 1 reader keeps the newest) is a gap in what the controller wrote, recorded
+    # as written. Those are `unanswered`.
+    sensors = row["cycles"] - row["skipped"]
+    written = {"wmr/sensor": sensors, "wmr/ground_truth": row["cycles"],
+               "wmr/command": row["ctrl_cycles"], "wmr/controller_state": row["ctrl_cycles"]}
+    row["recorder_loss"] = sum(
+        sum(int(rec.get(f"{t}.{k}", 0)) for k in ("dds_samples_lost", "dds_samples_rejected",
+                                                  "queue_overflows")) +
+        max(0, written[t] - int(rec.get(f"{t}.received", 0))) for t in CYCLIC) if rec else None
+    row["unanswered"] = max(0, sensors - row["ctrl_cycles"])
     if rc != 0:
         row["error"] = (err.strip().splitlines()[-1:] or ["?"])[0][:160]
     return row
@@ -127,14 +142,15 @@ def print_realtime(mode, rows, duration):
     print(f"\nreal time, {mode}: {duration:g} s of robot time per N, recorder on")
     print(f"{'N':>3} {'rc':>3} {'robot-cycles':>12} {'plant us/rc':>11} {'ctrl us/rc':>10} "
           f"{'rec us/rc':>9} {'hil us/rc':>9} {'lat p50 us':>10} {'lat p99 us':>10} "
-          f"{'late %':>6} {'safe':>4} {'rec loss':>8} {'RcvbufErr':>9} {'unctl':>5} {'wall s':>6}")
+          f"{'late %':>6} {'safe':>4} {'unansw':>6} {'rec loss':>8} {'RcvbufErr':>9} {'unctl':>5} "
+          f"{'wall s':>6}")
     for r in rows:
         c = max(r["cycles"], 1)
         per = {k: v / c * 1e6 for k, v in r["cpu"].items()}
         print(f"{r['n']:>3} {r['rc']:>3} {r['cycles']:>12} {per['plant']:>11.1f} "
               f"{per['controller']:>10.1f} {per['recorder']:>9.1f} {per['launcher']:>9.1f} "
               f"{r['p50_us']:>10.0f} {r['p99_us']:>10.0f} {100.0 * r['late'] / c:>6.2f} "
-              f"{r['safe']:>4} {str(r['recorder_loss']):>8} {r['rcvbuf']:>9} "
+              f"{r['safe']:>4} {r['unanswered']:>6} {str(r['recorder_loss']):>8} {r['rcvbuf']:>9} "
               f"{r['uncontrolled']:>5} {r['wall_s']:>6.1f}" + (f"  ({r['error']})" if "error" in r else ""))
 
 
@@ -160,7 +176,7 @@ def print_lockstep(mode, rows, duration):
 CSV_FIELDS = ("mode", "pacing", "n", "rc", "robot_cycles", "plant_us_rc", "ctrl_us_rc",
               "rec_us_rc", "hil_us_rc", "lat_p50_us", "lat_p99_us", "late_pct", "safe",
               "rec_loss", "rcvbuf_errors", "uncontrolled", "robot_cycles_per_s",
-              "n_times_single_per_s")
+              "n_times_single_per_s", "unanswered")
 
 
 def csv_rows(mode, pacing, rows):
@@ -182,7 +198,7 @@ def csv_rows(mode, pacing, rows):
                     "rcvbuf_errors": r["rcvbuf"], "uncontrolled": r["uncontrolled"],
                     "robot_cycles_per_s": round(rate) if pacing == "lockstep" else "",
                     "n_times_single_per_s": round(r["n"] * single) if single and
-                    pacing == "lockstep" else ""})
+                    pacing == "lockstep" else "", "unanswered": r["unanswered"]})
     return out
 
 
@@ -230,8 +246,11 @@ def main():
             sys.stdout.flush()
     print("\nus/rc: CPU microseconds per robot-cycle (all of that kind of process together, "
           "start-up and discovery included); lat: the worst robot's plant loop latency "
-          "percentile; rec loss: the recorder's DDS losses, rejections, queue overflows and seq "
-          "gaps on the four cyclic topics; RcvbufErr: the host's UDP receive-buffer drops over "
+          "percentile; unansw: sensor samples no command answered (the sensor samples the plants "
+          "wrote less the controllers' cycles); rec loss: what the recorder missed on the four cyclic topics (its DDS "
+          "losses, rejections and queue overflows, and samples written that it never received; "
+          "not its seq gaps, which also count the plants' skipped slots and the unanswered "
+          "samples); RcvbufErr: the host's UDP receive-buffer drops over "
           "the run (any process); loop s: the plant loop's wall time (start-up excluded)")
     print(f"load average after: {Path('/proc/loadavg').read_text().split()[:3]}")
     if a.csv:

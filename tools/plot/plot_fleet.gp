@@ -3,7 +3,7 @@
 # One line per fleet mode; real time unless the title says lockstep. Columns: CSV_FIELDS in
 # bench/fleet_scale.py (mode, pacing, n, rc, robot_cycles, plant_us_rc, ctrl_us_rc, rec_us_rc,
 # hil_us_rc, lat_p50_us, lat_p99_us, late_pct, safe, rec_loss, rcvbuf_errors, uncontrolled,
-# robot_cycles_per_s, n_times_single_per_s).
+# robot_cycles_per_s, n_times_single_per_s, unanswered).
 set terminal pngcairo size 1500,900 font ",10" noenhanced
 set output out
 set datafile separator ","
@@ -44,10 +44,12 @@ set ylabel "entries"
 plot csv using 3:(sel(pp, "realtime", 13)) every ::1 with linespoints title pp, \
      csv using 3:(sel(in, "realtime", 13)) every ::1 with linespoints title in
 
-set title "recorder loss (cyclic topics) and kernel UDP receive-buffer drops"
+set title "recorder loss (cyclic topics), unanswered sensor samples, kernel UDP receive-buffer drops"
 set ylabel "samples"
 plot csv using 3:(sel(pp, "realtime", 14)) every ::1 with linespoints title "recorder, ".pp, \
      csv using 3:(sel(in, "realtime", 14)) every ::1 with linespoints title "recorder, ".in, \
+     csv using 3:(sel(pp, "realtime", 19)) every ::1 with linespoints title "unanswered, ".pp, \
+     csv using 3:(sel(in, "realtime", 19)) every ::1 with linespoints title "unanswered, ".in, \
      csv using 3:(sel(pp, "realtime", 15)) every ::1 with linespoints title "RcvbufErrors, ".pp, \
      csv using 3:(sel(in, "realtime", 15)) every ::1 with linespoints title "RcvbufErrors, ".in
 
