@@ -27,6 +27,10 @@
 
 namespace wmr::launcher {
 namespace fs = std::filesystem;
+
+// session.hpp states the scenario's bound again (wmr_launcher_core does not link the scenario
+// reader); a session's duration_s overrides the scenario's, so the two must not drift apart.
+static_assert(kMaxSessionSeconds == scenario::kMaxDurationS);
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 

@@ -86,8 +86,7 @@ model::PotentiometerParams ReadPotentiometer(MapReader& m) {
   p.angle_full_scale_rad = m.Positive("angle_full_scale_deg", p.angle_full_scale_rad / kDeg) * kDeg;
   const double bits = m.Positive("adc_bits", p.adc_bits);
   // Range first: converting a double outside int's range is undefined behaviour.
-  if (bits > 16 || bits != std::floor(bits))
-    m.Fail("adc_bits", "must be a whole number 1..16");
+  if (bits > 16 || bits != std::floor(bits)) m.Fail("adc_bits", "must be a whole number 1..16");
   p.adc_bits = static_cast<int>(bits);
   m.Finish();
   return p;
